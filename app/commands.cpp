@@ -1,0 +1,15 @@
+#include "command.hpp"
+
+namespace draftlab::app {
+
+// One declaration and one table row per subcommand; the body is in cmd_NAME.cpp.
+int cmd_units(const QStringList& args);
+
+const std::vector<Command>& commands() {
+  static const std::vector<Command> table = {
+      {"units", "convert speed, force and specific draft between units", cmd_units},
+  };
+  return table;
+}
+
+}  // namespace draftlab::app

@@ -1,0 +1,45 @@
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "draftlab/core/error.hpp"
+#include "draftlab/core/treatment.hpp"
+
+namespace draftlab::csv {
+
+// A CSV file read whole: a header and rows, each row remembering its line in the file, so
+// every error can name file, line and column. Lines starting with '#' are comments
+// (exports carry run metadata there). Fields may be double-quoted (RFC 4180).
+struct Table {
+  std::string file;
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  std::vector<long> row_lines;  // 1-based line of each row
+
+  std::optional<std::size_t> column(const std::string& name) const;
+  // Throws InputError naming the file and the column when it is missing.
+  std::size_t require_column(const std::string& name) const;
+
+  const std::string& cell(std::size_t row, std::size_t col) const { return rows[row][col]; }
+  // Parse a cell as a finite number; InputError names file, line and column otherwise.
+  double number(std::size_t row, std::size_t col) const;
+  std::optional<double> optional_number(std::size_t row, std::size_t col) const;  // empty -> nullopt
+  long integer(std::size_t row, std::size_t col) const;
+  InputLocation where(std::size_t row, std::size_t col) const;
+};
+
+Table read_file(const std::string& path);
+Table parse(const std::string& text, const std::string& file_name);
+
+// Split one CSV record (no newline) into fields.
+std::vector<std::string> split_record(const std::string& line);
+// Quote a field if it needs it.
+std::string escape(const std::string& field);
+
+// Treatments from any CSV with the treatment columns block,speed_kph,rake_deg,depth_cm
+// (block optional; width_cm, attained_depth_cm, replicate optional; other columns ignored).
+// Each is validated; errors name the file, line and column.
+std::vector<Treatment> read_treatments(const Table& table, double default_width_cm = 5.0);
+
+}  // namespace draftlab::csv

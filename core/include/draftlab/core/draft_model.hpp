@@ -1,0 +1,47 @@
+#pragma once
+// The one interface every draft predictor satisfies: the analytical models in
+// analysis/models and the DEM's tine scenario. analysis reads predictions through it and
+// knows nothing of how a model computes them.
+#include <map>
+#include <optional>
+#include <string>
+
+#include "draftlab/core/treatment.hpp"
+
+namespace draftlab {
+
+// Soil and soil-tool parameters. Defaults are the thesis's site (Table 5.1): wet bulk
+// density 1322.5 kg/m3, in-situ cohesion 3 kPa, internal friction angle 10 deg, sandy clay
+// (a fine texture for ASABE D497). The soil-steel friction angle and adhesion were not
+// measured in the thesis; the defaults are documented assumptions (see analysis/models).
+struct Soil {
+  double bulk_density_kg_per_m3 = 1322.5;
+  double cohesion_kPa = 3.0;
+  double friction_angle_deg = 10.0;
+  double soil_metal_friction_angle_deg = 0.0;  // delta; 0 = models choose their documented default
+  double adhesion_kPa = 0.0;
+  double surcharge_kPa = 0.0;
+  int texture_class = 1;  // ASABE D497: 1 fine, 2 medium, 3 coarse
+  // Extra named parameters a model or an effect of the closed loop may read
+  // (e.g. "hardpan_depth_cm"). Unknown names are ignored by models that do not use them.
+  std::map<std::string, double> extra;
+};
+
+struct DraftPrediction {
+  double draft_kN = 0.0;
+  std::optional<double> draft_ci_low_kN;
+  std::optional<double> draft_ci_high_kN;
+  // Model-specific diagnostics (N-factors, failure angle, critical depth, ...), reported as columns.
+  std::map<std::string, double> details;
+};
+
+class DraftModel {
+ public:
+  virtual ~DraftModel() = default;
+  virtual std::string name() const = 0;
+  // Throws InputError for a treatment outside what the model can represent; never returns
+  // a number it did not compute.
+  virtual DraftPrediction predict(const Treatment& treatment, const Soil& soil) const = 0;
+};
+
+}  // namespace draftlab

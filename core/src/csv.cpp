@@ -1,0 +1,164 @@
+#include "draftlab/core/csv.hpp"
+
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace draftlab::csv {
+
+namespace {
+
+std::string trim(const std::string& s) {
+  auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return {};
+  auto e = s.find_last_not_of(" \t\r");
+  return s.substr(b, e - b + 1);
+}
+
+}  // namespace
+
+std::vector<std::string> split_record(const std::string& line) {
+  std::vector<std::string> out;
+  std::string field;
+  bool quoted = false;
+  bool was_quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        field += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        field += c;
+      }
+    } else if (c == '"' && trim(field).empty()) {
+      field.clear();  // spaces before an opening quote are not part of the field
+      quoted = true;
+      was_quoted = true;
+    } else if (was_quoted && (c == ' ' || c == '\t')) {
+      // spaces after the closing quote are not part of the field either
+    } else if (c == ',') {
+      out.push_back(was_quoted ? field : trim(field));
+      field.clear();
+      was_quoted = false;
+    } else {
+      field += c;
+    }
+  }
+  out.push_back(was_quoted ? field : trim(field));
+  return out;
+}
+
+std::string escape(const std::string& field) {
+  if (field.find_first_of(",\"\n\r") == std::string::npos) return field;
+  std::string out = "\"";
+  for (char c : field) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
+Table parse(const std::string& text, const std::string& file_name) {
+  Table t;
+  t.file = file_name;
+  std::istringstream in(text);
+  std::string line;
+  long line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (trim(line).empty() || line[0] == '#') continue;
+    auto fields = split_record(line);
+    if (t.header.empty()) {
+      t.header = fields;
+      continue;
+    }
+    if (fields.size() != t.header.size())
+      throw InputError({file_name, line_no, ""}, "expected " + std::to_string(t.header.size()) +
+                                                     " fields as in the header, found " +
+                                                     std::to_string(fields.size()));
+    t.rows.push_back(std::move(fields));
+    t.row_lines.push_back(line_no);
+  }
+  if (t.header.empty()) throw InputError({file_name, std::nullopt, ""}, "no header line: the file is empty");
+  return t;
+}
+
+Table read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError({path, std::nullopt, ""}, "cannot open file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return parse(ss.str(), path);
+}
+
+std::optional<std::size_t> Table::column(const std::string& name) const {
+  for (std::size_t i = 0; i < header.size(); ++i)
+    if (header[i] == name) return i;
+  return std::nullopt;
+}
+
+std::size_t Table::require_column(const std::string& name) const {
+  if (auto c = column(name)) return *c;
+  throw InputError({file, std::nullopt, name}, "required column is missing");
+}
+
+InputLocation Table::where(std::size_t row, std::size_t col) const {
+  return {file, row_lines.at(row), header.at(col)};
+}
+
+double Table::number(std::size_t row, std::size_t col) const {
+  const std::string& s = cell(row, col);
+  double v = 0.0;
+  auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (s.empty() || ec != std::errc() || p != s.data() + s.size() || !std::isfinite(v))
+    throw InputError(where(row, col), "'" + s + "' is not a number");
+  return v;
+}
+
+std::optional<double> Table::optional_number(std::size_t row, std::size_t col) const {
+  if (cell(row, col).empty()) return std::nullopt;
+  return number(row, col);
+}
+
+long Table::integer(std::size_t row, std::size_t col) const {
+  const std::string& s = cell(row, col);
+  long v = 0;
+  auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (s.empty() || ec != std::errc() || p != s.data() + s.size())
+    throw InputError(where(row, col), "'" + s + "' is not an integer");
+  return v;
+}
+
+std::vector<Treatment> read_treatments(const Table& table, double default_width_cm) {
+  const auto speed = table.require_column("speed_kph");
+  const auto rake = table.require_column("rake_deg");
+  const auto depth = table.require_column("depth_cm");
+  const auto block = table.column("block");
+  const auto width = table.column("width_cm");
+  const auto attained = table.column("attained_depth_cm");
+  const auto replicate = table.column("replicate");
+  std::vector<Treatment> out;
+  out.reserve(table.rows.size());
+  for (std::size_t r = 0; r < table.rows.size(); ++r) {
+    Treatment t;
+    if (block && !table.cell(r, *block).empty()) t.block = static_cast<int>(table.integer(r, *block));
+    t.speed_kph = table.number(r, speed);
+    t.rake_deg = table.number(r, rake);
+    t.depth_cm = table.number(r, depth);
+    t.width_cm = width ? table.optional_number(r, *width).value_or(default_width_cm) : default_width_cm;
+    if (attained) t.attained_depth_cm = table.optional_number(r, *attained);
+    if (replicate && !table.cell(r, *replicate).empty())
+      t.replicate = static_cast<int>(table.integer(r, *replicate));
+    validate(t, table.file, table.row_lines[r]);
+    out.push_back(t);
+  }
+  return out;
+}
+
+}  // namespace draftlab::csv

@@ -1,0 +1,51 @@
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "run_process.hpp"
+
+using draftlab::testing::run_process;
+
+TEST(Cli, VersionPrintsTheProjectVersion) {
+  auto r = run_process(DRAFTLAB_EXE, {"--version"});
+  EXPECT_EQ(r.exit_status, 0);
+  EXPECT_EQ(r.out.rfind("draftlab ", 0), 0u);
+}
+
+TEST(Cli, HelpListsEverySubcommandAndEachHasHelp) {
+  auto r = run_process(DRAFTLAB_EXE, {"--help"});
+  ASSERT_EQ(r.exit_status, 0);
+  std::size_t listed = 0;
+  auto at = r.out.find("Commands:");
+  ASSERT_NE(at, std::string::npos);
+  std::istringstream lines(r.out.substr(at));
+  std::string line;
+  std::getline(lines, line);
+  while (std::getline(lines, line) && line.rfind("  ", 0) == 0) {
+    std::string name = line.substr(2, line.find(' ', 2) - 2);
+    auto h = run_process(DRAFTLAB_EXE, {name, "--help"});
+    EXPECT_EQ(h.exit_status, 0) << name;
+    EXPECT_NE(h.out.find("--help"), std::string::npos) << name;
+    ++listed;
+  }
+  EXPECT_GT(listed, 0u);
+}
+
+TEST(Cli, UnknownCommandIsBadInput) {
+  EXPECT_EQ(run_process(DRAFTLAB_EXE, {"frobnicate"}).exit_status, 2);
+  EXPECT_EQ(run_process(DRAFTLAB_EXE, {}).exit_status, 2);
+}
+
+TEST(Cli, NonNumericOptionIsBadInputNamingTheOption) {
+  auto r = run_process(DRAFTLAB_EXE, {"units", "--draft-kN", "lots"});
+  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_NE(r.err.find("--draft-kN"), std::string::npos);
+}
+
+// 2 kN on the 5 cm thesis tine is 0.4 kN/cm; at 3.6 km/h (1 m/s) it is 2 kW.
+TEST(Cli, UnitsConvertsDraft) {
+  auto r = run_process(DRAFTLAB_EXE, {"units", "--draft-kN", "2", "--speed-kph", "3.6"});
+  EXPECT_EQ(r.exit_status, 0);
+  EXPECT_NE(r.out.find("specific_draft_kN_per_cm=0.4"), std::string::npos);
+  EXPECT_NE(r.out.find("drawbar_power_kW=2"), std::string::npos);
+}

@@ -11,7 +11,6 @@ packages=(
   libboost-dev libsqlite3-dev sqlite3 libeigen3-dev qt6-base-dev libserialport-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev
-  r-base-core r-cran-car
   chromium
 )
 

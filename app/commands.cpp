@@ -4,10 +4,12 @@ namespace draftlab::app {
 
 // One declaration and one table row per subcommand; the body is in cmd_NAME.cpp.
 int cmd_units(const QStringList& args);
+int cmd_ports(const QStringList& args);
 
 const std::vector<Command>& commands() {
   static const std::vector<Command> table = {
       {"units", "convert speed, force and specific draft between units", cmd_units},
+      {"ports", "list serial ports with USB descriptions and by-id names", cmd_ports},
   };
   return table;
 }

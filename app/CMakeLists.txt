@@ -4,3 +4,4 @@ target_compile_definitions(draftlab PRIVATE DRAFTLAB_VERSION="${PROJECT_VERSION}
 target_link_libraries(draftlab PRIVATE draftlab::core Qt6::Core draftlab_warnings)
 # Each library the command line uses, one line each.
 target_link_libraries(draftlab PRIVATE draftlab::serial)
+target_link_libraries(draftlab PRIVATE draftlab::stats)

@@ -5,11 +5,13 @@ namespace draftlab::app {
 // One declaration and one table row per subcommand; the body is in cmd_NAME.cpp.
 int cmd_units(const QStringList& args);
 int cmd_ports(const QStringList& args);
+int cmd_stats(const QStringList& args);
 
 const std::vector<Command>& commands() {
   static const std::vector<Command> table = {
       {"units", "convert speed, force and specific draft between units", cmd_units},
       {"ports", "list serial ports with USB descriptions and by-id names", cmd_ports},
+      {"stats", "K-S, Type III ANOVA, paired t and regression of a measured dataset", cmd_stats},
   };
   return table;
 }

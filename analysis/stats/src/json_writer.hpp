@@ -1,0 +1,51 @@
+#pragma once
+// A small JSON writer (indented, numbers in their shortest round-trip form, non-finite
+// numbers and absent values as null), so the library needs no JSON dependency.
+#include <optional>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+namespace draftlab::stats {
+
+class JsonWriter {
+ public:
+  JsonWriter& begin_object();
+  JsonWriter& end_object();
+  JsonWriter& begin_array();
+  JsonWriter& end_array();
+  JsonWriter& key(const std::string& name);
+  JsonWriter& number(double v);
+  JsonWriter& number(std::optional<double> v);
+  JsonWriter& integer(long v);
+  JsonWriter& string(const std::string& s);
+  JsonWriter& null();
+  // key + value in one call, the common case.
+  template <class T>
+  JsonWriter& field(const std::string& name, const T& v);
+  const std::string& str() const { return out_; }
+
+ private:
+  JsonWriter& close(char bracket);
+  void before_value();
+  void newline();
+  std::string out_;
+  std::vector<bool> has_items_;  // per open container
+  bool after_key_ = false;
+};
+
+template <class T>
+JsonWriter& JsonWriter::field(const std::string& name, const T& v) {
+  key(name);
+  if constexpr (std::is_same_v<T, std::string>)
+    return string(v);
+  else if constexpr (std::is_integral_v<T>)
+    return integer(static_cast<long>(v));
+  else
+    return number(v);
+}
+
+std::string json_number(double v);  // shortest form that reads back as the same double
+std::string json_string(const std::string& s);
+
+}  // namespace draftlab::stats

@@ -1,0 +1,42 @@
+#include <cstdio>
+#include <fstream>
+
+#include "command.hpp"
+#include "draftlab/core/csv.hpp"
+#include "draftlab/stats/measured.hpp"
+
+namespace draftlab::app {
+
+int cmd_stats(const QStringList& args) {
+  QCommandLineParser p;
+  p.addOption({"csv", "measured dataset (block,speed_kph,rake_deg,depth_cm,measured_kN_per_cm[,predicted_kN_per_cm])",
+               "FILE"});
+  p.addOption({"json", "also write the results as JSON to FILE", "FILE"});
+  p.addOption({"terms",
+               "model terms, e.g. \"block,speed,rake,depth,rake:depth\" (a*b expands to a,b,a:b); default: main "
+               "effects and all two-way interactions of block, speed, rake, depth",
+               "LIST"});
+  int status = 0;
+  if (!parse_or_exit(p, args,
+                     "K-S normality per block, Type III factorial ANOVA, and (with predicted_kN_per_cm) paired "
+                     "t-test and regression of measured on predicted, printed as SPSS-like tables.",
+                     status))
+    return status;
+  return guarded("stats", [&] {
+    const auto table = csv::read_file(to_std(required_value(p, "csv")));
+    const auto data = stats::read_measured_dataset(table);
+    std::vector<stats::Term> terms;
+    if (p.isSet("terms")) terms = stats::parse_terms(to_std(p.value("terms")), data);
+    const auto analysis = stats::analyse_measured(data, terms);
+    if (p.isSet("json")) {
+      const std::string path = to_std(p.value("json"));
+      std::ofstream out(path, std::ios::binary);
+      out << stats::to_json(analysis);
+      if (!out.flush()) throw std::runtime_error("cannot write " + path);
+    }
+    std::fputs(stats::to_text(analysis).c_str(), stdout);
+    return 0;
+  });
+}
+
+}  // namespace draftlab::app

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -102,10 +103,12 @@ std::string anova_table_text(const GlmResult& g) {
 
 std::string paired_t_text(const PairedT& t, const std::string& a_name, const std::string& b_name) {
   std::string out = "Paired Samples Test: " + a_name + " - " + b_name + "\n";
-  const std::size_t L = 0, W = 12;
+  const std::size_t L = 0, W = 13;
   const std::string ci = std::to_string(static_cast<int>(std::lround(t.confidence * 100))) + "% CI ";
   out += line("", {"N", "Mean", "Std. Dev.", "Std. Error", ci + "Lower", ci + "Upper", "t", "df", "Sig. (2-t)"}, L, W);
-  out += line("", {std::to_string(t.n), spss(t.mean, 4), spss(t.sd, 4), spss(t.se, 5), spss(t.ci_lower, 5),
+  // The mean to 5 decimals: 0.00625 is a double just below the half-way point, which %.4f
+  // would print .0062 where SPSS printed .0063.
+  out += line("", {std::to_string(t.n), spss(t.mean, 5), spss(t.sd, 4), spss(t.se, 5), spss(t.ci_lower, 5),
                    spss(t.ci_upper, 5), spss(t.t, 3), std::to_string(t.df), spss(t.p, 3)},
               L, W);
   return out + "\n";
@@ -113,7 +116,7 @@ std::string paired_t_text(const PairedT& t, const std::string& a_name, const std
 
 std::string regression_text(const LinearRegression& r, const std::string& y_name, const std::string& x_name) {
   std::string out = "Linear Regression: " + y_name + " on " + x_name + "\n";
-  const std::size_t L = 14, W = 14;
+  const std::size_t L = std::max<std::size_t>(14, x_name.size() + 2), W = 14;
   out += line("Model Summary", {"R", "R Square", "Adj. R Square", "Std. Error"}, L, W);
   out += line("", {spss(r.r, 3), spss(r.r2, 3), spss(r.r2_adj, 3), spss(r.sigma, 5)}, L, W);
   out += line("ANOVA", {"F", "df1", "df2", "Sig."}, L, W);

@@ -183,3 +183,32 @@ TEST(Terms, ParsingExpandsStarsOrdersFactorsAndDropsDuplicates) {
     }
   }
 }
+
+TEST(Glm, ConfoundedFactorsAreNamedAsSuch) {
+  Dataset d;  // b's levels follow a's exactly: no empty cell of b, but b adds nothing
+  d.add_variable("y", {1, 2, 3, 5}).add_factor("a", {"1", "1", "2", "2"}).add_factor("b", {"x", "x", "y", "y"});
+  const auto msg = error_of([&] { glm_type3(d, "y", {{"a"}, {"b"}}); });
+  EXPECT_NE(msg.find("term 'b' is not estimable: its columns are confounded"), std::string::npos) << msg;
+}
+
+TEST(Glm, CovariateAloneIsTheSimpleRegression) {
+  // y on x (x = 1..5, y = 2,4,5,4,5): regression SS = 3.6, residual 2.4 on 3 df, F = 4.5;
+  // the intercept's Type III SS is t^2 MSE = 2.2^2 / (1/5 + 9/10).
+  Dataset d;
+  d.add_variable("y", {2, 4, 5, 4, 5}).add_variable("x", {1, 2, 3, 4, 5});
+  const auto g = glm_type3(d, "y", {{"x"}});
+  EXPECT_EQ(g.terms[0].df, 1);
+  EXPECT_NEAR(g.terms[0].ss, 3.6, 1e-13);
+  EXPECT_NEAR(*g.terms[0].f, 4.5, 1e-12);
+  EXPECT_NEAR(g.error.ss, 2.4, 1e-13);
+  EXPECT_NEAR(g.intercept.ss, 2.2 * 2.2 / 1.1, 1e-12);
+  EXPECT_THROW(glm_type3(d, "y", {{"y"}}), InputError);  // the response cannot explain itself
+}
+
+TEST(Terms, CovariatesFollowFactorsInInteractionNames) {
+  Dataset d;
+  d.add_variable("y", {1, 2}).add_variable("run_order", {1, 2}).add_factor("depth", {"15", "25"});
+  const auto t = parse_terms("run_order*depth", d);
+  ASSERT_EQ(t.size(), 3u);
+  EXPECT_EQ(term_name(t[2]), "depth:run_order");
+}

@@ -13,12 +13,17 @@ namespace draftlab::stats {
 
 namespace {
 
-// A factor as the model sees it: only the levels that occur, renumbered 0..k-1.
+// A factor as the model sees it (only the levels that occur, renumbered 0..k-1), or a
+// numeric covariate, which enters with its raw values as R's lm does.
 struct UsedFactor {
   const Factor* factor = nullptr;
+  const std::vector<double>* covariate = nullptr;
+  std::string name;
   std::vector<std::size_t> used_levels;  // indices into factor->levels
   std::vector<std::size_t> codes;        // per row, 0..k-1
   std::size_t k() const { return used_levels.size(); }
+  Eigen::Index columns() const { return covariate ? 1 : static_cast<Eigen::Index>(k() - 1); }
+  double value(std::size_t row, std::size_t column) const;
 };
 
 InputLocation location_of(const Dataset& data, const std::string& field, std::optional<std::size_t> row = {}) {
@@ -27,9 +32,18 @@ InputLocation location_of(const Dataset& data, const std::string& field, std::op
   return at;
 }
 
-UsedFactor use_factor(const Dataset& data, const std::string& name) {
-  if (!data.has_factor(name)) throw InputError(location_of(data, name), "the model names factor '" + name + "', which the data do not have");
+UsedFactor use_factor(const Dataset& data, const std::string& name, const std::string& response) {
   UsedFactor u;
+  u.name = name;
+  if (!data.has_factor(name)) {
+    if (!data.has_variable(name) || name == response)
+      throw InputError(location_of(data, name), "the model names '" + name + "', which is neither a factor nor a numeric "
+                                                "column of the data other than the response");
+    u.covariate = &data.variable(name);
+    for (std::size_t r = 0; r < u.covariate->size(); ++r)
+      if (!std::isfinite((*u.covariate)[r])) throw InputError(location_of(data, name, r), "value is not a finite number");
+    return u;
+  }
   u.factor = &data.factor(name);
   const Factor& f = *u.factor;
   std::vector<long> remap(f.levels.size(), -1);
@@ -56,23 +70,26 @@ double contr_sum(std::size_t level, std::size_t column, std::size_t k) {
   return level == column ? 1.0 : 0.0;
 }
 
+double UsedFactor::value(std::size_t row, std::size_t column) const {
+  return covariate ? (*covariate)[row] : contr_sum(codes[row], column, k());
+}
+
 struct TermColumns {
   Eigen::Index start = 0;
   Eigen::Index count = 0;
 };
 
-// Columns of a term: every product of one contrast column per factor, in R's order (the
-// first factor varying fastest).
+// Columns of a term: every product of one column per factor (its contrasts) or covariate
+// (its values), in R's order (the first factor varying fastest).
 Eigen::MatrixXd term_matrix(const std::vector<const UsedFactor*>& fs, std::size_t n) {
   Eigen::MatrixXd m = Eigen::MatrixXd::Ones(static_cast<Eigen::Index>(n), 1);
   for (const UsedFactor* f : fs) {
-    const Eigen::Index kc = static_cast<Eigen::Index>(f->k() - 1);
+    const Eigen::Index kc = f->columns();
     Eigen::MatrixXd next(m.rows(), m.cols() * kc);
     for (Eigen::Index c = 0; c < kc; ++c)
       for (Eigen::Index j = 0; j < m.cols(); ++j)
         for (Eigen::Index r = 0; r < m.rows(); ++r)
-          next(r, c * m.cols() + j) =
-              m(r, j) * contr_sum(f->codes[static_cast<std::size_t>(r)], static_cast<std::size_t>(c), f->k());
+          next(r, c * m.cols() + j) = m(r, j) * f->value(static_cast<std::size_t>(r), static_cast<std::size_t>(c));
     m = std::move(next);
   }
   return m;
@@ -110,7 +127,10 @@ std::string describe_cell(const std::vector<const UsedFactor*>& fs, const std::v
 
 // Why a term has fewer independent columns than it should: the empty cells of its factors'
 // cross-classification, when there are any, else confounding with earlier terms.
-[[noreturn]] void throw_inestimable(const Dataset& data, const Term& term, const std::vector<const UsedFactor*>& fs) {
+[[noreturn]] void throw_inestimable(const Dataset& data, const Term& term, const std::vector<const UsedFactor*>& parts) {
+  std::vector<const UsedFactor*> fs;  // the factors of the term; covariates define no cells
+  for (const UsedFactor* p : parts)
+    if (p->factor) fs.push_back(p);
   std::map<std::vector<std::size_t>, std::size_t> counts;
   for (std::size_t r = 0; r < data.rows(); ++r) {
     std::vector<std::size_t> cell;
@@ -119,7 +139,7 @@ std::string describe_cell(const std::vector<const UsedFactor*>& fs, const std::v
   }
   std::vector<std::string> empty;
   std::vector<std::size_t> cell(fs.size(), 0);
-  while (true) {
+  while (!fs.empty()) {
     if (!counts.count(cell)) empty.push_back(describe_cell(fs, cell));
     std::size_t i = 0;
     while (i < cell.size() && ++cell[i] == fs[i]->k()) cell[i++] = 0;
@@ -163,15 +183,19 @@ std::vector<Term> main_effects_and_two_way(const std::vector<std::string>& facto
 }
 
 std::vector<Term> parse_terms(const std::string& spec, const Dataset& data) {
+  // Factors in dataset order, then numeric covariates in dataset order.
   auto order = [&](const std::string& name) {
     const auto& fs = data.factors();
+    const auto& vs = data.variables();
     for (std::size_t i = 0; i < fs.size(); ++i)
       if (fs[i].name == name) return i;
-    throw InputError({"", std::nullopt, "--terms"}, "unknown factor '" + name + "' (the data have " + [&] {
-      std::string names;
-      for (const auto& f : fs) names += (names.empty() ? "" : ", ") + f.name;
-      return names;
-    }() + ")");
+    for (std::size_t i = 0; i < vs.size(); ++i)
+      if (vs[i].name == name) return fs.size() + i;
+    std::string factors, columns;
+    for (const auto& f : fs) factors += (factors.empty() ? "" : ", ") + f.name;
+    for (const auto& v : vs) columns += (columns.empty() ? "" : ", ") + v.name;
+    throw InputError({"", std::nullopt, "--terms"}, "unknown factor '" + name + "' (factors: " + factors +
+                                                        "; numeric columns usable as covariates: " + columns + ")");
   };
   std::vector<Term> out;
   auto add = [&](Term t) {
@@ -226,7 +250,7 @@ GlmResult glm_type3(const Dataset& data, const std::string& response, const std:
   for (const auto& t : terms) {
     if (t.empty()) throw InputError(location_of(data, ""), "a model term names no factor");
     for (const auto& f : t)
-      if (!used.count(f)) used.emplace(f, use_factor(data, f));
+      if (!used.count(f)) used.emplace(f, use_factor(data, f, response));
   }
 
   // Design matrix: intercept, then each term's columns.

@@ -121,7 +121,8 @@ models <- list(
                     c("main", "block,speed,rake,depth", "block + speed + rake + depth")),
   tied = list(c("default", "", "(block + speed + rake + depth)^2")),
   replicated = list(c("default", "", "(block + speed + rake + depth)^2"),
-                    c("full", "block,speed*rake*depth,block:speed", "block + speed*rake*depth + block:speed")))
+                    c("full", "block,speed*rake*depth,block:speed", "block + speed*rake*depth + block:speed"),
+                    c("ancova", "block,depth*run_order", "block + depth*run_order")))
 
 for (name in names(models)) {
   d <- prep(read.csv(file.path(here, "datasets", paste0(name, ".csv"))))

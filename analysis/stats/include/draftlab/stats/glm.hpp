@@ -14,6 +14,10 @@
 namespace draftlab::stats {
 
 // A model term: the factors it crosses. One factor is a main effect, more an interaction.
+// A name that is a numeric variable of the dataset instead of a factor is a covariate: it
+// enters with its raw values (one column), and crossed with a factor gives one slope per
+// contrast, as in R's lm. (Type III with a covariate equals drop1 / car::Anova type 3 when the
+// model holds the covariate's and the factor's main effects too.)
 using Term = std::vector<std::string>;
 
 // "block", "block:speed"
@@ -24,8 +28,9 @@ std::string term_name(const Term& term);
 std::vector<Term> main_effects_and_two_way(const std::vector<std::string>& factors);
 
 // Terms from a list such as "block,speed,rake,depth,block:speed" (commas or spaces between
-// terms; "a*b" expands to a, b, a:b). Factor names are checked against data; an
-// interaction's factors are put in the dataset's factor order and duplicates are dropped.
+// terms; "a*b" expands to a, b, a:b). Names are checked against data's factors and numeric
+// variables; an interaction's names are put in dataset order (factors first) and duplicate
+// terms are dropped; the terms keep the order given.
 // Throws InputError with field "--terms" for an unknown factor or an empty list.
 std::vector<Term> parse_terms(const std::string& spec, const Dataset& data);
 
@@ -57,7 +62,8 @@ struct GlmResult {
 };
 
 // Fits response ~ terms (with intercept). Throws InputError when:
-//  - the response or a factor is missing from data (field: the name);
+//  - the response or a term's factor or covariate is missing from data (field: the name), or
+//    a term names the response;
 //  - a factor in a term has fewer than two levels with rows (field: its source column);
 //  - a term is not estimable, e.g. an interaction with an empty cell (the message names the
 //    term and the empty cell);

@@ -5,3 +5,4 @@ target_link_libraries(draftlab PRIVATE draftlab::core Qt6::Core draftlab_warning
 # Each library the command line uses, one line each.
 target_link_libraries(draftlab PRIVATE draftlab::serial)
 target_link_libraries(draftlab PRIVATE draftlab::stats)
+target_link_libraries(draftlab PRIVATE draftlab::models)

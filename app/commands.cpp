@@ -6,12 +6,14 @@ namespace draftlab::app {
 int cmd_units(const QStringList& args);
 int cmd_ports(const QStringList& args);
 int cmd_stats(const QStringList& args);
+int cmd_predict(const QStringList& args);
 
 const std::vector<Command>& commands() {
   static const std::vector<Command> table = {
       {"units", "convert speed, force and specific draft between units", cmd_units},
       {"ports", "list serial ports with USB descriptions and by-id names", cmd_ports},
       {"stats", "K-S, Type III ANOVA, paired t and regression of a measured dataset", cmd_stats},
+      {"predict", "predict draft per treatment with an analytical model (mckyes|godwin|asabe|analytical)", cmd_predict},
   };
   return table;
 }

@@ -1,0 +1,96 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "draftlab/core/csv.hpp"
+#include "run_process.hpp"
+
+using draftlab::testing::run_process;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kThesis = std::string(DRAFTLAB_SOURCE_DIR) + "/data/thesis/thesis_appendix_b_specific_draft.csv";
+
+fs::path scratch(const std::string& name) {
+  const auto dir = fs::path(DRAFTLAB_BINARY_DIR) / "tests" / "models" / "scratch";
+  fs::create_directories(dir);
+  return dir / name;
+}
+
+std::string write(const std::string& name, const std::string& text) {
+  const auto p = scratch(name);
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+TEST(PredictCli, PredictsEveryRowOfTheThesisDataWithEachModel) {
+  for (const char* model : {"mckyes", "mckyes-perumpral", "godwin", "asabe", "asabe-chisel", "analytical"}) {
+    const auto out = scratch(std::string("thesis_") + model + ".csv").string();
+    const auto r = run_process(DRAFTLAB_EXE, {"predict", "--model", model, "--treatments", kThesis, "--out", out,
+                                              "--tractor-pto-kW", "45"});
+    ASSERT_EQ(r.exit_status, 0) << model << r.err;
+    const auto t = draftlab::csv::read_file(out);
+    ASSERT_EQ(t.rows.size(), 96u) << model;
+    EXPECT_EQ(t.cell(95, 0), "4");  // the input's last row is block 4
+    EXPECT_TRUE(t.column("tractor_share"));
+    for (std::size_t i = 0; i < t.rows.size(); ++i) EXPECT_GT(t.number(i, t.require_column("predicted_kN")), 0.0);
+  }
+}
+
+TEST(PredictCli, ScoresAgainstAMeasuredColumn) {
+  const auto r = run_process(DRAFTLAB_EXE, {"predict", "--model", "asabe", "--treatments", kThesis, "--out", "-",
+                                            "--score-against", "measured_kN_per_cm"});
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_NE(r.err.find("model=asabe n=96 rmse_kN_per_cm="), std::string::npos) << r.err;
+  EXPECT_EQ(r.out.rfind("block,speed_kph,rake_deg,depth_cm,predicted_kN_per_cm,predicted_kN", 0), 0u);
+}
+
+TEST(PredictCli, DemIsAnErrorNotANumber) {
+  const auto out = scratch("dem.csv");
+  fs::remove(out);
+  const auto r = run_process(DRAFTLAB_EXE, {"predict", "--model", "dem", "--treatments", kThesis, "--out", out.string()});
+  EXPECT_EQ(r.exit_status, 1);
+  EXPECT_NE(r.err.find("the DEM model is not available in this build"), std::string::npos);
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(PredictCli, BadInputIsExitTwoAndLeavesTheOutputAlone) {
+  const auto out = scratch("kept.csv");
+  std::ofstream(out) << "precious\n";
+  struct Case {
+    std::vector<std::string> args;
+    std::string expect_in_err;
+  };
+  const std::string no_rake = write("no_rake.csv", "block,speed_kph,depth_cm\n1,3,15\n");
+  const std::string word = write("word.csv", "block,speed_kph,rake_deg,depth_cm\n1,3,30,15\n1,3,thirty,15\n");
+  const std::string negative = write("negative.csv", "speed_kph,rake_deg,depth_cm\n3,30,-15\n");
+  const std::string bad_soil = write("bad_soil.csv", "key,value\ncohesion_kPa,3\nstickiness,2\n");
+  const std::vector<Case> cases = {
+      {{"--model", "frobnicate", "--treatments", kThesis}, "unknown model"},
+      {{"--treatments", no_rake}, "rake_deg"},
+      {{"--treatments", word}, ":3: field 'rake_deg'"},
+      {{"--treatments", negative}, "depth_cm"},
+      {{"--treatments", kThesis, "--soil", bad_soil}, "bad_soil.csv:3: field 'key'"},
+      {{"--treatments", kThesis, "--power-delivery-efficiency", "1.5"}, "--power-delivery-efficiency"},
+  };
+  for (const auto& c : cases) {
+    std::vector<std::string> args = {"predict", "--out", out.string()};
+    args.insert(args.end(), c.args.begin(), c.args.end());
+    const auto r = run_process(DRAFTLAB_EXE, args);
+    EXPECT_EQ(r.exit_status, 2) << c.expect_in_err << r.err;
+    EXPECT_NE(r.err.find(c.expect_in_err), std::string::npos) << r.err;
+    EXPECT_EQ(slurp(out), "precious\n");
+  }
+}

@@ -30,8 +30,8 @@ void print_score(std::FILE* to, const std::string& model, const csv::Table& tabl
   }
   if (measured.empty()) throw InputError({table.file, std::nullopt, column}, "no values to score against");
   const auto s = models::summarise_errors(measured, predicted);
-  std::fprintf(to, "model=%s n=%zu rmse_kN_per_cm=%.4f mae_kN_per_cm=%.4f bias_kN_per_cm=%.4f r_squared=%.4f\n",
-               model.c_str(), s.n, s.rmse, s.mae, s.bias, s.r_squared);
+  std::fprintf(to, "model=%s n=%zu rmse_kN_per_cm=%.4f mae_kN_per_cm=%.4f bias_kN_per_cm=%.4f r_squared=%.4f r=%.4f\n",
+               model.c_str(), s.n, s.rmse, s.mae, s.bias, s.r_squared, s.correlation);
 }
 
 }  // namespace

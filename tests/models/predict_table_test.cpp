@@ -114,18 +114,20 @@ TEST(PredictionsCsv, KeepsTheBlockAndNamesTheColumns) {
 
 TEST(ErrorSummary, HandExample) {
   // Source: hand computation: errors (p - m) = 1, -1, 2 -> RMSE sqrt(6/3) = 1.41421, MAE 4/3,
-  // bias 2/3; measured 1, 2, 3 has SS_tot 2, so R^2 = 1 - 6/2 = -2.
+  // bias 2/3; measured 1, 2, 3 has SS_tot 2, so R^2 = 1 - 6/2 = -2; predicted 2, 1, 5 (mean 8/3)
+  // has SS 78/9 and cross-products with the measured 3, so r = 3 / sqrt(2 x 78/9) = 0.72058.
   const auto s = summarise_errors({1, 2, 3}, {2, 1, 5});
   EXPECT_EQ(s.n, 3u);
   EXPECT_NEAR(s.rmse, std::sqrt(2.0), 1e-12);
   EXPECT_NEAR(s.mae, 4.0 / 3.0, 1e-12);
   EXPECT_NEAR(s.bias, 2.0 / 3.0, 1e-12);
   EXPECT_NEAR(s.r_squared, -2.0, 1e-12);
+  EXPECT_NEAR(s.correlation, 3.0 / std::sqrt(2.0 * 78.0 / 9.0), 1e-12);
 }
 
 TEST(ErrorSummary, ThesisEdemColumnMatchesTheReferenceScript) {
   // Source: tests/models/reference/analytical_reference.R on Appendix B (thesis EDEM against
-  // measured, kN/cm): n 96, RMSE 0.099509, MAE 0.058333, bias -0.006250, R^2 0.985962.
+  // measured, kN/cm): n 96, RMSE 0.099509, MAE 0.058333, bias -0.006250, R^2 0.985962, r 0.993116.
   const auto t = csv::read_file(std::string(DRAFTLAB_SOURCE_DIR) + "/data/thesis/thesis_appendix_b_specific_draft.csv");
   std::vector<double> measured, predicted;
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
@@ -138,4 +140,5 @@ TEST(ErrorSummary, ThesisEdemColumnMatchesTheReferenceScript) {
   EXPECT_NEAR(s.mae, 0.058333, 1e-6);
   EXPECT_NEAR(s.bias, -0.006250, 1e-6);
   EXPECT_NEAR(s.r_squared, 0.985962, 1e-6);
+  EXPECT_NEAR(s.correlation, 0.993116, 1e-6);
 }

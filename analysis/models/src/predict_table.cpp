@@ -98,8 +98,15 @@ ErrorSummary summarise_errors(const std::vector<double>& measured, const std::ve
   ErrorSummary s;
   s.n = measured.size();
   double mean = 0.0;
-  for (double m : measured) mean += m;
+  double mean_p = 0.0;
+  for (std::size_t i = 0; i < s.n; ++i) {
+    mean += measured[i];
+    mean_p += predicted[i];
+  }
   mean /= static_cast<double>(s.n);
+  mean_p /= static_cast<double>(s.n);
+  double ss_p = 0.0;
+  double cross = 0.0;
   double ss_res = 0.0;
   double ss_tot = 0.0;
   for (std::size_t i = 0; i < s.n; ++i) {
@@ -108,12 +115,15 @@ ErrorSummary summarise_errors(const std::vector<double>& measured, const std::ve
     s.mae += std::abs(e);
     s.bias += e;
     ss_tot += (measured[i] - mean) * (measured[i] - mean);
+    ss_p += (predicted[i] - mean_p) * (predicted[i] - mean_p);
+    cross += (measured[i] - mean) * (predicted[i] - mean_p);
   }
   const double n = static_cast<double>(s.n);
   s.rmse = std::sqrt(ss_res / n);
   s.mae /= n;
   s.bias /= n;
   s.r_squared = ss_tot > 0.0 ? 1.0 - ss_res / ss_tot : std::nan("");
+  s.correlation = ss_tot > 0.0 && ss_p > 0.0 ? cross / std::sqrt(ss_tot * ss_p) : std::nan("");
   return s;
 }
 

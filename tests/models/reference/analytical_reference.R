@@ -63,5 +63,6 @@ cat(sprintf("Perumpral (min total): beta_deg=%.4f draft_kN=%.6f\n", beta4 / deg,
 cat("== Thesis EDEM column against measured (Appendix B), kN/cm\n")
 x <- read.csv(file.path(Sys.getenv("DRAFTLAB_SOURCE_DIR", "."), "data/thesis/thesis_appendix_b_specific_draft.csv"))
 e <- x$predicted_kN_per_cm - x$measured_kN_per_cm
-cat(sprintf("n=%d rmse=%.6f mae=%.6f bias=%.6f r2=%.6f\n", nrow(x), sqrt(mean(e^2)), mean(abs(e)), mean(e),
-            1 - sum(e^2) / sum((x$measured_kN_per_cm - mean(x$measured_kN_per_cm))^2)))
+cat(sprintf("n=%d rmse=%.6f mae=%.6f bias=%.6f r2=%.6f r=%.6f\n", nrow(x), sqrt(mean(e^2)), mean(abs(e)), mean(e),
+            1 - sum(e^2) / sum((x$measured_kN_per_cm - mean(x$measured_kN_per_cm))^2),
+            cor(x$measured_kN_per_cm, x$predicted_kN_per_cm)))

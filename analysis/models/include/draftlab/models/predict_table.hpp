@@ -52,13 +52,15 @@ void write_predictions_csv(std::ostream& out, const std::string& model_name, con
 
 // Errors of predicted against measured values: RMSE, MAE, bias (mean of predicted - measured)
 // and R^2 = 1 - SS_res / SS_tot about the measured mean (not a regression fit: it goes negative
-// for a model worse than the mean).
+// for a model worse than the mean); correlation is Pearson's r, which shows whether a model gets
+// the pattern across treatments right even where its level is wrong.
 struct ErrorSummary {
   std::size_t n = 0;
   double rmse = 0.0;
   double mae = 0.0;
   double bias = 0.0;
   double r_squared = 0.0;
+  double correlation = 0.0;
 };
 ErrorSummary summarise_errors(const std::vector<double>& measured, const std::vector<double>& predicted);
 

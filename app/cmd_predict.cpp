@@ -30,8 +30,9 @@ void print_score(std::FILE* to, const std::string& model, const csv::Table& tabl
   }
   if (measured.empty()) throw InputError({table.file, std::nullopt, column}, "no values to score against");
   const auto s = models::summarise_errors(measured, predicted);
-  std::fprintf(to, "model=%s n=%zu rmse_kN_per_cm=%.4f mae_kN_per_cm=%.4f bias_kN_per_cm=%.4f r_squared=%.4f r=%.4f\n",
-               model.c_str(), s.n, s.rmse, s.mae, s.bias, s.r_squared, s.correlation);
+  std::fprintf(
+      to, "model=%s n=%zu rmse_kN_per_cm=%.4f mae_kN_per_cm=%.4f bias_kN_per_cm=%.4f r_squared=%.4f r=%.4f\n",
+      model.c_str(), s.n, s.rmse, s.mae, s.bias, s.r_squared, s.correlation);
 }
 
 }  // namespace
@@ -39,25 +40,30 @@ void print_score(std::FILE* to, const std::string& model, const csv::Table& tabl
 int cmd_predict(const QStringList& args) {
   const auto registry = prediction_models();
   QCommandLineParser p;
-  p.addOption({"model", QString::fromStdString("model: " + registry.names() + " (default analytical = " +
-                                               models::kDefaultAnalyticalModel + ")"),
+  p.addOption({"model",
+               QString::fromStdString("model: " + registry.names() +
+                                      " (default analytical = " + models::kDefaultAnalyticalModel + ")"),
                "name", "analytical"});
-  p.addOption({"treatments", "CSV with the treatment columns block,speed_kph,rake_deg,depth_cm "
-                             "(block, width_cm, attained_depth_cm optional; other columns ignored)", "file"});
+  p.addOption({"treatments",
+               "CSV with the treatment columns block,speed_kph,rake_deg,depth_cm "
+               "(block, width_cm, attained_depth_cm optional; other columns ignored)",
+               "file"});
   p.addOption({"out", "output CSV, '-' for standard output", "file"});
   p.addOption({"soil", "soil parameters as key,value CSV (README); default the thesis's Table 5.1", "file"});
   p.addOption({"width-cm", "tool width for rows without width_cm (default 5, the thesis tine)", "cm", "5"});
   p.addOption({"power-delivery-efficiency",
-               "drawbar / PTO power of the tractor (default 0.72: 2WD on firm soil, ASAE D497)", "ratio", "0.72"});
+               "drawbar / PTO power of the tractor (default 0.72: 2WD on firm soil, ASAE D497)", "ratio",
+               "0.72"});
   p.addOption({"tractor-pto-kW", "tractor PTO power; adds the column tractor_share", "kW"});
-  p.addOption({"score-against", "a column of measured kN/cm in the treatments file: print RMSE, MAE, bias, R^2",
-               "column"});
+  p.addOption({"score-against",
+               "a column of measured kN/cm in the treatments file: print RMSE, MAE, bias, R^2", "column"});
   p.addOption({"list-models", "list the models and exit"});
   int status = 0;
-  if (!parse_or_exit(p, args,
-                     "Predict the draft of each treatment with an analytical model (McKyes-Ali, Godwin-O'Dogherty, "
-                     "ASABE D497), with drawbar power, tractor power and energy per hectare.",
-                     status))
+  if (!parse_or_exit(
+          p, args,
+          "Predict the draft of each treatment with an analytical model (McKyes-Ali, Godwin-O'Dogherty, "
+          "ASABE D497), with drawbar power, tractor power and energy per hectare.",
+          status))
     return status;
   return guarded("predict", [&] {
     if (p.isSet("list-models")) {
@@ -76,7 +82,8 @@ int cmd_predict(const QStringList& args) {
       throw InputError({"", std::nullopt, "--power-delivery-efficiency"}, "must be in (0, 1]");
     if (p.isSet("tractor-pto-kW")) {
       power.tractor_pto_kW = number_value(p, "tractor-pto-kW");
-      if (!(*power.tractor_pto_kW > 0.0)) throw InputError({"", std::nullopt, "--tractor-pto-kW"}, "must be positive");
+      if (!(*power.tractor_pto_kW > 0.0))
+        throw InputError({"", std::nullopt, "--tractor-pto-kW"}, "must be positive");
     }
     const Soil soil = p.isSet("soil") ? models::read_soil_file(to_std(p.value("soil"))) : Soil{};
     const auto table = csv::read_file(treatments_path);
@@ -95,7 +102,8 @@ int cmd_predict(const QStringList& args) {
       if (!out.flush()) throw std::runtime_error("cannot write " + out_path);
     }
     if (p.isSet("score-against"))
-      print_score(out_path == "-" ? stderr : stdout, model->name(), table, to_std(p.value("score-against")), rows);
+      print_score(out_path == "-" ? stderr : stdout, model->name(), table, to_std(p.value("score-against")),
+                  rows);
     return 0;
   });
 }

@@ -1,7 +1,8 @@
+#include "draftlab/models/asabe_d497.hpp"
+
 #include <gtest/gtest.h>
 
 #include "draftlab/core/error.hpp"
-#include "draftlab/models/asabe_d497.hpp"
 
 using namespace draftlab;
 using namespace draftlab::models;
@@ -25,8 +26,10 @@ TEST(AsabeD497, HandComputedDrafts) {
   // chisel 5 cm point, medium soil, 5 km/h, 20 cm: 0.85 (91 + 27 + 0) x 1 x 20 = 2006 N;
   // moldboard plow, coarse soil, 6 km/h, 1.2 m, 20 cm: 0.45 (652 + 5.1 x 36) 1.2 x 20 = 9024.48 N.
   const auto table = asabe_table();
-  EXPECT_NEAR(asabe_draft_N(find_asabe_implement(table, "subsoiler_narrow_point"), 1, 3, 1, 25), 6055.0, 1e-9);
-  EXPECT_NEAR(asabe_draft_N(find_asabe_implement(table, "chisel_straight_point_5cm"), 2, 5, 1, 20), 2006.0, 1e-9);
+  EXPECT_NEAR(asabe_draft_N(find_asabe_implement(table, "subsoiler_narrow_point"), 1, 3, 1, 25), 6055.0,
+              1e-9);
+  EXPECT_NEAR(asabe_draft_N(find_asabe_implement(table, "chisel_straight_point_5cm"), 2, 5, 1, 20), 2006.0,
+              1e-9);
   EXPECT_NEAR(asabe_draft_N(find_asabe_implement(table, "moldboard_plow"), 3, 6, 1.2, 20), 9024.48, 1e-9);
 }
 

@@ -1,9 +1,9 @@
+#include "draftlab/models/godwin_odogherty.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
-
-#include "draftlab/models/godwin_odogherty.hpp"
 
 using namespace draftlab;
 using namespace draftlab::models;
@@ -52,8 +52,8 @@ TEST(GodwinOdogherty, InertiaFactorIsMcKyesExpression) {
   const auto g = godwin_odogherty(tool(60, 0.1, 1.0), soil);
   const double a = 60 * kDeg, b = g.factors.beta_rad, p = soil.phi_rad, dl = soil.delta_rad;
   const double cot_bp = 1.0 / std::tan(b + p);
-  const double expected = (std::tan(b) + cot_bp) /
-                          ((std::cos(a + dl) + std::sin(a + dl) * cot_bp) * (1.0 + std::tan(b) / std::tan(a)));
+  const double expected = (std::tan(b) + cot_bp) / ((std::cos(a + dl) + std::sin(a + dl) * cot_bp) *
+                                                    (1.0 + std::tan(b) / std::tan(a)));
   EXPECT_NEAR(g.inertia_factor, expected, 1e-12);
 }
 
@@ -68,8 +68,9 @@ TEST(GodwinOdogherty, CrescentAboveTheCriticalDepthUsesTheEffectiveWidth) {
   EXPECT_NEAR(m, 1.0 / std::tan(45 * kDeg) + 1.0 / std::tan(g.factors.beta_rad), 1e-12);
   const double w_eff = 0.05 + d * (m - (m - 1.0) / 3.0);
   EXPECT_NEAR(g.effective_width_m, w_eff, 1e-12);
-  const double expected = (soil.unit_weight_N_per_m3 * d * d * g.factors.n_gamma + soil.cohesion_Pa * d * g.factors.n_c) *
-                          w_eff * std::sin(45 * kDeg + soil.delta_rad);
+  const double expected =
+      (soil.unit_weight_N_per_m3 * d * d * g.factors.n_gamma + soil.cohesion_Pa * d * g.factors.n_c) * w_eff *
+      std::sin(45 * kDeg + soil.delta_rad);
   EXPECT_NEAR(g.draft_N, expected, 1e-9 * expected);
   EXPECT_DOUBLE_EQ(g.lateral_draft_N, 0.0);
 }
@@ -85,7 +86,8 @@ TEST(GodwinOdogherty, AtTheCriticalDepthBothFailureModesCostTheSameForMoreDepth)
     const double h = 1e-6;
     auto crescent_only = [&](double d) { return godwin_odogherty(tool(a, d, 0.0), soil, 10.0).draft_N; };
     const double slope = (crescent_only(dc + h) - crescent_only(dc - h)) / (2 * h);
-    const double lateral = 0.05 * (g.lateral.k_q * soil.unit_weight_N_per_m3 * dc + g.lateral.k_c * soil.cohesion_Pa);
+    const double lateral =
+        0.05 * (g.lateral.k_q * soil.unit_weight_N_per_m3 * dc + g.lateral.k_c * soil.cohesion_Pa);
     EXPECT_NEAR(slope, lateral, 1e-4 * lateral) << a;
   }
 }

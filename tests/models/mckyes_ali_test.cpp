@@ -1,10 +1,11 @@
+#include "draftlab/models/mckyes_ali.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
 #include "draftlab/core/units.hpp"
-#include "draftlab/models/mckyes_ali.hpp"
 
 using namespace draftlab;
 using namespace draftlab::models;
@@ -46,8 +47,10 @@ TEST(Wedge2D, FactorsSolveTheWedgeEquilibrium) {
         const double dl = 2.0 * p / 3.0;
         const auto f = wedge_factors_2d(a * kDeg, dl * kDeg, p * kDeg, b * kDeg);
         const double gamma = 15e3, c = 7e3, ca = 2e3, q = 1.5e3, d = 0.3;
-        const double from_factors = gamma * d * d * f.n_gamma + c * d * f.n_c + q * d * f.n_q + ca * d * f.n_a;
-        EXPECT_NEAR(from_factors, equilibrium_force(a * kDeg, dl * kDeg, p * kDeg, b * kDeg, gamma, c, ca, q, d),
+        const double from_factors =
+            gamma * d * d * f.n_gamma + c * d * f.n_c + q * d * f.n_q + ca * d * f.n_a;
+        EXPECT_NEAR(from_factors,
+                    equilibrium_force(a * kDeg, dl * kDeg, p * kDeg, b * kDeg, gamma, c, ca, q, d),
                     1e-9 * std::abs(from_factors))
             << a << " " << b << " " << p;
       }
@@ -130,12 +133,13 @@ TEST(McKyesAli, WithoutCohesionAdhesionOrSurchargeOnlyTheWeightTermIsLeft) {
   const auto t = tine(45, 30);
   const auto p = mckyes_ali_prediction(t, soil, FailureSearch::kMinimiseWeightFactor);
   const double gamma = soil.bulk_density_kg_per_m3 * units::kStandardGravity_m_per_s2;
-  const double expected_N = 0.05 * gamma * 0.09 * p.details.at("N_gamma") * std::sin((45 + 20.0 / 3.0) * kDeg);
+  const double expected_N =
+      0.05 * gamma * 0.09 * p.details.at("N_gamma") * std::sin((45 + 20.0 / 3.0) * kDeg);
   EXPECT_NEAR(p.draft_kN * 1000, expected_N, 1e-9 * expected_N);
   Soil heavier = soil;
   heavier.bulk_density_kg_per_m3 *= 2.0;
-  EXPECT_NEAR(mckyes_ali_prediction(t, heavier, FailureSearch::kMinimiseWeightFactor).draft_kN, 2.0 * p.draft_kN,
-              1e-12);
+  EXPECT_NEAR(mckyes_ali_prediction(t, heavier, FailureSearch::kMinimiseWeightFactor).draft_kN,
+              2.0 * p.draft_kN, 1e-12);
 }
 
 TEST(McKyesAli, DraftRisesWithDepth) {
@@ -156,8 +160,9 @@ TEST(McKyesAli, UsesTheAttainedDepthWhenKnown) {
   auto nominal = tine(60, 25);
   auto attained = nominal;
   attained.attained_depth_cm = 20.0;
-  EXPECT_DOUBLE_EQ(mckyes_ali_prediction(attained, Soil{}, FailureSearch::kMinimiseWeightFactor).draft_kN,
-                   mckyes_ali_prediction(tine(60, 20), Soil{}, FailureSearch::kMinimiseWeightFactor).draft_kN);
+  EXPECT_DOUBLE_EQ(
+      mckyes_ali_prediction(attained, Soil{}, FailureSearch::kMinimiseWeightFactor).draft_kN,
+      mckyes_ali_prediction(tine(60, 20), Soil{}, FailureSearch::kMinimiseWeightFactor).draft_kN);
 }
 
 TEST(McKyesAli, ReportedFailureAngleMinimisesTheWeightFactor) {

@@ -12,7 +12,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kThesis = std::string(DRAFTLAB_SOURCE_DIR) + "/data/thesis/thesis_appendix_b_specific_draft.csv";
+const std::string kThesis =
+    std::string(DRAFTLAB_SOURCE_DIR) + "/data/thesis/thesis_appendix_b_specific_draft.csv";
 
 fs::path scratch(const std::string& name) {
   const auto dir = fs::path(DRAFTLAB_BINARY_DIR) / "tests" / "models" / "scratch";
@@ -38,20 +39,21 @@ std::string slurp(const fs::path& p) {
 TEST(PredictCli, PredictsEveryRowOfTheThesisDataWithEachModel) {
   for (const char* model : {"mckyes", "mckyes-perumpral", "godwin", "asabe", "asabe-chisel", "analytical"}) {
     const auto out = scratch(std::string("thesis_") + model + ".csv").string();
-    const auto r = run_process(DRAFTLAB_EXE, {"predict", "--model", model, "--treatments", kThesis, "--out", out,
-                                              "--tractor-pto-kW", "45"});
+    const auto r = run_process(DRAFTLAB_EXE, {"predict", "--model", model, "--treatments", kThesis, "--out",
+                                              out, "--tractor-pto-kW", "45"});
     ASSERT_EQ(r.exit_status, 0) << model << r.err;
     const auto t = draftlab::csv::read_file(out);
     ASSERT_EQ(t.rows.size(), 96u) << model;
     EXPECT_EQ(t.cell(95, 0), "4");  // the input's last row is block 4
     EXPECT_TRUE(t.column("tractor_share"));
-    for (std::size_t i = 0; i < t.rows.size(); ++i) EXPECT_GT(t.number(i, t.require_column("predicted_kN")), 0.0);
+    for (std::size_t i = 0; i < t.rows.size(); ++i)
+      EXPECT_GT(t.number(i, t.require_column("predicted_kN")), 0.0);
   }
 }
 
 TEST(PredictCli, ScoresAgainstAMeasuredColumn) {
-  const auto r = run_process(DRAFTLAB_EXE, {"predict", "--model", "asabe", "--treatments", kThesis, "--out", "-",
-                                            "--score-against", "measured_kN_per_cm"});
+  const auto r = run_process(DRAFTLAB_EXE, {"predict", "--model", "asabe", "--treatments", kThesis, "--out",
+                                            "-", "--score-against", "measured_kN_per_cm"});
   ASSERT_EQ(r.exit_status, 0) << r.err;
   EXPECT_NE(r.err.find("model=asabe n=96 rmse_kN_per_cm="), std::string::npos) << r.err;
   EXPECT_EQ(r.out.rfind("block,speed_kph,rake_deg,depth_cm,predicted_kN_per_cm,predicted_kN", 0), 0u);
@@ -60,7 +62,8 @@ TEST(PredictCli, ScoresAgainstAMeasuredColumn) {
 TEST(PredictCli, DemIsAnErrorNotANumber) {
   const auto out = scratch("dem.csv");
   fs::remove(out);
-  const auto r = run_process(DRAFTLAB_EXE, {"predict", "--model", "dem", "--treatments", kThesis, "--out", out.string()});
+  const auto r = run_process(DRAFTLAB_EXE,
+                             {"predict", "--model", "dem", "--treatments", kThesis, "--out", out.string()});
   EXPECT_EQ(r.exit_status, 1);
   EXPECT_NE(r.err.find("the DEM model is not available in this build"), std::string::npos);
   EXPECT_FALSE(fs::exists(out));
@@ -93,4 +96,25 @@ TEST(PredictCli, BadInputIsExitTwoAndLeavesTheOutputAlone) {
     EXPECT_NE(r.err.find(c.expect_in_err), std::string::npos) << r.err;
     EXPECT_EQ(slurp(out), "precious\n");
   }
+}
+
+TEST(PredictCli, SoilFileChangesThePrediction) {
+  // Source: with gamma d^2 N_gamma and c d N_c both positive, a ten times stronger soil
+  // (cohesion 30 instead of 3 kPa) needs more draft for every treatment.
+  const auto soil = write("strong_soil.csv", "key,value\ncohesion_kPa,30\n");
+  const auto weak = scratch("weak_out.csv").string();
+  const auto strong = scratch("strong_out.csv").string();
+  ASSERT_EQ(
+      run_process(DRAFTLAB_EXE, {"predict", "--model", "godwin", "--treatments", kThesis, "--out", weak})
+          .exit_status,
+      0);
+  ASSERT_EQ(run_process(DRAFTLAB_EXE, {"predict", "--model", "godwin", "--treatments", kThesis, "--out",
+                                       strong, "--soil", soil})
+                .exit_status,
+            0);
+  const auto a = draftlab::csv::read_file(weak);
+  const auto b = draftlab::csv::read_file(strong);
+  ASSERT_EQ(a.rows.size(), b.rows.size());
+  const auto col = a.require_column("predicted_kN");
+  for (std::size_t i = 0; i < a.rows.size(); ++i) EXPECT_GT(b.number(i, col), a.number(i, col));
 }

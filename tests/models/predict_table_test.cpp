@@ -1,3 +1,5 @@
+#include "draftlab/models/predict_table.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -7,7 +9,6 @@
 
 #include "draftlab/core/csv.hpp"
 #include "draftlab/core/error.hpp"
-#include "draftlab/models/predict_table.hpp"
 #include "draftlab/models/registry.hpp"
 
 using namespace draftlab;
@@ -97,8 +98,8 @@ TEST(PredictionsCsv, KeepsTheBlockAndNamesTheColumns) {
   std::ostringstream out;
   write_predictions_csv(out, model.name(), rows, PowerAssumptions{});
   const auto t = csv::parse(out.str(), "out.csv");
-  const std::vector<std::string> first = {"block", "speed_kph", "rake_deg", "depth_cm", "predicted_kN_per_cm",
-                                          "predicted_kN"};
+  const std::vector<std::string> first = {"block",    "speed_kph",           "rake_deg",
+                                          "depth_cm", "predicted_kN_per_cm", "predicted_kN"};
   ASSERT_GE(t.header.size(), first.size());
   EXPECT_TRUE(std::equal(first.begin(), first.end(), t.header.begin()));
   EXPECT_TRUE(t.column("z_depth") && t.column("drawbar_power_kW") && t.column("pto_energy_kWh_per_ha"));
@@ -128,7 +129,8 @@ TEST(ErrorSummary, HandExample) {
 TEST(ErrorSummary, ThesisEdemColumnMatchesTheReferenceScript) {
   // Source: tests/models/reference/analytical_reference.R on Appendix B (thesis EDEM against
   // measured, kN/cm): n 96, RMSE 0.099509, MAE 0.058333, bias -0.006250, R^2 0.985962, r 0.993116.
-  const auto t = csv::read_file(std::string(DRAFTLAB_SOURCE_DIR) + "/data/thesis/thesis_appendix_b_specific_draft.csv");
+  const auto t =
+      csv::read_file(std::string(DRAFTLAB_SOURCE_DIR) + "/data/thesis/thesis_appendix_b_specific_draft.csv");
   std::vector<double> measured, predicted;
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
     measured.push_back(t.number(r, t.require_column("measured_kN_per_cm")));

@@ -1,7 +1,8 @@
+#include "draftlab/models/soil_file.hpp"
+
 #include <gtest/gtest.h>
 
 #include "draftlab/core/error.hpp"
-#include "draftlab/models/soil_file.hpp"
 
 using namespace draftlab;
 using namespace draftlab::models;
@@ -22,7 +23,8 @@ TEST(SoilFile, DefaultsAreTheThesisSite) {
 
 TEST(SoilFile, OverridesOnlyTheKeysGiven) {
   const auto s = parse_soil_csv(
-      "# a refit\nkey,value\ncohesion_kPa,12.5\nfriction_angle_deg,24\nextra.critical_depth_cm,34\n", "soil.csv");
+      "# a refit\nkey,value\ncohesion_kPa,12.5\nfriction_angle_deg,24\nextra.critical_depth_cm,34\n",
+      "soil.csv");
   EXPECT_DOUBLE_EQ(s.cohesion_kPa, 12.5);
   EXPECT_DOUBLE_EQ(s.friction_angle_deg, 24.0);
   EXPECT_DOUBLE_EQ(s.soil_metal_friction_deg(), 16.0);  // follows phi when not given

@@ -21,7 +21,8 @@ std::vector<AsabeImplement> parse_asabe_table(const std::string& csv_text, const
   const auto a = t.require_column("A");
   const auto b = t.require_column("B");
   const auto c = t.require_column("C");
-  const std::array<std::size_t, 3> f = {t.require_column("F1"), t.require_column("F2"), t.require_column("F3")};
+  const std::array<std::size_t, 3> f = {t.require_column("F1"), t.require_column("F2"),
+                                        t.require_column("F3")};
   const auto range = t.require_column("range_pct");
   const auto confidence = t.require_column("confidence");
   const auto source = t.require_column("source");
@@ -67,19 +68,16 @@ double asabe_draft_N(const AsabeImplement& implement, int texture_class, double 
 DraftPrediction AsabeModel::predict(const Treatment& treatment, const Soil& soil) const {
   validate_soil(soil);
   const double width_units = implement_.width_unit == "m" ? units::cm_to_m(treatment.width_cm) : 1.0;
-  const double draft_kN = units::N_to_kN(
-      asabe_draft_N(implement_, soil.texture_class, treatment.speed_kph, width_units, treatment.working_depth_cm()));
+  const double draft_kN = units::N_to_kN(asabe_draft_N(implement_, soil.texture_class, treatment.speed_kph,
+                                                       width_units, treatment.working_depth_cm()));
   DraftPrediction p;
   p.draft_kN = draft_kN;
   p.draft_ci_low_kN = draft_kN * (1.0 - implement_.range_pct / 100.0);
   p.draft_ci_high_kN = draft_kN * (1.0 + implement_.range_pct / 100.0);
   p.details = {
-      {"asabe_A", implement_.a},
-      {"asabe_B", implement_.b},
-      {"asabe_C", implement_.c},
-      {"asabe_F", implement_.texture_factor[soil.texture_class - 1]},
-      {"asabe_width_units", width_units},
-      {"asabe_range_pct", implement_.range_pct},
+      {"asabe_A", implement_.a},          {"asabe_B", implement_.b},
+      {"asabe_C", implement_.c},          {"asabe_F", implement_.texture_factor[soil.texture_class - 1]},
+      {"asabe_width_units", width_units}, {"asabe_range_pct", implement_.range_pct},
   };
   return p;
 }

@@ -51,7 +51,8 @@ GodwinResult godwin_odogherty(const ToolCase& tool, const SoilSI& soil, double c
   const double beta = g.factors.beta_rad;
   g.rupture_ratio = cot(alpha) + cot(beta);
   const double k = g.rupture_ratio - (g.rupture_ratio - 1.0) / 3.0;  // crescent width per unit depth
-  g.inertia_factor = (std::tan(beta) + cot(beta + phi)) / (g.factors.denominator * (1.0 + std::tan(beta) * cot(alpha)));
+  g.inertia_factor =
+      (std::tan(beta) + cot(beta + phi)) / (g.factors.denominator * (1.0 + std::tan(beta) * cot(alpha)));
   g.lateral = brinch_hansen_deep_factors(phi);
 
   const double s = std::sin(alpha + delta);
@@ -80,8 +81,8 @@ GodwinResult godwin_odogherty(const ToolCase& tool, const SoilSI& soil, double c
   const double d_cr = std::min(d, g.critical_depth_m);
   g.effective_width_m = w + k * d_cr;
   g.crescent_draft_N = crescent_static(d_cr);
-  g.inertia_draft_N = soil.density_kg_per_m3 * tool.speed_m_per_s * tool.speed_m_per_s * g.inertia_factor * d_cr *
-                      (w + 0.6 * d_cr) * s;
+  g.inertia_draft_N = soil.density_kg_per_m3 * tool.speed_m_per_s * tool.speed_m_per_s * g.inertia_factor *
+                      d_cr * (w + 0.6 * d_cr) * s;
   if (d > d_cr) {
     // Lateral failure acts in horizontal planes, so its force is already a draft.
     g.lateral_draft_N =

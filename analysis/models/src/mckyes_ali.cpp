@@ -15,7 +15,9 @@ McKyesAliResult mckyes_ali(const ToolCase& tool, const SoilSI& soil, FailureSear
   };
   // Both objectives grow without bound at the ends of the admissible interval; guard the
   // round-off that can make the denominator vanish there.
-  auto guarded = [](double v) { return std::isfinite(v) && v > 0.0 ? v : std::numeric_limits<double>::max(); };
+  auto guarded = [](double v) {
+    return std::isfinite(v) && v > 0.0 ? v : std::numeric_limits<double>::max();
+  };
   double beta = 0.0;
   if (search == FailureSearch::kMinimiseWeightFactor)
     beta = minimise_on([&](double b) { return guarded(factors_at(b).n_gamma); }, lo, hi);

@@ -57,8 +57,8 @@ std::string number(const std::optional<double>& v) { return v ? number(*v) : "";
 
 }  // namespace
 
-void write_predictions_csv(std::ostream& out, const std::string& model_name, const std::vector<PredictedRow>& rows,
-                           const PowerAssumptions& power) {
+void write_predictions_csv(std::ostream& out, const std::string& model_name,
+                           const std::vector<PredictedRow>& rows, const PowerAssumptions& power) {
   std::set<std::string> detail_names;
   bool has_ci = false;
   for (const auto& r : rows) {
@@ -74,10 +74,10 @@ void write_predictions_csv(std::ostream& out, const std::string& model_name, con
   for (const auto& r : rows) {
     const auto& t = r.treatment;
     const auto& p = r.prediction;
-    out << (t.block > 0 ? std::to_string(t.block) : "") << ',' << number(t.speed_kph) << ',' << number(t.rake_deg)
-        << ',' << number(t.depth_cm) << ',' << number(units::specific_draft_kN_per_cm(p.draft_kN, t.width_cm))
-        << ',' << number(p.draft_kN) << ',' << csv::escape(model_name) << ',' << number(t.width_cm) << ','
-        << number(t.working_depth_cm());
+    out << (t.block > 0 ? std::to_string(t.block) : "") << ',' << number(t.speed_kph) << ','
+        << number(t.rake_deg) << ',' << number(t.depth_cm) << ','
+        << number(units::specific_draft_kN_per_cm(p.draft_kN, t.width_cm)) << ',' << number(p.draft_kN) << ','
+        << csv::escape(model_name) << ',' << number(t.width_cm) << ',' << number(t.working_depth_cm());
     if (has_ci) out << ',' << number(p.draft_ci_low_kN) << ',' << number(p.draft_ci_high_kN);
     for (const auto& k : detail_names) {
       auto it = p.details.find(k);
@@ -94,7 +94,8 @@ void write_predictions_csv(std::ostream& out, const std::string& model_name, con
 
 ErrorSummary summarise_errors(const std::vector<double>& measured, const std::vector<double>& predicted) {
   if (measured.size() != predicted.size() || measured.empty())
-    throw std::invalid_argument("error summary needs equally many measured and predicted values, at least one");
+    throw std::invalid_argument(
+        "error summary needs equally many measured and predicted values, at least one");
   ErrorSummary s;
   s.n = measured.size();
   double mean = 0.0;

@@ -47,19 +47,22 @@ ModelRegistry analytical_models() {
   ModelRegistry r;
   r.add("mckyes", "McKyes-Ali 3D wedge + side crescents, failure angle minimising N_gamma (McKyes 1985)",
         [] { return std::make_unique<McKyesAliModel>(FailureSearch::kMinimiseWeightFactor); });
-  r.add("mckyes-perumpral", "McKyes-Ali factors, failure angle minimising the total force (Perumpral et al. 1983)",
+  r.add("mckyes-perumpral",
+        "McKyes-Ali factors, failure angle minimising the total force (Perumpral et al. 1983)",
         [] { return std::make_unique<McKyesAliModel>(FailureSearch::kMinimiseTotalForce); });
   r.add("godwin", "Godwin-O'Dogherty 2007: crescent above the critical depth, lateral below, v^2 inertia",
         [] { return std::make_unique<GodwinOdoghertyModel>(); });
   // The table is parsed when the model is made, not per prediction.
   r.add("asabe", "ASABE D497 subsoiler, narrow point (the thesis's ripper tine as one tool)", [] {
-    return std::make_unique<AsabeModel>("asabe", find_asabe_implement(asabe_table(), "subsoiler_narrow_point"));
+    return std::make_unique<AsabeModel>("asabe",
+                                        find_asabe_implement(asabe_table(), "subsoiler_narrow_point"));
   });
   r.add("asabe-chisel", "ASABE D497 chisel plow, 5 cm straight point", [] {
     return std::make_unique<AsabeModel>("asabe-chisel",
                                         find_asabe_implement(asabe_table(), "chisel_straight_point_5cm"));
   });
-  r.add("analytical", std::string("the documented default analytical model (") + kDefaultAnalyticalModel + ")",
+  r.add("analytical",
+        std::string("the documented default analytical model (") + kDefaultAnalyticalModel + ")",
         [] { return analytical_models().make(kDefaultAnalyticalModel); });
   r.add_unavailable("dem", "discrete element model of the tine in a soil bin",
                     "the DEM model is not available in this build");

@@ -22,13 +22,15 @@ std::optional<SoilProblem> find_soil_problem(const Soil& soil) {
   if (!(finite(soil.bulk_density_kg_per_m3) && soil.bulk_density_kg_per_m3 > 0.0 &&
         soil.bulk_density_kg_per_m3 < 3000.0))
     return SoilProblem{"bulk_density_kg_per_m3", "must be in (0, 3000) kg/m3"};
-  if (!(finite(soil.cohesion_kPa) && soil.cohesion_kPa >= 0.0)) return SoilProblem{"cohesion_kPa", "must be >= 0 kPa"};
+  if (!(finite(soil.cohesion_kPa) && soil.cohesion_kPa >= 0.0))
+    return SoilProblem{"cohesion_kPa", "must be >= 0 kPa"};
   if (!(finite(soil.friction_angle_deg) && soil.friction_angle_deg >= 0.0 && soil.friction_angle_deg < 60.0))
     return SoilProblem{"friction_angle_deg", "must be in [0, 60) degrees"};
   const double delta = soil.soil_metal_friction_deg();
   if (!(finite(delta) && delta >= 0.0 && delta < 60.0))
     return SoilProblem{"soil_metal_friction_angle_deg", "must be in [0, 60) degrees"};
-  if (!(finite(soil.adhesion_kPa) && soil.adhesion_kPa >= 0.0)) return SoilProblem{"adhesion_kPa", "must be >= 0 kPa"};
+  if (!(finite(soil.adhesion_kPa) && soil.adhesion_kPa >= 0.0))
+    return SoilProblem{"adhesion_kPa", "must be >= 0 kPa"};
   if (!(finite(soil.surcharge_kPa) && soil.surcharge_kPa >= 0.0))
     return SoilProblem{"surcharge_kPa", "must be >= 0 kPa"};
   if (soil.texture_class < 1 || soil.texture_class > 3)

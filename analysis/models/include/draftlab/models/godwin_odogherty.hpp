@@ -5,7 +5,8 @@
 //         + rho v^2 N_i d (w + 0.6 d) ] sin(alpha + delta)
 // with the 2D wedge factors, m = r/d the forward rupture-distance ratio (Godwin and Spoor 1977),
 // and the inertia factor after McKyes (1985)
-//   N_i = [tan beta + cot(beta + phi)] / {[cos(alpha + delta) + sin(alpha + delta) cot(beta + phi)] (1 + tan beta cot alpha)}.
+//   N_i = [tan beta + cot(beta + phi)] / {[cos(alpha + delta) + sin(alpha + delta) cot(beta + phi)] (1 + tan
+//   beta cot alpha)}.
 // Above the critical depth d_c the soil fails forwards, sideways and upwards (the crescent); below
 // it the soil flows round the tine in horizontal planes (lateral failure, Godwin and Spoor 1977).
 // The lateral force per unit depth is taken as w [K_q (gamma z + q) + K_c c] with Brinch Hansen's
@@ -29,20 +30,21 @@ struct LateralFactors {
 LateralFactors brinch_hansen_deep_factors(double phi);
 
 struct GodwinResult {
-  WedgeFactors factors;             // 2D factors at McKyes' failure angle
-  double rupture_ratio = 0.0;       // m = r / d = cot alpha + cot beta
-  double effective_width_m = 0.0;   // w + d_cr [m - (m-1)/3], d_cr = min(d, d_c)
-  double inertia_factor = 0.0;      // N_i
+  WedgeFactors factors;            // 2D factors at McKyes' failure angle
+  double rupture_ratio = 0.0;      // m = r / d = cot alpha + cot beta
+  double effective_width_m = 0.0;  // w + d_cr [m - (m-1)/3], d_cr = min(d, d_c)
+  double inertia_factor = 0.0;     // N_i
   LateralFactors lateral;
-  double critical_depth_m = 0.0;    // d_c
-  double crescent_draft_N = 0.0;    // static crescent part, to min(d, d_c)
-  double inertia_draft_N = 0.0;     // v^2 part, over the crescent
-  double lateral_draft_N = 0.0;     // from d_c to d
+  double critical_depth_m = 0.0;  // d_c
+  double crescent_draft_N = 0.0;  // static crescent part, to min(d, d_c)
+  double inertia_draft_N = 0.0;   // v^2 part, over the crescent
+  double lateral_draft_N = 0.0;   // from d_c to d
   double draft_N = 0.0;
 };
 
 // critical_depth_m_override < 0: computed as above.
-GodwinResult godwin_odogherty(const ToolCase& tool, const SoilSI& soil, double critical_depth_m_override = -1.0);
+GodwinResult godwin_odogherty(const ToolCase& tool, const SoilSI& soil,
+                              double critical_depth_m_override = -1.0);
 
 // Soil extra "critical_depth_cm" fixes d_c (e.g. the thesis's observed 34 cm, 5.5/6).
 DraftPrediction godwin_odogherty_prediction(const Treatment& treatment, const Soil& soil);

@@ -33,9 +33,9 @@ struct PowerAssumptions {
 };
 
 struct PowerFigures {
-  double drawbar_power_kW = 0.0;        // D v
-  double pto_power_kW = 0.0;            // D v / efficiency: the tractor (PTO) power to pull it
-  double work_rate_ha_per_h = 0.0;      // theoretical field capacity w v / 10 (w in m, v in km/h)
+  double drawbar_power_kW = 0.0;                    // D v
+  double pto_power_kW = 0.0;                        // D v / efficiency: the tractor (PTO) power to pull it
+  double work_rate_ha_per_h = 0.0;                  // theoretical field capacity w v / 10 (w in m, v in km/h)
   std::optional<double> drawbar_energy_kWh_per_ha;  // D v / work rate (none at zero speed)
   std::optional<double> pto_energy_kWh_per_ha;
   std::optional<double> tractor_share;  // pto_power_kW / tractor_pto_kW
@@ -47,8 +47,8 @@ PowerFigures power_figures(double draft_kN, const Treatment& treatment, const Po
 // working_depth_cm, [predicted_low_kN,predicted_high_kN,] the models' details (sorted by name),
 // then drawbar_power_kW,pto_power_kW,work_rate_ha_per_h,drawbar_energy_kWh_per_ha,
 // pto_energy_kWh_per_ha[,tractor_share]. block is empty for treatments without one.
-void write_predictions_csv(std::ostream& out, const std::string& model_name, const std::vector<PredictedRow>& rows,
-                           const PowerAssumptions& power);
+void write_predictions_csv(std::ostream& out, const std::string& model_name,
+                           const std::vector<PredictedRow>& rows, const PowerAssumptions& power);
 
 // Errors of predicted against measured values: RMSE, MAE, bias (mean of predicted - measured)
 // and R^2 = 1 - SS_res / SS_tot about the measured mean (not a regression fit: it goes negative

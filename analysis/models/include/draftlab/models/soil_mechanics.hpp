@@ -48,9 +48,9 @@ SoilSI soil_si(const Soil& soil);
 // Dimensionless factors of P = w (gamma d^2 N_gamma + c d N_c + q d N_q + c_a d N_a).
 struct WedgeFactors {
   double beta_rad = 0.0;
-  double rupture_distance_m = 0.0;   // r = d (cot alpha + cot beta), surface length of the wedge
-  double crescent_angle_rad = 0.0;   // rho, angle of each side crescent (0 for the 2D wedge)
-  double denominator = 0.0;          // cos(alpha + delta) + sin(alpha + delta) cot(beta + phi)
+  double rupture_distance_m = 0.0;  // r = d (cot alpha + cot beta), surface length of the wedge
+  double crescent_angle_rad = 0.0;  // rho, angle of each side crescent (0 for the 2D wedge)
+  double denominator = 0.0;         // cos(alpha + delta) + sin(alpha + delta) cot(beta + phi)
   double n_gamma = 0.0;
   double n_c = 0.0;
   double n_q = 0.0;

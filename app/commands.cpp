@@ -7,6 +7,7 @@ int cmd_units(const QStringList& args);
 int cmd_ports(const QStringList& args);
 int cmd_stats(const QStringList& args);
 int cmd_predict(const QStringList& args);
+int cmd_log(const QStringList& args);
 
 const std::vector<Command>& commands() {
   static const std::vector<Command> table = {
@@ -14,6 +15,7 @@ const std::vector<Command>& commands() {
       {"ports", "list serial ports with USB descriptions and by-id names", cmd_ports},
       {"stats", "K-S, Type III ANOVA, paired t and regression of a measured dataset", cmd_stats},
       {"predict", "predict draft per treatment with an analytical model (mckyes|godwin|asabe|analytical)", cmd_predict},
+      {"log", "log a run (or a run sheet) live from a serial port", cmd_log},
   };
   return table;
 }

@@ -49,22 +49,28 @@ TEST(Watchdog, SilenceFromTheStartBeforeAnyLineIsADropout) {
   EXPECT_EQ(kinds(w.on_tick(t0 + 501ms)), std::vector{EventKind::dropout});
 }
 
-TEST(Watchdog, LearnsTheLineIntervalAsTheMedianGapWhenNotConfigured) {
+TEST(Watchdog, LearnsTheLineIntervalFromSpanOverCountWhenNotConfigured) {
   WatchdogConfig c;
   c.dropout_factor = 4.0;
   c.fallback_interval = 1000ms;
+  c.min_dropout = 50ms;
   Watchdog w(c);
   w.start(t0);
   EXPECT_EQ(w.line_interval(), 1000ms);  // nothing learned yet: the fallback
-  // Gaps 20, 20, 20, 500 (one hiccup), 20 ms: the median is 20 ms.
-  SteadyTime t = t0;
+  // 11 lines over 200 ms, jittered and two pairs clumped into one read: 200 ms / 10 gaps.
   double value = 0.0;
-  for (auto gap : {0ms, 20ms, 20ms, 20ms, 500ms, 20ms}) {
-    t += gap;
-    w.on_reading(t, value += 1.0, "GROSS");
-  }
+  for (auto at : {0ms, 25ms, 35ms, 60ms, 80ms, 80ms, 120ms, 140ms, 160ms, 160ms, 200ms})
+    w.on_reading(t0 + at, value += 1.0, "GROSS");
   EXPECT_EQ(w.line_interval(), 20ms);
   EXPECT_EQ(w.dropout_threshold(), 80ms);  // 4 x 20 ms
+}
+
+TEST(Watchdog, DropoutThresholdNeverBelowTheLatencyFloor) {
+  WatchdogConfig c;
+  c.line_interval = 5ms;
+  c.dropout_factor = 5.0;
+  c.min_dropout = 100ms;
+  EXPECT_EQ(Watchdog(c).dropout_threshold(), 100ms);  // 25 ms scaled, floored at 100 ms
 }
 
 TEST(Watchdog, IdenticalReadingsBeyondFrozenAfterAreOneFrozenEventEndedWhenTheValueMoves) {

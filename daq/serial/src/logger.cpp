@@ -67,11 +67,11 @@ SystemTime Logger::to_system(SteadyTime t) const {
   return system_now - std::chrono::duration_cast<std::chrono::system_clock::duration>(steady_now - t);
 }
 
-void Logger::emit(const std::vector<WatchdogEvent>& events) {
+void Logger::publish(const std::vector<WatchdogEvent>& events) {
   for (const auto& e : events) ingest_.record(e, to_system(e.at), to_system(e.since));
 }
 
-void Logger::record_event(const WatchdogEvent& event) { emit({event}); }
+void Logger::record_event(const WatchdogEvent& event) { publish({event}); }
 
 void Logger::read_more() {
   port_.async_read_some(asio::buffer(buffer_),
@@ -91,11 +91,11 @@ void Logger::on_read(const boost::system::error_code& ec, std::size_t n) {
   for (const LineOutcome& line : ingest_.feed(buffer_.data(), n, received)) {
     if (line.rejected) {
       ++rejected_;
-      emit(watchdog_.on_rejected(steady));
+      if (line.garbage) publish(watchdog_.on_rejected(steady));
     } else {
       ++readings_;
       last_value_ = line.value;
-      emit(watchdog_.on_reading(steady, line.value, line.mode));
+      publish(watchdog_.on_reading(steady, line.value, line.mode));
     }
   }
   read_more();
@@ -104,7 +104,7 @@ void Logger::on_read(const boost::system::error_code& ec, std::size_t n) {
 void Logger::vanished(const std::string& why) {
   boost::system::error_code ignored;
   port_.close(ignored);
-  emit(watchdog_.on_vanished(SteadyClock::now(), options_.path + ": " + why));
+  publish(watchdog_.on_vanished(SteadyClock::now(), options_.path + ": " + why));
   // The event is worth a commit of its own: the device going away is when power often goes too.
   commit_now();
   backoff_.reset();
@@ -129,7 +129,7 @@ void Logger::try_reopen() {
   }
   const SteadyTime now = SteadyClock::now();
   ingest_.reopened(to_system(now));
-  emit(watchdog_.on_back(now, "reopened " + options_.path));
+  publish(watchdog_.on_back(now, "reopened " + options_.path));
   read_more();
 }
 
@@ -137,7 +137,7 @@ void Logger::schedule_tick() {
   tick_timer_.expires_after(options_.tick);
   tick_timer_.async_wait([this](const boost::system::error_code& ec) {
     if (ec || stopped_) return;
-    emit(watchdog_.on_tick(SteadyClock::now()));
+    publish(watchdog_.on_tick(SteadyClock::now()));
     schedule_tick();
   });
 }

@@ -7,8 +7,8 @@
 namespace draftlab::serial {
 
 namespace {
-constexpr std::size_t kGapsRemembered = 15;
-constexpr std::size_t kGapsBeforeLearned = 3;
+constexpr std::size_t kLinesRemembered = 32;
+constexpr std::size_t kLinesBeforeLearned = 8;
 constexpr std::size_t kCommitTimesRemembered = 8;
 
 double seconds(SteadyClock::duration d) { return std::chrono::duration<double>(d).count(); }
@@ -44,22 +44,22 @@ void Watchdog::start(SteadyTime now) {
 
 Millis Watchdog::line_interval() const {
   if (config_.line_interval) return *config_.line_interval;
-  if (gaps_.size() < kGapsBeforeLearned) return config_.fallback_interval;
-  std::vector<Millis> sorted(gaps_.begin(), gaps_.end());
-  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-  return std::max(Millis{1}, sorted[sorted.size() / 2]);
+  if (line_times_.size() < kLinesBeforeLearned) return config_.fallback_interval;
+  const auto span = line_times_.back() - line_times_.front();
+  return std::max(Millis{1}, std::chrono::duration_cast<Millis>(span / static_cast<long>(line_times_.size() - 1)));
 }
 
 Millis Watchdog::dropout_threshold() const {
-  return Millis{static_cast<long>(std::ceil(config_.dropout_factor * static_cast<double>(line_interval().count())))};
+  const Millis scaled{static_cast<long>(std::ceil(config_.dropout_factor * static_cast<double>(line_interval().count())))};
+  return std::max(scaled, config_.min_dropout);
 }
 
 std::vector<WatchdogEvent> Watchdog::on_line(SteadyTime at) {
   std::vector<WatchdogEvent> events;
-  if (last_line_ && !in_dropout_) {
-    gaps_.push_back(std::chrono::duration_cast<Millis>(at - *last_line_));
-    if (gaps_.size() > kGapsRemembered) gaps_.pop_front();
-  }
+  // A silence is not the rate: learning starts again after one.
+  if (in_dropout_) line_times_.clear();
+  line_times_.push_back(at);
+  if (line_times_.size() > kLinesRemembered) line_times_.pop_front();
   if (in_dropout_) {
     in_dropout_ = false;
     events.push_back({EventKind::dropout_end, at, silence_since_, 0,

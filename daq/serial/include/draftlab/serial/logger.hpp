@@ -24,10 +24,13 @@ namespace draftlab::serial {
 using SystemTime = std::chrono::system_clock::time_point;
 
 // What the parser made of one complete line: a reading (value and mode) or a rejected line.
+// garbage is false for a line refused only because it may be a fragment (the first after an
+// open): it is not evidence of a broken link.
 struct LineOutcome {
   bool rejected = false;
   double value = 0.0;
   std::string mode;
+  bool garbage = true;
 };
 
 class Ingest {
@@ -89,7 +92,7 @@ class Logger {
   void schedule_commit(SteadyClock::duration delay);
   void schedule_status();
   void commit_now();
-  void emit(const std::vector<WatchdogEvent>& events);
+  void publish(const std::vector<WatchdogEvent>& events);
   SystemTime to_system(SteadyTime t) const;
 
   boost::asio::io_context& io_;

@@ -17,12 +17,16 @@ using SteadyTime = SteadyClock::time_point;
 using Millis = std::chrono::milliseconds;
 
 struct WatchdogConfig {
-  // The instrument's line interval; nullopt learns it as the median of recent gaps.
+  // The instrument's line interval; nullopt learns it from recent lines as their time span
+  // over their count, which clumped delivery (several lines in one read) does not fool.
   std::optional<Millis> line_interval;
   // Until a rate is known, silence is judged against this interval (MSI continuous mode
   // with rAtE = 1 s, the slowest setting a field rig would plausibly use).
   Millis fallback_interval{1000};
-  double dropout_factor = 5.0;  // silence > factor x interval is a dropout
+  double dropout_factor = 5.0;  // silence > factor x interval is a dropout ...
+  // ... but never less than this: a USB adapter's latency timer (16 ms on FTDI,
+  // msi-protocol.md 4.1) and a busy laptop delay lines without the link being lost.
+  Millis min_dropout{100};
   Millis frozen_after{3000};    // identical readings for longer than this are a frozen value
   int garbage_lines = 3;        // this many rejected lines ...
   Millis garbage_window{1000};  // ... within this window are a garbage burst
@@ -80,7 +84,7 @@ class Watchdog {
   std::optional<SteadyTime> last_line_;
   SteadyTime silence_since_{};
   bool in_dropout_ = false;
-  std::deque<Millis> gaps_;  // recent gaps between lines, for the learned interval
+  std::deque<SteadyTime> line_times_;  // recent arrivals since the last gap, for the learned interval
   // Frozen-value state: the current streak of identical readings.
   std::optional<double> streak_value_;
   std::string streak_mode_;

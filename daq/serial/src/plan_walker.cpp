@@ -1,0 +1,97 @@
+#include "draftlab/serial/plan_walker.hpp"
+
+namespace draftlab::serial {
+
+namespace {
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r' || s.back() == '\n'))
+    s.remove_suffix(1);
+  return s;
+}
+}  // namespace
+
+OperatorCommand parse_operator_command(std::string_view line) {
+  using V = OperatorCommand::Verb;
+  const std::string_view s = trim(line);
+  const std::string_view word = s.substr(0, s.find(' '));
+  const std::string_view rest = word.size() < s.size() ? trim(s.substr(word.size())) : std::string_view{};
+  if (s.empty() || word == "next" || word == "n") return {V::next, ""};
+  if (word == "stop") return {V::stop, ""};
+  if (word == "skip") return {V::skip, ""};
+  if (word == "redo") return {V::redo, ""};
+  if (word == "quit" || word == "q") return {V::quit, ""};
+  if (word == "note") return {V::note, std::string(rest)};
+  return {V::unknown, std::string(s)};
+}
+
+std::vector<PlanStep> PlanWalker::start(std::size_t index) {
+  current_ = index;
+  last_ = index;
+  return {{PlanStep::Kind::start_run, index, "", ""}};
+}
+
+void PlanWalker::end(std::vector<PlanStep>& steps, const std::string& outcome) {
+  if (!current_) return;
+  steps.push_back({PlanStep::Kind::end_run, *current_, outcome, ""});
+  current_.reset();
+}
+
+std::vector<PlanStep> PlanWalker::on_command(const OperatorCommand& command) {
+  using V = OperatorCommand::Verb;
+  std::vector<PlanStep> steps;
+  if (finished_) return steps;
+  auto finish = [&] {
+    end(steps, "done");
+    finished_ = true;
+    steps.push_back({PlanStep::Kind::finish, 0, "", ""});
+  };
+  switch (command.verb) {
+    case V::next:
+      end(steps, "done");
+      if (next_ >= planned_) {
+        finish();
+        break;
+      }
+      for (auto& s : start(next_++)) steps.push_back(s);
+      break;
+    case V::stop:
+      if (!current_) steps.push_back({PlanStep::Kind::message, 0, "", "no run is being logged"});
+      end(steps, "done");
+      break;
+    case V::skip:
+      if (current_) {
+        end(steps, "skipped");
+      } else if (next_ < planned_) {
+        steps.push_back({PlanStep::Kind::message, next_, "", "skipped planned run " + std::to_string(next_ + 1)});
+        ++next_;
+      }
+      if (next_ >= planned_ && !current_) finish();
+      break;
+    case V::redo: {
+      if (!last_) {
+        steps.push_back({PlanStep::Kind::message, 0, "", "no run to redo yet"});
+        break;
+      }
+      const std::size_t again = *last_;
+      end(steps, "redone");
+      for (auto& s : start(again)) steps.push_back(s);
+      break;
+    }
+    case V::note:
+      if (!last_) {
+        steps.push_back({PlanStep::Kind::message, 0, "", "no run to attach the note to yet"});
+        break;
+      }
+      steps.push_back({PlanStep::Kind::note, *last_, "", command.text});
+      break;
+    case V::quit: finish(); break;
+    case V::unknown:
+      steps.push_back({PlanStep::Kind::message, 0, "",
+                       "unknown command '" + command.text + "' (next, stop, skip, redo, note TEXT, quit)"});
+      break;
+  }
+  return steps;
+}
+
+}  // namespace draftlab::serial

@@ -105,7 +105,9 @@ TEST(Logger, ReadsLinesDetectsSilenceAndReopensAVanishedDeviceBySamePath) {
   int step = 0;
   asio::steady_timer device(io);
   std::function<void()> tick = [&] {
-    ++step;
+    // The new device speaks only once the logger has reopened it: open_port drops what was
+    // buffered before, as it should (stale bytes would get wrong arrival times).
+    if (step < 39 || ingest.reopens > 0) ++step;
     if (step <= 10) write_line(first->master, "R " + std::to_string(step));         // lines 1..10
     else if (step == 11) write_line(first->master, "garbage ----");                // one rejected
     else if (step <= 20) {}                                                          // 180 ms silence

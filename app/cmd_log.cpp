@@ -17,6 +17,8 @@
 #include "draftlab/core/csv.hpp"
 #include "draftlab/core/error.hpp"
 #include "draftlab/core/treatment.hpp"
+#include "draftlab/models/registry.hpp"
+#include "draftlab/models/soil_file.hpp"
 #include "draftlab/msi/format.hpp"
 #include "draftlab/serial/logger.hpp"
 #include "draftlab/serial/port.hpp"
@@ -59,6 +61,21 @@ Predictor predictions_from_file(const std::string& path) {
       if (row.t.block == 0 && !any_block) any_block = kN;
     }
     return any_block;
+  };
+}
+
+// --model NAME: an analytical model's prediction for the soil of --soil (default the
+// thesis's site). A treatment the model cannot represent has no prediction, said so.
+Predictor predictions_from_model(const std::string& name, const Soil& soil) {
+  std::shared_ptr<const DraftModel> model = models::make_model(name);
+  return [model, soil](const Treatment& t) -> std::optional<double> {
+    try {
+      return model->predict(t, soil).draft_kN;
+    } catch (const InputError& e) {
+      std::fprintf(stderr, "draftlab log: no %s prediction for %s: %s\n", model->name().c_str(),
+                   describe(t).c_str(), e.what());
+      return std::nullopt;
+    }
   };
 }
 
@@ -215,6 +232,8 @@ int cmd_log(const QStringList& args) {
   p.addOption({"garbage-window-s", "... within this window are a garbage burst (default 1)", "S", "1"});
   p.addOption({"commit-ms", "commit interval, 10-250 ms (default 250): what a power cut can lose", "MS", "250"});
   p.addOption({"predicted", "predictions CSV (treatment columns + predicted_kN_per_cm) shown beside the run", "FILE"});
+  p.addOption({"model", "analytical model whose prediction is shown beside the run (mckyes, godwin, asabe, ...)", "NAME"});
+  p.addOption({"soil", "soil parameters for --model, key,value CSV (default the thesis's Table 5.1)", "FILE"});
   p.addOption({"status", "status line on stderr: auto (when a terminal, default), always, never", "WHEN", "auto"});
   int status = 0;
   if (!parse_or_exit(p, args,
@@ -251,7 +270,12 @@ int cmd_log(const QStringList& args) {
       throw option_error("status", "'" + when + "' is not auto, always or never");
     const bool show_status = when == "always" || (when == "auto" && isatty(STDERR_FILENO));
     Predictor predict;
+    if (p.isSet("predicted") && p.isSet("model"))
+      throw option_error("model", "give either --predicted or --model, not both");
     if (p.isSet("predicted")) predict = predictions_from_file(to_std(p.value("predicted")));
+    if (p.isSet("model"))
+      predict = predictions_from_model(
+          to_std(p.value("model")), p.isSet("soil") ? models::read_soil_file(to_std(p.value("soil"))) : Soil{});
     const std::optional<double> predicted_kN =
         predict && tags.treatment ? predict(*tags.treatment) : std::optional<double>{};
     if (predict && tags.treatment && !predicted_kN)

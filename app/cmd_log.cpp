@@ -20,7 +20,9 @@
 #include "draftlab/models/registry.hpp"
 #include "draftlab/models/soil_file.hpp"
 #include "draftlab/msi/format.hpp"
+#include "draftlab/serial/line_reader.hpp"
 #include "draftlab/serial/logger.hpp"
+#include "draftlab/serial/plan_walker.hpp"
 #include "draftlab/serial/port.hpp"
 #include "draftlab/serial/ports.hpp"
 #include "draftlab/serial/store_ingest.hpp"
@@ -196,6 +198,65 @@ serial::OpenPort open_or_input_error(const std::string& path, const serial::Line
   }
 }
 
+// --plan FILE: a run sheet as `draftlab plan` writes it (run_order,kind,block,speed_kph,
+// rake_deg,depth_cm,width_cm; a rolling row leaves its treatment empty). Errors name the
+// file, line and column.
+std::vector<RunTags> read_plan(const std::string& path) {
+  const csv::Table table = csv::read_file(path);
+  const auto kind_col = table.column("kind");
+  const auto order_col = table.column("run_order");
+  const auto speed = table.require_column("speed_kph");
+  const auto rake = table.require_column("rake_deg");
+  const auto depth = table.require_column("depth_cm");
+  const auto block = table.column("block");
+  const auto width = table.column("width_cm");
+  const auto replicate = table.column("replicate");
+  std::vector<RunTags> plan;
+  for (std::size_t r = 0; r < table.rows.size(); ++r) {
+    RunTags tags;
+    tags.info.kind = kind_col ? table.cell(r, *kind_col) : "run";
+    if (tags.info.kind != "run" && tags.info.kind != "rolling")
+      throw InputError(table.where(r, *kind_col), "'" + tags.info.kind + "' is not run or rolling");
+    tags.info.width_cm = width ? table.optional_number(r, *width).value_or(5.0) : 5.0;
+    if (order_col) tags.info.extras.push_back({"run_order", table.cell(r, *order_col)});
+    if (tags.info.kind == "rolling") {
+      plan.push_back(tags);
+      continue;
+    }
+    Treatment t;
+    if (block && !table.cell(r, *block).empty()) t.block = static_cast<int>(table.integer(r, *block));
+    t.speed_kph = table.number(r, speed);
+    t.rake_deg = table.number(r, rake);
+    t.depth_cm = table.number(r, depth);
+    t.width_cm = tags.info.width_cm;
+    if (replicate && !table.cell(r, *replicate).empty()) t.replicate = static_cast<int>(table.integer(r, *replicate));
+    validate(t, table.file, table.row_lines[r]);
+    if (t.speed_kph <= 0.0) throw InputError(table.where(r, speed), "a run needs a travel speed above 0 km/h");
+    if (t.block > 0) tags.info.block = t.block;
+    tags.info.speed_kph = t.speed_kph;
+    tags.info.rake_deg = t.rake_deg;
+    tags.info.depth_cm = t.depth_cm;
+    tags.info.replicate = t.replicate;
+    tags.treatment = t;
+    plan.push_back(tags);
+  }
+  if (plan.empty()) throw InputError({path, std::nullopt, ""}, "the run sheet has no runs");
+  return plan;
+}
+
+std::string label(const RunTags& tags) {
+  if (!tags.treatment) return "rolling resistance (tine lifted)";
+  return describe(*tags.treatment);
+}
+
+// Counts at a run's start, so its summary shows what happened during it.
+struct RunMark {
+  long dropouts = 0, frozen = 0, bursts = 0, vanishings = 0;
+  static RunMark of(const serial::Watchdog& w) {
+    return {w.dropouts(), w.frozen_events(), w.garbage_bursts(), w.vanishings()};
+  }
+};
+
 const char* stop_text(const serial::Logger& logger) {
   switch (logger.stop_reason()) {
     case serial::StopReason::duration: return "duration reached";
@@ -220,6 +281,8 @@ int cmd_log(const QStringList& args) {
   p.addOption({"replicate", "replicate number (default 1)", "N", "1"});
   p.addOption({"kind", "run, or rolling for a dry pass with the tine lifted (default run)", "KIND", "run"});
   p.addOption({"note", "a note stored with the run", "TEXT"});
+  p.addOption({"plan", "walk this run sheet ('draftlab plan'), commands on stdin: next, stop, skip, redo, "
+                       "note TEXT, quit", "FILE"});
   p.addOption({"format", "line format: string1 (default), bare, sma, condec", "F", msi::kDefaultFormat});
   p.addOption({"baud", "baud rate (default 9600)", "BAUD", "9600"});
   p.addOption({"frame", "data bits, parity, stop bits (default 8N1)", "8N1", "8N1"});
@@ -237,15 +300,19 @@ int cmd_log(const QStringList& args) {
   p.addOption({"status", "status line on stderr: auto (when a terminal, default), always, never", "WHEN", "auto"});
   int status = 0;
   if (!parse_or_exit(p, args,
-                     "Log a run live from an MSI 8000 on a serial port into the store. Reads only; every\n"
-                     "reading, rejected line, dropout, frozen value, garbage burst and reconnect is stored.\n"
-                     "Commits at most every --commit-ms; SIGINT or SIGTERM end the run cleanly.",
+                     "Log a run live from an MSI 8000 on a serial port into the store, or walk a run sheet\n"
+                     "run by run. Reads only; every reading, rejected line, dropout, frozen value, garbage\n"
+                     "burst and reconnect is stored. Commits at most every --commit-ms; SIGINT or SIGTERM\n"
+                     "end the run cleanly.",
                      status))
     return status;
   return guarded("log", [&] {
     const std::string db = to_std(required_value(p, "db"));
     const std::string port_path = to_std(required_value(p, "port"));
-    RunTags tags = tags_from_options(p);
+    const bool walking = p.isSet("plan");
+    for (const char* tag : {"block", "speed-kph", "rake-deg", "depth-cm", "kind", "replicate", "note"})
+      if (walking && p.isSet(tag)) throw option_error(tag, "give the run's tags or --plan, not both");
+    const std::vector<RunTags> plan = walking ? read_plan(to_std(p.value("plan"))) : std::vector{tags_from_options(p)};
     const serial::LineSettings line = line_from_options(p);
     const std::string format_name = to_std(p.value("format"));
     std::unique_ptr<msi::LineFormat> format;
@@ -269,18 +336,19 @@ int cmd_log(const QStringList& args) {
     if (when != "auto" && when != "always" && when != "never")
       throw option_error("status", "'" + when + "' is not auto, always or never");
     const bool show_status = when == "always" || (when == "auto" && isatty(STDERR_FILENO));
-    Predictor predict;
     if (p.isSet("predicted") && p.isSet("model"))
       throw option_error("model", "give either --predicted or --model, not both");
+    Predictor predict;
     if (p.isSet("predicted")) predict = predictions_from_file(to_std(p.value("predicted")));
     if (p.isSet("model"))
       predict = predictions_from_model(
           to_std(p.value("model")), p.isSet("soil") ? models::read_soil_file(to_std(p.value("soil"))) : Soil{});
-    const std::optional<double> predicted_kN =
-        predict && tags.treatment ? predict(*tags.treatment) : std::optional<double>{};
-    if (predict && tags.treatment && !predicted_kN)
-      std::fprintf(stderr, "draftlab log: no prediction for %s in %s\n", describe(*tags.treatment).c_str(),
-                   qPrintable(p.value("predicted")));
+    auto prediction_for = [&](const RunTags& tags) -> std::optional<double> {
+      if (!predict || !tags.treatment) return std::nullopt;
+      const auto kN = predict(*tags.treatment);
+      if (!kN) std::fprintf(stderr, "draftlab log: no prediction for %s\n", describe(*tags.treatment).c_str());
+      return kN;
+    };
 
     // Everything the user gave is valid; a missing or busy port is still theirs to fix, and
     // is found before the store is touched.
@@ -288,46 +356,114 @@ int cmd_log(const QStringList& args) {
     options.path = serial::reopen_path(port_path);
 
     store::Store store = store::Store::open(db);
-    const auto now = std::chrono::system_clock::now();
     const store::Id session =
-        store.begin_session("serial:" + port_path + " " + serial::describe(line), tags.info.note,
-                            serial::epoch_seconds(now));
+        store.begin_session("serial:" + port_path + " " + serial::describe(line),
+                            walking ? "run sheet " + to_std(p.value("plan")) : plan.front().info.note,
+                            serial::epoch_seconds(std::chrono::system_clock::now()));
     serial::StoreIngest ingest(store, session, std::move(format));
-    tags.info.started_at_s = serial::epoch_seconds(now);
-    tags.info.format = format_name;
-    tags.info.source = options.path;
-    const store::Id run = ingest.begin_run(tags.info);
 
     boost::asio::io_context io;
-    serial::Logger* logger_ptr = nullptr;
+    std::optional<serial::Logger> logger;
+    // The run being logged: its place in the sheet, prediction and the counts at its start.
+    std::optional<std::size_t> current;
+    std::optional<double> predicted_kN;
+    RunMark mark;
+    std::optional<store::Id> last_run;
+    int runs_logged = 0;
+
+    auto begin = [&](std::size_t index) {
+      store::RunInfo info = plan[index].info;
+      info.started_at_s = serial::epoch_seconds(std::chrono::system_clock::now());
+      info.format = format_name;
+      info.source = options.path;
+      last_run = ingest.begin_run(info);
+      current = index;
+      predicted_kN = prediction_for(plan[index]);
+      mark = RunMark::of(logger->watchdog());
+      ++runs_logged;
+      if (walking)
+        std::printf("run %lld: logging %zu/%zu %s\n", static_cast<long long>(*last_run), index + 1, plan.size(),
+                    label(plan[index]).c_str());
+      std::fflush(stdout);
+    };
+    auto end = [&](const std::string& outcome, const char* why) {
+      if (!current || !ingest.in_run()) return;
+      const store::Id run = *ingest.run();
+      const auto now = std::chrono::system_clock::now();
+      if (outcome != "done") store.append_event(run, serial::epoch_seconds(now), "operator", outcome, "run " + outcome + " by the operator");
+      ingest.end_run(now);
+      if (show_status) std::fputs("\n", stderr);
+      const auto& w = logger->watchdog();
+      const std::string diff = difference_text(median_of(ingest.run_kN()), predicted_kN);
+      std::printf("run %lld (%s): %ld readings, median %s kN, %ld rejected, %ld dropouts, %ld frozen, %ld garbage "
+                  "bursts, %ld reconnects%s%s\n",
+                  static_cast<long long>(run), why, ingest.run_readings(), median_text(ingest.run_kN()).c_str(),
+                  ingest.run_rejected(), w.dropouts() - mark.dropouts, w.frozen_events() - mark.frozen,
+                  w.garbage_bursts() - mark.bursts, w.vanishings() - mark.vanishings, diff.empty() ? "" : "; ",
+                  diff.c_str());
+      std::fflush(stdout);
+      current.reset();
+    };
+    auto prompt = [&](std::size_t upcoming) {
+      if (upcoming < plan.size())
+        std::printf("next: %zu/%zu %s ('next' starts it)\n", upcoming + 1, plan.size(), label(plan[upcoming]).c_str());
+      std::fflush(stdout);
+    };
+
     if (show_status) {
       options.on_status = [&] {
-        const auto& w = logger_ptr->watchdog();
-        const auto last = logger_ptr->last_value();
+        const auto& w = logger->watchdog();
+        const auto last = logger->last_value();
         char reading[32] = "-";
         if (last) std::snprintf(reading, sizeof reading, "%.3f", *last);
         const std::string diff = difference_text(median_of(ingest.run_kN()), predicted_kN);
-        std::fprintf(stderr, "\r%s kN | median %s kN | n %ld | rejected %ld | dropouts %ld%s%s%s\x1b[K",
-                     reading, median_text(ingest.run_kN()).c_str(), ingest.run_readings(), ingest.run_rejected(),
-                     w.dropouts(), w.connected() ? "" : " | DEVICE GONE", diff.empty() ? "" : " | ",
-                     diff.c_str());
+        std::fprintf(stderr, "\r%s%s kN | median %s kN | n %ld | rejected %ld | dropouts %ld%s%s%s\x1b[K",
+                     ingest.in_run() ? "" : "(between runs) ", reading, median_text(ingest.run_kN()).c_str(),
+                     ingest.run_readings(), ingest.run_rejected(), w.dropouts() - mark.dropouts,
+                     w.connected() ? "" : " | DEVICE GONE", diff.empty() ? "" : " | ", diff.c_str());
         std::fflush(stderr);
       };
     }
-    serial::Logger logger(io, options, ingest, std::move(port));
-    logger_ptr = &logger;
-    logger.start();
+    serial::PlanWalker walker(plan.size());
+    std::optional<serial::LineReader> commands;
+    options.on_stop = [&] {
+      if (commands) commands->stop();
+    };
+    logger.emplace(io, options, ingest, std::move(port));
+    auto apply = [&](const std::vector<serial::PlanStep>& steps) {
+      for (const auto& step : steps) {
+        switch (step.kind) {
+          case serial::PlanStep::Kind::start_run: begin(step.index); break;
+          case serial::PlanStep::Kind::end_run: end(step.outcome, step.outcome.c_str()); break;
+          case serial::PlanStep::Kind::note:
+            if (last_run)
+              store.append_event(*last_run, serial::epoch_seconds(std::chrono::system_clock::now()), "note", "",
+                                 step.text);
+            break;
+          case serial::PlanStep::Kind::message: std::fprintf(stderr, "draftlab log: %s\n", step.text.c_str()); break;
+          case serial::PlanStep::Kind::finish:
+            if (commands) commands->stop();
+            logger->stop(serial::StopReason::requested);
+            break;
+        }
+      }
+      if (!walker.finished() && !walker.logging()) prompt(walker.upcoming());
+    };
+    if (walking) {
+      commands.emplace(
+          io, STDIN_FILENO,
+          [&](const std::string& text) { apply(walker.on_command(serial::parse_operator_command(text))); },
+          [&] { apply(walker.on_end_of_input()); });
+      prompt(0);
+      commands->start();
+    } else {
+      begin(0);
+    }
+    logger->start();
     io.run();
-    ingest.end_run(std::chrono::system_clock::now());
-    if (show_status) std::fputs("\n", stderr);
-
-    const auto& w = logger.watchdog();
-    const std::string diff = difference_text(median_of(ingest.run_kN()), predicted_kN);
-    std::printf("run %lld (%s): %ld readings, median %s kN, %ld rejected, %ld dropouts, %ld frozen, %ld garbage "
-                "bursts, %ld reconnects%s%s\n",
-                static_cast<long long>(run), stop_text(logger), ingest.run_readings(),
-                median_text(ingest.run_kN()).c_str(), ingest.run_rejected(), w.dropouts(), w.frozen_events(),
-                w.garbage_bursts(), w.vanishings(), diff.empty() ? "" : "; ", diff.c_str());
+    if (commands) commands->stop();
+    end("done", stop_text(*logger));
+    if (walking) std::printf("session %lld: %d runs logged\n", static_cast<long long>(session), runs_logged);
     return kExitOk;
   });
 }

@@ -59,6 +59,7 @@ void Logger::stop(StopReason reason) {
   status_timer_.cancel();
   signals_.cancel(ignored);
   commit_now();
+  if (options_.on_stop) options_.on_stop();
 }
 
 SystemTime Logger::to_system(SteadyTime t) const {

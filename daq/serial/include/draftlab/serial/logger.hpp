@@ -58,6 +58,7 @@ struct LoggerOptions {
   Millis backoff_max{2000};
   Millis status_every{250};
   std::function<void()> on_status;  // called every status_every while logging
+  std::function<void()> on_stop;    // called once when the loop stops, for the caller's own work
   bool handle_signals = true;
 };
 

@@ -1,6 +1,7 @@
 file(GLOB draftlab_cmd_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
 add_executable(draftlab main.cpp command.cpp commands.cpp ${draftlab_cmd_sources})
-target_compile_definitions(draftlab PRIVATE DRAFTLAB_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(draftlab PRIVATE DRAFTLAB_VERSION="${PROJECT_VERSION}"
+  DRAFTLAB_DATA_DIR="${PROJECT_SOURCE_DIR}/data/thesis")
 target_link_libraries(draftlab PRIVATE draftlab::core Qt6::Core draftlab_warnings)
 # Each library the command line uses, one line each.
 target_link_libraries(draftlab PRIVATE draftlab::serial)

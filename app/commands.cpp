@@ -6,6 +6,7 @@ namespace draftlab::app {
 int cmd_units(const QStringList& args);
 int cmd_ports(const QStringList& args);
 int cmd_stats(const QStringList& args);
+int cmd_study(const QStringList& args);
 int cmd_predict(const QStringList& args);
 int cmd_log(const QStringList& args);
 
@@ -13,6 +14,7 @@ const std::vector<Command>& commands() {
   static const std::vector<Command> table = {
       {"units", "convert speed, force and specific draft between units", cmd_units},
       {"ports", "list serial ports with USB descriptions and by-id names", cmd_ports},
+      {"study", "the thesis study end to end on the embedded data: statistics, models, errors", cmd_study},
       {"stats", "K-S, Type III ANOVA, paired t and regression of a measured dataset", cmd_stats},
       {"predict", "predict draft per treatment with an analytical model (mckyes|godwin|asabe|analytical)", cmd_predict},
       {"log", "log a run (or a run sheet) live from a serial port", cmd_log},

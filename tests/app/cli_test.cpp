@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <sstream>
 
 #include "run_process.hpp"
@@ -48,4 +49,23 @@ TEST(Cli, UnitsConvertsDraft) {
   EXPECT_EQ(r.exit_status, 0);
   EXPECT_NE(r.out.find("specific_draft_kN_per_cm=0.4"), std::string::npos);
   EXPECT_NE(r.out.find("drawbar_power_kW=2"), std::string::npos);
+}
+
+// The main job of the README on the embedded thesis data. The EDEM row's RMSE 0.0995 kN/cm and
+// R^2 0.986 are the thesis's (section 5.5) and the R oracle's (shared/oracle-thesis regression.csv).
+TEST(Cli, StudyRunsTheThesisEndToEnd) {
+  const std::string out = std::string(DRAFTLAB_BINARY_DIR) + "/test-study";
+  auto r = run_process(DRAFTLAB_EXE, {"study", "--out", out});
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_NE(r.out.find("96 runs"), std::string::npos);
+  EXPECT_NE(r.out.find("(thesis: EDEM),96,0.0995,"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(".986"), std::string::npos);
+  for (const char* f : {"/stats.txt", "/stats.json", "/model_errors.csv", "/predicted_mckyes.csv"})
+    EXPECT_TRUE(std::ifstream(out + f).good()) << f;
+}
+
+TEST(Cli, StudyOnAMissingFileIsBadInput) {
+  auto r = run_process(DRAFTLAB_EXE, {"study", "--measured", "/nonexistent.csv", "--out", "/tmp/x-study"});
+  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_NE(r.err.find("/nonexistent.csv"), std::string::npos);
 }

@@ -1,0 +1,114 @@
+// `draftlab study`: the thesis study end to end on the embedded data (or a measured dataset
+// of the same layout), using every part of draftlab that is built: statistics of measured and
+// predicted, each analytical model's predictions and errors. It orchestrates the libraries and
+// computes nothing of its own.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "command.hpp"
+#include "draftlab/core/csv.hpp"
+#include "draftlab/core/error.hpp"
+#include "draftlab/core/units.hpp"
+#include "draftlab/models/predict_table.hpp"
+#include "draftlab/models/registry.hpp"
+#include "draftlab/stats/measured.hpp"
+
+namespace draftlab::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+void write_text(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << text;
+  if (!out.flush()) throw std::runtime_error("cannot write " + path.string());
+}
+
+std::vector<double> column_values(const csv::Table& table, const std::string& column) {
+  const auto c = table.require_column(column);
+  std::vector<double> v;
+  v.reserve(table.rows.size());
+  for (std::size_t r = 0; r < table.rows.size(); ++r) v.push_back(table.number(r, c));
+  return v;
+}
+
+struct ScoredModel {
+  std::string name;
+  models::ErrorSummary errors;
+};
+
+// Each available analytical model predicts every run; predictions go to predicted_NAME.csv.
+std::vector<ScoredModel> predict_with_each_model(const csv::Table& measured, const fs::path& out_dir) {
+  const auto treatments = csv::read_treatments(measured);
+  const auto observed = column_values(measured, stats::kMeasuredColumn);
+  std::vector<ScoredModel> scored;
+  const auto registry = models::analytical_models();
+  for (const auto& entry : registry.entries()) {
+    if (!entry.factory || entry.name == "analytical") continue;  // "analytical" is an alias of mckyes
+    const auto model = entry.factory();
+    const auto rows = models::predict_table(*model, treatments, Soil{});
+    std::ostringstream csv_text;
+    models::write_predictions_csv(csv_text, model->name(), rows, models::PowerAssumptions{});
+    write_text(out_dir / ("predicted_" + entry.name + ".csv"), csv_text.str());
+    std::vector<double> predicted;
+    for (const auto& row : rows)
+      predicted.push_back(units::specific_draft_kN_per_cm(row.prediction.draft_kN, row.treatment.width_cm));
+    scored.push_back({entry.name, models::summarise_errors(observed, predicted)});
+  }
+  if (measured.column(stats::kPredictedColumn))
+    scored.push_back({"file's predicted_kN_per_cm (thesis: EDEM)",
+                      models::summarise_errors(observed, column_values(measured, stats::kPredictedColumn))});
+  return scored;
+}
+
+std::string errors_table(const std::vector<ScoredModel>& scored) {
+  std::string text = "model,n,rmse_kN_per_cm,mae_kN_per_cm,bias_kN_per_cm,r_squared,r\n";
+  char line[256];
+  for (const auto& s : scored) {
+    std::snprintf(line, sizeof line, "%s,%zu,%.4f,%.4f,%.4f,%.4f,%.4f\n", csv::escape(s.name).c_str(), s.errors.n,
+                  s.errors.rmse, s.errors.mae, s.errors.bias, s.errors.r_squared, s.errors.correlation);
+    text += line;
+  }
+  return text;
+}
+
+}  // namespace
+
+int cmd_study(const QStringList& args) {
+  QCommandLineParser p;
+  p.addOption({"measured",
+               "measured dataset (DESIGN.md layout); default the thesis's Appendix B embedded in data/thesis/",
+               "FILE", DRAFTLAB_DATA_DIR "/thesis_appendix_b_specific_draft.csv"});
+  p.addOption({"out", "folder for the results (created)", "DIR"});
+  int status = 0;
+  if (!parse_or_exit(p, args,
+                     "The study end to end: statistics of the measured (and predicted) specific draft as the "
+                     "thesis's SPSS tables, then every analytical model's prediction of each run and its error. "
+                     "The DEM is not run here (see 'draftlab predict --model dem').",
+                     status))
+    return status;
+  return guarded("study", [&] {
+    const fs::path out_dir = to_std(required_value(p, "out"));
+    const auto measured = csv::read_file(to_std(p.value("measured")));
+    const auto data = stats::read_measured_dataset(measured);
+    const auto analysis = stats::analyse_measured(data);
+    fs::create_directories(out_dir);
+    const auto scored = predict_with_each_model(measured, out_dir);
+    const std::string stats_text = stats::to_text(analysis);
+    write_text(out_dir / "stats.txt", stats_text);
+    write_text(out_dir / "stats.json", stats::to_json(analysis));
+    const std::string errors = errors_table(scored);
+    write_text(out_dir / "model_errors.csv", errors);
+
+    std::printf("draftlab study: %zu runs from %s\n\n%s\n", analysis.n, measured.file.c_str(), stats_text.c_str());
+    std::printf("Measured against predicted, specific draft (kN/cm), no fitting:\n%s\n", errors.c_str());
+    std::printf("Written to %s: stats.txt, stats.json, model_errors.csv, predicted_MODEL.csv\n",
+                out_dir.string().c_str());
+    return 0;
+  });
+}
+
+}  // namespace draftlab::app

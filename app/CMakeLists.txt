@@ -7,3 +7,4 @@ target_link_libraries(draftlab PRIVATE draftlab::core Qt6::Core draftlab_warning
 target_link_libraries(draftlab PRIVATE draftlab::serial)
 target_link_libraries(draftlab PRIVATE draftlab::stats)
 target_link_libraries(draftlab PRIVATE draftlab::models)
+target_link_libraries(draftlab PRIVATE draftlab::plan draftlab::replay draftlab::runs draftlab::store)

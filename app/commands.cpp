@@ -9,12 +9,20 @@ int cmd_stats(const QStringList& args);
 int cmd_study(const QStringList& args);
 int cmd_predict(const QStringList& args);
 int cmd_log(const QStringList& args);
+int cmd_plan(const QStringList& args);
+int cmd_replay(const QStringList& args);
+int cmd_runs(const QStringList& args);
+int cmd_export(const QStringList& args);
 
 const std::vector<Command>& commands() {
   static const std::vector<Command> table = {
       {"units", "convert speed, force and specific draft between units", cmd_units},
       {"ports", "list serial ports with USB descriptions and by-id names", cmd_ports},
       {"study", "the thesis study end to end on the embedded data: statistics, models, errors", cmd_study},
+      {"plan", "randomised run sheet of the factorial block design", cmd_plan},
+      {"replay", "ingest recorded captures through the MSI parser into the store", cmd_replay},
+      {"runs", "per-run summary: median, rolling resistance, specific draft", cmd_runs},
+      {"export", "measured dataset (or every reading) from the store as CSV", cmd_export},
       {"stats", "K-S, Type III ANOVA, paired t and regression of a measured dataset", cmd_stats},
       {"predict", "predict draft per treatment with an analytical model (mckyes|godwin|asabe|analytical)", cmd_predict},
       {"log", "log a run (or a run sheet) live from a serial port", cmd_log},

@@ -162,7 +162,7 @@ TEST(Store, MigratesAVersion1DatabaseKeepingItsData) {
     EXPECT_EQ(old.schema_version(), 1);
   }
   auto s = Store::open(path);
-  EXPECT_EQ(s.schema_version(), 2);
+  EXPECT_EQ(s.schema_version(), kSchemaVersion);
   ASSERT_EQ(s.runs().size(), 1u);
   EXPECT_EQ(s.readings(s.runs()[0].id)[0].kN, 1.5);
   s.edit_run(s.runs()[0].id, "note", "checked", "migration test", 3);

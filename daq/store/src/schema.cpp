@@ -106,7 +106,14 @@ WHEN OLD.ended_at_s IS NOT NULL AND (NEW.last_edit_id IS OLD.last_edit_id OR NOT
 BEGIN SELECT RAISE(ABORT, 'an ended run changes only through a logged edit'); END;
 )sql";
 
-constexpr std::array<const char*, kSchemaVersion> kMigrations = {kMigration1, kMigration2};
+// Version 2 -> 3: events carry how many readings they concern and for how long (a frozen
+// stretch drops N stale readings over D seconds; a dropout lasts D seconds).
+constexpr const char* kMigration3 = R"sql(
+ALTER TABLE events ADD COLUMN count INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE events ADD COLUMN duration_s REAL NOT NULL DEFAULT 0;
+)sql";
+
+constexpr std::array<const char*, kSchemaVersion> kMigrations = {kMigration1, kMigration2, kMigration3};
 
 }  // namespace
 

@@ -160,7 +160,8 @@ void prepare(Store::Impl& impl) {
                                   "INSERT INTO readings(run_id, sequence, received_at_s, kN, mode, raw) "
                                   "VALUES (?, ?, ?, ?, ?, ?)");
   impl.insert_event = Statement(impl.db,
-                                "INSERT INTO events(run_id, at_s, kind, reason, detail, raw) VALUES (?, ?, ?, ?, ?, ?)");
+                                "INSERT INTO events(run_id, at_s, kind, reason, detail, raw, count, duration_s) "
+                                "VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
   impl.insert_raw = Statement(impl.db, "INSERT INTO raw_chunks(run_id, offset, received_at_s, bytes) VALUES (?, ?, ?, ?)");
 }
 
@@ -236,7 +237,8 @@ std::int64_t Store::append_reading(Id run, double received_at_s, double kN, cons
 }
 
 Id Store::append_event(Id run, double at_s, const std::string& kind, const std::string& reason,
-                       const std::string& detail, const std::string& raw) {
+                       const std::string& detail, const std::string& raw, std::int64_t count,
+                       double duration_s) {
   impl_->write();
   auto& s = impl_->insert_event;
   s.bind(1, run).bind(2, at_s).bind(3, kind).bind(4, reason).bind(5, detail);
@@ -244,7 +246,7 @@ Id Store::append_event(Id run, double at_s, const std::string& kind, const std::
     s.bind_null(6);
   else
     s.bind_blob(6, raw);
-  s.run();
+  s.bind(7, count).bind(8, duration_s).run();
   return sqlite3_last_insert_rowid(impl_->db);
 }
 
@@ -385,10 +387,13 @@ std::vector<ReadingRow> Store::readings(Id run) const {
 }
 
 std::vector<EventRow> Store::events(Id run) const {
-  Statement s(impl_->db, "SELECT id, run_id, at_s, kind, reason, detail, raw FROM events WHERE run_id = ? ORDER BY id");
+  Statement s(impl_->db, "SELECT id, run_id, at_s, kind, reason, detail, raw, count, duration_s FROM events WHERE run_id = ? "
+              "ORDER BY id");
   s.bind(1, run);
   std::vector<EventRow> out;
-  while (s.step()) out.push_back({s.integer(0), s.integer(1), s.real(2), s.text(3), s.text(4), s.text(5), s.blob(6)});
+  while (s.step())
+    out.push_back({s.integer(0), s.integer(1), s.real(2), s.text(3), s.text(4), s.text(5), s.blob(6), s.integer(7),
+                   s.real(8)});
   return out;
 }
 

@@ -20,7 +20,7 @@
 
 namespace draftlab::store {
 
-inline constexpr int kSchemaVersion = 2;
+inline constexpr int kSchemaVersion = 3;
 
 using Id = std::int64_t;
 
@@ -72,6 +72,8 @@ struct EventRow {
   std::string reason;  // for rejected lines: the parser's reason
   std::string detail;
   std::string raw;
+  std::int64_t count = 0;   // readings concerned (frozen: stale readings dropped)
+  double duration_s = 0.0;  // dropout and frozen: how long
 };
 
 struct RawChunk {
@@ -112,7 +114,8 @@ class Store {
   std::int64_t append_reading(Id run, double received_at_s, double kN, const std::string& mode,
                               const std::string& raw);
   Id append_event(Id run, double at_s, const std::string& kind, const std::string& reason,
-                  const std::string& detail, const std::string& raw = "");
+                  const std::string& detail, const std::string& raw = "", std::int64_t count = 0,
+                  double duration_s = 0.0);
   void append_raw(Id run, double received_at_s, const std::string& bytes);
   void end_run(Id run, double ended_at_s);
 

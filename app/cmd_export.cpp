@@ -1,0 +1,116 @@
+#include <cstdio>
+#include <fstream>
+#include <set>
+
+#include "cmd_runs.hpp"
+#include "command.hpp"
+#include "draftlab/core/csv.hpp"
+#include "draftlab/core/error.hpp"
+#include "draftlab/store/time.hpp"
+
+namespace draftlab::app {
+
+namespace {
+
+std::string num(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+std::string opt(const std::optional<double>& v) { return v ? num(*v) : ""; }
+
+// One row per draft run: the measured dataset of DESIGN.md.
+void write_dataset(std::ostream& out, const store::Store& store, const std::vector<runs::RunSummary>& summaries,
+                   const runs::SummaryOptions& options) {
+  std::vector<std::string> extras;  // union over runs, in first-seen order
+  for (const auto& s : summaries)
+    for (const auto& [name, value] : s.run.info.extras)
+      if (std::find(extras.begin(), extras.end(), name) == extras.end()) extras.push_back(name);
+  out << "# draftlab export: measured dataset\n# database: " << store.path() << "\n# " << describe(options) << "\n";
+  out << "# specific draft = (median - rolling resistance) / width_cm\n";
+  for (const auto& s : summaries) {
+    out << "# run " << s.run.id << " " << s.run.info.kind << " " << s.run.info.source << ": " << s.count
+        << " readings, " << s.rejected << " lines rejected, median " << opt(s.median_kN) << " kN";
+    if (s.run.info.kind == "run") {
+      out << ", rolling " << opt(s.rolling_kN) << " kN";
+      if (s.rolling_run) out << " (run " << *s.rolling_run << ")";
+    }
+    out << "\n";
+  }
+  out << "block,speed_kph,rake_deg,depth_cm,width_cm,replicate,measured_kN_per_cm,started_at_utc";
+  for (const auto& e : extras) out << "," << csv::escape(e);
+  out << "\n";
+  for (const auto& s : summaries) {
+    if (s.run.info.kind != "run") continue;
+    const auto& i = s.run.info;
+    out << *i.block << "," << num(*i.speed_kph) << "," << num(*i.rake_deg) << "," << num(*i.depth_cm) << ","
+        << num(i.width_cm) << "," << i.replicate << "," << num(*s.specific_draft_kN_per_cm) << ","
+        << store::format_utc(i.started_at_s);
+    for (const auto& e : extras) {
+      std::string value;
+      for (const auto& [name, v] : i.extras)
+        if (name == e) value = v;
+      out << "," << csv::escape(value);
+    }
+    out << "\n";
+  }
+}
+
+void write_readings(std::ostream& out, const store::Store& store, const std::vector<runs::RunSummary>& summaries) {
+  out << "# draftlab export: every stored reading\n# database: " << store.path() << "\n";
+  for (const auto& s : summaries) {
+    const auto& i = s.run.info;
+    out << "# run " << s.run.id << " " << i.kind << " " << i.source;
+    if (i.kind == "run")
+      out << " block=" << *i.block << " speed_kph=" << num(*i.speed_kph) << " rake_deg=" << num(*i.rake_deg)
+          << " depth_cm=" << num(*i.depth_cm) << " width_cm=" << num(i.width_cm);
+    out << " started_at_utc=" << store::format_utc(i.started_at_s) << "\n";
+  }
+  out << "run,sequence,received_at_utc,kN,mode\n";
+  for (const auto& s : summaries)
+    for (const auto& r : store.readings(s.run.id))
+      out << s.run.id << "," << r.sequence << "," << store::format_utc(r.received_at_s) << "," << num(r.kN) << ","
+          << r.mode << "\n";
+}
+
+}  // namespace
+
+int cmd_export(const QStringList& args) {
+  QCommandLineParser p;
+  p.addOption({"db", "the store", "DB"});
+  p.addOption({"csv", "file to write", "FILE"});
+  p.addOption({"readings", "write every reading of every run (run,sequence,received_at_utc,kN,mode) instead"});
+  add_summary_options(p);
+  int status = 0;
+  if (!parse_or_exit(p, args,
+                     "Export the measured dataset (block,speed_kph,rake_deg,depth_cm,width_cm,replicate,"
+                     "measured_kN_per_cm,started_at_utc and the extra columns carried from the manifest), one row "
+                     "per run, for 'draftlab stats', 'predict' and 'loop'; or with --readings every reading.",
+                     status))
+    return status;
+  return guarded("export", [&] {
+    const std::string path = to_std(required_value(p, "csv"));
+    const auto options = summary_options(p);
+    auto store = store::Store::open_existing(to_std(required_value(p, "db")));
+    const auto summaries = runs::summarise(store, options);
+    if (!p.isSet("readings")) {
+      std::string missing;
+      for (const auto& s : summaries)
+        if (s.run.info.kind == "run" && !s.specific_draft_kN_per_cm)
+          missing += "\n  run " + std::to_string(s.run.id) + " (" + s.run.info.source + "): " + s.problem;
+      if (!missing.empty()) throw std::runtime_error("no specific draft for" + missing);
+    }
+    std::ofstream out(path, std::ios::binary);
+    if (!out) throw InputError({path, std::nullopt, "--csv"}, "cannot create the file");
+    if (p.isSet("readings"))
+      write_readings(out, store, summaries);
+    else
+      write_dataset(out, store, summaries, options);
+    if (!out.flush()) throw std::runtime_error("cannot write " + path);
+    std::printf("wrote %s\n", path.c_str());
+    return 0;
+  });
+}
+
+}  // namespace draftlab::app

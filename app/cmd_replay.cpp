@@ -1,0 +1,66 @@
+#include <unistd.h>
+
+#include <QDateTime>
+#include <cstdio>
+
+#include "command.hpp"
+#include "draftlab/core/error.hpp"
+#include "draftlab/replay/replay.hpp"
+
+namespace draftlab::app {
+
+int cmd_replay(const QStringList& args) {
+  QCommandLineParser p;
+  p.addOption({"db", "the store (created if absent)", "DB"});
+  p.addOption({"manifest", "replay manifest (CSV: file,kind,block,speed_kph,rake_deg,depth_cm,width_cm,started_at_utc)",
+               "FILE"});
+  p.addOption({"rate", "max (default) or realtime: feed the bytes at their recorded arrival times", "RATE", "max"});
+  p.addOption({"format", "line format of rows without a format column: string1 (default), bare, sma, condec", "F",
+               "string1"});
+  p.addOption({"nominal-hz", "line rate of captures without a NAME.times.csv sidecar (default 10)", "HZ", "10"});
+  p.addOption({"frozen-after-s", "an exactly repeated value this long is stale (default 2; 0: off)", "S", "2"});
+  p.addOption({"dropout-after-s", "a gap between readings longer than this is a dropout (default 2)", "S", "2"});
+  int status = 0;
+  if (!parse_or_exit(p, args,
+                     "Replay recorded captures through the MSI parser into the store, one run per manifest row. "
+                     "The manifest and every capture are checked before anything is stored; the same captures "
+                     "replayed again store nothing.",
+                     status))
+    return status;
+  return guarded("replay", [&] {
+    const std::string db = to_std(required_value(p, "db"));
+    const std::string rate = to_std(p.value("rate"));
+    if (rate != "max" && rate != "realtime") throw InputError({"", std::nullopt, "--rate"}, "must be max or realtime");
+    replay::Options o;
+    o.rate = rate == "max" ? replay::Rate::max : replay::Rate::realtime;
+    o.nominal_rate_hz = number_value(p, "nominal-hz");
+    if (!(o.nominal_rate_hz > 0)) throw InputError({"", std::nullopt, "--nominal-hz"}, "must be positive");
+    o.monitor.frozen_after_s = number_value(p, "frozen-after-s");
+    o.monitor.dropout_after_s = number_value(p, "dropout-after-s");
+    if (o.monitor.frozen_after_s < 0) throw InputError({"", std::nullopt, "--frozen-after-s"}, "must not be negative");
+    if (o.monitor.dropout_after_s < 0) throw InputError({"", std::nullopt, "--dropout-after-s"}, "must not be negative");
+    o.ingested_at_s = static_cast<double>(QDateTime::currentMSecsSinceEpoch()) / 1000.0;
+    if (isatty(STDERR_FILENO))
+      o.progress = [](std::size_t done, std::size_t total) {
+        std::fprintf(stderr, "\rreplay: %zu/%zu captures", done, total);
+        if (done == total) std::fputc('\n', stderr);
+      };
+    // Everything is checked before the store is opened: bad input leaves it untouched.
+    const auto manifest = replay::read_manifest(to_std(required_value(p, "manifest")), to_std(p.value("format")));
+    auto store = store::Store::open(db);
+    const auto result = replay::replay(manifest, store, o);
+    if (result.already_stored) {
+      std::printf("already replayed as session %lld: nothing stored\n", static_cast<long long>(result.session));
+      return 0;
+    }
+    std::printf("session %lld\n", static_cast<long long>(result.session));
+    std::printf("%-6s %-24s %8s %9s %9s %7s\n", "run", "file", "lines", "readings", "rejected", "frozen");
+    for (const auto& r : result.runs)
+      std::printf("%-6lld %-24s %8llu %9llu %9llu %7llu\n", static_cast<long long>(r.run), r.file.c_str(),
+                  static_cast<unsigned long long>(r.lines), static_cast<unsigned long long>(r.readings),
+                  static_cast<unsigned long long>(r.rejected), static_cast<unsigned long long>(r.frozen_dropped));
+    return 0;
+  });
+}
+
+}  // namespace draftlab::app

@@ -1,0 +1,1 @@
+draftlab_library(plan SOURCES src/plan.cpp DEPS draftlab::core)

@@ -1,0 +1,94 @@
+#include "draftlab/replay/replay.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "draftlab/msi/format.hpp"
+#include "draftlab/replay/ingest.hpp"
+
+namespace draftlab::replay {
+
+namespace {
+
+struct Fnv {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  void add(std::string_view s) {
+    for (unsigned char c : s) {
+      h ^= c;
+      h *= 0x100000001b3ull;
+    }
+    h ^= 0xff;  // separator, so ("ab","c") and ("a","bc") differ
+    h *= 0x100000001b3ull;
+  }
+};
+
+std::string file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+std::string fingerprint(const Manifest& manifest, const Options& options) {
+  Fnv f;
+  f.add(manifest.text);
+  for (const auto& row : manifest.rows) {
+    f.add(row.file);
+    f.add(file_bytes(row.capture_path));
+    f.add(row.sidecar_path.empty() ? "" : file_bytes(row.sidecar_path));
+  }
+  char opts[160];
+  std::snprintf(opts, sizeof opts, "%.17g|%.17g|%.17g", options.nominal_rate_hz, options.monitor.dropout_after_s,
+                options.monitor.frozen_after_s);
+  f.add(opts);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "fnv1a64:%016llx", static_cast<unsigned long long>(f.h));
+  return buf;
+}
+
+Result replay(const Manifest& manifest, store::Store& store, const Options& options) {
+  Result result;
+  const auto print = fingerprint(manifest, options);
+  store.commit();
+  if (auto s = store.session_with_fingerprint(print)) {
+    result.session = s->id;
+    result.already_stored = true;
+    return result;
+  }
+  try {
+    result.session = store.begin_session("replay " + manifest.path, "", options.ingested_at_s, print);
+    std::size_t done = 0;
+    for (const auto& row : manifest.rows) {
+      const auto chunks = load_capture(row, options.nominal_rate_hz);
+      const store::Id run = store.begin_run(result.session, row.info);
+      Ingest ingest(store, run, msi::make_format(row.format, {row.unit}), options.monitor);
+      const auto wall_start = std::chrono::steady_clock::now();
+      const double t0 = chunks.empty() ? 0.0 : chunks.front().at_s;
+      for (const auto& c : chunks) {
+        if (options.rate == Rate::realtime)
+          std::this_thread::sleep_until(wall_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                         std::chrono::duration<double>(c.at_s - t0)));
+        ingest.bytes(c.at_s, c.bytes);
+      }
+      const double ended = chunks.empty() ? row.info.started_at_s : chunks.back().at_s;
+      ingest.finish(ended);
+      store.end_run(run, ended);
+      const auto& counts = ingest.counts();
+      result.runs.push_back({run, row.file, counts.lines, ingest.stored_readings(), counts.rejected_total(),
+                             ingest.frozen_dropped()});
+      if (options.progress) options.progress(++done, manifest.rows.size());
+    }
+    store.commit();
+  } catch (...) {
+    store.rollback();
+    throw;
+  }
+  return result;
+}
+
+}  // namespace draftlab::replay

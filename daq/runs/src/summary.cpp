@@ -1,0 +1,108 @@
+#include "draftlab/runs/summary.hpp"
+
+#include <cmath>
+
+#include "draftlab/core/units.hpp"
+#include "draftlab/runs/robust.hpp"
+
+namespace draftlab::runs {
+
+Level level_of(const std::vector<double>& kN, const SummaryOptions& options, double baseline_kN) {
+  Level level;
+  std::vector<double> values = kN;
+  if (options.filter_window > 1 && !values.empty()) values = sliding_median(values, options.filter_window);
+  if (options.trim_transients && !values.empty()) {
+    auto [first, last] = steady_span(values, baseline_kN, options.trim_fraction);
+    level.trimmed = values.size() - (last - first);
+    values = std::vector<double>(values.begin() + static_cast<std::ptrdiff_t>(first),
+                                 values.begin() + static_cast<std::ptrdiff_t>(last));
+  }
+  level.count = values.size();
+  if (!values.empty()) {
+    level.median_kN = median(values);
+    level.iqr_kN = interquartile_range(values);
+  }
+  return level;
+}
+
+std::optional<std::size_t> nearest_rolling(const std::vector<RunSummary>& summaries, double at_s) {
+  std::optional<std::size_t> best;
+  for (std::size_t i = 0; i < summaries.size(); ++i) {
+    const auto& s = summaries[i];
+    if (s.run.info.kind != "rolling" || !s.median_kN) continue;
+    const double d = std::fabs(s.run.info.started_at_s - at_s);
+    if (!best || d < std::fabs(summaries[*best].run.info.started_at_s - at_s)) best = i;
+  }
+  return best;
+}
+
+namespace {
+
+RunSummary measure(const store::Store& store, const store::RunRecord& run, const SummaryOptions& options,
+                   double baseline_kN, bool& all_gross) {
+  RunSummary s;
+  s.run = run;
+  std::vector<double> kN;
+  all_gross = true;
+  for (const auto& r : store.readings(run.id)) {
+    kN.push_back(r.kN);
+    all_gross = all_gross && r.mode == "gross";
+  }
+  for (const auto& e : store.events(run.id)) {
+    if (e.kind == "rejected") ++s.rejected;
+    if (e.kind == "dropout") ++s.dropouts;
+    if (e.kind == "frozen") s.frozen_dropped += static_cast<std::size_t>(e.count);
+  }
+  s.stored = kN.size();
+  auto level = level_of(kN, options, baseline_kN);
+  s.count = level.count;
+  s.trimmed = level.trimmed;
+  s.median_kN = level.median_kN;
+  s.iqr_kN = level.iqr_kN;
+  if (!s.median_kN) s.problem = "no readings";
+  return s;
+}
+
+}  // namespace
+
+std::vector<RunSummary> summarise(const store::Store& store, const SummaryOptions& options) {
+  const auto runs = store.runs();
+  std::vector<RunSummary> out(runs.size());
+  std::vector<bool> gross(runs.size());
+  // Rolling runs first: a draft run's transients are trimmed relative to its rolling level.
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (runs[i].info.kind != "rolling") continue;
+    bool g = true;
+    out[i] = measure(store, runs[i], options, 0.0, g);
+    gross[i] = g;
+  }
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (runs[i].info.kind == "rolling") continue;
+    std::optional<double> rolling = options.rolling_kN;
+    std::optional<store::Id> rolling_run;
+    if (!rolling) {
+      if (auto j = nearest_rolling(out, runs[i].info.started_at_s)) {
+        rolling = out[*j].median_kN;
+        rolling_run = out[*j].run.id;
+      }
+    }
+    bool g = true;
+    auto s = measure(store, runs[i], options, rolling.value_or(0.0), g);
+    s.rolling_kN = rolling;
+    s.rolling_run = rolling_run;
+    if (s.median_kN) {
+      if (!rolling)
+        s.problem = "no rolling run to subtract (log one, or give the rolling resistance)";
+      else if (!g && !options.rolling_kN)
+        s.problem = "readings are not all GROSS: the display's tare is unknown, give the rolling resistance";
+      else {
+        s.net_draft_kN = *s.median_kN - *rolling;
+        s.specific_draft_kN_per_cm = units::specific_draft_kN_per_cm(*s.net_draft_kN, runs[i].info.width_cm);
+      }
+    }
+    out[i] = std::move(s);
+  }
+  return out;
+}
+
+}  // namespace draftlab::runs

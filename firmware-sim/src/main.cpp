@@ -1,0 +1,67 @@
+// msi-sim: the MSI 7300/8000 emulator. Writes a capture directory (bytes, arrival times,
+// truth, replay manifest) from a profile.
+#include <QCommandLineParser>
+#include <QCoreApplication>
+#include <cstdio>
+
+#include "draftlab/core/error.hpp"
+#include "draftlab/firmware/capture.hpp"
+#include "draftlab/firmware/profile.hpp"
+#include "draftlab/msi/format.hpp"
+
+int main(int argc, char** argv) {
+  QCoreApplication app(argc, argv);
+  QCoreApplication::setApplicationName("msi-sim");
+  QCommandLineParser p;
+  p.setApplicationDescription(
+      "Emulates an MSI 7300 Dynalink 2 / MSI 8000 display: writes, for each run of the profile, the bytes the "
+      "serial port would deliver (NAME.cap), their arrival times (NAME.times.csv) and the truth of every line "
+      "(NAME.truth.csv), plus manifest.csv for 'draftlab replay' and truth.csv.");
+  p.addHelpOption();
+  p.addOption({"out", "capture directory to write (created if absent)", "DIR"});
+  p.addOption({"profile", "the simulation profile (JSON)", "FILE"});
+  p.addOption({"format", "line format, overriding the profile's: string1, bare, sma, condec", "F"});
+  p.addOption({"faults", "faults added to every run: silence,frozen,garbage,stray-ff,split", "LIST"});
+  p.addOption({"seed", "random seed, overriding the profile's", "N"});
+  if (!p.parse(app.arguments())) {
+    std::fprintf(stderr, "msi-sim: %s\n\n%s", qPrintable(p.errorText()), qPrintable(p.helpText()));
+    return draftlab::kExitBadInput;
+  }
+  if (p.isSet("help")) {
+    std::fputs(qPrintable(p.helpText()), stdout);
+    return draftlab::kExitOk;
+  }
+  try {
+    if (!p.isSet("profile")) throw draftlab::InputError({"", std::nullopt, "--profile"}, "option is required");
+    if (!p.isSet("out")) throw draftlab::InputError({"", std::nullopt, "--out"}, "option is required");
+    auto profile = draftlab::firmware::load_profile(p.value("profile").toStdString());
+    if (p.isSet("format")) {
+      profile.format = p.value("format").toStdString();
+      try {
+        draftlab::msi::make_format(profile.format);
+      } catch (const std::invalid_argument& e) {
+        throw draftlab::InputError({"", std::nullopt, "--format"}, e.what());
+      }
+    }
+    if (p.isSet("seed")) {
+      bool ok = false;
+      profile.seed = p.value("seed").toULongLong(&ok);
+      if (!ok) throw draftlab::InputError({"", std::nullopt, "--seed"}, "must be a whole number");
+    }
+    if (p.isSet("faults")) {
+      const auto names = p.value("faults").toStdString();
+      profile.faults = draftlab::firmware::faults_from_names(names, profile.faults);
+      for (auto& run : profile.runs)
+        if (run.faults) run.faults = draftlab::firmware::faults_from_names(names, *run.faults);
+    }
+    const auto manifest = draftlab::firmware::write_capture(profile, p.value("out").toStdString());
+    std::printf("%zu runs written; manifest %s\n", profile.runs.size(), manifest.c_str());
+    return draftlab::kExitOk;
+  } catch (const draftlab::InputError& e) {
+    std::fprintf(stderr, "msi-sim: %s\n", e.what());
+    return draftlab::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "msi-sim: error: %s\n", e.what());
+    return draftlab::kExitFailure;
+  }
+}

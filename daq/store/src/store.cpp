@@ -115,6 +115,28 @@ struct Store::Impl {
     ++pending;
   }
 
+  // Statements of the append path, prepared once, at first use (a store created at an older
+  // schema version for a migration test never uses them).
+  Statement& reading_statement() {
+    if (!insert_reading.prepared())
+      insert_reading = Statement(db,
+                                 "INSERT INTO readings(run_id, sequence, received_at_s, kN, mode, raw) "
+                                 "VALUES (?, ?, ?, ?, ?, ?)");
+    return insert_reading;
+  }
+  Statement& event_statement() {
+    if (!insert_event.prepared())
+      insert_event = Statement(db,
+                               "INSERT INTO events(run_id, at_s, kind, reason, detail, raw, count, duration_s) "
+                               "VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+    return insert_event;
+  }
+  Statement& raw_statement() {
+    if (!insert_raw.prepared())
+      insert_raw = Statement(db, "INSERT INTO raw_chunks(run_id, offset, received_at_s, bytes) VALUES (?, ?, ?, ?)");
+    return insert_raw;
+  }
+
   std::int64_t scalar(const std::string& sql, Id arg) {
     Statement s(db, sql);
     s.bind(1, arg);
@@ -155,29 +177,17 @@ std::unique_ptr<Store::Impl> connect(const std::string& path, int flags) {
   return impl;
 }
 
-void prepare(Store::Impl& impl) {
-  impl.insert_reading = Statement(impl.db,
-                                  "INSERT INTO readings(run_id, sequence, received_at_s, kN, mode, raw) "
-                                  "VALUES (?, ?, ?, ?, ?, ?)");
-  impl.insert_event = Statement(impl.db,
-                                "INSERT INTO events(run_id, at_s, kind, reason, detail, raw, count, duration_s) "
-                                "VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
-  impl.insert_raw = Statement(impl.db, "INSERT INTO raw_chunks(run_id, offset, received_at_s, bytes) VALUES (?, ?, ?, ?)");
-}
-
 }  // namespace
 
 Store Store::open(const std::string& path) {
   auto impl = connect(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
   detail::migrate(impl->db, kSchemaVersion);
-  prepare(*impl);
   return Store(std::move(impl));
 }
 
 Store Store::create_at_version(const std::string& path, int schema_version) {
   auto impl = connect(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
   detail::migrate(impl->db, schema_version);
-  prepare(*impl);
   return Store(std::move(impl));
 }
 
@@ -187,7 +197,6 @@ Store Store::open_existing(const std::string& path) {
   const int v = detail::user_version(impl->db);
   if (v == 0) throw InputError({path, std::nullopt, "--db"}, "not a draftlab database (no schema)");
   detail::migrate(impl->db, kSchemaVersion);
-  prepare(*impl);
   return Store(std::move(impl));
 }
 
@@ -230,7 +239,7 @@ std::int64_t Store::append_reading(Id run, double received_at_s, double kN, cons
              .first;
   impl_->write();
   const std::int64_t sequence = it->second;
-  auto& s = impl_->insert_reading;
+  auto& s = impl_->reading_statement();
   s.bind(1, run).bind(2, sequence).bind(3, received_at_s).bind(4, kN).bind(5, mode).bind(6, raw).run();
   ++it->second;
   return sequence;
@@ -240,7 +249,7 @@ Id Store::append_event(Id run, double at_s, const std::string& kind, const std::
                        const std::string& detail, const std::string& raw, std::int64_t count,
                        double duration_s) {
   impl_->write();
-  auto& s = impl_->insert_event;
+  auto& s = impl_->event_statement();
   s.bind(1, run).bind(2, at_s).bind(3, kind).bind(4, reason).bind(5, detail);
   if (raw.empty())
     s.bind_null(6);
@@ -258,7 +267,7 @@ void Store::append_raw(Id run, double received_at_s, const std::string& bytes) {
              .emplace(run, impl_->scalar("SELECT MAX(offset + length(bytes)) FROM raw_chunks WHERE run_id = ?", run))
              .first;
   impl_->write();
-  impl_->insert_raw.bind(1, run).bind(2, it->second).bind(3, received_at_s).bind_blob(4, bytes).run();
+  impl_->raw_statement().bind(1, run).bind(2, it->second).bind(3, received_at_s).bind_blob(4, bytes).run();
   it->second += static_cast<std::int64_t>(bytes.size());
 }
 

@@ -64,7 +64,7 @@ double force_at(const Truth& truth, double t, double duration, Random& rng) {
 std::string corrupt(const std::string& line, const msi::Framing& framing, Random& rng) {
   std::string out = line;
   const std::size_t from = framing.start ? 1 : 0;
-  std::size_t to = out.size() - 1;  // keep the end byte
+  std::size_t to = out.rfind(static_cast<char>(framing.end));  // keep the end byte (and a CR before LF)
   if (framing.end == '\n' && to > from && out[to - 1] == '\r') --to;
   switch (rng.below(3)) {
     case 0: {

@@ -34,14 +34,14 @@ Outcome Parser::reject(RejectReason reason, std::string detail, std::string raw)
 }
 
 // Every outcome passes here: numbered, counted, and the first after a (re)start discarded.
-Outcome Parser::count(Outcome&& outcome) {
+Outcome Parser::count(Outcome&& outcome, bool is_line) {
   ++counts_.lines;
   auto stamp = [&](auto& o) {
     o.line = counts_.lines;
     o.end_offset = offset_;
   };
   std::visit(stamp, outcome);
-  if (discard_next_) {
+  if (discard_next_ && is_line) {
     discard_next_ = false;
     std::string was = std::holds_alternative<Reading>(outcome)
                           ? "would have been a reading"
@@ -90,8 +90,8 @@ std::optional<Outcome> Parser::push(std::uint8_t byte) {
         std::optional<Outcome> stray;
         if (!buffer_.empty()) {
           --offset_;  // the stray bytes end before this start byte
-          stray = count(reject(RejectReason::stray_byte, std::to_string(buffer_.size()) + " bytes between frames",
-                               std::move(buffer_)));
+          std::string detail = std::to_string(buffer_.size()) + " bytes between frames";
+          stray = count(reject(RejectReason::stray_byte, std::move(detail), std::move(buffer_)), false);
           ++offset_;
         }
         buffer_.assign(1, static_cast<char>(byte));
@@ -106,7 +106,8 @@ std::optional<Outcome> Parser::push(std::uint8_t byte) {
       if (buffer_.size() > framing_.max_length) {
         std::string raw = std::move(buffer_);
         buffer_.clear();
-        return count(reject(RejectReason::stray_byte, std::to_string(raw.size()) + " bytes between frames", std::move(raw)));
+        return count(reject(RejectReason::stray_byte, std::to_string(raw.size()) + " bytes between frames", std::move(raw)),
+                     false);
       }
       return std::nullopt;
     }
@@ -167,8 +168,8 @@ std::optional<Outcome> Parser::finish() {
   if (!buffer_.empty()) {
     const char* what = state_ == State::hunting ? "bytes between frames at the end of the stream"
                                                 : "the stream ended before the line did";
-    out = count(reject(state_ == State::hunting ? RejectReason::stray_byte : RejectReason::partial, what,
-                       std::move(buffer_)));
+    const bool hunting = state_ == State::hunting;
+    out = count(reject(hunting ? RejectReason::stray_byte : RejectReason::partial, what, std::move(buffer_)), !hunting);
   }
   buffer_.clear();
   state_ = framing_.start ? State::hunting : State::in_line;

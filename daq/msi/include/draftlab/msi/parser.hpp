@@ -47,7 +47,9 @@ class Parser {
   enum class State { hunting, in_line, discarding };
   Outcome complete(std::string raw, std::string_view content);
   Outcome reject(RejectReason reason, std::string detail, std::string raw);
-  Outcome count(Outcome&& outcome);
+  // `is_line`: false for stray bytes between frames, which are no line and so are never the
+  // discarded first line.
+  Outcome count(Outcome&& outcome, bool is_line = true);
 
   std::unique_ptr<LineFormat> format_;
   Framing framing_;

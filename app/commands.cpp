@@ -13,6 +13,7 @@ int cmd_plan(const QStringList& args);
 int cmd_replay(const QStringList& args);
 int cmd_runs(const QStringList& args);
 int cmd_export(const QStringList& args);
+int cmd_compare(const QStringList& args);
 
 const std::vector<Command>& commands() {
   static const std::vector<Command> table = {
@@ -26,6 +27,7 @@ const std::vector<Command>& commands() {
       {"stats", "K-S, Type III ANOVA, paired t and regression of a measured dataset", cmd_stats},
       {"predict", "predict draft per treatment with an analytical model (mckyes|godwin|asabe|analytical)", cmd_predict},
       {"log", "log a run (or a run sheet) live from a serial port", cmd_log},
+      {"compare", "side-by-side report of measured against predicted draft", cmd_compare},
   };
   return table;
 }

@@ -1,0 +1,3 @@
+draftlab_library(compare
+  SOURCES src/compare.cpp src/figures.cpp src/report_page.cpp
+  DEPS draftlab::core draftlab::report)

@@ -1,0 +1,118 @@
+#pragma once
+// Measured against predicted, treatment by treatment. Measured runs (one per block and
+// treatment) are joined with predictions (usually one per treatment, without a block). A
+// predictions file whose treatments do not match the measured ones is an error that lists
+// every treatment at fault with its file and line; nothing is joined silently.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "draftlab/core/csv.hpp"
+#include "draftlab/core/error.hpp"
+#include "draftlab/core/treatment.hpp"
+
+namespace draftlab::compare {
+
+struct MeasuredRun {
+  Treatment treatment;
+  double measured_kN_per_cm = 0.0;
+  long line = 0;  // in the measured file
+};
+
+struct MeasuredSet {
+  std::string file;
+  std::vector<MeasuredRun> runs;
+};
+
+// A measured dataset (DESIGN.md): block,speed_kph,rake_deg,depth_cm,measured_kN_per_cm, other
+// columns ignored. InputError names file, line and column of a bad cell.
+MeasuredSet measured_from_table(const csv::Table& table);
+MeasuredSet read_measured(const std::string& path);
+
+struct Prediction {
+  Treatment treatment;  // block 0: holds for every block
+  double predicted_kN_per_cm = 0.0;
+  long line = 0;  // in the predictions file
+};
+
+class Predictions {
+ public:
+  // Throws InputError naming both lines when one treatment (same block, or both without
+  // one) has two different predictions, or when a treatment has a prediction for a block
+  // and one for no block (which would apply is ambiguous).
+  Predictions(std::string file, std::vector<Prediction> rows);
+
+  const std::string& file() const { return file_; }
+  const std::vector<Prediction>& rows() const { return rows_; }
+  // The prediction for this treatment's block if there is one, else the block-free one.
+  const Prediction* find(const Treatment& treatment) const;
+
+ private:
+  std::string file_;
+  std::vector<Prediction> rows_;
+};
+
+// Any CSV with the treatment columns and predicted_kN_per_cm (block optional). A measured
+// dataset that carries a predicted_kN_per_cm column is one too.
+Predictions predictions_from_table(const csv::Table& table);
+Predictions read_predictions(const std::string& path);
+
+// For the live logger: the predicted specific draft for the treatment being run, if any.
+std::optional<double> predicted_for(const Predictions& predictions, const Treatment& treatment);
+// "predicted 0.410 kN/cm" or "no prediction for this treatment".
+std::string prediction_text(const Predictions& predictions, const Treatment& treatment);
+
+// Differences are measured minus predicted (the residual, the thesis's "Exp - EDEM"); the
+// percent is relative to the prediction, so +10 % reads "measured 10 % above predicted".
+double difference_kN_per_cm(double measured_kN_per_cm, double predicted_kN_per_cm);
+std::optional<double> difference_percent(double measured_kN_per_cm, double predicted_kN_per_cm);
+// End of a run in the logger: "measured 0.412 kN/cm, predicted 0.410 kN/cm, difference
+// +0.002 kN/cm (+0.5 %)", or "measured 0.412 kN/cm, no prediction for this treatment".
+std::string run_difference_text(double measured_kN_per_cm, std::optional<double> predicted_kN_per_cm);
+
+struct Pair {
+  MeasuredRun run;
+  Prediction prediction;
+  double difference_kN_per_cm() const { return run.measured_kN_per_cm - prediction.predicted_kN_per_cm; }
+};
+
+struct Comparison {
+  std::string measured_file, predicted_file;
+  std::vector<Pair> pairs;  // in the measured file's order
+};
+
+// One treatment that does not join, with where to look.
+struct Mismatch {
+  InputLocation where;      // the first line concerned
+  std::vector<long> lines;  // every line of that treatment in that file
+  std::string message;
+};
+
+class MismatchError : public InputError {
+ public:
+  explicit MismatchError(std::vector<Mismatch> mismatches);
+  const std::vector<Mismatch>& mismatches() const { return mismatches_; }
+
+ private:
+  std::vector<Mismatch> mismatches_;
+};
+
+// Throws MismatchError listing, one per treatment, each measured treatment with no prediction
+// and each predicted treatment no measured run uses.
+Comparison join(const MeasuredSet& measured, const Predictions& predictions);
+
+// The cell of a treatment over its blocks.
+struct TreatmentSummary {
+  Treatment treatment;  // block 0
+  std::size_t runs = 0;
+  double measured_mean_kN_per_cm = 0.0;
+  std::optional<double> measured_sd_kN_per_cm;  // sample SD (n - 1); none for a single run
+  double predicted_kN_per_cm = 0.0;             // mean over the runs' predictions
+  double difference_kN_per_cm = 0.0;            // measured mean - predicted
+  std::optional<double> difference_percent;
+};
+
+// Sorted by speed, rake, depth, width.
+std::vector<TreatmentSummary> per_treatment(const Comparison& comparison);
+
+}  // namespace draftlab::compare

@@ -1,0 +1,24 @@
+#pragma once
+// The thesis's figures drawn from a comparison: measured against predicted with the 1:1 line
+// (Figure 5.3), specific draft against rake angle per depth at each speed (5.4, 5.5), against
+// depth per rake angle (5.6-5.9) and against speed per rake angle (5.10-5.13). Measured points
+// are the treatment means over the blocks (filled markers), predictions open markers.
+#include <vector>
+
+#include "draftlab/compare/compare.hpp"
+#include "draftlab/report/html.hpp"
+
+namespace draftlab::compare {
+
+report::Figure measured_against_predicted(const Comparison& comparison);
+// One figure per speed (rake on x, a series per depth).
+std::vector<report::Figure> against_rake(const std::vector<TreatmentSummary>& cells);
+// One figure per rake angle (depth on x, a series per speed).
+std::vector<report::Figure> against_depth(const std::vector<TreatmentSummary>& cells);
+// One figure per rake angle (speed on x, a series per depth).
+std::vector<report::Figure> against_speed(const std::vector<TreatmentSummary>& cells);
+
+// The per-treatment table: levels, runs, measured mean and SD, predicted, difference, percent.
+report::Table treatment_table(const std::vector<TreatmentSummary>& cells);
+
+}  // namespace draftlab::compare

@@ -1,0 +1,227 @@
+#include "draftlab/compare/compare.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <set>
+#include <tuple>
+
+namespace draftlab::compare {
+
+namespace {
+
+std::string format(const char* fmt, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, fmt, v);
+  return buf;
+}
+
+// "speed 3 km/h, rake 30 deg, depth 15 cm" (+ block, width when they matter).
+std::string describe_levels(const Treatment& t) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "speed %g km/h, rake %g deg, depth %g cm", t.speed_kph, t.rake_deg, t.depth_cm);
+  std::string s = buf;
+  if (t.width_cm != 5.0) s += ", width " + format("%g", t.width_cm) + " cm";
+  if (t.block != 0) s = "block " + std::to_string(t.block) + ", " + s;
+  return s;
+}
+
+std::string lines_text(const std::vector<long>& lines) {
+  std::string s = lines.size() == 1 ? "line " : "lines ";
+  for (std::size_t i = 0; i < lines.size(); ++i) s += (i ? ", " : "") + std::to_string(lines[i]);
+  return s;
+}
+
+std::string mismatch_summary(const std::vector<Mismatch>& mismatches) {
+  constexpr std::size_t kShown = 30;
+  std::string s = "the predictions do not match the measured treatments (" + std::to_string(mismatches.size()) +
+                  (mismatches.size() == 1 ? " treatment" : " treatments") + "):";
+  for (std::size_t i = 0; i < mismatches.size() && i < kShown; ++i)
+    s += "\n  " + format_input_error({mismatches[i].where.file, mismatches[i].where.line, ""}, mismatches[i].message);
+  if (mismatches.size() > kShown) s += "\n  ... and " + std::to_string(mismatches.size() - kShown) + " more";
+  return s;
+}
+
+InputLocation first_where(const std::vector<Mismatch>& mismatches) {
+  return mismatches.empty() ? InputLocation{} : mismatches.front().where;
+}
+
+}  // namespace
+
+MeasuredSet measured_from_table(const csv::Table& table) {
+  const auto treatments = csv::read_treatments(table);
+  const auto measured = table.require_column("measured_kN_per_cm");
+  MeasuredSet set{table.file, {}};
+  set.runs.reserve(treatments.size());
+  for (std::size_t r = 0; r < treatments.size(); ++r) {
+    const double v = table.number(r, measured);
+    if (v < 0.0) throw InputError(table.where(r, measured), "a specific draft cannot be negative");
+    set.runs.push_back({treatments[r], v, table.row_lines[r]});
+  }
+  if (set.runs.empty()) throw InputError({table.file, std::nullopt, ""}, "no measured runs in the file");
+  return set;
+}
+
+MeasuredSet read_measured(const std::string& path) { return measured_from_table(csv::read_file(path)); }
+
+Predictions::Predictions(std::string file, std::vector<Prediction> rows) : file_(std::move(file)) {
+  std::map<std::string, const Prediction*> by_key;
+  std::map<std::string, std::pair<bool, bool>> blocks_seen;  // treatment -> (block-free, per-block)
+  std::map<std::string, long> first_line;
+  for (const auto& p : rows) {
+    const std::string key = treatment_key(p.treatment);
+    if (auto it = by_key.find(key); it != by_key.end()) {
+      if (it->second->predicted_kN_per_cm != p.predicted_kN_per_cm)
+        throw InputError({file_, p.line, "predicted_kN_per_cm"},
+                         describe_levels(p.treatment) + " is predicted twice with different values (also line " +
+                             std::to_string(it->second->line) + ")");
+      continue;  // an identical repeat (a prediction per replicate) adds nothing
+    }
+    by_key[key] = &p;
+    const std::string levels = treatment_key(p.treatment, true);
+    auto& seen = blocks_seen[levels];
+    (p.treatment.block == 0 ? seen.first : seen.second) = true;
+    if (seen.first && seen.second)
+      throw InputError({file_, p.line, "block"},
+                       describe_levels(p.treatment) + " has predictions both for a block and for no block (line " +
+                           std::to_string(first_line[levels]) + "); which applies is ambiguous");
+    first_line.emplace(levels, p.line);
+    rows_.push_back(p);
+  }
+  if (rows_.empty()) throw InputError({file_, std::nullopt, ""}, "no predictions in the file");
+}
+
+const Prediction* Predictions::find(const Treatment& t) const {
+  const Prediction* block_free = nullptr;
+  for (const auto& p : rows_) {
+    if (!(p.treatment.speed_kph == t.speed_kph && p.treatment.rake_deg == t.rake_deg &&
+          p.treatment.depth_cm == t.depth_cm && p.treatment.width_cm == t.width_cm))
+      continue;
+    if (p.treatment.block == t.block) return &p;
+    if (p.treatment.block == 0) block_free = &p;
+  }
+  return block_free;
+}
+
+Predictions predictions_from_table(const csv::Table& table) {
+  const auto treatments = csv::read_treatments(table);
+  const auto predicted = table.require_column("predicted_kN_per_cm");
+  std::vector<Prediction> rows;
+  rows.reserve(treatments.size());
+  for (std::size_t r = 0; r < treatments.size(); ++r) {
+    const double v = table.number(r, predicted);
+    if (v < 0.0) throw InputError(table.where(r, predicted), "a specific draft cannot be negative");
+    rows.push_back({treatments[r], v, table.row_lines[r]});
+  }
+  return Predictions(table.file, std::move(rows));
+}
+
+Predictions read_predictions(const std::string& path) { return predictions_from_table(csv::read_file(path)); }
+
+std::optional<double> predicted_for(const Predictions& predictions, const Treatment& treatment) {
+  if (const auto* p = predictions.find(treatment)) return p->predicted_kN_per_cm;
+  return std::nullopt;
+}
+
+std::string prediction_text(const Predictions& predictions, const Treatment& treatment) {
+  const auto v = predicted_for(predictions, treatment);
+  return v ? format("predicted %.3f kN/cm", *v) : "no prediction for this treatment";
+}
+
+double difference_kN_per_cm(double measured_kN_per_cm, double predicted_kN_per_cm) {
+  return measured_kN_per_cm - predicted_kN_per_cm;
+}
+
+std::optional<double> difference_percent(double measured_kN_per_cm, double predicted_kN_per_cm) {
+  if (predicted_kN_per_cm == 0.0) return std::nullopt;
+  return 100.0 * difference_kN_per_cm(measured_kN_per_cm, predicted_kN_per_cm) / predicted_kN_per_cm;
+}
+
+std::string run_difference_text(double measured_kN_per_cm, std::optional<double> predicted_kN_per_cm) {
+  std::string s = format("measured %.3f kN/cm, ", measured_kN_per_cm);
+  if (!predicted_kN_per_cm) return s + "no prediction for this treatment";
+  s += format("predicted %.3f kN/cm, ", *predicted_kN_per_cm);
+  s += format("difference %+.3f kN/cm", difference_kN_per_cm(measured_kN_per_cm, *predicted_kN_per_cm));
+  if (const auto pct = difference_percent(measured_kN_per_cm, *predicted_kN_per_cm)) s += format(" (%+.1f %%)", *pct);
+  return s;
+}
+
+MismatchError::MismatchError(std::vector<Mismatch> mismatches)
+    : InputError(first_where(mismatches), mismatch_summary(mismatches)), mismatches_(std::move(mismatches)) {}
+
+Comparison join(const MeasuredSet& measured, const Predictions& predictions) {
+  Comparison c{measured.file, predictions.file(), {}};
+  // Treatments (all factor levels but the block) without a prediction, with their lines.
+  std::map<std::string, std::pair<Treatment, std::vector<long>>> missing;
+  std::vector<std::string> missing_order;
+  std::set<const Prediction*> used;
+  for (const auto& run : measured.runs) {
+    const Prediction* p = predictions.find(run.treatment);
+    if (!p) {
+      const std::string key = treatment_key(run.treatment, true);
+      auto [it, fresh] = missing.try_emplace(key, run.treatment, std::vector<long>{});
+      if (fresh) missing_order.push_back(key);
+      it->second.second.push_back(run.line);
+      continue;
+    }
+    used.insert(p);
+    c.pairs.push_back({run, *p});
+  }
+  std::vector<Mismatch> mismatches;
+  for (const auto& key : missing_order) {
+    auto [t, lines] = missing.at(key);
+    t.block = 0;
+    mismatches.push_back({{measured.file, lines.front(), ""},
+                          lines,
+                          describe_levels(t) + " (" + lines_text(lines) + ") has no prediction in " +
+                              predictions.file()});
+  }
+  for (const auto& p : predictions.rows())
+    if (!used.count(&p))
+      mismatches.push_back({{predictions.file(), p.line, ""},
+                            {p.line},
+                            describe_levels(p.treatment) + " is predicted but has no measured run in " +
+                                measured.file});
+  if (!mismatches.empty()) throw MismatchError(std::move(mismatches));
+  return c;
+}
+
+std::vector<TreatmentSummary> per_treatment(const Comparison& comparison) {
+  using Levels = std::tuple<double, double, double, double>;
+  std::map<Levels, std::vector<const Pair*>> cells;
+  for (const auto& pair : comparison.pairs) {
+    const auto& t = pair.run.treatment;
+    cells[{t.speed_kph, t.rake_deg, t.depth_cm, t.width_cm}].push_back(&pair);
+  }
+  std::vector<TreatmentSummary> out;
+  out.reserve(cells.size());
+  for (const auto& [levels, pairs] : cells) {
+    TreatmentSummary s;
+    s.treatment = pairs.front()->run.treatment;
+    s.treatment.block = 0;
+    s.treatment.replicate = 1;
+    s.treatment.attained_depth_cm.reset();
+    s.treatment.run_time_s.reset();
+    s.runs = pairs.size();
+    double sum_m = 0.0, sum_p = 0.0;
+    for (const auto* p : pairs) {
+      sum_m += p->run.measured_kN_per_cm;
+      sum_p += p->prediction.predicted_kN_per_cm;
+    }
+    const double n = static_cast<double>(pairs.size());
+    s.measured_mean_kN_per_cm = sum_m / n;
+    s.predicted_kN_per_cm = sum_p / n;
+    if (pairs.size() > 1) {
+      double ss = 0.0;
+      for (const auto* p : pairs) ss += std::pow(p->run.measured_kN_per_cm - s.measured_mean_kN_per_cm, 2);
+      s.measured_sd_kN_per_cm = std::sqrt(ss / (n - 1.0));
+    }
+    s.difference_kN_per_cm = difference_kN_per_cm(s.measured_mean_kN_per_cm, s.predicted_kN_per_cm);
+    s.difference_percent = difference_percent(s.measured_mean_kN_per_cm, s.predicted_kN_per_cm);
+    out.push_back(s);
+  }
+  return out;
+}
+
+}  // namespace draftlab::compare

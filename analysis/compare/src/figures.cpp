@@ -1,0 +1,216 @@
+#include "draftlab/compare/figures.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <map>
+#include <set>
+
+namespace draftlab::compare {
+
+namespace {
+
+using report::Figure;
+using report::Marker;
+using report::Plot;
+using report::Series;
+using report::Stroke;
+
+const char* kDraftLabel = "Specific draft (kN/cm)";
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+// "3" -> "3", "2.5" -> "2p5": file names without dots.
+std::string file_num(double v) {
+  std::string s = num(v);
+  std::replace(s.begin(), s.end(), '.', 'p');
+  std::replace(s.begin(), s.end(), '-', 'm');
+  return s;
+}
+
+// A legend entry with no points: shows the marker and the line of a measured/predicted pair.
+Series legend_only(std::string label, report::Rgb colour, Marker marker, bool filled, Stroke line) {
+  Series s;
+  s.label = std::move(label);
+  s.colour = colour;
+  s.marker = marker;
+  s.filled = filled;
+  s.line = line;
+  return s;
+}
+
+struct Grouping {
+  std::function<double(const TreatmentSummary&)> panel;  // one figure per value
+  std::function<double(const TreatmentSummary&)> group;  // one series per value
+  std::function<double(const TreatmentSummary&)> x;
+};
+
+// Measured means and predictions for one panel, a colour per group, points in x order and
+// joined: with two to four levels on x the joining line is the trend the thesis draws.
+Plot grouped_plot(const std::vector<const TreatmentSummary*>& cells, const Grouping& g,
+                  const std::function<std::string(double)>& group_label, std::size_t colour_offset) {
+  std::map<double, std::vector<const TreatmentSummary*>> groups;
+  for (const auto* c : cells) groups[g.group(*c)].push_back(c);
+  Plot plot;
+  plot.legend = report::LegendPlace::outside_right;
+  plot.y.label = kDraftLabel;
+  std::size_t index = 0;
+  for (auto& [value, members] : groups) {
+    std::sort(members.begin(), members.end(), [&](auto* a, auto* b) { return g.x(*a) < g.x(*b); });
+    const report::Rgb colour = report::palette(colour_offset + index++);
+    Series measured, predicted;
+    measured.colour = predicted.colour = colour;
+    measured.line = Stroke::dashed;
+    predicted.line = Stroke::solid;
+    measured.marker = Marker::circle;
+    predicted.marker = Marker::square;
+    predicted.filled = false;
+    for (const auto* c : members) {
+      measured.x.push_back(g.x(*c));
+      measured.y.push_back(c->measured_mean_kN_per_cm);
+      predicted.x.push_back(g.x(*c));
+      predicted.y.push_back(c->predicted_kN_per_cm);
+    }
+    const std::string label = group_label(value);
+    plot.series.push_back(legend_only(label + " measured", colour, Marker::circle, true, Stroke::dashed));
+    plot.series.push_back(legend_only(label + " predicted", colour, Marker::square, false, Stroke::solid));
+    plot.series.push_back(std::move(predicted));
+    plot.series.push_back(std::move(measured));
+  }
+  plot.y.min = 0.0;
+  return plot;
+}
+
+std::vector<Figure> panels(const std::vector<TreatmentSummary>& cells, const Grouping& g,
+                           const std::function<void(double, Figure&)>& describe,
+                           const std::function<std::string(double)>& group_label, std::size_t colour_offset) {
+  std::map<double, std::vector<const TreatmentSummary*>> by_panel;
+  for (const auto& c : cells) by_panel[g.panel(c)].push_back(&c);
+  std::vector<Figure> out;
+  for (const auto& [value, members] : by_panel) {
+    Figure f;
+    f.plot = grouped_plot(members, g, group_label, colour_offset);
+    f.size = {760, 480};
+    describe(value, f);
+    out.push_back(std::move(f));
+  }
+  return out;
+}
+
+}  // namespace
+
+Figure measured_against_predicted(const Comparison& comparison) {
+  Series points;
+  points.label = "runs (" + std::to_string(comparison.pairs.size()) + ")";
+  points.colour = report::palette(3);
+  points.marker = Marker::circle;
+  points.marker_size_px = 6.0;
+  double hi = 0.0;
+  for (const auto& p : comparison.pairs) {
+    points.x.push_back(p.prediction.predicted_kN_per_cm);
+    points.y.push_back(p.run.measured_kN_per_cm);
+    hi = std::max({hi, p.prediction.predicted_kN_per_cm, p.run.measured_kN_per_cm});
+  }
+  Figure f;
+  f.name = "measured_vs_predicted";
+  f.caption = "Measured against predicted specific draft, one point per run, with the 1:1 line (thesis Figure 5.3).";
+  f.size = {640, 600};
+  f.plot.x.label = "Predicted specific draft (kN/cm)";
+  f.plot.y.label = "Measured specific draft (kN/cm)";
+  // The same range on both axes, so the 1:1 line is the diagonal.
+  const auto ticks = report::nice_ticks(0.0, hi > 0.0 ? hi : 1.0);
+  f.plot.x.min = f.plot.y.min = 0.0;
+  f.plot.x.max = f.plot.y.max = ticks.back();
+  f.plot.x.ticks = f.plot.y.ticks = ticks;
+  f.plot.references.push_back({"1:1 (measured = predicted)", 0.0, 1.0, {90, 90, 90}, Stroke::dashed});
+  f.plot.series.push_back(std::move(points));
+  f.plot.legend = report::LegendPlace::top_left;
+  return f;
+}
+
+std::vector<Figure> against_rake(const std::vector<TreatmentSummary>& cells) {
+  Grouping g{[](const TreatmentSummary& c) { return c.treatment.speed_kph; },
+             [](const TreatmentSummary& c) { return c.treatment.depth_cm; },
+             [](const TreatmentSummary& c) { return c.treatment.rake_deg; }};
+  return panels(
+      cells, g,
+      [](double speed, Figure& f) {
+        f.name = "draft_vs_rake_" + file_num(speed) + "kph";
+        f.caption = "Specific draft against rake angle at " + num(speed) +
+                    " km/h, per depth: treatment means of the measured runs (filled, dashed) and the predictions "
+                    "(open, solid) (thesis Figures 5.4, 5.5).";
+        f.plot.title = "Specific draft against rake angle at " + num(speed) + " km/h";
+        f.plot.x.label = "Rake angle (deg)";
+      },
+      [](double depth) { return num(depth) + " cm"; }, 0);
+}
+
+std::vector<Figure> against_depth(const std::vector<TreatmentSummary>& cells) {
+  Grouping g{[](const TreatmentSummary& c) { return c.treatment.rake_deg; },
+             [](const TreatmentSummary& c) { return c.treatment.speed_kph; },
+             [](const TreatmentSummary& c) { return c.treatment.depth_cm; }};
+  return panels(
+      cells, g,
+      [](double rake, Figure& f) {
+        f.name = "draft_vs_depth_rake" + file_num(rake);
+        f.caption = "Specific draft against ripping depth at a rake angle of " + num(rake) +
+                    " deg, per speed: measured treatment means (filled, dashed) and predictions (open, solid) "
+                    "(thesis Figures 5.6-5.9).";
+        f.plot.title = "Specific draft against depth, rake angle " + num(rake) + " deg";
+        f.plot.x.label = "Depth (cm)";
+      },
+      [](double speed) { return num(speed) + " km/h"; }, 3);
+}
+
+std::vector<Figure> against_speed(const std::vector<TreatmentSummary>& cells) {
+  Grouping g{[](const TreatmentSummary& c) { return c.treatment.rake_deg; },
+             [](const TreatmentSummary& c) { return c.treatment.depth_cm; },
+             [](const TreatmentSummary& c) { return c.treatment.speed_kph; }};
+  return panels(
+      cells, g,
+      [](double rake, Figure& f) {
+        f.name = "draft_vs_speed_rake" + file_num(rake);
+        f.caption = "Specific draft against operating speed at a rake angle of " + num(rake) +
+                    " deg, per depth: measured treatment means (filled, dashed) and predictions (open, solid) "
+                    "(thesis Figures 5.10-5.13).";
+        f.plot.title = "Specific draft against speed, rake angle " + num(rake) + " deg";
+        f.plot.x.label = "Speed (km/h)";
+      },
+      [](double depth) { return num(depth) + " cm"; }, 0);
+}
+
+report::Table treatment_table(const std::vector<TreatmentSummary>& cells) {
+  report::Table t;
+  t.id = "per-treatment";
+  t.caption = "Measured against predicted, per treatment";
+  t.header = {"Speed (km/h)",  "Rake (deg)",       "Depth (cm)",        "Width (cm)",       "Runs",
+              "Measured mean (kN/cm)", "Measured SD (kN/cm)", "Predicted (kN/cm)", "Difference (kN/cm)",
+              "Difference (%)"};
+  t.numeric.assign(t.header.size(), true);
+  auto fixed = [](double v, const char* fmt) {
+    // A difference that is zero but for rounding in binary prints as 0, not -0.0000.
+    if (std::abs(v) < 1e-9) v = 0.0;
+    char buf[32];
+    std::snprintf(buf, sizeof buf, fmt, v);
+    return std::string(buf);
+  };
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    const auto& c = cells[i];
+    t.rows.push_back({num(c.treatment.speed_kph), num(c.treatment.rake_deg), num(c.treatment.depth_cm),
+                      num(c.treatment.width_cm), std::to_string(c.runs), fixed(c.measured_mean_kN_per_cm, "%.4f"),
+                      c.measured_sd_kN_per_cm ? fixed(*c.measured_sd_kN_per_cm, "%.4f") : "",
+                      fixed(c.predicted_kN_per_cm, "%.4f"), fixed(c.difference_kN_per_cm, "%+.4f"),
+                      c.difference_percent ? fixed(*c.difference_percent, "%+.1f") : "n/a"});
+    if (c.difference_percent && std::abs(*c.difference_percent) >= 10.0) t.flagged.push_back(i);
+  }
+  t.note = "Difference = measured mean - predicted; percent of the prediction. Shaded: |difference| >= 10 % of the "
+           "prediction.";
+  return t;
+}
+
+}  // namespace draftlab::compare

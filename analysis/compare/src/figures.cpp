@@ -50,10 +50,19 @@ struct Grouping {
   std::function<double(const TreatmentSummary&)> x;
 };
 
-// Measured means and predictions for one panel, a colour per group, points in x order and
-// joined: with two to four levels on x the joining line is the trend the thesis draws.
-Plot grouped_plot(const std::vector<const TreatmentSummary*>& cells, const Grouping& g,
-                  const std::function<std::string(double)>& group_label, std::size_t colour_offset) {
+// The fitted curve of one series, over the range of its points.
+const Trend* find_trend(const std::vector<Trend>* trends, double panel, double group, bool measured) {
+  if (!trends) return nullptr;
+  for (const auto& t : *trends)
+    if (t.panel == panel && t.group == group && t.measured == measured && t.fit) return &t;
+  return nullptr;
+}
+
+// Measured means and predictions for one panel, a colour per group. With trends, each series
+// gets its fitted curve; without, its points are joined (two levels on x: the straight line).
+Plot grouped_plot(double panel, const std::vector<const TreatmentSummary*>& cells, const Grouping& g,
+                  const std::function<std::string(double)>& group_label, std::size_t colour_offset,
+                  const std::vector<Trend>* trends) {
   std::map<double, std::vector<const TreatmentSummary*>> groups;
   for (const auto* c : cells) groups[g.group(*c)].push_back(c);
   Plot plot;
@@ -79,6 +88,15 @@ Plot grouped_plot(const std::vector<const TreatmentSummary*>& cells, const Group
     const std::string label = group_label(value);
     plot.series.push_back(legend_only(label + " measured", colour, Marker::circle, true, Stroke::dashed));
     plot.series.push_back(legend_only(label + " predicted", colour, Marker::square, false, Stroke::solid));
+    const double x0 = measured.x.front(), x1 = measured.x.back();
+    for (auto* s : {&predicted, &measured}) {
+      const bool is_measured = s == &measured;
+      if (const Trend* t = find_trend(trends, panel, value, is_measured)) {
+        const stats::PolynomialFit fit = *t->fit;
+        plot.series.push_back(report::curve_series("", [fit](double x) { return fit(x); }, x0, x1, colour, s->line));
+        s->line = Stroke::none;
+      }
+    }
     plot.series.push_back(std::move(predicted));
     plot.series.push_back(std::move(measured));
   }
@@ -88,13 +106,14 @@ Plot grouped_plot(const std::vector<const TreatmentSummary*>& cells, const Group
 
 std::vector<Figure> panels(const std::vector<TreatmentSummary>& cells, const Grouping& g,
                            const std::function<void(double, Figure&)>& describe,
-                           const std::function<std::string(double)>& group_label, std::size_t colour_offset) {
+                           const std::function<std::string(double)>& group_label, std::size_t colour_offset,
+                           const std::vector<Trend>* trends) {
   std::map<double, std::vector<const TreatmentSummary*>> by_panel;
   for (const auto& c : cells) by_panel[g.panel(c)].push_back(&c);
   std::vector<Figure> out;
   for (const auto& [value, members] : by_panel) {
     Figure f;
-    f.plot = grouped_plot(members, g, group_label, colour_offset);
+    f.plot = grouped_plot(value, members, g, group_label, colour_offset, trends);
     f.size = {760, 480};
     describe(value, f);
     out.push_back(std::move(f));
@@ -104,7 +123,8 @@ std::vector<Figure> panels(const std::vector<TreatmentSummary>& cells, const Gro
 
 }  // namespace
 
-Figure measured_against_predicted(const Comparison& comparison) {
+Figure measured_against_predicted(const Comparison& comparison,
+                                  const std::optional<stats::LinearRegression>& regression) {
   Series points;
   points.label = "runs (" + std::to_string(comparison.pairs.size()) + ")";
   points.colour = report::palette(3);
@@ -128,12 +148,44 @@ Figure measured_against_predicted(const Comparison& comparison) {
   f.plot.x.max = f.plot.y.max = ticks.back();
   f.plot.x.ticks = f.plot.y.ticks = ticks;
   f.plot.references.push_back({"1:1 (measured = predicted)", 0.0, 1.0, {90, 90, 90}, Stroke::dashed});
+  if (regression) {
+    char label[96];
+    std::snprintf(label, sizeof label, "fit: measured = %.3f + %.3f predicted (R^2 %.3f)", regression->intercept,
+                  regression->slope, regression->r2);
+    f.plot.references.push_back({label, regression->intercept, regression->slope, report::palette(4), Stroke::solid});
+    // Bands over the predictions' range, where the regression says something.
+    double lo = points.x.front(), x_hi = points.x.front();
+    for (double x : points.x) {
+      lo = std::min(lo, x);
+      x_hi = std::max(x_hi, x);
+    }
+    std::vector<double> at;
+    for (int i = 0; i <= 60; ++i) at.push_back(lo + (x_hi - lo) * i / 60.0);
+    report::Band confidence, prediction;
+    confidence.label = "95 % confidence band of the fit";
+    prediction.label = "95 % prediction bounds of a run";
+    confidence.colour = prediction.colour = report::palette(4);
+    prediction.opacity = 0.0;
+    prediction.edge = Stroke::dotted;
+    for (const auto& b : stats::bands(*regression, at, 0.95)) {
+      confidence.x.push_back(b.x);
+      confidence.low.push_back(b.confidence_lower);
+      confidence.high.push_back(b.confidence_upper);
+      prediction.x.push_back(b.x);
+      prediction.low.push_back(b.prediction_lower);
+      prediction.high.push_back(b.prediction_upper);
+    }
+    f.plot.bands = {prediction, confidence};
+    f.caption = "Measured against predicted specific draft, one point per run, with the 1:1 line, the regression of "
+                "measured on predicted, its 95 % confidence band and the 95 % prediction bounds (thesis Figure 5.3).";
+  }
   f.plot.series.push_back(std::move(points));
   f.plot.legend = report::LegendPlace::top_left;
   return f;
 }
 
 std::vector<Figure> against_rake(const std::vector<TreatmentSummary>& cells) {
+  const auto trends = rake_trends(cells);
   Grouping g{[](const TreatmentSummary& c) { return c.treatment.speed_kph; },
              [](const TreatmentSummary& c) { return c.treatment.depth_cm; },
              [](const TreatmentSummary& c) { return c.treatment.rake_deg; }};
@@ -142,15 +194,16 @@ std::vector<Figure> against_rake(const std::vector<TreatmentSummary>& cells) {
       [](double speed, Figure& f) {
         f.name = "draft_vs_rake_" + file_num(speed) + "kph";
         f.caption = "Specific draft against rake angle at " + num(speed) +
-                    " km/h, per depth: treatment means of the measured runs (filled, dashed) and the predictions "
-                    "(open, solid) (thesis Figures 5.4, 5.5).";
+                    " km/h, per depth: treatment means of the measured runs (filled, dashed cubic trend) and the "
+                    "predictions (open, solid cubic trend) (thesis Figures 5.4, 5.5).";
         f.plot.title = "Specific draft against rake angle at " + num(speed) + " km/h";
         f.plot.x.label = "Rake angle (deg)";
       },
-      [](double depth) { return num(depth) + " cm"; }, 0);
+      [](double depth) { return num(depth) + " cm"; }, 0, &trends);
 }
 
 std::vector<Figure> against_depth(const std::vector<TreatmentSummary>& cells) {
+  const auto trends = depth_trends(cells);
   Grouping g{[](const TreatmentSummary& c) { return c.treatment.rake_deg; },
              [](const TreatmentSummary& c) { return c.treatment.speed_kph; },
              [](const TreatmentSummary& c) { return c.treatment.depth_cm; }};
@@ -159,12 +212,12 @@ std::vector<Figure> against_depth(const std::vector<TreatmentSummary>& cells) {
       [](double rake, Figure& f) {
         f.name = "draft_vs_depth_rake" + file_num(rake);
         f.caption = "Specific draft against ripping depth at a rake angle of " + num(rake) +
-                    " deg, per speed: measured treatment means (filled, dashed) and predictions (open, solid) "
-                    "(thesis Figures 5.6-5.9).";
+                    " deg, per speed: measured treatment means (filled, dashed least-squares line) and predictions "
+                    "(open, solid line) (thesis Figures 5.6-5.9).";
         f.plot.title = "Specific draft against depth, rake angle " + num(rake) + " deg";
         f.plot.x.label = "Depth (cm)";
       },
-      [](double speed) { return num(speed) + " km/h"; }, 3);
+      [](double speed) { return num(speed) + " km/h"; }, 3, &trends);
 }
 
 std::vector<Figure> against_speed(const std::vector<TreatmentSummary>& cells) {
@@ -181,7 +234,7 @@ std::vector<Figure> against_speed(const std::vector<TreatmentSummary>& cells) {
         f.plot.title = "Specific draft against speed, rake angle " + num(rake) + " deg";
         f.plot.x.label = "Speed (km/h)";
       },
-      [](double depth) { return num(depth) + " cm"; }, 0);
+      [](double depth) { return num(depth) + " cm"; }, 0, nullptr);
 }
 
 report::Table treatment_table(const std::vector<TreatmentSummary>& cells) {

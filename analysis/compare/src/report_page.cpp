@@ -1,6 +1,7 @@
 #include "draftlab/compare/report_page.hpp"
 
 #include "draftlab/compare/figures.hpp"
+#include "draftlab/compare/statistics.hpp"
 
 namespace draftlab::compare {
 
@@ -14,21 +15,34 @@ void add_figures(report::Page& page, std::vector<report::Figure> figures) {
 
 report::Page build_report(const Comparison& comparison) {
   const auto cells = per_treatment(comparison);
+  const auto analysis = analyse(comparison);
   report::Page page("draftlab: measured against predicted specific draft");
   page.paragraph("Measured: " + comparison.measured_file + " (" + std::to_string(comparison.pairs.size()) +
                  " runs). Predicted: " + comparison.predicted_file + ". " + std::to_string(cells.size()) +
                  " treatments.");
 
   page.heading("Measured against predicted");
-  page.figure(measured_against_predicted(comparison));
+  std::optional<stats::LinearRegression> regression;
+  if (analysis.result) regression = analysis.result->regression;
+  page.figure(measured_against_predicted(comparison, regression));
 
   page.heading("Per treatment");
   page.table(treatment_table(cells));
 
+  page.heading("Statistics");
+  if (analysis.result)
+    for (const auto& t : analysis_tables(*analysis.result)) page.table(t);
+  else
+    page.paragraph("Not available: " + analysis.not_available);
+
   page.heading("Specific draft against rake angle");
   add_figures(page, against_rake(cells));
+  page.table(trend_table(rake_trends(cells), "Equations of best fit against rake angle x (deg), cubic (thesis Tables 5.14, 5.15)",
+                         "Speed (km/h)", "Depth (cm)"));
   page.heading("Specific draft against depth");
   add_figures(page, against_depth(cells));
+  page.table(trend_table(depth_trends(cells), "Straight lines against depth x (cm) (thesis Sec. 5.6.2)", "Rake (deg)",
+                         "Speed (km/h)"));
   page.heading("Specific draft against speed");
   add_figures(page, against_speed(cells));
   return page;

@@ -238,7 +238,10 @@ void draw_legend(QPainter& p, const std::vector<LegendEntry>& entries, QRectF bo
   double y = box.top() + 5.0 + row / 2.0;
   for (const auto& e : entries) {
     const QPointF left(box.left() + 8.0, y), right(box.left() + 8.0 + kSwatch, y);
-    if (e.band) {
+    if (e.band && e.band->opacity <= 0.0) {  // bounds only: show the outline
+      p.setPen(QPen(qcolour(e.band->colour), 1.2, pen_style(e.band->edge)));
+      p.drawLine(left, right);
+    } else if (e.band) {
       p.setPen(Qt::NoPen);
       p.setBrush(qcolour(e.band->colour, std::max(e.band->opacity, 0.3)));
       p.drawRect(QRectF(left.x(), y - row * 0.3, kSwatch, row * 0.6));

@@ -195,10 +195,13 @@ Manifest read_manifest(const std::string& path, const std::string& default_forma
       throw InputError(where("started_at_utc"), "no start time, and no sidecar " +
                                                     fs::path(capture).replace_extension(".times.csv").string() +
                                                     " with arrival times");
-    for (const char* name : {"attained_depth_cm", "run_order"})
-      if (!text(name).empty()) info.extras.emplace_back(name, text(name));
-    for (const auto& e : m.extra_columns)
-      if (e != "attained_depth_cm" && e != "run_order") info.extras.emplace_back(e, table.cell(r, *table.column(e)));
+    // Carried to the measured dataset, in the manifest's column order.
+    for (std::size_t c = 0; c < table.header.size(); ++c) {
+      const auto& name = table.header[c];
+      if (name == "attained_depth_cm" || name == "run_order" ||
+          std::find(m.extra_columns.begin(), m.extra_columns.end(), name) != m.extra_columns.end())
+        info.extras.emplace_back(name, table.cell(r, c));
+    }
     m.rows.push_back(std::move(row));
   }
   if (m.rows.empty()) throw InputError({path, std::nullopt, ""}, "the manifest lists no capture");

@@ -230,3 +230,28 @@ TEST(ReplayEndToEnd, ExportRefusesRunsWithoutRollingResistance) {
                            {"export", "--db", (sim.dir / "store.db").string(), "--csv", out, "--rolling-kN", "1.07"});
   EXPECT_EQ(given.exit_status, 0) << given.err;
 }
+
+TEST(ReplayEndToEnd, ThesisProfileReproducesAppendixB) {
+  // firmware-sim/profiles/thesis_appendix_b.json holds, for each of the thesis's 96 runs, a
+  // noise-free gross force of 1.07 kN (Table 5.2) + 5 cm x the Appendix B specific draft. The
+  // chain msi-sim -> replay -> export must give Appendix B back.
+  auto dir = fresh_dir("thesis_profile");
+  auto sim = run_process(MSI_SIM_EXE, {"--profile", std::string(DRAFTLAB_SOURCE_DIR) + "/firmware-sim/profiles/thesis_appendix_b.json",
+                                       "--out", (dir / "cap").string(), "--faults", "split,stray-ff,garbage"});
+  ASSERT_EQ(sim.exit_status, 0) << sim.err;
+  // Noise-free lines repeat exactly, so frozen-value detection is off for this replay.
+  replay(dir / "store.db", dir / "cap" / "manifest.csv", {"--frozen-after-s", "0"});
+  auto r = run_process(DRAFTLAB_EXE, {"export", "--db", (dir / "store.db").string(), "--csv", (dir / "m.csv").string()});
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  auto got = csv::read_file((dir / "m.csv").string());
+  auto thesis = csv::read_file(std::string(DRAFTLAB_SOURCE_DIR) + "/data/thesis/thesis_appendix_b_specific_draft.csv");
+  ASSERT_EQ(got.rows.size(), thesis.rows.size());
+  for (std::size_t i = 0; i < got.rows.size(); ++i) {
+    for (const char* c : {"block", "speed_kph", "rake_deg", "depth_cm"})
+      EXPECT_EQ(got.number(i, got.require_column(c)), thesis.number(i, thesis.require_column(c))) << i << c;
+    EXPECT_NEAR(got.number(i, got.require_column("measured_kN_per_cm")),
+                thesis.number(i, thesis.require_column("measured_kN_per_cm")), 1e-9)
+        << "row " << i;
+    EXPECT_EQ(got.integer(i, got.require_column("run_order")), static_cast<long>(i + 1));
+  }
+}

@@ -30,8 +30,8 @@ void write_dataset(std::ostream& out, const store::Store& store, const std::vect
   out << "# draftlab export: measured dataset\n# database: " << store.path() << "\n# " << describe(options) << "\n";
   out << "# specific draft = (median - rolling resistance) / width_cm\n";
   for (const auto& s : summaries) {
-    out << "# run " << s.run.id << " " << s.run.info.kind << " " << s.run.info.source << ": " << s.count
-        << " readings, " << s.rejected << " lines rejected, median " << opt(s.median_kN) << " kN";
+    out << "# run " << s.run.id << " " << s.run.info.kind << " " << s.run.info.source << ": readings " << s.count
+        << ", lines rejected " << s.rejected << ", median " << opt(s.median_kN) << " kN";
     if (s.run.info.kind == "run") {
       out << ", rolling " << opt(s.rolling_kN) << " kN";
       if (s.rolling_run) out << " (run " << *s.rolling_run << ")";

@@ -255,3 +255,22 @@ TEST(ReplayEndToEnd, ThesisProfileReproducesAppendixB) {
     EXPECT_EQ(got.integer(i, got.require_column("run_order")), static_cast<long>(i + 1));
   }
 }
+
+TEST(ReplayEndToEnd, RunsEditIsLoggedAndABadFieldIsRefused) {
+  const std::string profile = R"({"runs": [{"block": 1, "speed_kph": 3, "rake_deg": 30, "depth_cm": 15,
+      "duration_s": 2, "truth": {"steady_kN": 3.0, "noise_sd_kN": 0.1}}]})";
+  auto sim = simulate("edit", profile);
+  const auto db = (sim.dir / "store.db").string();
+  replay(db, sim.manifest);
+  auto ok = run_process(DRAFTLAB_EXE, {"runs", "--db", db, "--edit", "1", "--set", "depth_cm=25", "--reason",
+                                       "depth gauge misread"});
+  ASSERT_EQ(ok.exit_status, 0) << ok.err;
+  auto s = store::Store::open_existing(db);
+  EXPECT_EQ(*s.runs()[0].info.depth_cm, 25.0);
+  ASSERT_EQ(s.edits().size(), 1u);
+  EXPECT_EQ(s.edits()[0].reason, "depth gauge misread");
+  auto bad = run_process(DRAFTLAB_EXE, {"runs", "--db", db, "--edit", "1", "--set", "readings=0", "--reason", "x"});
+  EXPECT_EQ(bad.exit_status, 2);
+  EXPECT_NE(bad.err.find("field 'readings'"), std::string::npos) << bad.err;
+  EXPECT_EQ(s.edits().size(), 1u);
+}

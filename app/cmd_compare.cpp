@@ -1,10 +1,13 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "cmd_runs.hpp"
 #include "command.hpp"
 #include "draftlab/compare/compare.hpp"
 #include "draftlab/compare/report_page.hpp"
+#include "draftlab/compare/traces.hpp"
 #include "draftlab/report/gui.hpp"
+#include "draftlab/store/store.hpp"
 
 namespace draftlab::app {
 
@@ -14,6 +17,9 @@ int cmd_compare(const QStringList& args) {
   p.addOption({"predicted",
                "predictions (CSV: the treatment columns and predicted_kN_per_cm; block optional)", "FILE"});
   p.addOption({"html", "folder for the report: index.html and figures/*.png, *.svg", "DIR"});
+  p.addOption({"db", "a store: add each run's force trace with its median, rolling resistance and steady window",
+               "DB"});
+  add_summary_options(p);
   int status = 0;
   if (!parse_or_exit(p, args,
                      "Compare measured with predicted specific draft, treatment by treatment, in a self-contained "
@@ -25,12 +31,17 @@ int cmd_compare(const QStringList& args) {
     const auto predicted = compare::read_predictions(to_std(required_value(p, "predicted")));
     const std::filesystem::path dir = to_std(required_value(p, "html"));
     const auto comparison = compare::join(measured, predicted);
+    std::vector<compare::ForceTrace> traces;
+    if (p.isSet("db")) {
+      const auto store = store::Store::open_existing(to_std(p.value("db")));
+      traces = compare::force_traces(store, summary_options(p));
+    }
     report::GuiSession gui;
-    const auto page = compare::build_report(comparison);
+    const auto page = compare::build_report(comparison, traces);
     const auto index = page.write(dir);
     const auto cells = compare::per_treatment(comparison);
-    std::printf("runs=%zu treatments=%zu figures=%zu\nreport=%s\n", comparison.pairs.size(), cells.size(),
-                page.figure_count(), index.string().c_str());
+    std::printf("runs=%zu treatments=%zu traces=%zu figures=%zu\nreport=%s\n", comparison.pairs.size(), cells.size(),
+                traces.size(), page.figure_count(), index.string().c_str());
     return 0;
   });
 }

@@ -210,7 +210,7 @@ TEST(CompareCommand, WritesFiguresThatAreNotBlank) {
   const auto r = run_process(DRAFTLAB_EXE, {"compare", "--measured", kThesis, "--predicted",
                                             thesis_predictions(dir).string(), "--html", (dir / "report").string()});
   ASSERT_EQ(r.exit_status, 0) << r.err;
-  EXPECT_NE(r.out.find("runs=96 treatments=24 figures=11"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("runs=96 treatments=24 traces=0 figures=11"), std::string::npos) << r.out;
   std::size_t pngs = 0;
   for (const auto& entry : fs::directory_iterator(dir / "report" / "figures")) {
     if (entry.path().extension() == ".svg") {

@@ -13,7 +13,7 @@ void add_figures(report::Page& page, std::vector<report::Figure> figures) {
 
 }  // namespace
 
-report::Page build_report(const Comparison& comparison) {
+report::Page build_report(const Comparison& comparison, const std::vector<ForceTrace>& traces) {
   const auto cells = per_treatment(comparison);
   const auto analysis = analyse(comparison);
   report::Page page("draftlab: measured against predicted specific draft");
@@ -45,6 +45,12 @@ report::Page build_report(const Comparison& comparison) {
                          "Speed (km/h)"));
   page.heading("Specific draft against speed");
   add_figures(page, against_speed(cells));
+  if (!traces.empty()) {
+    page.heading("Force traces");
+    page.paragraph("Each run's readings as stored, its median and the rolling resistance subtracted from it (as "
+                   "draftlab runs computes them), and the steady window between the tine's entry and exit transients.");
+    for (const auto& t : traces) page.figure(trace_figure(t));
+  }
   return page;
 }
 

@@ -9,18 +9,21 @@ namespace draftlab::app {
 
 int cmd_stats(const QStringList& args) {
   QCommandLineParser p;
-  p.addOption({"csv", "measured dataset (block,speed_kph,rake_deg,depth_cm,measured_kN_per_cm[,predicted_kN_per_cm])",
-               "FILE"});
+  p.addOption(
+      {"csv", "measured dataset (block,speed_kph,rake_deg,depth_cm,measured_kN_per_cm[,predicted_kN_per_cm])",
+       "FILE"});
   p.addOption({"json", "also write the results as JSON to FILE", "FILE"});
-  p.addOption({"terms",
-               "model terms, e.g. \"block,speed,rake,depth,rake:depth\" (a*b expands to a,b,a:b); default: main "
-               "effects and all two-way interactions of block, speed, rake, depth",
-               "LIST"});
+  p.addOption(
+      {"terms",
+       "model terms, e.g. \"block,speed,rake,depth,rake:depth\" (a*b expands to a,b,a:b); default: main "
+       "effects and all two-way interactions of block, speed, rake, depth",
+       "LIST"});
   int status = 0;
-  if (!parse_or_exit(p, args,
-                     "K-S normality per block, Type III factorial ANOVA, and (with predicted_kN_per_cm) paired "
-                     "t-test and regression of measured on predicted, printed as SPSS-like tables.",
-                     status))
+  if (!parse_or_exit(
+          p, args,
+          "K-S normality per block, Type III factorial ANOVA, and (with predicted_kN_per_cm) paired "
+          "t-test and regression of measured on predicted, printed as SPSS-like tables.",
+          status))
     return status;
   return guarded("stats", [&] {
     const auto table = csv::read_file(to_std(required_value(p, "csv")));

@@ -19,7 +19,8 @@ using draftlab::testing::run_process;
 
 namespace {
 
-const std::string kThesis = std::string(DRAFTLAB_SOURCE_DIR) + "/data/thesis/thesis_appendix_b_specific_draft.csv";
+const std::string kThesis =
+    std::string(DRAFTLAB_SOURCE_DIR) + "/data/thesis/thesis_appendix_b_specific_draft.csv";
 
 std::string scratch(const std::string& name) {
   const auto dir = std::filesystem::path(DRAFTLAB_BINARY_DIR) / "tests" / "stats" / "scratch";
@@ -34,12 +35,15 @@ std::string slurp(const std::string& path) {
   return ss.str();
 }
 
-void write(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+void write(const std::string& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
 
 QJsonObject read_json(const std::string& path) {
   QJsonParseError err;
   const auto text = slurp(path);
-  const auto doc = QJsonDocument::fromJson(QByteArray(text.data(), static_cast<qsizetype>(text.size())), &err);
+  const auto doc =
+      QJsonDocument::fromJson(QByteArray(text.data(), static_cast<qsizetype>(text.size())), &err);
   EXPECT_EQ(err.error, QJsonParseError::NoError) << err.errorString().toStdString();
   return doc.object();
 }
@@ -82,8 +86,8 @@ TEST(CliStats, ThesisJsonHasTheIssueLayoutAndRValues) {
   // ANOVA: oracle anova_measured_kN_per_cm.csv; term order and names as the issue gives them.
   const auto measured = o["anova"].toObject()["measured_kN_per_cm"].toObject();
   const auto terms = measured["terms"].toArray();
-  const char* names[] = {"block",       "speed",      "rake",        "depth",       "block:speed", "block:rake",
-                         "block:depth", "speed:rake", "speed:depth", "rake:depth"};
+  const char* names[] = {"block",      "speed",       "rake",       "depth",       "block:speed",
+                         "block:rake", "block:depth", "speed:rake", "speed:depth", "rake:depth"};
   ASSERT_EQ(terms.size(), 10);
   const ReferenceCsv anova(reference_path("thesis/anova_measured_kN_per_cm.csv"));
   for (int i = 0; i < 10; ++i) {
@@ -97,9 +101,12 @@ TEST(CliStats, ThesisJsonHasTheIssueLayoutAndRValues) {
   EXPECT_TRUE(measured["error"].toObject()["p"].isNull());
   EXPECT_TRUE(measured["total"].toObject()["ms"].isNull());
   EXPECT_TRUE(measured["corrected_total"].toObject()["f"].isNull());
-  EXPECT_TRUE(close(measured["intercept"].toObject()["ss"].toDouble(), anova.at("source", "Intercept", "SS"), 1e-9));
-  EXPECT_TRUE(close(measured["corrected_model"].toObject()["f"].toDouble(), anova.at("source", "Corrected Model", "F"), 1e-9));
-  EXPECT_NEAR(measured["r2_uncorrected"].toDouble(), 0.996947498254167, 1e-12);  // anova_R2_measured_kN_per_cm.csv
+  EXPECT_TRUE(
+      close(measured["intercept"].toObject()["ss"].toDouble(), anova.at("source", "Intercept", "SS"), 1e-9));
+  EXPECT_TRUE(close(measured["corrected_model"].toObject()["f"].toDouble(),
+                    anova.at("source", "Corrected Model", "F"), 1e-9));
+  EXPECT_NEAR(measured["r2_uncorrected"].toDouble(), 0.996947498254167,
+              1e-12);  // anova_R2_measured_kN_per_cm.csv
   EXPECT_NEAR(measured["r2"].toDouble(), 0.991048766932586, 1e-12);
   EXPECT_TRUE(o["anova"].toObject().contains("predicted_kN_per_cm"));
 
@@ -121,8 +128,9 @@ TEST(CliStats, TextTablesShowThePrintedThesisFigures) {
   ASSERT_EQ(r.exit_status, 0) << r.err;
   // Table 5.3 block 1 (Z 1.218, p .103), Table 5.4 (block F 4.930, Model 197.962, R^2 .997),
   // Table 5.12 (depth F 17241.081), Table 5.13 (t .613), regression R^2 .986.
-  for (const char* s : {"1.218", ".103", "4.930", "197.962", "R Squared = .997", "17241.081", ".613", ".986",
-                        "Tests of Between-Subjects Effects", "One-Sample Kolmogorov-Smirnov Test", "block*depth"})
+  for (const char* s :
+       {"1.218", ".103", "4.930", "197.962", "R Squared = .997", "17241.081", ".613", ".986",
+        "Tests of Between-Subjects Effects", "One-Sample Kolmogorov-Smirnov Test", "block*depth"})
     EXPECT_NE(r.out.find(s), std::string::npos) << s;
 }
 
@@ -137,14 +145,15 @@ TEST(CliStats, WithoutPredictedColumnPairedTAndRegressionAreNullNotInvented) {
   EXPECT_TRUE(o["regression"].isNull());
   EXPECT_EQ(o["normality"].toArray().size(), 5);
   EXPECT_FALSE(o["anova"].toObject().contains("predicted_kN_per_cm"));
-  EXPECT_NE(r.out.find("Paired t-test: not available (the CSV has no predicted_kN_per_cm column)"), std::string::npos);
+  EXPECT_NE(r.out.find("Paired t-test: not available (the CSV has no predicted_kN_per_cm column)"),
+            std::string::npos);
   EXPECT_NE(r.out.find("Regression of measured on predicted: not available"), std::string::npos);
 }
 
 TEST(CliStats, TermsOptionChoosesTheModel) {
   const auto json = scratch("terms.json");
-  const auto r =
-      run_process(DRAFTLAB_EXE, {"stats", "--csv", kThesis, "--json", json, "--terms", "depth:rake,speed,block,rake,depth"});
+  const auto r = run_process(DRAFTLAB_EXE, {"stats", "--csv", kThesis, "--json", json, "--terms",
+                                            "depth:rake,speed,block,rake,depth"});
   ASSERT_EQ(r.exit_status, 0) << r.err;
   const auto terms = read_json(json)["anova"].toObject()["measured_kN_per_cm"].toObject()["terms"].toArray();
   ASSERT_EQ(terms.size(), 5);
@@ -155,14 +164,14 @@ TEST(CliStats, TermsOptionChoosesTheModel) {
 TEST(CliStats, MissingColumnIsBadInputNamingIt) {
   const auto csv = scratch("no_depth.csv");
   write(csv, edited_thesis([](int, const std::string& l) {
-    // drop the 4th field (depth_cm)
-    std::string out;
-    std::istringstream f(l);
-    std::string cell;
-    for (int i = 0; std::getline(f, cell, ','); ++i)
-      if (i != 3) out += (out.empty() ? "" : ",") + cell;
-    return out;
-  }));
+          // drop the 4th field (depth_cm)
+          std::string out;
+          std::istringstream f(l);
+          std::string cell;
+          for (int i = 0; std::getline(f, cell, ','); ++i)
+            if (i != 3) out += (out.empty() ? "" : ",") + cell;
+          return out;
+        }));
   const auto r = run_process(DRAFTLAB_EXE, {"stats", "--csv", csv});
   EXPECT_EQ(r.exit_status, 2);
   EXPECT_NE(r.err.find("depth_cm"), std::string::npos) << r.err;
@@ -195,7 +204,9 @@ TEST(CliStats, FactorWithOneLevelIsBadInputNamingColumnAndLine) {
 TEST(CliStats, EmptyCellIsBadInputNamingTheTerm) {
   const auto csv = scratch("empty_cell.csv");
   // Drop every block-2 run at 5 km/h: block:speed has an empty cell.
-  write(csv, edited_thesis([](int no, const std::string& l) { return no > 1 && l.rfind("2,5,", 0) == 0 ? std::string() : l; }));
+  write(csv, edited_thesis([](int no, const std::string& l) {
+          return no > 1 && l.rfind("2,5,", 0) == 0 ? std::string() : l;
+        }));
   const auto r = run_process(DRAFTLAB_EXE, {"stats", "--csv", csv});
   EXPECT_EQ(r.exit_status, 2);
   EXPECT_NE(r.err.find("block:speed"), std::string::npos) << r.err;

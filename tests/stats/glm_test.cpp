@@ -1,11 +1,12 @@
 // The Type III GLM on small designs whose sums of squares are known in closed form, and its
 // errors. (R agreement on realistic designs: r_reference_test.cpp and thesis_test.cpp.)
+#include "draftlab/stats/glm.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "draftlab/core/error.hpp"
-#include "draftlab/stats/glm.hpp"
 
 using namespace draftlab;
 using namespace draftlab::stats;
@@ -41,8 +42,8 @@ std::string error_of(const std::function<void()>& f) {
 TEST(Glm, BalancedOneWayMatchesTextbookAnova) {
   // Groups {1,2,3}, {4,5,6}, {7,8,9}: between SS = 3((2-5)^2 + 0 + (8-5)^2) = 54 on 2 df,
   // within SS = 3 * 2 = 6 on 6 df, F = 27; for F(2, n) P(F > f) = (1 + 2f/n)^(-n/2) = 10^-3.
-  const auto g = glm_type3(one_way({"a", "a", "a", "b", "b", "b", "c", "c", "c"}, {1, 2, 3, 4, 5, 6, 7, 8, 9}), "y",
-                           {{"g"}});
+  const auto g = glm_type3(
+      one_way({"a", "a", "a", "b", "b", "b", "c", "c", "c"}, {1, 2, 3, 4, 5, 6, 7, 8, 9}), "y", {{"g"}});
   ASSERT_EQ(g.terms.size(), 1u);
   EXPECT_EQ(g.terms[0].source, "g");
   EXPECT_NEAR(g.terms[0].ss, 54.0, 1e-12);
@@ -67,10 +68,12 @@ TEST(Glm, BalancedOneWayMatchesTextbookAnova) {
 TEST(Glm, UnbalancedOneWayInterceptIsTheUnweightedMeanOfCellMeans) {
   // Sum-to-zero coding: intercept = (2 + 5 + 10)/3 with variance sigma^2 sum(1/n_i)/k^2 =
   // sigma^2 (1/2 + 1/3 + 1/2)/9, so SS = (17/3)^2 / (4/27) = 216.75 (SPSS Type III intercept).
-  const auto g = glm_type3(one_way({"a", "a", "b", "b", "b", "c", "c"}, {1, 3, 4, 5, 6, 9, 11}), "y", {{"g"}});
+  const auto g =
+      glm_type3(one_way({"a", "a", "b", "b", "b", "c", "c"}, {1, 3, 4, 5, 6, 9, 11}), "y", {{"g"}});
   EXPECT_NEAR(g.intercept.ss, 216.75, 1e-11);
   const double mean = 39.0 / 7.0;
-  EXPECT_NEAR(g.terms[0].ss, 2 * std::pow(2 - mean, 2) + 3 * std::pow(5 - mean, 2) + 2 * std::pow(10 - mean, 2), 1e-11);
+  EXPECT_NEAR(g.terms[0].ss,
+              2 * std::pow(2 - mean, 2) + 3 * std::pow(5 - mean, 2) + 2 * std::pow(10 - mean, 2), 1e-11);
   EXPECT_NEAR(g.error.ss, 6.0, 1e-12);
   EXPECT_EQ(g.error.df, 4);
 }
@@ -103,7 +106,9 @@ TEST(Glm, FittedPlusResidualIsTheResponse) {
 
 TEST(Glm, SaturatedModelHasNoErrorDfAndNoF) {
   Dataset d;
-  d.add_variable("y", {1, 2, 4, 8}).add_factor("a", {"1", "1", "2", "2"}).add_factor("b", {"1", "2", "1", "2"});
+  d.add_variable("y", {1, 2, 4, 8})
+      .add_factor("a", {"1", "1", "2", "2"})
+      .add_factor("b", {"1", "2", "1", "2"});
   const auto g = glm_type3(d, "y", {{"a"}, {"b"}, {"a", "b"}});
   EXPECT_EQ(g.error.df, 0);
   EXPECT_NEAR(g.error.ss, 0.0, 1e-24);
@@ -151,7 +156,8 @@ TEST(Glm, MissingResponseOrFactorAndConstantResponseAreErrors) {
   EXPECT_THROW(glm_type3(d, "draft", {{"g"}}), InputError);
   EXPECT_THROW(glm_type3(d, "y", {{"soil"}}), InputError);
   EXPECT_THROW(glm_type3(one_way({"a", "a", "b", "b"}, {1, 1, 1, 1}), "y", {{"g"}}), InputError);
-  EXPECT_THROW(glm_type3(one_way({"a", "b"}, {1, 2}), "y", {{"g"}, {"g"}}), InputError);  // more parameters than rows
+  EXPECT_THROW(glm_type3(one_way({"a", "b"}, {1, 2}), "y", {{"g"}, {"g"}}),
+               InputError);  // more parameters than rows
 }
 
 TEST(Terms, DefaultIsMainEffectsThenAllTwoWayInteractions) {
@@ -164,7 +170,10 @@ TEST(Terms, DefaultIsMainEffectsThenAllTwoWayInteractions) {
 
 TEST(Terms, ParsingExpandsStarsOrdersFactorsAndDropsDuplicates) {
   Dataset d;
-  d.add_variable("y", {1, 2}).add_factor("block", {"1", "2"}).add_factor("speed", {"3", "5"}).add_factor("rake", {"30", "45"});
+  d.add_variable("y", {1, 2})
+      .add_factor("block", {"1", "2"})
+      .add_factor("speed", {"3", "5"})
+      .add_factor("rake", {"30", "45"});
   auto names = [&](const std::string& spec) {
     std::vector<std::string> out;
     for (const auto& t : parse_terms(spec, d)) out.push_back(term_name(t));
@@ -186,7 +195,9 @@ TEST(Terms, ParsingExpandsStarsOrdersFactorsAndDropsDuplicates) {
 
 TEST(Glm, ConfoundedFactorsAreNamedAsSuch) {
   Dataset d;  // b's levels follow a's exactly: no empty cell of b, but b adds nothing
-  d.add_variable("y", {1, 2, 3, 5}).add_factor("a", {"1", "1", "2", "2"}).add_factor("b", {"x", "x", "y", "y"});
+  d.add_variable("y", {1, 2, 3, 5})
+      .add_factor("a", {"1", "1", "2", "2"})
+      .add_factor("b", {"x", "x", "y", "y"});
   const auto msg = error_of([&] { glm_type3(d, "y", {{"a"}, {"b"}}); });
   EXPECT_NE(msg.find("term 'b' is not estimable: its columns are confounded"), std::string::npos) << msg;
 }

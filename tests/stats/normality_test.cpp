@@ -1,10 +1,11 @@
 // K-S test and the Kolmogorov distribution: analytic and constructed cases.
+#include "draftlab/stats/normality.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "draftlab/core/error.hpp"
-#include "draftlab/stats/normality.hpp"
 
 using namespace draftlab;
 using namespace draftlab::stats;
@@ -72,8 +73,7 @@ TEST(KsNormal, DegenerateSamplesAreErrors) {
 
 TEST(KsNormal, ByGroupSkipsEmptyLevelsAndEndsWithAll) {
   Dataset d;
-  d.add_variable("y", {1, 2, 4, 3, 5, 9, 1, 2})
-      .add_factor("g", {"a", "a", "a", "b", "b", "b", "a", "b"});
+  d.add_variable("y", {1, 2, 4, 3, 5, 9, 1, 2}).add_factor("g", {"a", "a", "a", "b", "b", "b", "a", "b"});
   const auto sub = d.select_rows({0, 1, 2, 6});  // only level a, level b kept but empty
   const auto rows = ks_normal_by(sub, "y", "g");
   ASSERT_EQ(rows.size(), 2u);

@@ -21,8 +21,12 @@ namespace {
 
 class RReference : public ::testing::TestWithParam<std::string> {
  protected:
-  Dataset data() const { return read_measured_dataset(csv::read_file(reference_path("datasets/" + GetParam() + ".csv"))); }
-  ReferenceCsv ref(const std::string& file) const { return ReferenceCsv(reference_path(GetParam() + "/" + file)); }
+  Dataset data() const {
+    return read_measured_dataset(csv::read_file(reference_path("datasets/" + GetParam() + ".csv")));
+  }
+  ReferenceCsv ref(const std::string& file) const {
+    return ReferenceCsv(reference_path(GetParam() + "/" + file));
+  }
 };
 
 bool p_close(double actual, double expected) {
@@ -115,8 +119,12 @@ TEST_P(RReference, PairedT) {
   const auto t = paired_t(d.variable(kMeasuredColumn), d.variable(kPredictedColumn));
   EXPECT_EQ(static_cast<double>(t.n), ref.at(0, "n"));
   EXPECT_EQ(t.df, ref.at(0, "df"));
-  for (auto [ours, col] : {std::pair{t.mean, "mean"}, {t.sd, "sd"}, {t.se, "se"}, {t.ci_lower, "ci_lower"},
-                           {t.ci_upper, "ci_upper"}, {t.t, "t"}})
+  for (auto [ours, col] : {std::pair{t.mean, "mean"},
+                           {t.sd, "sd"},
+                           {t.se, "se"},
+                           {t.ci_lower, "ci_lower"},
+                           {t.ci_upper, "ci_upper"},
+                           {t.t, "t"}})
     EXPECT_TRUE(close(ours, ref.at(0, col), 1e-9)) << col;
   EXPECT_TRUE(p_close(t.p, ref.at(0, "p")));
 }
@@ -126,9 +134,17 @@ TEST_P(RReference, RegressionAndBands) {
   const Dataset d = data();
   const auto r = linear_regression(d.variable(kPredictedColumn), d.variable(kMeasuredColumn));
   EXPECT_EQ(static_cast<double>(r.n), ref.at(0, "n"));
-  for (auto [ours, col] : {std::pair{r.intercept, "intercept"}, {r.slope, "slope"}, {r.se_intercept, "se_intercept"},
-                           {r.se_slope, "se_slope"}, {r.t_intercept, "t_intercept"}, {r.t_slope, "t_slope"},
-                           {r.r, "r"}, {r.r2, "r2"}, {r.r2_adj, "r2_adj"}, {r.sigma, "sigma"}, {r.f, "f"}})
+  for (auto [ours, col] : {std::pair{r.intercept, "intercept"},
+                           {r.slope, "slope"},
+                           {r.se_intercept, "se_intercept"},
+                           {r.se_slope, "se_slope"},
+                           {r.t_intercept, "t_intercept"},
+                           {r.t_slope, "t_slope"},
+                           {r.r, "r"},
+                           {r.r2, "r2"},
+                           {r.r2_adj, "r2_adj"},
+                           {r.sigma, "sigma"},
+                           {r.f, "f"}})
     EXPECT_TRUE(close(ours, ref.at(0, col), 1e-9)) << col;
   EXPECT_TRUE(p_close(r.p_intercept, ref.at(0, "p_intercept")));
   EXPECT_TRUE(p_close(r.p_slope, ref.at(0, "p_slope")));
@@ -164,7 +180,8 @@ TEST_P(RReference, PolynomialsOfEachDegree) {
     const char* names[] = {"a0", "a1", "a2", "a3", "a4"};
     for (int k = 0; k <= degree; ++k) {
       const double expected = ref.at(i, names[k]);
-      EXPECT_NEAR(f.coefficients[static_cast<std::size_t>(k)], expected, 1e-9 * std::abs(expected)) << names[k];
+      EXPECT_NEAR(f.coefficients[static_cast<std::size_t>(k)], expected, 1e-9 * std::abs(expected))
+          << names[k];
     }
     EXPECT_TRUE(close(f.ss_residual, ref.at(i, "ss_residual"), 1e-9));
     EXPECT_TRUE(close(f.r2, ref.at(i, "r2"), 1e-9));

@@ -19,7 +19,8 @@ std::string ReferenceCsv::text(std::size_t row, const std::string& column) const
   return table_.cell(row, table_.require_column(column));
 }
 
-double ReferenceCsv::at(const std::string& key_column, const std::string& key, const std::string& column) const {
+double ReferenceCsv::at(const std::string& key_column, const std::string& key,
+                        const std::string& column) const {
   const auto k = table_.require_column(key_column);
   for (std::size_t r = 0; r < table_.rows.size(); ++r)
     if (table_.cell(r, k) == key) return at(r, column);

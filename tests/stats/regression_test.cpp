@@ -16,7 +16,9 @@ using namespace draftlab::stats;
 namespace {
 const double kPi = std::acos(-1.0);
 // Student t with 3 df: F(t) = 1/2 + (t / (sqrt 3 (1 + t^2/3)) + atan(t / sqrt 3)) / pi.
-double t3_upper(double t) { return 0.5 - (t / (std::sqrt(3.0) * (1 + t * t / 3)) + std::atan(t / std::sqrt(3.0))) / kPi; }
+double t3_upper(double t) {
+  return 0.5 - (t / (std::sqrt(3.0) * (1 + t * t / 3)) + std::atan(t / std::sqrt(3.0))) / kPi;
+}
 // 2 df: F(t) = 1/2 + t / (2 sqrt(2 + t^2)); quantile t_p = (2p - 1) / sqrt(2 p (1 - p)).
 double t2_upper(double t) { return 0.5 - t / (2 * std::sqrt(2 + t * t)); }
 double t2_quantile(double p) { return (2 * p - 1) / std::sqrt(2 * p * (1 - p)); }
@@ -62,6 +64,8 @@ TEST(LinearRegression, FivePointTextbookExample) {
   EXPECT_NEAR(r.se_slope, std::sqrt(0.08), 1e-15);
   EXPECT_NEAR(r.se_intercept, std::sqrt(0.88), 1e-15);
   EXPECT_NEAR(r.f, 4.5, 1e-13);
+  EXPECT_NEAR(r.ss_regression, 3.6, 1e-14);
+  EXPECT_NEAR(r.ss_residual, 2.4, 1e-14);
   EXPECT_EQ(r.df_residual, 3);
   EXPECT_NEAR(r.p, 2 * t3_upper(std::sqrt(4.5)), 1e-13);
   EXPECT_NEAR(r.p_intercept, 2 * t3_upper(2.2 / std::sqrt(0.88)), 1e-13);
@@ -117,17 +121,45 @@ TEST(PolynomialFit, DegreeOneIsTheLinearRegression) {
 TEST(Render, JsonOfSingleResultsRoundTripsAndWritesNullForMissing) {
   // Values from the closed-form cases above.
   const auto reg = parse(regression_json(linear_regression({1, 2, 3, 4, 5}, {2, 4, 5, 4, 5})));
-  EXPECT_EQ(reg["slope"].toDouble(), linear_regression({1, 2, 3, 4, 5}, {2, 4, 5, 4, 5}).slope);  // shortest round trip
+  EXPECT_EQ(reg["slope"].toDouble(),
+            linear_regression({1, 2, 3, 4, 5}, {2, 4, 5, 4, 5}).slope);  // shortest round trip
   EXPECT_EQ(reg["df2"].toInt(), 3);
   const auto poly = parse(polynomial_json(polynomial_fit({1, 2, 3}, {1, 4, 9}, 2)));
   EXPECT_TRUE(poly["r2_adj"].isNull());
   EXPECT_EQ(poly["coefficients"].toArray().size(), 3);
   Dataset d;
-  d.add_variable("y", {1, 2, 4, 8}).add_factor("a", {"1", "1", "2", "2"}).add_factor("b", {"1", "2", "1", "2"});
+  d.add_variable("y", {1, 2, 4, 8})
+      .add_factor("a", {"1", "1", "2", "2"})
+      .add_factor("b", {"1", "2", "1", "2"});
   const auto glm = parse(glm_json(glm_type3(d, "y", {{"a"}, {"b"}, {"a", "b"}})));
   EXPECT_TRUE(glm["r2_adj"].isNull());  // saturated: no error df
   EXPECT_TRUE(glm["terms"].toArray()[0].toObject()["f"].isNull());
   EXPECT_EQ(glm["terms"].toArray()[2].toObject()["term"].toString(), "a:b");
+}
+
+TEST(Render, SpssNumberStyle) {
+  // SPSS drops the leading zero and never prints a negative zero.
+  EXPECT_EQ(spss_number(0.99695, 3), ".997");
+  EXPECT_EQ(spss_number(-0.1251, 3), "-.125");
+  EXPECT_EQ(spss_number(-0.0001, 3), ".000");
+  EXPECT_EQ(spss_number(2669.51329, 3), "2669.513");
+  EXPECT_EQ(spss_number(NAN, 3), "");
+}
+
+TEST(Render, TablesAreValuesWithEqualLengthRows) {
+  const auto tables = regression_tables(linear_regression({1, 2, 3, 4, 5}, {2, 4, 5, 4, 5}), "y", "x");
+  ASSERT_EQ(tables.size(), 3u);
+  for (const auto& t : tables)
+    for (const auto& row : t.rows) EXPECT_EQ(row.size(), t.columns.size()) << t.title;
+  EXPECT_EQ(tables[1].rows[0][1], "3.600");  // regression SS of the textbook example
+  EXPECT_EQ(tables[1].rows[1][1], "2.400");
+  Dataset d;
+  d.add_variable("y", {1, 2, 4, 3, 5, 9}).add_factor("g", {"a", "a", "a", "b", "b", "b"});
+  auto more = ks_tables(ks_normal_by(d, "y", "g"));
+  more.push_back(anova_table(glm_type3(d, "y", {{"g"}})));
+  for (const auto& t : more)
+    for (const auto& row : t.rows) EXPECT_EQ(row.size(), t.columns.size()) << t.title;
+  EXPECT_EQ(more[0].columns, (std::vector<std::string>{"", "g=a", "g=b", "all"}));
 }
 
 TEST(Render, TextUsesSpssNumberStyle) {

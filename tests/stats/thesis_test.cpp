@@ -20,8 +20,8 @@ using draftlab::testing::ReferenceCsv;
 namespace {
 
 Dataset thesis() {
-  return read_measured_dataset(csv::read_file(std::string(DRAFTLAB_SOURCE_DIR) +
-                                              "/data/thesis/thesis_appendix_b_specific_draft.csv"));
+  return read_measured_dataset(
+      csv::read_file(std::string(DRAFTLAB_SOURCE_DIR) + "/data/thesis/thesis_appendix_b_specific_draft.csv"));
 }
 
 std::vector<double> values_of(const Dataset& d, const std::string& variable, int block) {
@@ -131,7 +131,8 @@ TEST(ThesisTable5_11, ReproducedWhenPredictedAt3kph75deg25cmIs095) {
   const auto& v = d.variable(kPredictedColumn);
   for (std::size_t r = 0; r < d.rows(); ++r) {
     if (d.factor("block").codes[r] != 0) continue;
-    const bool edited = d.variable("speed_kph")[r] == 3 && d.variable("rake_deg")[r] == 75 && d.variable("depth_cm")[r] == 25;
+    const bool edited =
+        d.variable("speed_kph")[r] == 3 && d.variable("rake_deg")[r] == 75 && d.variable("depth_cm")[r] == 25;
     pred.push_back(edited ? 0.95 : v[r]);
   }
   const auto ks = ks_normal(pred);
@@ -148,10 +149,10 @@ TEST(ThesisTable5_4, AnovaOfMeasuredMatchesPrintedTable) {
   const auto g = glm_type3(thesis(), kMeasuredColumn, main_effects_and_two_way(design_factors()));
   // Table 5.4 as printed (SPSS UNIANOVA, Type III).
   const PrintedAnovaRow printed[] = {
-      {"block", .157, 3, .052, 4.930, .004},       {"speed", 1.247, 1, 1.247, 117.239, .000},
-      {"rake", 4.263, 3, 1.421, 133.635, .000},    {"depth", 56.774, 2, 28.387, 2669.513, .000},
-      {"block:depth", .177, 6, .029, 2.771, .020}, {"block:rake", .011, 9, .001, .112, .999},
-      {"block:speed", .092, 3, .031, 2.899, .043}, {"rake:depth", 2.385, 6, .398, 37.386, .000},
+      {"block", .157, 3, .052, 4.930, .004},         {"speed", 1.247, 1, 1.247, 117.239, .000},
+      {"rake", 4.263, 3, 1.421, 133.635, .000},      {"depth", 56.774, 2, 28.387, 2669.513, .000},
+      {"block:depth", .177, 6, .029, 2.771, .020},   {"block:rake", .011, 9, .001, .112, .999},
+      {"block:speed", .092, 3, .031, 2.899, .043},   {"rake:depth", 2.385, 6, .398, 37.386, .000},
       {"speed:depth", 1.950, 2, .975, 91.666, .000}, {"speed:rake", .052, 3, .017, 1.633, .192}};
   for (const auto& p : printed) expect_printed(term(g, p.term), p);
   // "Model 197.962 39 5.076 477.339": the uncorrected model (corrected model + intercept).
@@ -174,12 +175,10 @@ TEST(ThesisTable5_12, AnovaOfPredictedMatchesPrintedTable) {
   expect_printed(g.corrected_model, {"Corrected Model", 64.531, 38, 1.698, 1062.916, .000});
   EXPECT_TRUE(matches_printed(g.intercept.ss, 129.456, 3));
   EXPECT_EQ(g.intercept.df, 1);
-  const PrintedAnovaRow printed[] = {{"speed", 1.101, 1, 1.101, 689.018, .000},
-                                     {"rake", 4.108, 3, 1.369, 857.069, .000},
-                                     {"depth", 55.091, 2, 27.545, 17241.081, .000},
-                                     {"rake:depth", 2.513, 6, .419, 262.147, .000},
-                                     {"speed:depth", 1.672, 2, .836, 523.307, .000},
-                                     {"speed:rake", .046, 3, .015, 9.636, .000}};
+  const PrintedAnovaRow printed[] = {
+      {"speed", 1.101, 1, 1.101, 689.018, .000},      {"rake", 4.108, 3, 1.369, 857.069, .000},
+      {"depth", 55.091, 2, 27.545, 17241.081, .000},  {"rake:depth", 2.513, 6, .419, 262.147, .000},
+      {"speed:depth", 1.672, 2, .836, 523.307, .000}, {"speed:rake", .046, 3, .015, 9.636, .000}};
   for (const auto& p : printed) expect_printed(term(g, p.term), p);
   // The prediction does not depend on the block: every block term is 0.000.
   for (const char* b : {"block", "block:speed", "block:rake", "block:depth"}) {
@@ -232,7 +231,8 @@ void expect_anova_matches_r(const std::string& variable) {
   const ReferenceCsv car(reference_path("thesis/car_anova3_" + variable + ".csv"));
   for (const auto& t : g.terms) {
     EXPECT_TRUE(close(t.ss, car.at("source", t.source, "SS"), 1e-9)) << t.source;
-    EXPECT_NEAR(*t.p, car.at("source", t.source, "Sig"), 1e-7 * car.at("source", t.source, "Sig")) << t.source;
+    EXPECT_NEAR(*t.p, car.at("source", t.source, "Sig"), 1e-7 * car.at("source", t.source, "Sig"))
+        << t.source;
   }
   EXPECT_TRUE(close(g.intercept.ss, car.at("source", "(Intercept)", "SS"), 1e-9));
 }
@@ -295,7 +295,8 @@ std::pair<std::vector<double>, std::vector<double>> cell_curve(const Dataset& d,
     double sum = 0.0;
     int count = 0;
     for (std::size_t r = 0; r < d.rows(); ++r)
-      if (d.variable("speed_kph")[r] == speed && d.variable("depth_cm")[r] == depth && d.variable("rake_deg")[r] == rake) {
+      if (d.variable("speed_kph")[r] == speed && d.variable("depth_cm")[r] == depth &&
+          d.variable("rake_deg")[r] == rake) {
         sum += d.variable(variable)[r];
         ++count;
       }
@@ -316,8 +317,8 @@ TEST(ThesisTables5_14_15, CubicFitsAgreeWithR) {
   for (std::size_t r = 0; r < ref.rows(); ++r) {
     const std::string data = ref.text(r, "data");
     if (data != "predicted" && data != "measured_blockmean") continue;
-    const auto [x, y] = cell_curve(d, data == "predicted" ? kPredictedColumn : kMeasuredColumn, ref.at(r, "speed"),
-                                   ref.at(r, "depth"));
+    const auto [x, y] = cell_curve(d, data == "predicted" ? kPredictedColumn : kMeasuredColumn,
+                                   ref.at(r, "speed"), ref.at(r, "depth"));
     const auto fit = polynomial_fit(x, y, 3);
     SCOPED_TRACE(data + " " + ref.text(r, "speed") + "/" + ref.text(r, "depth"));
     EXPECT_NEAR(fit.coefficients[3], ref.at(r, "a3"), 1e-9 * 1e-4);  // a3 is O(1e-5): relative 1e-9

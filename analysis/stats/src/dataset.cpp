@@ -55,7 +55,8 @@ Dataset& Dataset::add_variable(std::string name, std::vector<double> values) {
   return *this;
 }
 
-Dataset& Dataset::add_factor(std::string name, const std::vector<std::string>& labels, std::string source_column) {
+Dataset& Dataset::add_factor(std::string name, const std::vector<std::string>& labels,
+                             std::string source_column) {
   check_new_column(name, labels.size());
   Factor f;
   f.name = std::move(name);

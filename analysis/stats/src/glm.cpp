@@ -26,7 +26,8 @@ struct UsedFactor {
   double value(std::size_t row, std::size_t column) const;
 };
 
-InputLocation location_of(const Dataset& data, const std::string& field, std::optional<std::size_t> row = {}) {
+InputLocation location_of(const Dataset& data, const std::string& field,
+                          std::optional<std::size_t> row = {}) {
   InputLocation at{data.source_file, std::nullopt, field};
   if (row && *row < data.source_lines.size()) at.line = data.source_lines[*row];
   return at;
@@ -37,11 +38,13 @@ UsedFactor use_factor(const Dataset& data, const std::string& name, const std::s
   u.name = name;
   if (!data.has_factor(name)) {
     if (!data.has_variable(name) || name == response)
-      throw InputError(location_of(data, name), "the model names '" + name + "', which is neither a factor nor a numeric "
-                                                "column of the data other than the response");
+      throw InputError(location_of(data, name), "the model names '" + name +
+                                                    "', which is neither a factor nor a numeric "
+                                                    "column of the data other than the response");
     u.covariate = &data.variable(name);
     for (std::size_t r = 0; r < u.covariate->size(); ++r)
-      if (!std::isfinite((*u.covariate)[r])) throw InputError(location_of(data, name, r), "value is not a finite number");
+      if (!std::isfinite((*u.covariate)[r]))
+        throw InputError(location_of(data, name, r), "value is not a finite number");
     return u;
   }
   u.factor = &data.factor(name);
@@ -54,7 +57,8 @@ UsedFactor use_factor(const Dataset& data, const std::string& name, const std::s
     }
   if (u.k() < 2) {
     std::string msg = "factor '" + f.name + "' has a single level";
-    if (u.k() == 1) msg += " ('" + f.levels[u.used_levels[0]] + "' in all " + std::to_string(f.codes.size()) + " rows)";
+    if (u.k() == 1)
+      msg += " ('" + f.levels[u.used_levels[0]] + "' in all " + std::to_string(f.codes.size()) + " rows)";
     msg += "; a model term needs at least two levels";
     throw InputError(location_of(data, f.source_column, std::size_t{0}), msg);
   }
@@ -89,7 +93,8 @@ Eigen::MatrixXd term_matrix(const std::vector<const UsedFactor*>& fs, std::size_
     for (Eigen::Index c = 0; c < kc; ++c)
       for (Eigen::Index j = 0; j < m.cols(); ++j)
         for (Eigen::Index r = 0; r < m.rows(); ++r)
-          next(r, c * m.cols() + j) = m(r, j) * f->value(static_cast<std::size_t>(r), static_cast<std::size_t>(c));
+          next(r, c * m.cols() + j) =
+              m(r, j) * f->value(static_cast<std::size_t>(r), static_cast<std::size_t>(c));
     m = std::move(next);
   }
   return m;
@@ -127,7 +132,8 @@ std::string describe_cell(const std::vector<const UsedFactor*>& fs, const std::v
 
 // Why a term has fewer independent columns than it should: the empty cells of its factors'
 // cross-classification, when there are any, else confounding with earlier terms.
-[[noreturn]] void throw_inestimable(const Dataset& data, const Term& term, const std::vector<const UsedFactor*>& parts) {
+[[noreturn]] void throw_inestimable(const Dataset& data, const Term& term,
+                                    const std::vector<const UsedFactor*>& parts) {
   std::vector<const UsedFactor*> fs;  // the factors of the term; covariates define no cells
   for (const UsedFactor* p : parts)
     if (p->factor) fs.push_back(p);
@@ -195,11 +201,13 @@ std::vector<Term> parse_terms(const std::string& spec, const Dataset& data) {
     for (const auto& f : fs) factors += (factors.empty() ? "" : ", ") + f.name;
     for (const auto& v : vs) columns += (columns.empty() ? "" : ", ") + v.name;
     throw InputError({"", std::nullopt, "--terms"}, "unknown factor '" + name + "' (factors: " + factors +
-                                                        "; numeric columns usable as covariates: " + columns + ")");
+                                                        "; numeric columns usable as covariates: " + columns +
+                                                        ")");
   };
   std::vector<Term> out;
   auto add = [&](Term t) {
-    std::sort(t.begin(), t.end(), [&](const std::string& a, const std::string& b) { return order(a) < order(b); });
+    std::sort(t.begin(), t.end(),
+              [&](const std::string& a, const std::string& b) { return order(a) < order(b); });
     t.erase(std::unique(t.begin(), t.end()), t.end());
     if (std::find(out.begin(), out.end(), t) == out.end()) out.push_back(std::move(t));
   };
@@ -213,7 +221,8 @@ std::vector<Term> parse_terms(const std::string& spec, const Dataset& data) {
     std::size_t start = 0;
     while (true) {
       const auto end = token.find(sep, start);
-      const std::string name = token.substr(start, end == std::string::npos ? std::string::npos : end - start);
+      const std::string name =
+          token.substr(start, end == std::string::npos ? std::string::npos : end - start);
       if (name.empty() || name.find_first_of(":*") != std::string::npos)
         throw InputError({"", std::nullopt, "--terms"}, "cannot read term '" + token + "'");
       order(name);
@@ -249,6 +258,10 @@ GlmResult glm_type3(const Dataset& data, const std::string& response, const std:
   std::map<std::string, UsedFactor> used;
   for (const auto& t : terms) {
     if (t.empty()) throw InputError(location_of(data, ""), "a model term names no factor");
+    for (std::size_t i = 0; i < t.size(); ++i)
+      if (std::find(t.begin() + static_cast<long>(i) + 1, t.end(), t[i]) != t.end())
+        throw InputError(location_of(data, term_name(t)),
+                         "term '" + term_name(t) + "' names '" + t[i] + "' twice");
     for (const auto& f : t)
       if (!used.count(f)) used.emplace(f, use_factor(data, f, response));
   }
@@ -265,8 +278,9 @@ GlmResult glm_type3(const Dataset& data, const std::string& response, const std:
     p += blocks.back().cols();
   }
   if (static_cast<Eigen::Index>(n) < p)
-    throw InputError(location_of(data, response), "the model has " + std::to_string(p) + " parameters but the data only " +
-                                                      std::to_string(n) + " rows");
+    throw InputError(location_of(data, response), "the model has " + std::to_string(p) +
+                                                      " parameters but the data only " + std::to_string(n) +
+                                                      " rows");
   Eigen::MatrixXd X(static_cast<Eigen::Index>(n), p);
   X.col(0).setOnes();
   std::vector<TermColumns> cols;
@@ -287,7 +301,8 @@ GlmResult glm_type3(const Dataset& data, const std::string& response, const std:
   Eigen::VectorXd y(static_cast<Eigen::Index>(n));
   double y_sum = 0.0;
   for (std::size_t r = 0; r < n; ++r) {
-    if (!std::isfinite(yv[r])) throw InputError(location_of(data, response, r), "value is not a finite number");
+    if (!std::isfinite(yv[r]))
+      throw InputError(location_of(data, response, r), "value is not a finite number");
     y(static_cast<Eigen::Index>(r)) = yv[r];
     y_sum += yv[r];
   }
@@ -323,16 +338,19 @@ GlmResult glm_type3(const Dataset& data, const std::string& response, const std:
     ss_total += y(r) * y(r);
     ss_ct += (y(r) - y_mean) * (y(r) - y_mean);
   }
-  if (!(ss_ct > 0.0)) throw InputError(location_of(data, response), "the response is constant: nothing to analyse");
+  if (!(ss_ct > 0.0))
+    throw InputError(location_of(data, response), "the response is constant: nothing to analyse");
   const int df_cm = static_cast<int>(p - 1);
   if (df_cm > 0)
     g.corrected_model = tested_row("Corrected Model", ss_cm, df_cm, mse, df_error);
   else
     g.corrected_model = {"Corrected Model", ss_cm, 0, std::nullopt, std::nullopt, std::nullopt};
   g.model = tested_row("Model", ss_model, static_cast<int>(p), mse, df_error);
-  g.error = {"Error", rss, df_error, df_error > 0 ? std::optional<double>(mse) : std::nullopt, std::nullopt, std::nullopt};
+  g.error = {"Error",      rss,         df_error, df_error > 0 ? std::optional<double>(mse) : std::nullopt,
+             std::nullopt, std::nullopt};
   g.total = {"Total", ss_total, static_cast<int>(n), std::nullopt, std::nullopt, std::nullopt};
-  g.corrected_total = {"Corrected Total", ss_ct, static_cast<int>(n) - 1, std::nullopt, std::nullopt, std::nullopt};
+  g.corrected_total = {"Corrected Total", ss_ct,        static_cast<int>(n) - 1,
+                       std::nullopt,      std::nullopt, std::nullopt};
   const double nd = static_cast<double>(n);
   g.r2 = ss_cm / ss_ct;
   g.r2_uncorrected = ss_model / ss_total;

@@ -10,7 +10,8 @@ struct FactorColumn {
   const char* factor;
   const char* column;
 };
-constexpr FactorColumn kDesign[] = {{"block", "block"}, {"speed", "speed_kph"}, {"rake", "rake_deg"}, {"depth", "depth_cm"}};
+constexpr FactorColumn kDesign[] = {
+    {"block", "block"}, {"speed", "speed_kph"}, {"rake", "rake_deg"}, {"depth", "depth_cm"}};
 
 std::vector<double> numbers(const csv::Table& t, std::size_t col) {
   std::vector<double> v;
@@ -33,12 +34,12 @@ std::optional<std::vector<double>> all_numbers(const csv::Table& t, std::size_t 
 
 // Runs an analysis and gives an error without a location the file and column it concerns.
 template <class F>
-auto located(const Dataset& data, const std::string& column, const std::string& what, F&& f) {
+auto located(const Dataset& data, const std::string& column, F&& f) {
   try {
     return f();
   } catch (const InputError& e) {
     if (!e.where().file.empty() || !e.where().field.empty() || e.where().line) throw;
-    throw InputError({data.source_file, std::nullopt, column}, what + ": " + e.what());
+    throw InputError({data.source_file, std::nullopt, column}, e.what());
   }
 }
 
@@ -55,7 +56,8 @@ Dataset read_measured_dataset(const csv::Table& table) {
   for (const auto& d : kDesign) factor_cols.push_back(table.require_column(d.column));
   const auto measured = table.require_column(kMeasuredColumn);
   const auto predicted = table.column(kPredictedColumn);
-  if (table.rows.empty()) throw InputError({table.file, std::nullopt, ""}, "the file has a header but no data rows");
+  if (table.rows.empty())
+    throw InputError({table.file, std::nullopt, ""}, "the file has a header but no data rows");
 
   Dataset data;
   data.source_file = table.file;
@@ -83,16 +85,16 @@ MeasuredAnalysis analyse_measured(const Dataset& data, const std::vector<Term>& 
   std::vector<std::string> responses{kMeasuredColumn};
   if (data.has_variable(kPredictedColumn)) responses.emplace_back(kPredictedColumn);
   for (const auto& v : responses) {
-    auto rows = located(data, v, "K-S test", [&] { return ks_normal_by(data, v, "block"); });
+    auto rows = located(data, v, [&] { return ks_normal_by(data, v, "block"); });
     a.normality.insert(a.normality.end(), rows.begin(), rows.end());
   }
   for (const auto& v : responses)
-    a.anova.emplace_back(v, located(data, v, "ANOVA", [&] { return glm_type3(data, v, terms); }));
+    a.anova.emplace_back(v, located(data, v, [&] { return glm_type3(data, v, terms); }));
   if (data.has_variable(kPredictedColumn)) {
     const auto& m = data.variable(kMeasuredColumn);
     const auto& p = data.variable(kPredictedColumn);
-    a.paired = located(data, kPredictedColumn, "paired t-test", [&] { return paired_t(m, p); });
-    a.regression = located(data, kPredictedColumn, "regression", [&] { return linear_regression(p, m); });
+    a.paired = located(data, kPredictedColumn, [&] { return paired_t(m, p); });
+    a.regression = located(data, kPredictedColumn, [&] { return linear_regression(p, m); });
   } else {
     a.not_available = std::string("the CSV has no ") + kPredictedColumn + " column";
   }

@@ -1,8 +1,8 @@
 #include "draftlab/stats/normality.hpp"
 
 #include <algorithm>
-#include <boost/math/distributions/normal.hpp>
 #include <boost/math/constants/constants.hpp>
+#include <boost/math/distributions/normal.hpp>
 #include <cmath>
 
 #include "draftlab/core/error.hpp"
@@ -33,9 +33,11 @@ double kolmogorov_survival(double z) {
 }
 
 KsResult ks_normal(const std::vector<double>& values) {
-  if (values.size() < 2) throw InputError({}, "K-S test needs at least 2 values, got " + std::to_string(values.size()));
+  if (values.size() < 2)
+    throw InputError({}, "K-S test needs at least 2 values, got " + std::to_string(values.size()));
   const auto m = mean_sd(values);
-  if (!(m.sd > 0.0)) throw InputError({}, "K-S test: all values are equal, no normal distribution to compare with");
+  if (!(m.sd > 0.0))
+    throw InputError({}, "K-S test: all values are equal, no normal distribution to compare with");
   std::vector<double> x = values;
   std::sort(x.begin(), x.end());
   const boost::math::normal_distribution<double> normal(m.mean, m.sd);
@@ -59,7 +61,8 @@ KsResult ks_normal(const std::vector<double>& values) {
   return r;
 }
 
-std::vector<GroupKs> ks_normal_by(const Dataset& data, const std::string& variable, const std::string& factor) {
+std::vector<GroupKs> ks_normal_by(const Dataset& data, const std::string& variable,
+                                  const std::string& factor) {
   const auto& y = data.variable(variable);
   std::vector<GroupKs> out;
   if (!factor.empty()) {
@@ -69,7 +72,12 @@ std::vector<GroupKs> ks_normal_by(const Dataset& data, const std::string& variab
       for (std::size_t r = 0; r < y.size(); ++r)
         if (f.codes[r] == level) group.push_back(y[r]);
       if (group.empty()) continue;
-      out.push_back({variable, f.name + "=" + f.levels[level], ks_normal(group)});
+      const std::string name = f.name + "=" + f.levels[level];
+      try {
+        out.push_back({variable, name, ks_normal(group)});
+      } catch (const InputError& e) {
+        throw InputError(e.where(), std::string(e.what()) + " (group " + name + ")");
+      }
     }
   }
   out.push_back({variable, "all", ks_normal(y)});

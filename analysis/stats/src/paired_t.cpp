@@ -10,7 +10,8 @@ namespace draftlab::stats {
 PairedT paired_t(const std::vector<double>& a, const std::vector<double>& b, double confidence) {
   require_same_length(a, b, "paired t-test");
   if (a.size() < 2) throw InputError({}, "paired t-test needs at least 2 pairs");
-  if (!(confidence > 0.0 && confidence < 1.0)) throw InputError({}, "paired t-test: confidence must be in (0, 1)");
+  if (!(confidence > 0.0 && confidence < 1.0))
+    throw InputError({}, "paired t-test: confidence must be in (0, 1)");
   std::vector<double> d(a.size());
   for (std::size_t i = 0; i < a.size(); ++i) d[i] = a[i] - b[i];
   const auto m = mean_sd(d);

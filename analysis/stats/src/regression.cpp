@@ -48,12 +48,14 @@ LinearRegression linear_regression(const std::vector<double>& x, const std::vect
   }
   const double n = static_cast<double>(r.n);
   r.sigma = std::sqrt(sse / r.df_residual);
+  r.ss_residual = sse;
+  r.ss_regression = r.slope * sxy;  // = sxy^2 / sxx
   r.se_slope = r.sigma / std::sqrt(sxx);
   r.se_intercept = r.sigma * std::sqrt(1.0 / n + mx.mean * mx.mean / sxx);
   const double inf = std::numeric_limits<double>::infinity();
   r.t_slope = r.se_slope > 0.0 ? r.slope / r.se_slope : (r.slope == 0.0 ? 0.0 : std::copysign(inf, r.slope));
-  r.t_intercept =
-      r.se_intercept > 0.0 ? r.intercept / r.se_intercept : (r.intercept == 0.0 ? 0.0 : std::copysign(inf, r.intercept));
+  r.t_intercept = r.se_intercept > 0.0 ? r.intercept / r.se_intercept
+                                       : (r.intercept == 0.0 ? 0.0 : std::copysign(inf, r.intercept));
   r.p_slope = two_sided_t_p(r.t_slope, r.df_residual);
   r.p_intercept = two_sided_t_p(r.t_intercept, r.df_residual);
   r.r2 = syy > 0.0 ? 1.0 - sse / syy : 0.0;
@@ -64,8 +66,10 @@ LinearRegression linear_regression(const std::vector<double>& x, const std::vect
   return r;
 }
 
-std::vector<BandPoint> bands(const LinearRegression& fit, const std::vector<double>& at_x, double confidence) {
-  if (!(confidence > 0.0 && confidence < 1.0)) throw InputError({}, "regression bands: confidence must be in (0, 1)");
+std::vector<BandPoint> bands(const LinearRegression& fit, const std::vector<double>& at_x,
+                             double confidence) {
+  if (!(confidence > 0.0 && confidence < 1.0))
+    throw InputError({}, "regression bands: confidence must be in (0, 1)");
   const boost::math::students_t_distribution<double> dist(fit.df_residual);
   const double q = boost::math::quantile(boost::math::complement(dist, (1.0 - confidence) / 2.0));
   const double n = static_cast<double>(fit.n);
@@ -101,7 +105,8 @@ PolynomialFit polynomial_fit(const std::vector<double>& x, const std::vector<dou
   const std::set<double> distinct(x.begin(), x.end());
   if (distinct.size() < static_cast<std::size_t>(degree) + 1)
     throw InputError({}, "polynomial fit of degree " + std::to_string(degree) + " needs at least " +
-                             std::to_string(degree + 1) + " distinct x, got " + std::to_string(distinct.size()));
+                             std::to_string(degree + 1) + " distinct x, got " +
+                             std::to_string(distinct.size()));
   // Powers of x are badly scaled (rake 75 deg cubed is 4e5); scaling x to [-1, 1] around its
   // centre keeps the QR well conditioned, and the coefficients are mapped back exactly.
   const double lo = *distinct.begin(), hi = *distinct.rbegin();

@@ -83,6 +83,8 @@ void write_regression(JsonWriter& w, const LinearRegression& r) {
       .field("r2", r.r2)
       .field("r2_adj", r.r2_adj)
       .field("sigma", r.sigma)
+      .field("ss_regression", r.ss_regression)
+      .field("ss_residual", r.ss_residual)
       .field("f", r.f)
       .field("df1", 1)
       .field("df2", r.df_residual)

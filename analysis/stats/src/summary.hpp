@@ -29,10 +29,11 @@ inline MeanSd mean_sd(const std::vector<double>& v) {
   return r;
 }
 
-inline void require_same_length(const std::vector<double>& a, const std::vector<double>& b, const std::string& what) {
+inline void require_same_length(const std::vector<double>& a, const std::vector<double>& b,
+                                const std::string& what) {
   if (a.size() != b.size())
-    throw InputError({}, what + ": the two samples have different lengths (" + std::to_string(a.size()) + " and " +
-                             std::to_string(b.size()) + ")");
+    throw InputError({}, what + ": the two samples have different lengths (" + std::to_string(a.size()) +
+                             " and " + std::to_string(b.size()) + ")");
 }
 
 }  // namespace draftlab::stats

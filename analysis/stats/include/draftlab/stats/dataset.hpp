@@ -30,7 +30,8 @@ class Dataset {
   // so does a name already used.
   Dataset& add_variable(std::string name, std::vector<double> values);
   // Levels sorted numerically when every label is a number, otherwise as strings.
-  Dataset& add_factor(std::string name, const std::vector<std::string>& labels, std::string source_column = "");
+  Dataset& add_factor(std::string name, const std::vector<std::string>& labels,
+                      std::string source_column = "");
   // Numbers become labels printed with %g (3, 5, 30, 2.5): the way SPSS and R show them.
   Dataset& add_factor_from_numbers(std::string name, const std::vector<double>& values,
                                    std::string source_column = "");

@@ -51,8 +51,8 @@ struct GlmResult {
   AnovaRow corrected_model;  // sum((fitted - mean)^2), df = model rank - 1
   AnovaRow model;            // uncorrected: corrected model + intercept = sum(fitted^2) (Table 5.4's "Model")
   AnovaRow error;
-  AnovaRow total;            // uncorrected: sum(y^2), df n
-  AnovaRow corrected_total;  // sum((y - mean)^2), df n-1
+  AnovaRow total;                   // uncorrected: sum(y^2), df n
+  AnovaRow corrected_total;         // sum((y - mean)^2), df n-1
   double r2 = 0.0;                  // corrected model / corrected total
   double r2_adj = 0.0;              // 1 - (1-r2)(n-1)/df_error
   double r2_uncorrected = 0.0;      // model / total, the form Table 5.4 printed (.997)

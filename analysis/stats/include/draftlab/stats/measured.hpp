@@ -31,10 +31,10 @@ std::vector<std::string> design_factors();
 
 struct MeasuredAnalysis {
   std::size_t n = 0;
-  std::vector<GroupKs> normality;                              // per block, then all; measured then predicted
-  std::vector<std::pair<std::string, GlmResult>> anova;        // by variable
-  std::optional<PairedT> paired;                               // measured - predicted; absent without predicted
-  std::optional<LinearRegression> regression;                  // measured on predicted; absent without predicted
+  std::vector<GroupKs> normality;                        // per block, then all; measured then predicted
+  std::vector<std::pair<std::string, GlmResult>> anova;  // by variable
+  std::optional<PairedT> paired;                         // measured - predicted; absent without predicted
+  std::optional<LinearRegression> regression;            // measured on predicted; absent without predicted
   std::string not_available;  // why paired / regression are absent, empty when present
 };
 
@@ -52,7 +52,8 @@ std::string to_text(const MeasuredAnalysis& analysis);
 std::string ks_table_text(const std::vector<GroupKs>& rows);
 std::string anova_table_text(const GlmResult& glm);
 std::string paired_t_text(const PairedT& t, const std::string& a_name, const std::string& b_name);
-std::string regression_text(const LinearRegression& fit, const std::string& y_name, const std::string& x_name);
+std::string regression_text(const LinearRegression& fit, const std::string& y_name,
+                            const std::string& x_name);
 std::string polynomial_text(const PolynomialFit& fit);
 
 // JSON objects of single results, for callers that assemble their own documents.

@@ -38,6 +38,7 @@ struct GroupKs {
 
 // K-S of a variable in each level of a factor (levels without rows are skipped), then over
 // all rows. An empty factor name gives only the "all" row.
-std::vector<GroupKs> ks_normal_by(const Dataset& data, const std::string& variable, const std::string& factor);
+std::vector<GroupKs> ks_normal_by(const Dataset& data, const std::string& variable,
+                                  const std::string& factor);
 
 }  // namespace draftlab::stats

@@ -22,7 +22,9 @@ struct LinearRegression {
   double r2 = 0.0;
   double r2_adj = 0.0;
   double sigma = 0.0;  // residual standard error, df n-2
-  double f = 0.0;      // regression F, df 1 and n-2
+  double ss_regression = 0.0;
+  double ss_residual = 0.0;
+  double f = 0.0;  // regression F, df 1 and n-2
   double p = 0.0;
   int df_residual = 0;
   double x_mean = 0.0;
@@ -44,15 +46,16 @@ struct BandPoint {
 };
 
 // Bands at the given x, as R's predict(lm, interval = "confidence" / "prediction").
-std::vector<BandPoint> bands(const LinearRegression& fit, const std::vector<double>& at_x, double confidence = 0.95);
+std::vector<BandPoint> bands(const LinearRegression& fit, const std::vector<double>& at_x,
+                             double confidence = 0.95);
 
 struct PolynomialFit {
   int degree = 0;
   std::size_t n = 0;
   std::vector<double> coefficients;  // a0, a1, ..., a_degree: y = sum a_k x^k
   double ss_residual = 0.0;
-  double r2 = 0.0;                   // 1 - ss_residual / sum((y - mean)^2)
-  std::optional<double> r2_adj;      // absent when n = degree + 1 (no residual df)
+  double r2 = 0.0;               // 1 - ss_residual / sum((y - mean)^2)
+  std::optional<double> r2_adj;  // absent when n = degree + 1 (no residual df)
   std::optional<double> sigma;
 
   double operator()(double x) const;

@@ -6,3 +6,4 @@
 #include "draftlab/stats/normality.hpp"
 #include "draftlab/stats/paired_t.hpp"
 #include "draftlab/stats/regression.hpp"
+#include "draftlab/stats/tables.hpp"

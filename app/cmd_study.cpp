@@ -8,11 +8,14 @@
 #include <sstream>
 
 #include "command.hpp"
+#include "draftlab/compare/compare.hpp"
+#include "draftlab/compare/report_page.hpp"
 #include "draftlab/core/csv.hpp"
 #include "draftlab/core/error.hpp"
 #include "draftlab/core/units.hpp"
 #include "draftlab/models/predict_table.hpp"
 #include "draftlab/models/registry.hpp"
+#include "draftlab/report/gui.hpp"
 #include "draftlab/stats/measured.hpp"
 
 namespace draftlab::app {
@@ -64,6 +67,12 @@ std::vector<ScoredModel> predict_with_each_model(const csv::Table& measured, con
   return scored;
 }
 
+// The side-by-side report of measured against one predictions file, in out_dir/NAME/.
+fs::path write_report(const compare::MeasuredSet& measured, const fs::path& predictions, const fs::path& dir) {
+  const auto comparison = compare::join(measured, compare::read_predictions(predictions.string()));
+  return compare::build_report(comparison).write(dir);
+}
+
 std::string errors_table(const std::vector<ScoredModel>& scored) {
   std::string text = "model,n,rmse_kN_per_cm,mae_kN_per_cm,bias_kN_per_cm,r_squared,r\n";
   char line[256];
@@ -86,7 +95,7 @@ int cmd_study(const QStringList& args) {
   int status = 0;
   if (!parse_or_exit(p, args,
                      "The study end to end: statistics of the measured (and predicted) specific draft as the "
-                     "thesis's SPSS tables, then every analytical model's prediction of each run and its error. "
+                     "thesis's SPSS tables, every analytical model's prediction of each run and its error, and the side-by-side HTML reports (analytical model; the file's own predicted column when it has one). "
                      "The DEM is not run here (see 'draftlab predict --model dem').",
                      status))
     return status;
@@ -103,10 +112,19 @@ int cmd_study(const QStringList& args) {
     const std::string errors = errors_table(scored);
     write_text(out_dir / "model_errors.csv", errors);
 
+    report::GuiSession gui;
+    const auto measured_set = compare::read_measured(measured.file);
+    std::vector<fs::path> reports;
+    reports.push_back(write_report(measured_set, out_dir / ("predicted_" + std::string(models::kDefaultAnalyticalModel) + ".csv"),
+                                   out_dir / "report_analytical"));
+    if (measured.column(stats::kPredictedColumn))
+      reports.push_back(write_report(measured_set, measured.file, out_dir / "report_file_predicted"));
+
     std::printf("draftlab study: %zu runs from %s\n\n%s\n", analysis.n, measured.file.c_str(), stats_text.c_str());
     std::printf("Measured against predicted, specific draft (kN/cm), no fitting:\n%s\n", errors.c_str());
     std::printf("Written to %s: stats.txt, stats.json, model_errors.csv, predicted_MODEL.csv\n",
                 out_dir.string().c_str());
+    for (const auto& r : reports) std::printf("Report: %s\n", r.string().c_str());
     return 0;
   });
 }

@@ -1,3 +1,5 @@
+#include "draftlab/compare/compare.hpp"
+
 #include <gtest/gtest.h>
 
 #include <QImage>
@@ -7,7 +9,6 @@
 #include <set>
 #include <sstream>
 
-#include "draftlab/compare/compare.hpp"
 #include "draftlab/core/csv.hpp"
 #include "run_process.hpp"
 
@@ -18,7 +19,8 @@ using draftlab::testing::run_process;
 
 namespace {
 
-const std::string kThesis = std::string(DRAFTLAB_SOURCE_DIR) + "/data/thesis/thesis_appendix_b_specific_draft.csv";
+const std::string kThesis =
+    std::string(DRAFTLAB_SOURCE_DIR) + "/data/thesis/thesis_appendix_b_specific_draft.csv";
 
 fs::path scratch(const std::string& name) {
   const fs::path dir = fs::path(DRAFTLAB_BINARY_DIR) / "tests" / "compare" / name;
@@ -49,9 +51,11 @@ fs::path thesis_predictions(const fs::path& dir,
   return out;
 }
 
-const TreatmentSummary& cell(const std::vector<TreatmentSummary>& cells, double speed, double rake, double depth) {
+const TreatmentSummary& cell(const std::vector<TreatmentSummary>& cells, double speed, double rake,
+                             double depth) {
   for (const auto& c : cells)
-    if (c.treatment.speed_kph == speed && c.treatment.rake_deg == rake && c.treatment.depth_cm == depth) return c;
+    if (c.treatment.speed_kph == speed && c.treatment.rake_deg == rake && c.treatment.depth_cm == depth)
+      return c;
   throw std::out_of_range("no such cell");
 }
 
@@ -127,7 +131,8 @@ TEST(Join, MismatchesAreReportedTreatmentByTreatment) {
 }
 
 TEST(Predictions, ConflictingDuplicateNamesBothLines) {
-  const auto t = csv::parse("speed_kph,rake_deg,depth_cm,predicted_kN_per_cm\n3,30,15,0.41\n3,30,15,0.43\n", "p.csv");
+  const auto t =
+      csv::parse("speed_kph,rake_deg,depth_cm,predicted_kN_per_cm\n3,30,15,0.41\n3,30,15,0.43\n", "p.csv");
   try {
     predictions_from_table(t);
     FAIL();
@@ -136,13 +141,14 @@ TEST(Predictions, ConflictingDuplicateNamesBothLines) {
     EXPECT_NE(std::string(e.what()).find("also line 2"), std::string::npos) << e.what();
   }
   // The same value twice (one prediction per replicate) is harmless.
-  const auto same = csv::parse("speed_kph,rake_deg,depth_cm,predicted_kN_per_cm\n3,30,15,0.41\n3,30,15,0.41\n", "p.csv");
+  const auto same =
+      csv::parse("speed_kph,rake_deg,depth_cm,predicted_kN_per_cm\n3,30,15,0.41\n3,30,15,0.41\n", "p.csv");
   EXPECT_EQ(predictions_from_table(same).rows().size(), 1u);
 }
 
 TEST(Predictions, BlockAndBlockFreeRowsForOneTreatmentAreAmbiguous) {
-  const auto t = csv::parse("block,speed_kph,rake_deg,depth_cm,predicted_kN_per_cm\n,3,30,15,0.41\n2,3,30,15,0.43\n",
-                            "p.csv");
+  const auto t = csv::parse(
+      "block,speed_kph,rake_deg,depth_cm,predicted_kN_per_cm\n,3,30,15,0.41\n2,3,30,15,0.43\n", "p.csv");
   EXPECT_THROW(predictions_from_table(t), InputError);
 }
 
@@ -154,7 +160,8 @@ TEST(Predictions, MissingColumnAndBadCellNameTheirPlace) {
     EXPECT_EQ(e.where().field, "predicted_kN_per_cm");
   }
   try {
-    predictions_from_table(csv::parse("speed_kph,rake_deg,depth_cm,predicted_kN_per_cm\n3,30,15,-0.2\n", "p.csv"));
+    predictions_from_table(
+        csv::parse("speed_kph,rake_deg,depth_cm,predicted_kN_per_cm\n3,30,15,-0.2\n", "p.csv"));
     FAIL();
   } catch (const InputError& e) {
     EXPECT_EQ(e.where().line, 2);
@@ -180,20 +187,24 @@ TEST(Live, PredictionForTheTreatmentBeingRun) {
 
 // (0.45 - 0.41) / 0.41 = +9.756 %, by hand.
 TEST(Live, RunDifferenceText) {
-  EXPECT_EQ(run_difference_text(0.45, 0.41), "measured 0.450 kN/cm, predicted 0.410 kN/cm, difference +0.040 kN/cm (+9.8 %)");
-  EXPECT_EQ(run_difference_text(0.45, std::nullopt), "measured 0.450 kN/cm, no prediction for this treatment");
+  EXPECT_EQ(run_difference_text(0.45, 0.41),
+            "measured 0.450 kN/cm, predicted 0.410 kN/cm, difference +0.040 kN/cm (+9.8 %)");
+  EXPECT_EQ(run_difference_text(0.45, std::nullopt),
+            "measured 0.450 kN/cm, no prediction for this treatment");
   EXPECT_FALSE(difference_percent(0.1, 0.0));
 }
 
 TEST(CompareCommand, MismatchIsBadInputListingEachTreatment) {
   const auto dir = scratch("cli_mismatch");
-  const auto predicted = thesis_predictions(dir, [](std::vector<std::string>& row) { return row[1] != "75"; });
-  const auto r = run_process(DRAFTLAB_EXE, {"compare", "--measured", kThesis, "--predicted", predicted.string(),
-                                            "--html", (dir / "report").string()});
+  const auto predicted =
+      thesis_predictions(dir, [](std::vector<std::string>& row) { return row[1] != "75"; });
+  const auto r = run_process(DRAFTLAB_EXE, {"compare", "--measured", kThesis, "--predicted",
+                                            predicted.string(), "--html", (dir / "report").string()});
   EXPECT_EQ(r.exit_status, 2);
   // 2 speeds x 3 depths at 75 deg have no prediction.
   EXPECT_NE(r.err.find("(6 treatments)"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("speed 5 km/h, rake 75 deg, depth 40 cm (lines 25, 49, 73, 97)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("speed 5 km/h, rake 75 deg, depth 40 cm (lines 25, 49, 73, 97)"), std::string::npos)
+      << r.err;
   EXPECT_FALSE(fs::exists(dir / "report" / "index.html")) << "nothing is written for bad input";
 }
 
@@ -207,8 +218,9 @@ TEST(CompareCommand, MissingOptionIsBadInput) {
 // plotted series' colours (Okabe-Ito, plot.hpp), which differ from it.
 TEST(CompareCommand, WritesFiguresThatAreNotBlank) {
   const auto dir = scratch("cli_figures");
-  const auto r = run_process(DRAFTLAB_EXE, {"compare", "--measured", kThesis, "--predicted",
-                                            thesis_predictions(dir).string(), "--html", (dir / "report").string()});
+  const auto r =
+      run_process(DRAFTLAB_EXE, {"compare", "--measured", kThesis, "--predicted",
+                                 thesis_predictions(dir).string(), "--html", (dir / "report").string()});
   ASSERT_EQ(r.exit_status, 0) << r.err;
   EXPECT_NE(r.out.find("runs=96 treatments=24 traces=0 figures=11"), std::string::npos) << r.out;
   std::size_t pngs = 0;

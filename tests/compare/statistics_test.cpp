@@ -1,14 +1,16 @@
+#include "draftlab/compare/statistics.hpp"
+
 #include <gtest/gtest.h>
 
 #include "draftlab/compare/compare.hpp"
-#include "draftlab/compare/statistics.hpp"
 
 using namespace draftlab;
 using namespace draftlab::compare;
 
 namespace {
 
-const std::string kThesis = std::string(DRAFTLAB_SOURCE_DIR) + "/data/thesis/thesis_appendix_b_specific_draft.csv";
+const std::string kThesis =
+    std::string(DRAFTLAB_SOURCE_DIR) + "/data/thesis/thesis_appendix_b_specific_draft.csv";
 
 Comparison thesis() { return join(read_measured(kThesis), read_predictions(kThesis)); }
 

@@ -1,3 +1,5 @@
+#include "draftlab/compare/traces.hpp"
+
 #include <gtest/gtest.h>
 
 #include <QImage>
@@ -5,7 +7,6 @@
 #include <fstream>
 #include <sstream>
 
-#include "draftlab/compare/traces.hpp"
 #include "draftlab/store/store.hpp"
 #include "run_process.hpp"
 
@@ -15,7 +16,8 @@ using draftlab::testing::run_process;
 
 namespace {
 
-const std::string kThesis = std::string(DRAFTLAB_SOURCE_DIR) + "/data/thesis/thesis_appendix_b_specific_draft.csv";
+const std::string kThesis =
+    std::string(DRAFTLAB_SOURCE_DIR) + "/data/thesis/thesis_appendix_b_specific_draft.csv";
 constexpr double kT0 = 1.7e9;  // epoch seconds of the session
 
 // A store with a dry run (1.07 kN throughout, the thesis's rolling resistance) and a run that
@@ -40,7 +42,8 @@ fs::path make_store(const fs::path& dir) {
   std::vector<double> kN = {0, 2, 4};
   kN.insert(kN.end(), 30, 6.0);
   kN.insert(kN.end(), {4, 2, 0});
-  for (std::size_t i = 0; i < kN.size(); ++i) s.append_reading(r2, run.started_at_s + 0.1 * i, kN[i], "gross", "");
+  for (std::size_t i = 0; i < kN.size(); ++i)
+    s.append_reading(r2, run.started_at_s + 0.1 * i, kN[i], "gross", "");
   s.end_run(r2, run.started_at_s + 4.0);
   s.commit();
   return db;
@@ -106,8 +109,9 @@ TEST(ForceTraces, CompareWithDbAddsATraceFigurePerRun) {
 
 TEST(ForceTraces, MissingDbIsBadInput) {
   const auto dir = scratch("cli_no_db");
-  const auto r = run_process(DRAFTLAB_EXE, {"compare", "--measured", kThesis, "--predicted", kThesis, "--db",
-                                            (dir / "absent.db").string(), "--html", (dir / "report").string()});
+  const auto r =
+      run_process(DRAFTLAB_EXE, {"compare", "--measured", kThesis, "--predicted", kThesis, "--db",
+                                 (dir / "absent.db").string(), "--html", (dir / "report").string()});
   EXPECT_EQ(r.exit_status, 2) << r.err;
   EXPECT_NE(r.err.find("absent.db"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "absent.db")) << "a missing store is not created";

@@ -50,9 +50,10 @@ fs::path work_dir(const std::string& test) {
 
 // The thesis's Appendix B carries both columns, so it is its own predictions file.
 fs::path write_thesis_report(const fs::path& dir) {
-  const std::string csv = std::string(DRAFTLAB_SOURCE_DIR) + "/data/thesis/thesis_appendix_b_specific_draft.csv";
-  const auto r = run_process(DRAFTLAB_EXE, {"compare", "--measured", csv, "--predicted", csv, "--html",
-                                            (dir / "report").string()});
+  const std::string csv =
+      std::string(DRAFTLAB_SOURCE_DIR) + "/data/thesis/thesis_appendix_b_specific_draft.csv";
+  const auto r = run_process(
+      DRAFTLAB_EXE, {"compare", "--measured", csv, "--predicted", csv, "--html", (dir / "report").string()});
   EXPECT_EQ(r.exit_status, 0) << r.err;
   return dir / "report" / "index.html";
 }
@@ -114,7 +115,8 @@ const char* kProbe = R"(<script>
 std::string unescape_text(std::string s) {
   for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
            {"&lt;", "<"}, {"&gt;", ">"}, {"&quot;", "\""}, {"&amp;", "&"}}) {
-    for (auto at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size())) s.replace(at, from.size(), to);
+    for (auto at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size()))
+      s.replace(at, from.size(), to);
   }
   return s;
 }
@@ -149,7 +151,8 @@ TEST(HeadlessChromium, ReportHasNoConsoleErrorAndEveryImageLoads) {
 
   const auto r = run_chromium(chromium, dir, {"--dump-dom", "file://" + probed.string()});
   ASSERT_EQ(r.exit_status, 0) << r.err;
-  EXPECT_TRUE(console_lines(r.err).empty()) << "the page wrote to the console:\n" << console_lines(r.err).front();
+  EXPECT_TRUE(console_lines(r.err).empty()) << "the page wrote to the console:\n"
+                                            << console_lines(r.err).front();
 
   const std::string open = "<pre id=\"draftlab-probe\">";
   const auto at = r.out.find(open);
@@ -179,8 +182,9 @@ TEST(HeadlessChromium, SavesAScreenshotOfTheReport) {
   const fs::path dir = work_dir("screenshot");
   const fs::path index = write_thesis_report(dir);
   const fs::path shot = dir / "report_screenshot.png";
-  const auto r = run_chromium(chromium, dir,
-                              {"--window-size=1200,2400", "--screenshot=" + shot.string(), "file://" + index.string()});
+  const auto r =
+      run_chromium(chromium, dir,
+                   {"--window-size=1200,2400", "--screenshot=" + shot.string(), "file://" + index.string()});
   ASSERT_EQ(r.exit_status, 0) << r.err;
   QImage image(QString::fromStdString(shot.string()));
   ASSERT_FALSE(image.isNull()) << "no screenshot at " << shot;

@@ -1,3 +1,5 @@
+#include "draftlab/report/plot.hpp"
+
 #include <gtest/gtest.h>
 
 #include <QByteArray>
@@ -10,7 +12,6 @@
 
 #include "draftlab/report/gui.hpp"
 #include "draftlab/report/html.hpp"
-#include "draftlab/report/plot.hpp"
 #include "gui_environment.hpp"
 
 using namespace draftlab::report;
@@ -189,4 +190,28 @@ TEST(Page, EmbedsEachFigureAndWritesItsFiles) {
   EXPECT_EQ(html.find("http"), std::string::npos) << "the page must not need the network";
   for (const char* f : {"first.png", "first.svg", "second.png", "second.svg"})
     EXPECT_GT(std::filesystem::file_size(dir / "figures" / f), 0u) << f;
+}
+
+// Points crowd the top-left corner: a legend forced there hides some of them; "best" moves it
+// to a corner where every point stays visible (plus its own marker sample).
+TEST(Plot, BestLegendPlaceAvoidsThePoints) {
+  Plot plot;
+  Series s;
+  s.label = "crowded";
+  s.colour = palette(4);
+  for (int i = 0; i < 10; ++i)
+    for (int j = 0; j < 10; ++j) {
+      s.x.push_back(i * 0.1);
+      s.y.push_back(9.0 + j * 0.1);
+    }
+  s.x.push_back(10.0);  // stretch the axes so the crowd sits in the corner
+  s.y.push_back(0.0);
+  plot.series = {s};
+  auto pixels_with = [&](LegendPlace place) {
+    plot.legend = place;
+    return pixels_of(decode_png(render_png(plot, {400, 300})), s.colour);
+  };
+  const auto unhidden = pixels_with(LegendPlace::none);
+  EXPECT_LT(pixels_with(LegendPlace::top_left), unhidden);
+  EXPECT_GE(pixels_with(LegendPlace::best), unhidden);
 }

@@ -20,7 +20,8 @@ std::string format(const char* fmt, double v) {
 // "speed 3 km/h, rake 30 deg, depth 15 cm" (+ block, width when they matter).
 std::string describe_levels(const Treatment& t) {
   char buf[160];
-  std::snprintf(buf, sizeof buf, "speed %g km/h, rake %g deg, depth %g cm", t.speed_kph, t.rake_deg, t.depth_cm);
+  std::snprintf(buf, sizeof buf, "speed %g km/h, rake %g deg, depth %g cm", t.speed_kph, t.rake_deg,
+                t.depth_cm);
   std::string s = buf;
   if (t.width_cm != 5.0) s += ", width " + format("%g", t.width_cm) + " cm";
   if (t.block != 0) s = "block " + std::to_string(t.block) + ", " + s;
@@ -35,10 +36,12 @@ std::string lines_text(const std::vector<long>& lines) {
 
 std::string mismatch_summary(const std::vector<Mismatch>& mismatches) {
   constexpr std::size_t kShown = 30;
-  std::string s = "the predictions do not match the measured treatments (" + std::to_string(mismatches.size()) +
+  std::string s = "the predictions do not match the measured treatments (" +
+                  std::to_string(mismatches.size()) +
                   (mismatches.size() == 1 ? " treatment" : " treatments") + "):";
   for (std::size_t i = 0; i < mismatches.size() && i < kShown; ++i)
-    s += "\n  " + format_input_error({mismatches[i].where.file, mismatches[i].where.line, ""}, mismatches[i].message);
+    s += "\n  " +
+         format_input_error({mismatches[i].where.file, mismatches[i].where.line, ""}, mismatches[i].message);
   if (mismatches.size() > kShown) s += "\n  ... and " + std::to_string(mismatches.size() - kShown) + " more";
   return s;
 }
@@ -74,7 +77,8 @@ Predictions::Predictions(std::string file, std::vector<Prediction> rows) : file_
     if (auto it = by_key.find(key); it != by_key.end()) {
       if (it->second->predicted_kN_per_cm != p.predicted_kN_per_cm)
         throw InputError({file_, p.line, "predicted_kN_per_cm"},
-                         describe_levels(p.treatment) + " is predicted twice with different values (also line " +
+                         describe_levels(p.treatment) +
+                             " is predicted twice with different values (also line " +
                              std::to_string(it->second->line) + ")");
       continue;  // an identical repeat (a prediction per replicate) adds nothing
     }
@@ -84,7 +88,8 @@ Predictions::Predictions(std::string file, std::vector<Prediction> rows) : file_
     (p.treatment.block == 0 ? seen.first : seen.second) = true;
     if (seen.first && seen.second)
       throw InputError({file_, p.line, "block"},
-                       describe_levels(p.treatment) + " has predictions both for a block and for no block (line " +
+                       describe_levels(p.treatment) +
+                           " has predictions both for a block and for no block (line " +
                            std::to_string(first_line[levels]) + "); which applies is ambiguous");
     first_line.emplace(levels, p.line);
     rows_.push_back(p);
@@ -143,7 +148,8 @@ std::string run_difference_text(double measured_kN_per_cm, std::optional<double>
   if (!predicted_kN_per_cm) return s + "no prediction for this treatment";
   s += format("predicted %.3f kN/cm, ", *predicted_kN_per_cm);
   s += format("difference %+.3f kN/cm", difference_kN_per_cm(measured_kN_per_cm, *predicted_kN_per_cm));
-  if (const auto pct = difference_percent(measured_kN_per_cm, *predicted_kN_per_cm)) s += format(" (%+.1f %%)", *pct);
+  if (const auto pct = difference_percent(measured_kN_per_cm, *predicted_kN_per_cm))
+    s += format(" (%+.1f %%)", *pct);
   return s;
 }
 
@@ -172,17 +178,17 @@ Comparison join(const MeasuredSet& measured, const Predictions& predictions) {
   for (const auto& key : missing_order) {
     auto [t, lines] = missing.at(key);
     t.block = 0;
-    mismatches.push_back({{measured.file, lines.front(), ""},
-                          lines,
-                          describe_levels(t) + " (" + lines_text(lines) + ") has no prediction in " +
-                              predictions.file()});
+    mismatches.push_back(
+        {{measured.file, lines.front(), ""},
+         lines,
+         describe_levels(t) + " (" + lines_text(lines) + ") has no prediction in " + predictions.file()});
   }
   for (const auto& p : predictions.rows())
     if (!used.count(&p))
-      mismatches.push_back({{predictions.file(), p.line, ""},
-                            {p.line},
-                            describe_levels(p.treatment) + " is predicted but has no measured run in " +
-                                measured.file});
+      mismatches.push_back(
+          {{predictions.file(), p.line, ""},
+           {p.line},
+           describe_levels(p.treatment) + " is predicted but has no measured run in " + measured.file});
   if (!mismatches.empty()) throw MismatchError(std::move(mismatches));
   return c;
 }

@@ -93,7 +93,8 @@ Plot grouped_plot(double panel, const std::vector<const TreatmentSummary*>& cell
       const bool is_measured = s == &measured;
       if (const Trend* t = find_trend(trends, panel, value, is_measured)) {
         const stats::PolynomialFit fit = *t->fit;
-        plot.series.push_back(report::curve_series("", [fit](double x) { return fit(x); }, x0, x1, colour, s->line));
+        plot.series.push_back(report::curve_series(
+            "", [fit](double x) { return fit(x); }, x0, x1, colour, s->line));
         s->line = Stroke::none;
       }
     }
@@ -138,7 +139,8 @@ Figure measured_against_predicted(const Comparison& comparison,
   }
   Figure f;
   f.name = "measured_vs_predicted";
-  f.caption = "Measured against predicted specific draft, one point per run, with the 1:1 line (thesis Figure 5.3).";
+  f.caption =
+      "Measured against predicted specific draft, one point per run, with the 1:1 line (thesis Figure 5.3).";
   f.size = {640, 600};
   f.plot.x.label = "Predicted specific draft (kN/cm)";
   f.plot.y.label = "Measured specific draft (kN/cm)";
@@ -150,9 +152,10 @@ Figure measured_against_predicted(const Comparison& comparison,
   f.plot.references.push_back({"1:1 (measured = predicted)", 0.0, 1.0, {90, 90, 90}, Stroke::dashed});
   if (regression) {
     char label[96];
-    std::snprintf(label, sizeof label, "fit: measured = %.3f + %.3f predicted (R^2 %.3f)", regression->intercept,
-                  regression->slope, regression->r2);
-    f.plot.references.push_back({label, regression->intercept, regression->slope, report::palette(4), Stroke::solid});
+    std::snprintf(label, sizeof label, "fit: measured = %.3f + %.3f predicted (R^2 %.3f)",
+                  regression->intercept, regression->slope, regression->r2);
+    f.plot.references.push_back(
+        {label, regression->intercept, regression->slope, report::palette(4), Stroke::solid});
     // Bands over the predictions' range, where the regression says something.
     double lo = points.x.front(), x_hi = points.x.front();
     for (double x : points.x) {
@@ -176,11 +179,12 @@ Figure measured_against_predicted(const Comparison& comparison,
       prediction.high.push_back(b.prediction_upper);
     }
     f.plot.bands = {prediction, confidence};
-    f.caption = "Measured against predicted specific draft, one point per run, with the 1:1 line, the regression of "
-                "measured on predicted, its 95 % confidence band and the 95 % prediction bounds (thesis Figure 5.3).";
+    f.caption =
+        "Measured against predicted specific draft, one point per run, with the 1:1 line, the regression of "
+        "measured on predicted, its 95 % confidence band and the 95 % prediction bounds (thesis Figure 5.3).";
   }
   f.plot.series.push_back(std::move(points));
-  f.plot.legend = report::LegendPlace::top_left;
+  f.plot.legend = report::LegendPlace::best;
   return f;
 }
 
@@ -193,9 +197,10 @@ std::vector<Figure> against_rake(const std::vector<TreatmentSummary>& cells) {
       cells, g,
       [](double speed, Figure& f) {
         f.name = "draft_vs_rake_" + file_num(speed) + "kph";
-        f.caption = "Specific draft against rake angle at " + num(speed) +
-                    " km/h, per depth: treatment means of the measured runs (filled, dashed cubic trend) and the "
-                    "predictions (open, solid cubic trend) (thesis Figures 5.4, 5.5).";
+        f.caption =
+            "Specific draft against rake angle at " + num(speed) +
+            " km/h, per depth: treatment means of the measured runs (filled, dashed cubic trend) and the "
+            "predictions (open, solid cubic trend) (thesis Figures 5.4, 5.5).";
         f.plot.title = "Specific draft against rake angle at " + num(speed) + " km/h";
         f.plot.x.label = "Rake angle (deg)";
       },
@@ -211,9 +216,10 @@ std::vector<Figure> against_depth(const std::vector<TreatmentSummary>& cells) {
       cells, g,
       [](double rake, Figure& f) {
         f.name = "draft_vs_depth_rake" + file_num(rake);
-        f.caption = "Specific draft against ripping depth at a rake angle of " + num(rake) +
-                    " deg, per speed: measured treatment means (filled, dashed least-squares line) and predictions "
-                    "(open, solid line) (thesis Figures 5.6-5.9).";
+        f.caption =
+            "Specific draft against ripping depth at a rake angle of " + num(rake) +
+            " deg, per speed: measured treatment means (filled, dashed least-squares line) and predictions "
+            "(open, solid line) (thesis Figures 5.6-5.9).";
         f.plot.title = "Specific draft against depth, rake angle " + num(rake) + " deg";
         f.plot.x.label = "Depth (cm)";
       },
@@ -228,9 +234,10 @@ std::vector<Figure> against_speed(const std::vector<TreatmentSummary>& cells) {
       cells, g,
       [](double rake, Figure& f) {
         f.name = "draft_vs_speed_rake" + file_num(rake);
-        f.caption = "Specific draft against operating speed at a rake angle of " + num(rake) +
-                    " deg, per depth: measured treatment means (filled, dashed) and predictions (open, solid) "
-                    "(thesis Figures 5.10-5.13).";
+        f.caption =
+            "Specific draft against operating speed at a rake angle of " + num(rake) +
+            " deg, per depth: measured treatment means (filled, dashed) and predictions (open, solid) "
+            "(thesis Figures 5.10-5.13).";
         f.plot.title = "Specific draft against speed, rake angle " + num(rake) + " deg";
         f.plot.x.label = "Speed (km/h)";
       },
@@ -241,8 +248,15 @@ report::Table treatment_table(const std::vector<TreatmentSummary>& cells) {
   report::Table t;
   t.id = "per-treatment";
   t.caption = "Measured against predicted, per treatment";
-  t.header = {"Speed (km/h)",  "Rake (deg)",       "Depth (cm)",        "Width (cm)",       "Runs",
-              "Measured mean (kN/cm)", "Measured SD (kN/cm)", "Predicted (kN/cm)", "Difference (kN/cm)",
+  t.header = {"Speed (km/h)",
+              "Rake (deg)",
+              "Depth (cm)",
+              "Width (cm)",
+              "Runs",
+              "Measured mean (kN/cm)",
+              "Measured SD (kN/cm)",
+              "Predicted (kN/cm)",
+              "Difference (kN/cm)",
               "Difference (%)"};
   t.numeric.assign(t.header.size(), true);
   auto fixed = [](double v, const char* fmt) {
@@ -255,14 +269,17 @@ report::Table treatment_table(const std::vector<TreatmentSummary>& cells) {
   for (std::size_t i = 0; i < cells.size(); ++i) {
     const auto& c = cells[i];
     t.rows.push_back({num(c.treatment.speed_kph), num(c.treatment.rake_deg), num(c.treatment.depth_cm),
-                      num(c.treatment.width_cm), std::to_string(c.runs), fixed(c.measured_mean_kN_per_cm, "%.4f"),
+                      num(c.treatment.width_cm), std::to_string(c.runs),
+                      fixed(c.measured_mean_kN_per_cm, "%.4f"),
                       c.measured_sd_kN_per_cm ? fixed(*c.measured_sd_kN_per_cm, "%.4f") : "",
                       fixed(c.predicted_kN_per_cm, "%.4f"), fixed(c.difference_kN_per_cm, "%+.4f"),
                       c.difference_percent ? fixed(*c.difference_percent, "%+.1f") : "n/a"});
     if (c.difference_percent && std::abs(*c.difference_percent) >= 10.0) t.flagged.push_back(i);
   }
-  t.note = "Difference = measured mean - predicted; percent of the prediction. Shaded: |difference| >= 10 % of the "
-           "prediction.";
+  t.note =
+      "Difference = measured mean - predicted; percent of the prediction. Shaded: |difference| >= 10 % of "
+      "the "
+      "prediction.";
   return t;
 }
 

@@ -37,18 +37,20 @@ report::Page build_report(const Comparison& comparison, const std::vector<ForceT
 
   page.heading("Specific draft against rake angle");
   add_figures(page, against_rake(cells));
-  page.table(trend_table(rake_trends(cells), "Equations of best fit against rake angle x (deg), cubic (thesis Tables 5.14, 5.15)",
+  page.table(trend_table(rake_trends(cells),
+                         "Equations of best fit against rake angle x (deg), cubic (thesis Tables 5.14, 5.15)",
                          "Speed (km/h)", "Depth (cm)"));
   page.heading("Specific draft against depth");
   add_figures(page, against_depth(cells));
-  page.table(trend_table(depth_trends(cells), "Straight lines against depth x (cm) (thesis Sec. 5.6.2)", "Rake (deg)",
-                         "Speed (km/h)"));
+  page.table(trend_table(depth_trends(cells), "Straight lines against depth x (cm) (thesis Sec. 5.6.2)",
+                         "Rake (deg)", "Speed (km/h)"));
   page.heading("Specific draft against speed");
   add_figures(page, against_speed(cells));
   if (!traces.empty()) {
     page.heading("Force traces");
-    page.paragraph("Each run's readings as stored, its median and the rolling resistance subtracted from it (as "
-                   "draftlab runs computes them), and the steady window between the tine's entry and exit transients.");
+    page.paragraph(
+        "Each run's readings as stored, its median and the rolling resistance subtracted from it (as "
+        "draftlab runs computes them), and the steady window between the tine's entry and exit transients.");
     for (const auto& t : traces) page.figure(trace_figure(t));
   }
   return page;

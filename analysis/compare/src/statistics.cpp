@@ -33,7 +33,8 @@ std::string num(double v) {
   return buf;
 }
 
-std::vector<Trend> trends(const std::vector<TreatmentSummary>& cells, const std::function<double(const Treatment&)>& panel,
+std::vector<Trend> trends(const std::vector<TreatmentSummary>& cells,
+                          const std::function<double(const Treatment&)>& panel,
                           const std::function<double(const Treatment&)>& group,
                           const std::function<double(const Treatment&)>& x, int max_degree) {
   std::map<std::pair<double, double>, std::vector<const TreatmentSummary*>> by;
@@ -117,15 +118,16 @@ std::vector<report::Table> analysis_tables(const stats::MeasuredAnalysis& a) {
     report::Table t;
     t.id = "ks";
     t.caption = "One-sample Kolmogorov-Smirnov test against a normal distribution (thesis Tables 5.3, 5.11)";
-    t.header = {"Variable", "Group", "N", "Mean", "Std. deviation", "D absolute", "D positive", "D negative",
-                "K-S Z", "Asymp. sig. (2-tailed)"};
+    t.header = {"Variable",   "Group",      "N",          "Mean",  "Std. deviation",
+                "D absolute", "D positive", "D negative", "K-S Z", "Asymp. sig. (2-tailed)"};
     t.numeric = {false, false, true, true, true, true, true, true, true, true};
     for (const auto& g : a.normality)
       t.rows.push_back({g.variable, g.group, std::to_string(g.ks.n), fixed(g.ks.mean, 4), fixed(g.ks.sd, 5),
                         fixed(g.ks.d_absolute, 3), fixed(g.ks.d_positive, 3), fixed(g.ks.d_negative, 3),
                         fixed(g.ks.z, 3), fixed(g.ks.p, 3)});
-    t.note = "Mean and SD estimated from the sample; asymptotic p from the Kolmogorov distribution, no Lilliefors "
-             "correction (as SPSS NPAR TESTS).";
+    t.note =
+        "Mean and SD estimated from the sample; asymptotic p from the Kolmogorov distribution, no Lilliefors "
+        "correction (as SPSS NPAR TESTS).";
     out.push_back(std::move(t));
   }
   for (const auto& [variable, g] : a.anova) {
@@ -136,7 +138,8 @@ std::vector<report::Table> analysis_tables(const stats::MeasuredAnalysis& a) {
     t.header = {"Source", "Type III sum of squares", "df", "Mean square", "F", "Sig."};
     t.numeric = {false, true, true, true, true, true};
     auto row = [&](const stats::AnovaRow& r) {
-      t.rows.push_back({r.source, fixed(r.ss, 3), std::to_string(r.df), fixed(r.ms, 3), fixed(r.f, 3), p_text(r.p)});
+      t.rows.push_back(
+          {r.source, fixed(r.ss, 3), std::to_string(r.df), fixed(r.ms, 3), fixed(r.f, 3), p_text(r.p)});
     };
     row(g.corrected_model);
     row(g.intercept);
@@ -144,9 +147,10 @@ std::vector<report::Table> analysis_tables(const stats::MeasuredAnalysis& a) {
     row(g.error);
     row(g.total);
     row(g.corrected_total);
-    t.note = "R squared = " + fixed(g.r2, 3) + " (adjusted " + fixed(g.r2_adj, 3) + "); uncorrected (model / total, " +
-             "the form of thesis Table 5.4) " + fixed(g.r2_uncorrected, 3) + " (adjusted " +
-             fixed(g.r2_adj_uncorrected, 3) + "). N = " + std::to_string(g.n) + ".";
+    t.note = "R squared = " + fixed(g.r2, 3) + " (adjusted " + fixed(g.r2_adj, 3) +
+             "); uncorrected (model / total, " + "the form of thesis Table 5.4) " +
+             fixed(g.r2_uncorrected, 3) + " (adjusted " + fixed(g.r2_adj_uncorrected, 3) +
+             "). N = " + std::to_string(g.n) + ".";
     out.push_back(std::move(t));
   }
   if (a.paired) {
@@ -154,10 +158,12 @@ std::vector<report::Table> analysis_tables(const stats::MeasuredAnalysis& a) {
     report::Table t;
     t.id = "paired-t";
     t.caption = "Paired samples t-test, measured - predicted (thesis Table 5.13)";
-    t.header = {"N", "Mean", "Std. deviation", "Std. error mean", "CI lower", "CI upper", "t", "df", "Sig. (2-tailed)"};
+    t.header = {"N", "Mean", "Std. deviation", "Std. error mean", "CI lower", "CI upper",
+                "t", "df",   "Sig. (2-tailed)"};
     t.numeric.assign(t.header.size(), true);
-    t.rows.push_back({std::to_string(p.n), fixed(p.mean, 4), fixed(p.sd, 4), fixed(p.se, 5), fixed(p.ci_lower, 4),
-                      fixed(p.ci_upper, 4), fixed(p.t, 3), std::to_string(p.df), fixed(p.p, 3)});
+    t.rows.push_back({std::to_string(p.n), fixed(p.mean, 4), fixed(p.sd, 4), fixed(p.se, 5),
+                      fixed(p.ci_lower, 4), fixed(p.ci_upper, 4), fixed(p.t, 3), std::to_string(p.df),
+                      fixed(p.p, 3)});
     t.note = fixed(100.0 * p.confidence, 0) + " % confidence interval of the mean difference.";
     out.push_back(std::move(t));
   }
@@ -173,8 +179,8 @@ std::vector<report::Table> analysis_tables(const stats::MeasuredAnalysis& a) {
     t.rows.push_back({"Slope (predicted)", fixed(r.slope, 4), fixed(r.se_slope, 4), fixed(r.t_slope, 3),
                       p_text(r.p_slope)});
     t.note = "N = " + std::to_string(r.n) + ", R = " + fixed(r.r, 3) + ", R squared = " + fixed(r.r2, 3) +
-             " (adjusted " + fixed(r.r2_adj, 3) + "), residual standard error " + fixed(r.sigma, 4) + " kN/cm, F = " +
-             fixed(r.f, 1) + " on 1 and " + std::to_string(r.df_residual) + " df.";
+             " (adjusted " + fixed(r.r2_adj, 3) + "), residual standard error " + fixed(r.sigma, 4) +
+             " kN/cm, F = " + fixed(r.f, 1) + " on 1 and " + std::to_string(r.df_residual) + " df.";
     out.push_back(std::move(t));
   }
   return out;
@@ -208,8 +214,8 @@ std::string equation(const stats::PolynomialFit& fit) {
   return s;
 }
 
-report::Table trend_table(const std::vector<Trend>& trends, const std::string& caption, const std::string& panel_name,
-                          const std::string& group_name) {
+report::Table trend_table(const std::vector<Trend>& trends, const std::string& caption,
+                          const std::string& panel_name, const std::string& group_name) {
   report::Table t;
   t.caption = caption;
   t.header = {panel_name, group_name, "Data", "Equation of best fit", "R squared", "Points"};

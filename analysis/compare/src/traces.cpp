@@ -13,10 +13,12 @@ std::string title_of(const store::RunRecord& r) {
   char buf[200];
   const auto& i = r.info;
   if (i.kind == "rolling") {
-    std::snprintf(buf, sizeof buf, "Run %lld: rolling resistance (tine lifted)", static_cast<long long>(r.id));
+    std::snprintf(buf, sizeof buf, "Run %lld: rolling resistance (tine lifted)",
+                  static_cast<long long>(r.id));
   } else {
-    std::snprintf(buf, sizeof buf, "Run %lld: block %d, %g km/h, rake %g deg, depth %g cm", static_cast<long long>(r.id),
-                  i.block.value_or(0), i.speed_kph.value_or(0.0), i.rake_deg.value_or(0.0), i.depth_cm.value_or(0.0));
+    std::snprintf(buf, sizeof buf, "Run %lld: block %d, %g km/h, rake %g deg, depth %g cm",
+                  static_cast<long long>(r.id), i.block.value_or(0), i.speed_kph.value_or(0.0),
+                  i.rake_deg.value_or(0.0), i.depth_cm.value_or(0.0));
   }
   return buf;
 }

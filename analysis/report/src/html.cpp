@@ -39,7 +39,8 @@ std::string base64(std::string_view bytes) {
   out.reserve((bytes.size() + 2) / 3 * 4);
   std::size_t i = 0;
   for (; i + 2 < bytes.size(); i += 3) {
-    const unsigned v = static_cast<unsigned char>(bytes[i]) << 16 | static_cast<unsigned char>(bytes[i + 1]) << 8 |
+    const unsigned v = static_cast<unsigned char>(bytes[i]) << 16 |
+                       static_cast<unsigned char>(bytes[i + 1]) << 8 |
                        static_cast<unsigned char>(bytes[i + 2]);
     out += kAlphabet[v >> 18 & 63];
     out += kAlphabet[v >> 12 & 63];
@@ -96,12 +97,14 @@ void Page::table(const Table& t) {
     return col < t.numeric.size() && t.numeric[col] ? std::string(" class=\"num\"") : std::string();
   };
   h += "<thead><tr>";
-  for (std::size_t c = 0; c < t.header.size(); ++c) h += "<th" + align(c) + ">" + escape_html(t.header[c]) + "</th>";
+  for (std::size_t c = 0; c < t.header.size(); ++c)
+    h += "<th" + align(c) + ">" + escape_html(t.header[c]) + "</th>";
   h += "</tr></thead><tbody>";
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
     const bool flag = std::find(t.flagged.begin(), t.flagged.end(), r) != t.flagged.end();
     h += flag ? "<tr class=\"flag\">" : "<tr>";
-    for (std::size_t c = 0; c < t.rows[r].size(); ++c) h += "<td" + align(c) + ">" + escape_html(t.rows[r][c]) + "</td>";
+    for (std::size_t c = 0; c < t.rows[r].size(); ++c)
+      h += "<td" + align(c) + ">" + escape_html(t.rows[r][c]) + "</td>";
     h += "</tr>";
   }
   h += "</tbody></table>";
@@ -118,10 +121,11 @@ void Page::figure(const Figure& f) {
     if (r.name == f.name) throw std::invalid_argument("figure name '" + f.name + "' used twice");
   Rendered r{f.name, render_png(f.plot, f.size), render_svg(f.plot, f.size)};
   const std::string name = escape_html(f.name);
-  body_.push_back("<figure id=\"" + name + "\"><img src=\"data:image/png;base64," + base64(r.png) + "\" width=\"" +
-                  std::to_string(f.size.width_px) + "\" height=\"" + std::to_string(f.size.height_px) + "\" alt=\"" +
-                  escape_html(f.caption) + "\"><figcaption>" + escape_html(f.caption) +
-                  " <span class=\"files\">(<a href=\"figures/" + name + ".png\">PNG</a>, <a href=\"figures/" + name +
+  body_.push_back("<figure id=\"" + name + "\"><img src=\"data:image/png;base64," + base64(r.png) +
+                  "\" width=\"" + std::to_string(f.size.width_px) + "\" height=\"" +
+                  std::to_string(f.size.height_px) + "\" alt=\"" + escape_html(f.caption) +
+                  "\"><figcaption>" + escape_html(f.caption) + " <span class=\"files\">(<a href=\"figures/" +
+                  name + ".png\">PNG</a>, <a href=\"figures/" + name +
                   ".svg\">SVG</a>)</span></figcaption></figure>");
   files_.push_back(std::move(r));
 }

@@ -18,17 +18,18 @@ namespace draftlab::report {
 
 Rgb palette(std::size_t index) {
   static constexpr std::array<Rgb, 8> kOkabeIto = {{{230, 159, 0},
-                                                   {86, 180, 233},
-                                                   {0, 158, 115},
-                                                   {0, 114, 178},
-                                                   {213, 94, 0},
-                                                   {204, 121, 167},
-                                                   {240, 228, 66},
-                                                   {0, 0, 0}}};
+                                                    {86, 180, 233},
+                                                    {0, 158, 115},
+                                                    {0, 114, 178},
+                                                    {213, 94, 0},
+                                                    {204, 121, 167},
+                                                    {240, 228, 66},
+                                                    {0, 0, 0}}};
   return kOkabeIto[index % kOkabeIto.size()];
 }
 
-Series line_series(std::string label, std::vector<double> x, std::vector<double> y, Rgb colour, Stroke stroke) {
+Series line_series(std::string label, std::vector<double> x, std::vector<double> y, Rgb colour,
+                   Stroke stroke) {
   Series s;
   s.label = std::move(label);
   s.x = std::move(x);
@@ -39,8 +40,8 @@ Series line_series(std::string label, std::vector<double> x, std::vector<double>
   return s;
 }
 
-Series curve_series(std::string label, const std::function<double(double)>& f, double x0, double x1, Rgb colour,
-                    Stroke stroke, int n) {
+Series curve_series(std::string label, const std::function<double(double)>& f, double x0, double x1,
+                    Rgb colour, Stroke stroke, int n) {
   if (n < 2) throw std::invalid_argument("curve_series: need at least 2 samples");
   std::vector<double> x(static_cast<std::size_t>(n)), y(x.size());
   for (std::size_t i = 0; i < x.size(); ++i) {
@@ -91,8 +92,8 @@ struct Range {
 
 void check_lengths(const std::string& what, const std::string& label, std::size_t a, std::size_t b) {
   if (a != b)
-    throw std::invalid_argument("plot: " + what + " '" + label + "' has " + std::to_string(a) + " x values but " +
-                                std::to_string(b) + " y values");
+    throw std::invalid_argument("plot: " + what + " '" + label + "' has " + std::to_string(a) +
+                                " x values but " + std::to_string(b) + " y values");
 }
 
 // The axis's shown range and ticks: the data's extent widened to whole ticks, unless set.
@@ -129,7 +130,8 @@ Scale make_scale(const Axis& axis, Range data) {
   s.ticks = axis.ticks.empty() ? nice_ticks(s.lo, s.hi) : axis.ticks;
   if (!(s.hi > s.lo) || !std::isfinite(s.lo) || !std::isfinite(s.hi))
     throw std::invalid_argument("plot: axis '" + axis.label + "' has an empty range");
-  std::erase_if(s.ticks, [&](double t) { return t < s.lo - 1e-9 * (s.hi - s.lo) || t > s.hi + 1e-9 * (s.hi - s.lo); });
+  std::erase_if(s.ticks,
+                [&](double t) { return t < s.lo - 1e-9 * (s.hi - s.lo) || t > s.hi + 1e-9 * (s.hi - s.lo); });
   s.decimals = tick_decimals(s.ticks);
   return s;
 }
@@ -152,7 +154,9 @@ std::pair<Range, Range> data_ranges(const Plot& plot) {
   return {x, y};
 }
 
-QColor qcolour(Rgb c, double alpha = 1.0) { return QColor(c.r, c.g, c.b, static_cast<int>(std::lround(alpha * 255))); }
+QColor qcolour(Rgb c, double alpha = 1.0) {
+  return QColor(c.r, c.g, c.b, static_cast<int>(std::lround(alpha * 255)));
+}
 
 Qt::PenStyle pen_style(Stroke s) {
   switch (s) {
@@ -191,8 +195,8 @@ void draw_marker(QPainter& p, Marker m, QPointF c, double size, Rgb colour, bool
     }
     case Marker::diamond: {
       QPolygonF d;
-      d << QPointF(c.x(), c.y() - r * 1.25) << QPointF(c.x() + r * 1.25, c.y()) << QPointF(c.x(), c.y() + r * 1.25)
-        << QPointF(c.x() - r * 1.25, c.y());
+      d << QPointF(c.x(), c.y() - r * 1.25) << QPointF(c.x() + r * 1.25, c.y())
+        << QPointF(c.x(), c.y() + r * 1.25) << QPointF(c.x() - r * 1.25, c.y());
       p.drawPolygon(d);
       return;
     }
@@ -257,8 +261,8 @@ void draw_legend(QPainter& p, const std::vector<LegendEntry>& entries, QRectF bo
                   e.series->filled);
     }
     p.setPen(Qt::black);
-    p.drawText(QRectF(right.x() + 6.0, y - row / 2.0, box.right() - right.x(), row), Qt::AlignVCenter | Qt::AlignLeft,
-               e.text);
+    p.drawText(QRectF(right.x() + 6.0, y - row / 2.0, box.right() - right.x(), row),
+               Qt::AlignVCenter | Qt::AlignLeft, e.text);
     y += row;
   }
 }
@@ -298,16 +302,19 @@ void paint(const Plot& plot, QPainter& p, const QRectF& area) {
 
   auto label = [&](double v, int decimals) { return QString::number(v, 'f', decimals); };
   double tick_label_w = 0.0;
-  for (double t : ys.ticks) tick_label_w = std::max(tick_label_w, fm.horizontalAdvance(label(t, ys.decimals)));
+  for (double t : ys.ticks)
+    tick_label_w = std::max(tick_label_w, fm.horizontalAdvance(label(t, ys.decimals)));
 
   const auto entries = plot.legend == LegendPlace::none ? std::vector<LegendEntry>{} : legend_entries(plot);
   const QSizeF lsize = legend_size(entries, fm);
   const bool outside = plot.legend == LegendPlace::outside_right && !entries.empty();
 
   const double top = area.top() + (plot.title.empty() ? 12.0 : tfm.height() + 16.0);
-  const double left = area.left() + 14.0 + (plot.y.label.empty() ? 0.0 : fm.height() + 8.0) + tick_label_w + 8.0;
+  const double left =
+      area.left() + 14.0 + (plot.y.label.empty() ? 0.0 : fm.height() + 8.0) + tick_label_w + 8.0;
   const double right = area.right() - 18.0 - (outside ? lsize.width() + 12.0 : 0.0);
-  const double bottom = area.bottom() - 12.0 - (plot.x.label.empty() ? 0.0 : fm.height() + 6.0) - fm.height() - 8.0;
+  const double bottom =
+      area.bottom() - 12.0 - (plot.x.label.empty() ? 0.0 : fm.height() + 6.0) - fm.height() - 8.0;
   const QRectF frame(QPointF(left, top), QPointF(right, bottom));
   if (frame.width() < 20.0 || frame.height() < 20.0) throw std::invalid_argument("plot: area too small");
 
@@ -317,8 +324,8 @@ void paint(const Plot& plot, QPainter& p, const QRectF& area) {
   if (!plot.title.empty()) {
     p.setFont(title_font);
     p.setPen(Qt::black);
-    p.drawText(QRectF(area.left(), area.top() + 6.0, area.width(), tfm.height() + 4.0), Qt::AlignHCenter | Qt::AlignTop,
-               QString::fromStdString(plot.title));
+    p.drawText(QRectF(area.left(), area.top() + 6.0, area.width(), tfm.height() + 4.0),
+               Qt::AlignHCenter | Qt::AlignTop, QString::fromStdString(plot.title));
     p.setFont(font);
   }
 
@@ -334,8 +341,9 @@ void paint(const Plot& plot, QPainter& p, const QRectF& area) {
   }
   for (double t : ys.ticks) {
     p.drawLine(QPointF(frame.left() - 5.0, py(t)), QPointF(frame.left(), py(t)));
-    p.drawText(QRectF(frame.left() - 8.0 - tick_label_w, py(t) - fm.height() / 2.0, tick_label_w, fm.height()),
-               Qt::AlignRight | Qt::AlignVCenter, label(t, ys.decimals));
+    p.drawText(
+        QRectF(frame.left() - 8.0 - tick_label_w, py(t) - fm.height() / 2.0, tick_label_w, fm.height()),
+        Qt::AlignRight | Qt::AlignVCenter, label(t, ys.decimals));
   }
   if (!plot.x.label.empty())
     p.drawText(QRectF(frame.left(), frame.bottom() + 10.0 + fm.height(), frame.width(), fm.height() + 4.0),
@@ -344,8 +352,8 @@ void paint(const Plot& plot, QPainter& p, const QRectF& area) {
     p.save();
     p.translate(area.left() + 12.0, frame.center().y());
     p.rotate(-90.0);
-    p.drawText(QRectF(-frame.height() / 2.0, 0.0, frame.height(), fm.height() + 4.0), Qt::AlignHCenter | Qt::AlignTop,
-               QString::fromStdString(plot.y.label));
+    p.drawText(QRectF(-frame.height() / 2.0, 0.0, frame.height(), fm.height() + 4.0),
+               Qt::AlignHCenter | Qt::AlignTop, QString::fromStdString(plot.y.label));
     p.restore();
   }
 
@@ -408,7 +416,38 @@ void paint(const Plot& plot, QPainter& p, const QRectF& area) {
 
   if (!entries.empty()) {
     QRectF box(QPointF(0, 0), lsize);
-    switch (plot.legend) {
+    LegendPlace place = plot.legend;
+    if (place == LegendPlace::best) {
+      // Count what each corner would hide: series points (curves are sampled densely, so
+      // they count too) and band vertices.
+      std::size_t fewest = std::numeric_limits<std::size_t>::max();
+      for (LegendPlace corner :
+           {LegendPlace::top_left, LegendPlace::top_right, LegendPlace::bottom_right, LegendPlace::bottom_left}) {
+        QRectF candidate(QPointF(0, 0), lsize);
+        if (corner == LegendPlace::top_left) candidate.moveTopLeft(frame.topLeft() + QPointF(8, 8));
+        if (corner == LegendPlace::top_right) candidate.moveTopRight(frame.topRight() + QPointF(-8, 8));
+        if (corner == LegendPlace::bottom_right) candidate.moveBottomRight(frame.bottomRight() + QPointF(-8, -8));
+        if (corner == LegendPlace::bottom_left) candidate.moveBottomLeft(frame.bottomLeft() + QPointF(8, -8));
+        std::size_t hidden = 0;
+        for (const auto& s : plot.series)
+          for (std::size_t i = 0; i < s.x.size(); ++i)
+            if (candidate.contains(QPointF(px(s.x[i]), py(s.y[i])))) ++hidden;
+        for (const auto& b : plot.bands)
+          for (std::size_t i = 0; i < b.x.size(); ++i)
+            hidden += candidate.contains(QPointF(px(b.x[i]), py(b.low[i]))) +
+                      candidate.contains(QPointF(px(b.x[i]), py(b.high[i])));
+        for (const auto& r : plot.references)
+          for (int i = 0; i <= 50; ++i) {
+            const double x = xs.lo + (xs.hi - xs.lo) * i / 50.0;
+            hidden += candidate.contains(QPointF(px(x), py(r.intercept + r.slope * x)));
+          }
+        if (hidden < fewest) {
+          fewest = hidden;
+          place = corner;
+        }
+      }
+    }
+    switch (place) {
       case LegendPlace::top_left:
         box.moveTopLeft(frame.topLeft() + QPointF(8, 8));
         break;
@@ -424,6 +463,7 @@ void paint(const Plot& plot, QPainter& p, const QRectF& area) {
       case LegendPlace::outside_right:
         box.moveTopLeft(QPointF(frame.right() + 12.0, frame.top()));
         break;
+      case LegendPlace::best:
       case LegendPlace::none:
         break;
     }

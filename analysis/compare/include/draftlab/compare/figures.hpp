@@ -14,8 +14,8 @@ namespace draftlab::compare {
 
 // With a regression of measured on predicted: its line, the 95 % confidence band of the mean
 // (shaded) and the 95 % prediction bounds of a single run (dotted).
-report::Figure measured_against_predicted(const Comparison& comparison,
-                                          const std::optional<stats::LinearRegression>& regression = std::nullopt);
+report::Figure measured_against_predicted(
+    const Comparison& comparison, const std::optional<stats::LinearRegression>& regression = std::nullopt);
 // One figure per speed (rake on x, a series per depth), with the trend lines (rake_trends).
 std::vector<report::Figure> against_rake(const std::vector<TreatmentSummary>& cells);
 // One figure per rake angle (depth on x, a series per speed), with straight lines (depth_trends).

@@ -41,8 +41,8 @@ std::vector<Trend> rake_trends(const std::vector<TreatmentSummary>& cells);
 std::vector<Trend> depth_trends(const std::vector<TreatmentSummary>& cells);
 
 // The equations of best fit and their R^2, one row per trend.
-report::Table trend_table(const std::vector<Trend>& trends, const std::string& caption, const std::string& panel_name,
-                          const std::string& group_name);
+report::Table trend_table(const std::vector<Trend>& trends, const std::string& caption,
+                          const std::string& panel_name, const std::string& group_name);
 // "y = -7.358e-05 x^3 + 0.01229 x^2 - 0.6304 x + 11.59"
 std::string equation(const stats::PolynomialFit& fit);
 

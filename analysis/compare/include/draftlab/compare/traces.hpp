@@ -20,7 +20,7 @@ struct ForceTrace {
   std::optional<double> median_kN;  // as daq/runs summarises the run
   std::optional<double> rolling_kN;
   std::optional<std::pair<double, double>> steady_s;  // [start, end] of the steady window
-  std::string summary;              // specific draft, or why there is none
+  std::string summary;                                // specific draft, or why there is none
 };
 
 std::vector<ForceTrace> force_traces(const store::Store& store, const runs::SummaryOptions& options = {});

@@ -16,9 +16,9 @@ struct Table {
   std::string caption;  // shown above the table
   std::vector<std::string> header;
   std::vector<std::vector<std::string>> rows;
-  std::vector<bool> numeric;            // per column: right-aligned; empty = none
-  std::vector<std::size_t> flagged;     // rows to highlight (e.g. a large difference)
-  std::string note;                     // shown under the table
+  std::vector<bool> numeric;         // per column: right-aligned; empty = none
+  std::vector<std::size_t> flagged;  // rows to highlight (e.g. a large difference)
+  std::string note;                  // shown under the table
 };
 
 struct Figure {

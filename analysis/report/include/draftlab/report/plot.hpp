@@ -53,7 +53,8 @@ struct Axis {
   std::vector<double> ticks;       // empty: chosen by nice_ticks
 };
 
-enum class LegendPlace { top_left, top_right, bottom_left, bottom_right, outside_right, none };
+// best: the inside corner that covers the fewest points and line samples.
+enum class LegendPlace { top_left, top_right, bottom_left, bottom_right, best, outside_right, none };
 
 // A straight reference line across the whole plot area, y = intercept + slope x (the 1:1 line).
 struct Reference {
@@ -82,8 +83,8 @@ struct Size {
 Series line_series(std::string label, std::vector<double> x, std::vector<double> y, Rgb colour,
                    Stroke stroke = Stroke::solid);
 // f sampled at n evenly spaced x in [x0, x1], for fitted curves.
-Series curve_series(std::string label, const std::function<double(double)>& f, double x0, double x1, Rgb colour,
-                    Stroke stroke = Stroke::solid, int n = 120);
+Series curve_series(std::string label, const std::function<double(double)>& f, double x0, double x1,
+                    Rgb colour, Stroke stroke = Stroke::solid, int n = 120);
 
 // Round tick values covering [lo, hi] with about `target` intervals, steps of 1, 2, 2.5 or 5
 // times a power of ten. The first tick is <= lo and the last >= hi.

@@ -20,6 +20,7 @@
 #include "draftlab/models/registry.hpp"
 #include "draftlab/models/soil_file.hpp"
 #include "draftlab/msi/format.hpp"
+#include "draftlab/runs/robust.hpp"
 #include "draftlab/serial/line_reader.hpp"
 #include "draftlab/serial/logger.hpp"
 #include "draftlab/serial/plan_walker.hpp"
@@ -81,20 +82,18 @@ Predictor predictions_from_model(const std::string& name, const Soil& soil) {
   };
 }
 
-std::string median_text(std::vector<double> values) {
-  if (values.empty()) return "-";
-  auto mid = values.begin() + static_cast<long>(values.size() / 2);
-  std::nth_element(values.begin(), mid, values.end());
-  double m = *mid;
-  if (values.size() % 2 == 0) m = (m + *std::max_element(values.begin(), mid)) / 2.0;
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3f", m);
-  return buf;
+// The whole run's median so far (daq/runs), as the status line and summary show it.
+std::optional<double> median_of(const std::vector<double>& values) {
+  if (values.empty()) return std::nullopt;
+  return runs::median(values);
 }
 
-std::optional<double> median_of(std::vector<double> values) {
-  if (values.empty()) return std::nullopt;
-  return std::stod(median_text(std::move(values)));
+std::string median_text(const std::vector<double>& values) {
+  const auto m = median_of(values);
+  if (!m) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3f", *m);
+  return buf;
 }
 
 std::string difference_text(std::optional<double> measured_kN, std::optional<double> predicted_kN) {

@@ -7,6 +7,7 @@
 #include "draftlab/core/error.hpp"
 #include "draftlab/firmware/capture.hpp"
 #include "draftlab/firmware/profile.hpp"
+#include "draftlab/firmware/pty.hpp"
 #include "draftlab/msi/format.hpp"
 
 int main(int argc, char** argv) {
@@ -19,6 +20,15 @@ int main(int argc, char** argv) {
       "(NAME.truth.csv), plus manifest.csv for 'draftlab replay' and truth.csv.");
   p.addHelpOption();
   p.addOption({"out", "capture directory to write (created if absent)", "DIR"});
+  // --pty: the live logger's test device (firmware-sim/src/pty.cpp).
+  p.addOption({"pty", "stream in real time on a pseudo-terminal instead, printing 'pty PATH'"});
+  p.addOption({"link", "with --pty: keep this symlink pointing at the current pty (a by-id stand-in)", "PATH"});
+  p.addOption({"truth", "with --pty: write every line as sent (seq,run,line,sent_at_utc,sent_at_s,kind,kN)", "FILE"});
+  p.addOption({"baud", "with --pty: the line's baud rate (default 9600)", "BAUD", "9600"});
+  p.addOption({"vanish-at", "with --pty: the device vanishes this many seconds after streaming starts", "S"});
+  p.addOption({"vanish-for", "with --pty: and comes back, under a new pty name, after this long (default 1)", "S", "1"});
+  p.addOption({"linger", "with --pty: keep the pty open this long after the last run (default 0)", "S", "0"});
+  p.addOption({"loop", "with --pty: stream the runs again and again until killed"});
   p.addOption({"profile", "the simulation profile (JSON)", "FILE"});
   p.addOption({"format", "line format, overriding the profile's: string1, bare, sma, condec", "F"});
   p.addOption({"faults", "faults added to every run: silence,frozen,garbage,stray-ff,split", "LIST"});
@@ -33,7 +43,8 @@ int main(int argc, char** argv) {
   }
   try {
     if (!p.isSet("profile")) throw draftlab::InputError({"", std::nullopt, "--profile"}, "option is required");
-    if (!p.isSet("out")) throw draftlab::InputError({"", std::nullopt, "--out"}, "option is required");
+    if (!p.isSet("out") && !p.isSet("pty"))
+      throw draftlab::InputError({"", std::nullopt, "--out"}, "option is required (or --pty)");
     auto profile = draftlab::firmware::load_profile(p.value("profile").toStdString());
     if (p.isSet("format")) {
       profile.format = p.value("format").toStdString();
@@ -53,6 +64,26 @@ int main(int argc, char** argv) {
       profile.faults = draftlab::firmware::faults_from_names(names, profile.faults);
       for (auto& run : profile.runs)
         if (run.faults) run.faults = draftlab::firmware::faults_from_names(names, *run.faults);
+    }
+    if (p.isSet("pty")) {
+      auto seconds = [&](const char* name) {
+        bool ok = false;
+        const double v = p.value(name).toDouble(&ok);
+        if (!ok || v < 0) throw draftlab::InputError({"", std::nullopt, std::string("--") + name}, "must be seconds >= 0");
+        return v;
+      };
+      draftlab::firmware::PtyOptions options;
+      bool ok = false;
+      options.baud = p.value("baud").toInt(&ok);
+      if (!ok) throw draftlab::InputError({"", std::nullopt, "--baud"}, "must be a whole number");
+      options.link = p.value("link").toStdString();
+      options.truth_path = p.value("truth").toStdString();
+      if (p.isSet("vanish-at")) options.vanish_at_s = seconds("vanish-at");
+      options.vanish_for_s = seconds("vanish-for");
+      options.linger_s = seconds("linger");
+      options.loop = p.isSet("loop");
+      draftlab::firmware::serve_pty(profile, options, stdout);
+      return draftlab::kExitOk;
     }
     const auto manifest = draftlab::firmware::write_capture(profile, p.value("out").toStdString());
     std::printf("%zu runs written; manifest %s\n", profile.runs.size(), manifest.c_str());

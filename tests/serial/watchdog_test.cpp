@@ -159,13 +159,19 @@ TEST(Backoff, DoublesFromInitialUpToTheCapAndResets) {
   EXPECT_EQ(b.next(), 100ms);
 }
 
-TEST(CommitPacer, StartsEarlyByTheSlowestRecentCommitSoDataIsDurableWithinTheInterval) {
+TEST(CommitPacer, StartsEarlyByTwiceTheSlowestRecentCommitSoDataIsDurableWithinTheInterval) {
   CommitPacer p(250ms);
-  EXPECT_EQ(p.next_delay(), 250ms);
+  EXPECT_EQ(p.next_delay(), 125ms);  // nothing timed yet: half the interval
   p.took(10ms);
   p.took(30ms);
   p.took(5ms);
-  EXPECT_EQ(p.next_delay(), 220ms);  // 250 - 30
+  EXPECT_EQ(p.next_delay(), 190ms);  // 250 - 2 x 30
   p.took(400ms);                     // a pathological fsync: never below a quarter interval
   EXPECT_EQ(p.next_delay(), 62500us);
+}
+
+TEST(CommitPacer, KeepsAtLeastTenMillisecondsForTimerLateness) {
+  CommitPacer p(250ms);
+  p.took(1ms);
+  EXPECT_EQ(p.next_delay(), 240ms);  // 250 - max(2 x 1, 10)
 }

@@ -33,6 +33,9 @@ void Logger::start() {
       stop(StopReason::signal);
     });
   }
+  // Whatever queued while the caller set up (opening the store can take a while) would
+  // carry this moment as its arrival time: it is dropped, and the stream starts here.
+  discard_pending_input(port_.native_handle());
   watchdog_.start(SteadyClock::now());
   read_more();
   schedule_tick();

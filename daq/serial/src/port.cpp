@@ -6,6 +6,8 @@
 #include <termios.h>
 #include <unistd.h>
 
+#include <time.h>
+
 #include <cerrno>
 #include <cstring>
 #include <utility>
@@ -103,6 +105,20 @@ OpenPort::~OpenPort() {
 
 int OpenPort::release() { return std::exchange(fd_, -1); }
 
+void discard_pending_input(int fd) {
+  ::tcflush(fd, TCIFLUSH);
+  // tcflush drops the line discipline's queue; bytes still in the driver's receive buffer are
+  // pushed to it asynchronously, so drain what is readable at once and flush again.
+  char scratch[4096];
+  struct timespec pause {0, 2'000'000};
+  nanosleep(&pause, nullptr);
+  while (::read(fd, scratch, sizeof scratch) > 0) {
+  }
+  ::tcflush(fd, TCIFLUSH);
+}
+
+void discard_pending_input(const OpenPort& port) { discard_pending_input(port.fd()); }
+
 OpenPort open_port(const std::string& path, const LineSettings& settings) {
   termios_speed(settings.baud);  // reject an unsupported rate before touching the device
   OpenPort port(::open(path.c_str(), O_RDONLY | O_NOCTTY | O_NONBLOCK | O_CLOEXEC));
@@ -126,7 +142,7 @@ OpenPort open_port(const std::string& path, const LineSettings& settings) {
   }
   ::ioctl(port.fd(), TIOCEXCL);
   configure(port.fd(), path, settings);
-  ::tcflush(port.fd(), TCIFLUSH);
+  discard_pending_input(port);
   return port;
 }
 

@@ -165,10 +165,14 @@ void CommitPacer::took(SteadyClock::duration commit_time) {
 }
 
 SteadyClock::duration CommitPacer::next_delay() const {
+  const auto interval = std::chrono::duration_cast<SteadyClock::duration>(interval_);
+  if (recent_.empty()) return interval / 2;  // nothing timed yet: assume a slow disk
   SteadyClock::duration slowest{0};
   for (auto d : recent_) slowest = std::max(slowest, d);
-  const SteadyClock::duration floor = std::chrono::duration_cast<SteadyClock::duration>(interval_) / 4;
-  return std::max<SteadyClock::duration>(floor, interval_ - slowest);
+  // Twice the slowest recent commit, so a commit up to twice as slow as any lately still
+  // lands within the interval; at least 10 ms for timer lateness.
+  const SteadyClock::duration margin = std::max<SteadyClock::duration>(2 * slowest, std::chrono::milliseconds{10});
+  return std::max<SteadyClock::duration>(interval / 4, interval - margin);
 }
 
 }  // namespace draftlab::serial

@@ -43,6 +43,12 @@ class OpenPort {
   int fd_ = -1;
 };
 
+// Drops whatever the kernel holds for the port: bytes that arrived before this moment would
+// be stamped with a wrong arrival time (the logger calls it again when it starts reading,
+// after the store is set up).
+void discard_pending_input(int fd);
+void discard_pending_input(const OpenPort& port);
+
 // Opens path non-blocking and read-only, without becoming its controlling terminal, takes
 // an exclusive lock (flock, plus TIOCEXCL) so a second logger on the same port fails with
 // busy instead of stealing half the bytes, sets raw mode and the line settings, and drops

@@ -113,8 +113,8 @@ class Backoff {
 };
 
 // When to start the next commit so that a reading is durable at most `interval` after it
-// arrived: the commit has to start early by the time commits have been taking (the largest
-// of the recent ones, since a late fsync is what loses data).
+// arrived: a commit killed half way is lost with everything since the previous one, so
+// commits start early by twice the slowest recent commit (a late fsync is what loses data).
 class CommitPacer {
  public:
   explicit CommitPacer(Millis interval) : interval_(interval) {}

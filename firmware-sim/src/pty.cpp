@@ -1,0 +1,172 @@
+#include "draftlab/firmware/pty.hpp"
+
+#include <pty.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <thread>
+
+#include "draftlab/firmware/generate.hpp"
+#include "draftlab/store/time.hpp"
+
+namespace draftlab::firmware {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+speed_t termios_speed(int baud) {
+  switch (baud) {
+    case 1200: return B1200;
+    case 2400: return B2400;
+    case 4800: return B4800;
+    case 9600: return B9600;
+    case 19200: return B19200;
+    case 38400: return B38400;
+    case 57600: return B57600;
+    case 115200: return B115200;
+    case 230400: return B230400;
+    default: throw std::invalid_argument("baud " + std::to_string(baud) + " is not one the simulator offers");
+  }
+}
+
+double wall_now_s() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+// Points `link` at `target` atomically, so a logger reopening it never sees it missing
+// while the device is present.
+void relink(const std::string& link, const std::string& target) {
+  const fs::path tmp = link + ".new";
+  std::error_code ec;
+  fs::remove(tmp, ec);
+  fs::create_symlink(target, tmp);
+  fs::rename(tmp, link);
+}
+
+class TruthWriter {
+ public:
+  explicit TruthWriter(const std::string& path) {
+    if (path.empty()) return;
+    file_ = std::fopen(path.c_str(), "w");
+    if (!file_) throw std::runtime_error("cannot create " + path + ": " + std::strerror(errno));
+    std::fputs("seq,run,line,sent_at_utc,sent_at_s,kind,kN\n", file_);
+    std::fflush(file_);
+  }
+  ~TruthWriter() {
+    if (file_) std::fclose(file_);
+  }
+  TruthWriter(const TruthWriter&) = delete;
+  TruthWriter& operator=(const TruthWriter&) = delete;
+  void line(std::size_t run, const TruthLine& l, double sent_at_s) {
+    if (!file_) return;
+    ++seq_;
+    char kN[32] = "";
+    if (l.kind != TruthLine::Kind::garbage) std::snprintf(kN, sizeof kN, "%.9g", l.kN);
+    std::fprintf(file_, "%llu,%zu,%llu,%s,%.6f,%s,%s\n", static_cast<unsigned long long>(seq_), run + 1,
+                 static_cast<unsigned long long>(l.line), store::format_utc(sent_at_s).c_str(), sent_at_s,
+                 to_string(l.kind), kN);
+    std::fflush(file_);  // a test reads it while the simulator runs
+  }
+
+ private:
+  std::FILE* file_ = nullptr;
+  unsigned long long seq_ = 0;
+};
+
+}  // namespace
+
+PtyPort::PtyPort(int baud) {
+  char name[256];
+  if (openpty(&master_, &slave_, name, nullptr, nullptr) != 0)
+    throw std::runtime_error(std::string("openpty failed: ") + std::strerror(errno));
+  slave_path_ = name;
+  termios t{};
+  tcgetattr(slave_, &t);
+  cfmakeraw(&t);  // no echo back into the master, no CR/LF translation
+  cfsetispeed(&t, termios_speed(baud));
+  cfsetospeed(&t, termios_speed(baud));
+  tcsetattr(slave_, TCSANOW, &t);
+}
+
+PtyPort::~PtyPort() {
+  ::close(master_);
+  ::close(slave_);
+}
+
+void PtyPort::write(const std::string& bytes) {
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(master_, bytes.data() + done, bytes.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw std::runtime_error("cannot write to the pty: " + std::string(std::strerror(errno)));
+    }
+    done += static_cast<std::size_t>(n);
+  }
+}
+
+void serve_pty(const Profile& profile, const PtyOptions& options, std::FILE* announce) {
+  auto appear = [&] {
+    auto port = std::make_unique<PtyPort>(options.baud);
+    if (!options.link.empty()) relink(options.link, port->slave_path());
+    std::fprintf(announce, "pty %s\n", port->slave_path().c_str());
+    std::fflush(announce);
+    return port;
+  };
+  TruthWriter truth(options.truth_path);
+  std::unique_ptr<PtyPort> port = appear();
+  const auto start = Clock::now();
+  auto since_start_s = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  const bool vanishes = options.vanish_at_s >= 0.0;
+  auto offset = Clock::duration::zero();  // where the current run starts, relative to `start`
+  do {
+    for (std::size_t r = 0; r < profile.runs.size(); ++r) {
+      const RunStream s = render_run(profile, r);
+      if (s.chunks.empty()) continue;
+      const double t0 = s.chunks.front().at_s;
+      std::uint64_t sent = 0;
+      std::size_t next_line = 0;
+      Clock::time_point due = start + offset;
+      for (const Chunk& c : s.chunks) {
+        due = start + offset +
+              std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(c.at_s - t0));
+        std::this_thread::sleep_until(due);
+        const double t = since_start_s();
+        const bool gone = vanishes && t >= options.vanish_at_s && t < options.vanish_at_s + options.vanish_for_s;
+        if (gone && port) {
+          port.reset();  // both ends closed: the reader sees end of stream, the name disappears
+          std::error_code ec;
+          if (!options.link.empty()) fs::remove(options.link, ec);
+          std::fputs("vanished\n", announce);
+          std::fflush(announce);
+        } else if (!gone && !port) {
+          port = appear();
+        }
+        sent += c.bytes.size();
+        // Stamped before the write: a reader may see the bytes before write() returns.
+        const double sent_at_s = wall_now_s();
+        if (port) port->write(c.bytes);
+        // A line counts as sent when the chunk holding its last byte went out; lines due
+        // while the device was gone were never sent.
+        while (next_line < s.lines.size() && s.lines[next_line].end_offset <= sent) {
+          if (port) truth.line(r, s.lines[next_line], sent_at_s);
+          ++next_line;
+        }
+      }
+      offset = due - start + std::chrono::duration_cast<Clock::duration>(
+                                 std::chrono::duration<double>(1.0 / profile.rate_hz));
+    }
+  } while (options.loop);
+  if (!port) port = appear();
+  std::this_thread::sleep_for(std::chrono::duration<double>(options.linger_s));
+}
+
+}  // namespace draftlab::firmware

@@ -1,0 +1,242 @@
+// msi-sim --pty -> draftlab log -> draftlab export --readings, end to end through the
+// binaries. The simulator writes the truth of every line it sent, with the time it sent it;
+// every stored reading is checked against that truth. Rates are high (100 lines/s at 115200
+// baud) so a second of streaming gives a hundred readings.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sqlite3.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <thread>
+#include <filesystem>
+#include <random>
+
+#include "draftlab/store/store.hpp"
+#include "live_support.hpp"
+#include "run_process.hpp"
+
+using namespace draftlab::testing;
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+namespace {
+
+// One run at 100 Hz; the truth profile's numbers are arbitrary but noisy (a real draft
+// signal always has noise, msi-protocol.md 4.2), so no two neighbouring lines repeat for long.
+std::string profile(double duration_s, const std::string& faults = "{}") {
+  return R"({"rate_hz": 100, "format": "string1", "unit": "kN", "decimals": 2, "seed": 11,
+             "faults": )" + faults + R"(,
+             "runs": [{"block": 1, "speed_kph": 3, "rake_deg": 45, "depth_cm": 25, "duration_s": )" +
+         std::to_string(duration_s) + R"(,
+                       "truth": {"steady_kN": 4.2, "noise_sd_kN": 0.3}}]})";
+}
+
+std::vector<std::string> log_args(const fs::path& dir, double duration_s, std::vector<std::string> extra = {}) {
+  std::vector<std::string> args = {"log",       "--db",       (dir / "field.db").string(),
+                                   "--port",    (dir / "usb-MSI_8000-if00").string(),
+                                   "--block",   "1",          "--speed-kph", "3", "--rake-deg", "45", "--depth-cm", "25",
+                                   "--baud",    "115200",     "--status",    "never",
+                                   "--duration", std::to_string(duration_s)};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return args;
+}
+
+long count_kind(const std::vector<draftlab::store::EventRow>& events, const std::string& kind) {
+  long n = 0;
+  for (const auto& e : events) n += e.kind == kind;
+  return n;
+}
+
+std::string integrity(const fs::path& db) {
+  sqlite3* h = nullptr;
+  if (sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) return "cannot open";
+  std::string result;
+  sqlite3_exec(
+      h, "PRAGMA integrity_check",
+      [](void* out, int, char** values, char**) {
+        *static_cast<std::string*>(out) += values[0] ? values[0] : "";
+        return 0;
+      },
+      &result, nullptr);
+  sqlite3_close(h);
+  return result;
+}
+
+}  // namespace
+
+TEST(LiveLogging, EveryStoredReadingIsALineTheSimulatorSentInOrderWithoutGaps) {
+  const fs::path dir = scratch_dir("clean");
+  auto sim = start_sim(dir, profile(4.0));
+  // A prediction of 0.8 kN/cm for this treatment: 4.0 kN on the 5 cm tine.
+  const std::string predicted = write_file(dir / "predicted.csv",
+                                           "speed_kph,rake_deg,depth_cm,predicted_kN_per_cm\n"
+                                           "3,45,25,0.8\n5,45,25,0.9\n");
+  const auto r = run_process(DRAFTLAB_EXE, log_args(dir, 2.0, {"--predicted", predicted}));
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_NE(r.out.find("duration reached"), std::string::npos) << r.out;
+  const auto readings = export_readings(dir / "field.db");
+  // The summary's median and difference are those of the stored readings against 4.0 kN.
+  std::vector<double> kN;
+  for (const auto& x : readings) kN.push_back(x.kN);
+  std::sort(kN.begin(), kN.end());
+  const double median = kN.size() % 2 ? kN[kN.size() / 2] : (kN[kN.size() / 2 - 1] + kN[kN.size() / 2]) / 2;
+  char expected[96];
+  std::snprintf(expected, sizeof expected, "median %.3f kN", median);
+  EXPECT_NE(r.out.find(expected), std::string::npos) << r.out;
+  std::snprintf(expected, sizeof expected, "predicted 4.000 kN, difference %+.3f kN", median - 4.0);
+  EXPECT_NE(r.out.find(expected), std::string::npos) << r.out;
+  const auto lines = valid_lines(read_truth(dir / "truth.csv"));
+  // 2 s at 100 lines/s is 200 lines; the first after the open is dropped as a possible
+  // fragment, and start-up takes a little of the 2 s: at least 150.
+  ASSERT_GE(readings.size(), 150u);
+  EXPECT_LE(readings.size(), 200u);
+  for (std::size_t i = 0; i < readings.size(); ++i) EXPECT_EQ(readings[i].sequence, static_cast<long>(i + 1));
+  EXPECT_TRUE(align(readings, lines).has_value()) << "stored readings are not a gap-free run of the truth";
+  fs::remove_all(dir);
+}
+
+TEST(LiveLogging, SilenceFrozenValueAndGarbageAreEachDetectedAndStored) {
+  const fs::path dir = scratch_dir("faults");
+  // Silence 1.0-1.6 s, the last value repeated 2.0-3.0 s, garbage lines at 6 per second.
+  auto sim = start_sim(
+      dir, profile(4.0, R"({"garbage_rate_hz": 6, "silence": [{"at_s": 1.0, "duration_s": 0.6}],
+                            "frozen": [{"at_s": 2.0, "duration_s": 1.0}]})"));
+  const auto r = run_process(DRAFTLAB_EXE, log_args(dir, 3.6, {"--frozen-s", "0.5"}));
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  auto store = draftlab::store::Store::open_existing((dir / "field.db").string());
+  const auto runs = store.runs();
+  ASSERT_EQ(runs.size(), 1u);
+  const auto events = store.events(runs[0].id);
+  // 0.6 s of silence against a 100 ms threshold (5 x 10 ms, floored at 100 ms): one dropout.
+  EXPECT_EQ(count_kind(events, "dropout"), 1);
+  EXPECT_EQ(count_kind(events, "dropout_end"), 1);
+  // 1 s of one repeated value against --frozen-s 0.5: one frozen event, ended when it moves.
+  EXPECT_EQ(count_kind(events, "frozen"), 1);
+  EXPECT_EQ(count_kind(events, "frozen_end"), 1);
+  // 6 garbage lines a second make 3 within 1 s (the default burst) within the run.
+  EXPECT_GE(count_kind(events, "garbage_burst"), 1);
+  // Every garbage line sent while logging is a rejected-line event, and none became a reading.
+  const auto truth = read_truth(dir / "truth.csv");
+  const auto readings = export_readings(dir / "field.db");
+  ASSERT_FALSE(readings.empty());
+  long garbage_sent = 0;
+  for (const auto& t : truth)
+    garbage_sent += t.kind == "garbage" && t.sent_at_s > readings.front().received_at_s &&
+                    t.sent_at_s < readings.back().received_at_s;
+  long rejected = 0;
+  for (const auto& e : events) rejected += e.kind == "rejected" && e.reason != "first_line";
+  EXPECT_GE(garbage_sent, 10);
+  EXPECT_NEAR(rejected, garbage_sent, 2);  // the ends of the window may cut one either side
+  EXPECT_TRUE(align(readings, valid_lines(truth)).has_value());
+  fs::remove_all(dir);
+}
+
+TEST(LiveLogging, DeviceVanishingAndComingBackResumesTheSameRunWithTheGapAsEvents) {
+  const fs::path dir = scratch_dir("vanish");
+  auto sim = start_sim(dir, profile(4.0), {"--vanish-at", "1.0", "--vanish-for", "0.8"});
+  const auto r = run_process(DRAFTLAB_EXE, log_args(dir, 3.0));
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  auto store = draftlab::store::Store::open_existing((dir / "field.db").string());
+  ASSERT_EQ(store.runs().size(), 1u);  // one run, before and after the gap
+  const auto events = store.events(store.runs()[0].id);
+  EXPECT_EQ(count_kind(events, "device_vanished"), 1);
+  EXPECT_EQ(count_kind(events, "device_back"), 1);
+  const auto readings = export_readings(dir / "field.db");
+  // Split at the gap; each side is a gap-free run of what was sent.
+  std::size_t cut = 0;
+  for (std::size_t i = 1; i < readings.size(); ++i)
+    if (readings[i].received_at_s - readings[i - 1].received_at_s > 0.5) cut = i;
+  ASSERT_GT(cut, 0u) << "no gap in the readings";
+  const std::vector<StoredReading> before(readings.begin(), readings.begin() + static_cast<long>(cut));
+  const std::vector<StoredReading> after(readings.begin() + static_cast<long>(cut), readings.end());
+  // 0.8 s gone; back-off (100 ms doubling, capped at 2 s) adds at most one further step.
+  const double gap_s = after.front().received_at_s - before.back().received_at_s;
+  EXPECT_GE(gap_s, 0.75);
+  EXPECT_LE(gap_s, 2.5);
+  ASSERT_GE(after.size(), 50u);
+  const auto lines = valid_lines(read_truth(dir / "truth.csv"));
+  EXPECT_TRUE(align(before, lines).has_value());
+  EXPECT_TRUE(align(after, lines).has_value());
+  fs::remove_all(dir);
+}
+
+TEST(LiveLogging, SigintEndsTheRunCleanlyAndCheckpoints) {
+  const fs::path dir = scratch_dir("sigint");
+  auto sim = start_sim(dir, profile(4.0));
+  std::vector<std::string> args = log_args(dir, 30.0);
+  Child logger(DRAFTLAB_EXE, args);
+  ASSERT_TRUE(wait_until([&] { return fs::exists(dir / "field.db"); }, 10s));
+  std::this_thread::sleep_for(700ms);
+  logger.signal(SIGINT);
+  ASSERT_EQ(logger.wait(10s), 0) << logger.err();
+  EXPECT_NE(logger.out().find("SIGINT"), std::string::npos) << logger.out();
+  // The last connection's close checkpoints the WAL into the database and removes it.
+  EXPECT_FALSE(fs::exists(dir / "field.db-wal"));
+  auto store = draftlab::store::Store::open_existing((dir / "field.db").string());
+  ASSERT_EQ(store.runs().size(), 1u);
+  EXPECT_TRUE(store.runs()[0].ended_at_s.has_value());
+  EXPECT_GE(export_readings(dir / "field.db").size(), 30u);
+  fs::remove_all(dir);
+}
+
+TEST(LiveLogging, SigkillAtRandomMomentsNeverCorruptsAndLosesAtMostOneCommitInterval) {
+  const fs::path dir = scratch_dir("sigkill");
+  // Looping, so the stream outlasts the 20 kills.
+  auto sim = start_sim(dir, profile(20.0), {"--loop"});
+  const fs::path db = dir / "field.db";
+  std::mt19937 rng(20261212);
+  std::uniform_int_distribution<int> after_ms(100, 600);
+  constexpr double kRate_hz = 100.0, kCommit_s = 0.25;
+  // The bound: one commit interval of lines at the simulator's rate, plus the line in flight.
+  const long max_lost = static_cast<long>(std::ceil(kCommit_s * kRate_hz)) + 1;
+  std::size_t runs_before = 0;
+  long previous_total = 0, worst_lost = 0;
+  for (int kill = 0; kill < 20; ++kill) {
+    Child logger(DRAFTLAB_EXE, log_args(dir, 60.0));
+    // Its run exists (committed at once) before the random moment is drawn.
+    ASSERT_TRUE(wait_until(
+        [&] {
+          if (!fs::exists(db)) return false;
+          try {
+            return draftlab::store::Store::open_existing(db.string()).runs().size() > runs_before;
+          } catch (const std::exception&) {
+            return false;
+          }
+        },
+        10s))
+        << logger.err();
+    std::this_thread::sleep_for(std::chrono::milliseconds(after_ms(rng)));
+    const double killed_at_s = now_s();
+    logger.signal(SIGKILL);
+    ASSERT_EQ(logger.wait(10s), 128 + SIGKILL);
+
+    ASSERT_EQ(integrity(db), "ok") << "after kill " << kill;
+    auto store = draftlab::store::Store::open_existing(db.string());
+    const auto runs = store.runs();
+    ASSERT_EQ(runs.size(), runs_before + 1);
+    runs_before = runs.size();
+    const auto readings = export_readings(db);
+    std::vector<StoredReading> mine;
+    for (const auto& r : readings)
+      if (r.run == runs.back().id) mine.push_back(r);
+    // Earlier runs are untouched by later kills.
+    EXPECT_EQ(static_cast<long>(readings.size() - mine.size()), previous_total);
+    previous_total = static_cast<long>(readings.size());
+
+    const auto lines = valid_lines(read_truth(dir / "truth.csv"));
+    double last_kept_s = runs.back().info.started_at_s;
+    if (!mine.empty()) {
+      const auto start = align(mine, lines);
+      ASSERT_TRUE(start.has_value()) << "kill " << kill << ": stored readings are not a gap-free run of the truth";
+      last_kept_s = lines[*start + mine.size() - 1].sent_at_s;
+    }
+    long lost = 0;
+    for (const auto& t : lines) lost += t.sent_at_s > last_kept_s && t.sent_at_s <= killed_at_s;
+    EXPECT_LE(lost, max_lost) << "kill " << kill << " after " << mine.size() << " readings";
+    worst_lost = std::max(worst_lost, lost);
+  }
+  std::printf("[ measured ] 20 SIGKILLs: worst lost tail %ld lines (bound %ld)\n", worst_lost, max_lost);
+  fs::remove_all(dir);
+}

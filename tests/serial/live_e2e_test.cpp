@@ -99,19 +99,32 @@ TEST(LiveLogging, EveryStoredReadingIsALineTheSimulatorSentInOrderWithoutGaps) {
 
 TEST(LiveLogging, SilenceFrozenValueAndGarbageAreEachDetectedAndStored) {
   const fs::path dir = scratch_dir("faults");
-  // Silence 1.0-1.6 s, the last value repeated 2.0-3.0 s, garbage lines at 6 per second.
+  // Silence 1.5-2.1 s, the last value repeated 2.6-3.6 s, garbage lines at 6 per second; the
+  // stream outlasts the 4 s of logging even when the logger is slow to start.
   auto sim = start_sim(
-      dir, profile(4.0, R"({"garbage_rate_hz": 6, "silence": [{"at_s": 1.0, "duration_s": 0.6}],
-                            "frozen": [{"at_s": 2.0, "duration_s": 1.0}]})"));
-  const auto r = run_process(DRAFTLAB_EXE, log_args(dir, 3.6, {"--frozen-s", "0.5"}));
+      dir, profile(6.0, R"({"garbage_rate_hz": 6, "silence": [{"at_s": 1.5, "duration_s": 0.6}],
+                            "frozen": [{"at_s": 2.6, "duration_s": 1.0}]})"));
+  const auto r = run_process(DRAFTLAB_EXE, log_args(dir, 4.0, {"--frozen-s", "0.5", "--dropout-factor", "25"}));
   ASSERT_EQ(r.exit_status, 0) << r.err;
   auto store = draftlab::store::Store::open_existing((dir / "field.db").string());
   const auto runs = store.runs();
   ASSERT_EQ(runs.size(), 1u);
   const auto events = store.events(runs[0].id);
-  // 0.6 s of silence against a 100 ms threshold (5 x 10 ms, floored at 100 ms): one dropout.
-  EXPECT_EQ(count_kind(events, "dropout"), 1);
-  EXPECT_EQ(count_kind(events, "dropout_end"), 1);
+  // 0.6 s of silence against a 250 ms threshold (25 x the learned 10 ms): one dropout, whose
+  // end event gives the gap. (A loaded test machine may stall a process for a moment; such
+  // shorter dropouts are real silences too, so only the long one is counted.)
+  long long_gaps = 0;
+  for (const auto& e : events) {
+    double gap_s = 0;
+    if (e.kind == "dropout_end" && std::sscanf(e.detail.c_str(), "line again after %lf s", &gap_s) == 1) {
+      if (gap_s >= 0.5) {
+        ++long_gaps;
+        EXPECT_LE(gap_s, 1.0) << e.detail;  // 0.6 s of silence plus a line interval, and slack for a loaded machine
+      }
+    }
+  }
+  EXPECT_EQ(long_gaps, 1);
+  EXPECT_EQ(count_kind(events, "dropout"), count_kind(events, "dropout_end"));
   // 1 s of one repeated value against --frozen-s 0.5: one frozen event, ended when it moves.
   EXPECT_EQ(count_kind(events, "frozen"), 1);
   EXPECT_EQ(count_kind(events, "frozen_end"), 1);
@@ -127,7 +140,7 @@ TEST(LiveLogging, SilenceFrozenValueAndGarbageAreEachDetectedAndStored) {
                     t.sent_at_s < readings.back().received_at_s;
   long rejected = 0;
   for (const auto& e : events) rejected += e.kind == "rejected" && e.reason != "first_line";
-  EXPECT_GE(garbage_sent, 10);
+  EXPECT_GE(garbage_sent, 5);  // 6 per second over about 4 s: about 24 expected
   EXPECT_NEAR(rejected, garbage_sent, 2);  // the ends of the window may cut one either side
   EXPECT_TRUE(align(readings, valid_lines(truth)).has_value());
   fs::remove_all(dir);

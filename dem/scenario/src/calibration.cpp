@@ -1,0 +1,167 @@
+#include "draftlab/scenario/calibration.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+
+#include "draftlab/core/csv.hpp"
+#include "draftlab/core/error.hpp"
+#include "draftlab/scenario/cache.hpp"
+#include "draftlab/scenario/optimiser.hpp"
+
+namespace draftlab::scenario {
+namespace {
+
+std::vector<double> as_vector(const ContactParameters& p) {
+  return {p.surface_energy_J_per_m2, p.restitution, p.static_friction, p.rolling_friction};
+}
+
+ContactParameters from_vector(const std::vector<double>& v) { return {v[0], v[1], v[2], v[3]}; }
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return "";
+  return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
+}
+
+}  // namespace
+
+std::vector<double> to_unit(const ContactParameters& p, const ParameterBox& box) {
+  const auto v = as_vector(p), lo = as_vector(box.lo), hi = as_vector(box.hi);
+  std::vector<double> u(4);
+  for (std::size_t i = 0; i < 4; ++i) u[i] = (v[i] - lo[i]) / (hi[i] - lo[i]);
+  return u;
+}
+
+ContactParameters from_unit(const std::vector<double>& u, const ParameterBox& box) {
+  const auto lo = as_vector(box.lo), hi = as_vector(box.hi);
+  std::vector<double> v(4);
+  for (std::size_t i = 0; i < 4; ++i) v[i] = lo[i] + u[i] * (hi[i] - lo[i]);
+  return from_vector(v);
+}
+
+CalibrationOutcome calibrate_repose(const AngleOfRepose& angle, const CalibrationSearch& search) {
+  CalibrationOutcome out;
+  const std::vector<double> u0 = to_unit(search.start);
+  bool met = false;
+  auto objective = [&](const std::vector<double>& u) {
+    const ContactParameters p = from_unit(u);
+    const double a = angle(p);
+    out.runs.push_back({p, a});
+    double d2 = 0;
+    for (std::size_t i = 0; i < u.size(); ++i) d2 += (u[i] - u0[i]) * (u[i] - u0[i]);
+    met = std::abs(a - search.target_deg) <= search.tolerance_deg;
+    return (a - search.target_deg) * (a - search.target_deg) + search.prior_weight * d2;
+  };
+  NelderMeadOptions o;
+  o.max_evaluations = search.max_simulations;
+  o.accept = [&](const std::vector<double>&, double) { return met; };
+  const NelderMeadResult r = nelder_mead(objective, u0, o);
+  // The answer is the run closest to the target (the objective also weighs the prior, but the
+  // user asked for an angle).
+  const CalibrationRun* best = &out.runs.front();
+  for (const CalibrationRun& run : out.runs)
+    if (std::abs(run.angle_deg - search.target_deg) < std::abs(best->angle_deg - search.target_deg)) best = &run;
+  if (r.reached_target) best = &out.runs.back();
+  out.best = best->parameters;
+  out.angle_deg = best->angle_deg;
+  out.converged = std::abs(out.angle_deg - search.target_deg) <= search.tolerance_deg;
+  return out;
+}
+
+std::vector<GridRow> read_appendix_c(const std::string& csv_path) {
+  const csv::Table t = csv::read_file(csv_path);
+  const auto c_no = t.require_column("sim_no"), c_g = t.require_column("surface_energy_J_m2"),
+             c_e = t.require_column("restitution"), c_s = t.require_column("static_friction"),
+             c_r = t.require_column("rolling_friction"), c_a = t.require_column("angle_of_repose_deg");
+  std::vector<GridRow> rows;
+  for (std::size_t i = 0; i < t.rows.size(); ++i) {
+    GridRow g;
+    g.sim_no = static_cast<int>(t.integer(i, c_no));
+    g.parameters = {t.number(i, c_g), t.number(i, c_e), t.number(i, c_s), t.number(i, c_r)};
+    if (t.cell(i, c_a) != "sticky") g.thesis_angle_deg = t.number(i, c_a);
+    rows.push_back(g);
+  }
+  return rows;
+}
+
+void write_calibration(const std::filesystem::path& file, const Calibration& c) {
+  if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
+  auto tmp = file;
+  tmp += ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    out << "# draftlab DEM calibration by the angle of repose (draftlab calibrate repose)\n"
+        << "format = " << kCalibrationFormat << "\n"
+        << "surface_energy_J_per_m2 = " << key_number(c.contact.surface_energy_J_per_m2) << "\n"
+        << "restitution = " << key_number(c.contact.restitution) << "\n"
+        << "static_friction = " << key_number(c.contact.static_friction) << "\n"
+        << "rolling_friction = " << key_number(c.contact.rolling_friction) << "\n"
+        << "target_angle_deg = " << key_number(c.target_angle_deg) << "\n"
+        << "measured_angle_deg = " << key_number(c.measured_angle_deg) << "\n"
+        << "fidelity = " << c.fidelity << "\n"
+        << "method = " << c.method << "\n"
+        << "simulations = " << c.simulations << "\n"
+        << "engine_version = " << c.engine_version << "\n";
+    if (!out.flush()) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  std::filesystem::rename(tmp, file);
+}
+
+Calibration read_calibration(const std::filesystem::path& file) {
+  const std::string name = file.string();
+  std::ifstream in(file);
+  if (!in) throw InputError({.file = name, .field = "--calibration"}, "cannot open the calibration file");
+  std::map<std::string, std::pair<std::string, long>> kv;
+  std::string line;
+  for (long no = 1; std::getline(in, line); ++no) {
+    const std::string s = trim(line);
+    if (s.empty() || s[0] == '#') continue;
+    const auto eq = s.find('=');
+    if (eq == std::string::npos)
+      throw InputError({.file = name, .line = no}, "expected 'name = value', got '" + s + "'");
+    const std::string key = trim(s.substr(0, eq));
+    if (kv.count(key)) throw InputError({.file = name, .line = no, .field = key}, "given twice");
+    kv[key] = {trim(s.substr(eq + 1)), no};
+  }
+  static const std::set<std::string> known = {"format",          "surface_energy_J_per_m2", "restitution",
+                                              "static_friction", "rolling_friction",        "target_angle_deg",
+                                              "measured_angle_deg", "fidelity",             "method",
+                                              "simulations",     "engine_version"};
+  for (const auto& [key, v] : kv)
+    if (!known.count(key)) throw InputError({.file = name, .line = v.second, .field = key}, "unknown setting");
+  auto text = [&](const std::string& key) -> std::pair<std::string, long> {
+    const auto it = kv.find(key);
+    if (it == kv.end()) throw InputError({.file = name, .field = key}, "missing from the calibration file");
+    return it->second;
+  };
+  auto number = [&](const std::string& key, double lo, double hi) {
+    const auto [v, no] = text(key);
+    try {
+      std::size_t used = 0;
+      const double x = std::stod(v, &used);
+      if (used == v.size() && std::isfinite(x) && x >= lo && x <= hi) return x;
+    } catch (const std::exception&) {
+    }
+    throw InputError({.file = name, .line = no, .field = key},
+                     "'" + v + "' is not a number in [" + key_number(lo) + ", " + key_number(hi) + "]");
+  };
+  if (const auto [f, no] = text("format"); f != kCalibrationFormat)
+    throw InputError({.file = name, .line = no, .field = "format"},
+                     "unsupported format '" + f + "' (expected " + kCalibrationFormat + ")");
+  Calibration c;
+  c.contact.surface_energy_J_per_m2 = number("surface_energy_J_per_m2", 0, 1e6);
+  c.contact.restitution = number("restitution", 1e-6, 1);
+  c.contact.static_friction = number("static_friction", 0, 10);
+  c.contact.rolling_friction = number("rolling_friction", 0, 10);
+  c.target_angle_deg = number("target_angle_deg", 0, 90);
+  c.measured_angle_deg = number("measured_angle_deg", 0, 90);
+  c.fidelity = text("fidelity").first;
+  c.method = text("method").first;
+  c.simulations = static_cast<int>(number("simulations", 0, 1e9));
+  c.engine_version = text("engine_version").first;
+  return c;
+}
+
+}  // namespace draftlab::scenario

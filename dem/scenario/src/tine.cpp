@@ -1,0 +1,82 @@
+#include "draftlab/scenario/tine.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "draftlab/core/error.hpp"
+
+namespace draftlab::scenario {
+namespace {
+
+// A parallelepiped spanned by a, b, c from origin o, appended as 12 outward triangles.
+// (a, b, c) must be right-handed.
+void add_parallelepiped(Triangles& t, const Eigen::Vector3d& o, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                        const Eigen::Vector3d& c) {
+  const int base = static_cast<int>(t.vertices.size());
+  for (int k = 0; k < 8; ++k)
+    t.vertices.push_back(o + ((k & 1) ? a : Eigen::Vector3d::Zero()) + ((k & 2) ? b : Eigen::Vector3d::Zero()) +
+                         ((k & 4) ? c : Eigen::Vector3d::Zero()));
+  // Corner k has bits (a, b, c). Each face as two counter-clockwise triangles seen from outside.
+  const int faces[6][4] = {
+      {0, 2, 3, 1},  // c = 0, normal -c
+      {4, 5, 7, 6},  // c = 1, normal +c
+      {0, 1, 5, 4},  // b = 0, normal -b
+      {2, 6, 7, 3},  // b = 1, normal +b
+      {0, 4, 6, 2},  // a = 0, normal -a
+      {1, 3, 7, 5},  // a = 1, normal +a
+  };
+  for (const auto& f : faces) {
+    t.triangles.push_back({base + f[0], base + f[1], base + f[2]});
+    t.triangles.push_back({base + f[0], base + f[2], base + f[3]});
+  }
+}
+
+void require_positive(double v, const char* field) {
+  if (!(v > 0) || !std::isfinite(v))
+    throw InputError({.field = field}, std::string(field) + " must be positive, got " + std::to_string(v));
+}
+
+}  // namespace
+
+double blade_height_m(const TineGeometry& g) {
+  return g.blade_length_m * std::sin(g.rake_deg * std::numbers::pi / 180.0);
+}
+
+Triangles make_tine(const TineGeometry& g) {
+  require_positive(g.width_m, "width_m");
+  require_positive(g.thickness_m, "thickness_m");
+  require_positive(g.blade_length_m, "blade_length_m");
+  if (g.shank_height_m < 0 || !std::isfinite(g.shank_height_m))
+    throw InputError({.field = "shank_height_m"}, "shank_height_m must not be negative");
+  if (!(g.rake_deg > 0 && g.rake_deg <= 90))
+    throw InputError({.field = "rake_deg"}, "rake angle must lie in (0, 90] deg, got " + std::to_string(g.rake_deg));
+  const double rake = g.rake_deg * std::numbers::pi / 180.0;
+  const Eigen::Vector3d up_face(-std::cos(rake), 0, std::sin(rake));  // along the face, tip to top
+  const Eigen::Vector3d into(-std::sin(rake), 0, -std::cos(rake));    // from the face into the blade
+  const Eigen::Vector3d across(0, g.width_m, 0);
+  const Eigen::Vector3d o(0, -g.width_m / 2, 0);
+  Triangles t;
+  // (across, into, up_face) is right-handed: across x into points along +up_face. The face
+  // with into = 0 is the working face, through the tip edge on the y axis.
+  add_parallelepiped(t, o, across, into * g.thickness_m, up_face * g.blade_length_m);
+  if (g.shank_height_m > 0) {
+    // The shank stands on the blade's top, its front face flush with the top of the working face.
+    const Eigen::Vector3d top = o + up_face * g.blade_length_m;
+    add_parallelepiped(t, top - Eigen::Vector3d(g.thickness_m, 0, 0), Eigen::Vector3d(g.thickness_m, 0, 0), across,
+                       Eigen::Vector3d(0, 0, g.shank_height_m));
+  }
+  return t;
+}
+
+double enclosed_volume_m3(const Triangles& t) {
+  double v = 0;
+  for (const auto& tri : t.triangles) {
+    const auto& a = t.vertices[static_cast<std::size_t>(tri[0])];
+    const auto& b = t.vertices[static_cast<std::size_t>(tri[1])];
+    const auto& c = t.vertices[static_cast<std::size_t>(tri[2])];
+    v += a.dot(b.cross(c)) / 6.0;
+  }
+  return v;
+}
+
+}  // namespace draftlab::scenario

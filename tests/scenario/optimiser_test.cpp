@@ -1,0 +1,82 @@
+#include "draftlab/scenario/optimiser.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "draftlab/scenario/calibration.hpp"
+
+using namespace draftlab::scenario;
+
+TEST(NelderMead, FindsTheMinimumOfAQuadraticInTheBox) {
+  // f = sum (x_i - c_i)^2, minimum at c (analytic).
+  const std::vector<double> c = {0.3, 0.7, 0.55, 0.2};
+  auto f = [&](const std::vector<double>& x) {
+    double s = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) s += (x[i] - c[i]) * (x[i] - c[i]);
+    return s;
+  };
+  NelderMeadOptions o;
+  o.max_evaluations = 600;
+  o.f_tolerance = 1e-14;
+  const auto r = nelder_mead(f, {0.5, 0.5, 0.5, 0.5}, o);
+  for (std::size_t i = 0; i < c.size(); ++i) EXPECT_NEAR(r.x[i], c[i], 1e-3);
+  EXPECT_LE(r.evaluations, 600);
+}
+
+TEST(NelderMead, SolvesRosenbrockScaledIntoTheBox) {
+  // Rosenbrock's valley, minimum (1, 1) mapped to (0.6, 0.6) by x = 5u - 2 (analytic minimum).
+  auto f = [](const std::vector<double>& u) {
+    const double x = 5 * u[0] - 2, y = 5 * u[1] - 2;
+    return (1 - x) * (1 - x) + 100 * (y - x * x) * (y - x * x);
+  };
+  NelderMeadOptions o;
+  o.max_evaluations = 2000;
+  o.f_tolerance = 1e-16;
+  o.x_tolerance = 1e-10;
+  o.initial_step = 0.1;
+  const auto r = nelder_mead(f, {0.2, 0.5}, o);
+  EXPECT_NEAR(r.x[0], 0.6, 2e-3);
+  EXPECT_NEAR(r.x[1], 0.6, 2e-3);
+}
+
+TEST(NelderMead, StaysInsideTheUnitBox) {
+  // Unconstrained minimum at (-1, 2); in the box it is at the corner (0, 1).
+  auto f = [](const std::vector<double>& x) { return (x[0] + 1) * (x[0] + 1) + (x[1] - 2) * (x[1] - 2); };
+  const auto r = nelder_mead(f, {0.5, 0.5}, {.max_evaluations = 200});
+  for (const auto& e : r.history)
+    for (double v : e.x) EXPECT_TRUE(v >= 0 && v <= 1);
+  EXPECT_NEAR(r.x[0], 0.0, 1e-3);
+  EXPECT_NEAR(r.x[1], 1.0, 1e-3);
+}
+
+TEST(Calibration, ReachesATargetAngleInFarFewerRunsThanTheGrid) {
+  // A smooth stand-in for the DEM: angle rising with static and rolling friction and surface
+  // energy, falling with restitution. Its form is arbitrary; what is tested is that the search
+  // meets the target within tolerance and needs fewer runs than Appendix C's 94.
+  auto angle = [](const ContactParameters& p) {
+    return 8 + 40 * p.static_friction + 90 * p.rolling_friction + 0.3 * p.surface_energy_J_per_m2 -
+           10 * p.restitution;
+  };
+  CalibrationSearch s;
+  s.start = {};  // thesis Table 5.10 values: angle(start) = 8 + 16 + 5.4 + 1.5 - 2 = 28.9
+  s.target_deg = 34.0;
+  const auto out = calibrate_repose(angle, s);
+  EXPECT_TRUE(out.converged);
+  EXPECT_NEAR(angle(out.best), 34.0, 0.5);
+  EXPECT_LT(out.runs.size(), 30u);
+  // The search stays in the Appendix C box.
+  EXPECT_GE(out.best.static_friction, 0.2);
+  EXPECT_LE(out.best.static_friction, 0.6);
+}
+
+TEST(Calibration, UnreachableTargetIsReportedNotFaked) {
+  auto angle = [](const ContactParameters& p) { return 10 + 10 * p.static_friction; };  // at most 16 in the box
+  CalibrationSearch s;
+  s.target_deg = 34.0;
+  s.max_simulations = 25;
+  const auto out = calibrate_repose(angle, s);
+  EXPECT_FALSE(out.converged);
+  EXPECT_LE(out.runs.size(), 25u);
+  EXPECT_NEAR(out.angle_deg, 16.0, 0.5);  // the best it found, at the box's edge mu_s = 0.6
+}

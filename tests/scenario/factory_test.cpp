@@ -145,3 +145,15 @@ TEST(Factory, BadSpecificationsNameTheField) {
   EXPECT_THROW(parse_size_distribution("uniform:2:1"), draftlab::InputError);
   EXPECT_EQ(to_string(parse_size_distribution("uniform:0.9:1.1")), "uniform:0.9:1.1");
 }
+
+TEST(Factory, CylinderRegionStaysInTheInscribedCylinder) {
+  FactorySpec s;
+  s.region = {{-0.05, -0.05, 0}, {0.05, 0.05, 0.1}, true};
+  s.count = 300;
+  s.bounding_radius_m = 0.001;
+  ParticleFactory f(s);
+  double far = 0;
+  for (const auto& p : f.emit(0)) far = std::max(far, std::hypot(p.centre.x(), p.centre.y()));
+  EXPECT_LE(far, 0.05);
+  EXPECT_GT(far, 0.045);  // and fills it out to its wall (300 uniform draws)
+}

@@ -84,3 +84,13 @@ TEST(Tine, BadGeometryNamesTheField) {
   EXPECT_THROW(make_tine({.width_m = 0}), draftlab::InputError);
   EXPECT_THROW(make_tine({.thickness_m = -1}), draftlab::InputError);
 }
+
+TEST(Tine, DistanceIsNegativeInsideAndEuclideanOutside) {
+  const TineGeometry g{.width_m = 0.05, .rake_deg = 90, .thickness_m = 0.01, .blade_length_m = 0.1,
+                       .shank_height_m = 0.2};
+  // Rake 90: the blade is the box x in [-0.01, 0], |y| <= 0.025, z in [0, 0.1]; the shank above it.
+  EXPECT_NEAR(tine_distance_m(g, {-0.005, 0, 0.05}), -0.005, 1e-12);
+  EXPECT_NEAR(tine_distance_m(g, {0.03, 0, 0.05}), 0.03, 1e-12);        // in front of the face
+  EXPECT_NEAR(tine_distance_m(g, {0.03, 0.065, 0.05}), 0.05, 1e-12);    // 3-4-5 from the edge
+  EXPECT_NEAR(tine_distance_m(g, {-0.005, 0, 0.25}), -0.005, 1e-12);    // inside the shank
+}

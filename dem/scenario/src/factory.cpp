@@ -144,9 +144,18 @@ long ParticleFactory::due(double t_s) const {
 }
 
 Eigen::Vector3d ParticleFactory::random_point() {
+  const Region& g = spec_.region;
   Eigen::Vector3d p;
-  for (int k = 0; k < 3; ++k)
-    p[k] = std::uniform_real_distribution<double>(spec_.region.lo[k], spec_.region.hi[k])(rng_);
+  for (int k = 0; k < 3; ++k) p[k] = std::uniform_real_distribution<double>(g.lo[k], g.hi[k])(rng_);
+  if (g.cylinder) {
+    // Uniform in the disc: radius as the square root of a uniform draw.
+    const Eigen::Vector3d c = (g.lo + g.hi) / 2;
+    const double radius = std::min(g.hi.x() - g.lo.x(), g.hi.y() - g.lo.y()) / 2;
+    const double r = radius * std::sqrt(std::uniform_real_distribution<double>(0, 1)(rng_));
+    const double phi = std::uniform_real_distribution<double>(0, 2 * std::numbers::pi)(rng_);
+    p.x() = c.x() + r * std::cos(phi);
+    p.y() = c.y() + r * std::sin(phi);
+  }
   return p;
 }
 

@@ -68,6 +68,36 @@ Triangles make_tine(const TineGeometry& g) {
   return t;
 }
 
+namespace {
+
+// Signed distance to a box with corner o and orthogonal edge vectors a, b, c.
+double box_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& o, const Eigen::Vector3d& a,
+                    const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  const Eigen::Vector3d centre = o + (a + b + c) / 2;
+  const Eigen::Vector3d e[3] = {a.normalized(), b.normalized(), c.normalized()};
+  const double h[3] = {a.norm() / 2, b.norm() / 2, c.norm() / 2};
+  Eigen::Vector3d q;
+  for (int k = 0; k < 3; ++k) q[k] = std::abs((p - centre).dot(e[k])) - h[k];
+  return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
+}
+
+}  // namespace
+
+double tine_distance_m(const TineGeometry& g, const Eigen::Vector3d& p) {
+  const double rake = g.rake_deg * std::numbers::pi / 180.0;
+  const Eigen::Vector3d up_face(-std::cos(rake), 0, std::sin(rake));
+  const Eigen::Vector3d into(-std::sin(rake), 0, -std::cos(rake));
+  const Eigen::Vector3d across(0, g.width_m, 0);
+  const Eigen::Vector3d o(0, -g.width_m / 2, 0);
+  double d = box_distance(p, o, across, into * g.thickness_m, up_face * g.blade_length_m);
+  if (g.shank_height_m > 0) {
+    const Eigen::Vector3d top = o + up_face * g.blade_length_m;
+    d = std::min(d, box_distance(p, top - Eigen::Vector3d(g.thickness_m, 0, 0), Eigen::Vector3d(g.thickness_m, 0, 0),
+                                 across, Eigen::Vector3d(0, 0, g.shank_height_m)));
+  }
+  return d;
+}
+
 double enclosed_volume_m3(const Triangles& t) {
   double v = 0;
   for (const auto& tri : t.triangles) {

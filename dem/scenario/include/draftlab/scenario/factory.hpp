@@ -36,10 +36,13 @@ std::string to_string(const SizeDistribution& d);
 // mu = ln(mean) - sigma^2/2, so the scale has the stated mean and standard deviation.
 double draw_scale(const SizeDistribution& d, std::mt19937_64& rng);
 
-// Axis-aligned region; a plate has lo.z == hi.z.
+// Axis-aligned region; a plate has lo.z == hi.z. With `cylinder`, points are drawn in the
+// vertical cylinder inscribed in the box (its axis at the box's centre, radius the smaller half
+// side), e.g. to fill the tube of an angle-of-repose test.
 struct Region {
   Eigen::Vector3d lo = Eigen::Vector3d::Zero();
   Eigen::Vector3d hi = Eigen::Vector3d::Zero();
+  bool cylinder = false;
 };
 
 struct FactorySpec {

@@ -35,6 +35,10 @@ Triangles make_tine(const TineGeometry& g);
 // Vertical extent of the blade's working face, tip to top (blade_length sin rake).
 double blade_height_m(const TineGeometry& g);
 
+// Signed distance from p to the tine's solid (negative inside), in the tine's frame: the
+// smaller of the distances to the blade's and the shank's boxes.
+double tine_distance_m(const TineGeometry& g, const Eigen::Vector3d& p);
+
 // Enclosed volume by the divergence theorem (sum of signed tetrahedra); for the tine, the
 // blade and shank volumes added (they overlap at the joint).
 double enclosed_volume_m3(const Triangles& t);

@@ -1,0 +1,64 @@
+#pragma once
+// The DEM tine scenario as a DraftModel, for `draftlab predict --model dem`: each treatment's
+// draft is the mean over the steady-state window of a tine drawn through the (cached) bed, with
+// its confidence interval; results are cached by treatment and every parameter, so a rerun or an
+// interrupted run resumes.
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "draftlab/core/draft_model.hpp"
+#include "draftlab/scenario/calibration.hpp"
+#include "draftlab/scenario/fidelity.hpp"
+
+namespace draftlab::scenario {
+
+// Bumped when a change to the scenarios or the engine changes results, so old cache entries
+// are not served.
+inline constexpr const char* kScenarioVersion = "scenario/1";
+
+struct DemModelOptions {
+  std::string fidelity = "fast";
+  std::optional<std::filesystem::path> calibration;  // default: thesis Table 5.10's set
+  std::filesystem::path cache_dir = "dem-cache";
+  std::optional<std::filesystem::path> vtk_dir;      // one subfolder of frames per treatment
+  std::optional<std::filesystem::path> tine_stl;     // any tine instead of the parametric one
+  std::set<double> rakes_deg = {30, 45, 60, 75};     // the thesis's tines (thesis 4.2.1)
+  int threads = 0;
+  std::FILE* progress = nullptr;                     // a progress bar goes here when set
+  std::string engine_version = "unknown";
+};
+
+// Cache counters, for reports and tests.
+struct DemModelStats {
+  int computed = 0;
+  int reused = 0;
+};
+
+class DemDraftModel : public DraftModel {
+ public:
+  // Throws InputError for an unknown fidelity or a missing or malformed calibration file.
+  explicit DemDraftModel(DemModelOptions options);
+  ~DemDraftModel() override;
+  std::string name() const override { return "dem"; }
+  // InputError (field named) for a rake without a tine, a depth beyond the bed, a bad speed;
+  // std::runtime_error when the draft reached no steady state (no number is made up).
+  DraftPrediction predict(const Treatment& treatment, const Soil& soil) const override;
+  // For the progress bar: how many distinct treatments the run will ask for.
+  void expect(int treatments) const;
+  DemModelStats stats() const;
+  const ContactParameters& contact() const { return contact_; }
+
+ private:
+  struct State;
+  DemModelOptions options_;
+  Fidelity fidelity_;
+  ContactParameters contact_;
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace draftlab::scenario

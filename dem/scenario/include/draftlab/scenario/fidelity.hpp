@@ -1,0 +1,54 @@
+#pragma once
+// Fidelity presets of the DEM scenarios. `thesis` is the thesis's set-up (thesis 5.4, Tables
+// 5.5-5.9: 400 x 200 x 500 mm bin, clumps of three 4 mm spheres scaled by the log-normal of
+// Table 5.8, factory plate at 4000 particles/s and -20 m/s, step 20 % of Rayleigh). `fast` keeps
+// the bin, the materials and the step rule but uses single spheres of 12.5 mm, so a bed holds a
+// few thousand particles and a treatment runs in seconds: for tests and quick looks.
+#include <string>
+#include <vector>
+
+#include "draftlab/scenario/factory.hpp"
+
+namespace draftlab::scenario {
+
+struct Fidelity {
+  std::string name;
+  // Particles.
+  double particle_radius_m = 0.004;  // of one sphere (before scaling)
+  int spheres_per_particle = 1;      // 1: a sphere; 3: the thesis's clump of three
+  SizeDistribution size;             // radius scale
+  // Surface energy is multiplied by (R / 4 mm)^2 so that the ratio of JKR pull-off (~R) to
+  // weight (~R^3) stays the thesis's for coarser particles (the granular Bond number).
+  bool scale_surface_energy = true;
+  double time_step_fraction = 0.2;  // of the Rayleigh step (Table 5.9)
+  // Soil bin (the thesis's virtual box) and bed.
+  double bin_length_m = 0.4;
+  double bin_width_m = 0.2;
+  double bin_height_m = 0.5;
+  double bed_height_m = 0.46;        // the bed is skimmed flat at this height after settling
+  double fill_rate_per_s = 0;        // 0: the whole fill placed at once in the bin and let fall
+  double fill_velocity_m_per_s = 0;  // downwards, for a rate fill (Table 5.8: 20)
+  double settle_time_s = 0.5;        // after the fill, before skimming
+  double relax_time_s = 0.1;         // after skimming
+  // Tine run.
+  double tine_thickness_m = 0.012;
+  double tine_start_x_m = 0.07;       // tine tip's start, from the bin's leading wall
+  double tine_stop_before_end_m = 0.05;
+  double force_sample_interval_s = 0.002;
+  // Angle of repose (lifted cylinder on a plane).
+  double repose_particle_radius_m = 0.006;
+  double repose_cylinder_radius_m = 0.05;
+  double repose_fill_height_m = 0.12;
+  double repose_lift_speed_m_per_s = 0.2;
+  double repose_settle_time_s = 0.35;  // before the lift and again after it
+  long repose_particles = 0;           // 0: enough for the fill height
+};
+
+// Throws InputError (field "--fidelity") for an unknown name.
+Fidelity fidelity_preset(const std::string& name);
+std::vector<std::string> fidelity_names();
+
+// Every field as "name=value" text, for cache keys (a changed preset must not reuse results).
+std::string describe(const Fidelity& f);
+
+}  // namespace draftlab::scenario

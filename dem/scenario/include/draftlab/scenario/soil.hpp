@@ -1,0 +1,40 @@
+#pragma once
+// The thesis's materials (Table 5.5) and the soil's contact model (Hertz-Mindlin with JKR
+// cohesion and constant-torque rolling friction, EDEM's standard set) in a DEM system, and
+// the soil particles of a fidelity preset.
+#include "draftlab/dem/system.hpp"
+#include "draftlab/scenario/calibration.hpp"
+#include "draftlab/scenario/factory.hpp"
+#include "draftlab/scenario/fidelity.hpp"
+
+namespace draftlab::scenario {
+
+struct SoilIds {
+  int soil = -1;
+  int steel = -1;
+};
+
+// Table 5.5: soil G 1e7 Pa, nu 0.25, 1818 kg/m3; steel G 7e10 Pa, nu 0.3, 7850 kg/m3.
+dem::Material soil_material();
+dem::Material steel_material();
+
+// The thesis calibrated soil on soil only; soil on steel takes the same coefficients (an
+// assumption: EDEM needs the pair and the thesis does not print it).
+dem::Interaction soil_interaction(const ContactParameters& p, const Fidelity& f, double particle_radius_m);
+
+// A system with gravity -9.81 (Table 5.5) and the two materials and their three pairs.
+dem::System make_soil_system(const ContactParameters& p, const Fidelity& f, double particle_radius_m,
+                             SoilIds& ids, int threads = 0);
+
+// The thesis's particle (Table 5.6): three 4 mm spheres in a line, spaced so that their union
+// holds 2.83314e-7 m3 as EDEM computed; scaled by `scale`. Mass from the union volume.
+dem::ClumpTemplate thesis_clump(double sphere_radius_m, double scale, double density_kg_per_m3);
+
+// Radius of the sphere enclosing one particle of the preset at scale 1.
+double bounding_radius_m(const Fidelity& f, double sphere_radius_m);
+
+// Adds one particle of the preset (sphere or clump) at a placement.
+dem::BodyId add_particle(dem::System& s, const Fidelity& f, double sphere_radius_m, int material,
+                         const Placement& p);
+
+}  // namespace draftlab::scenario

@@ -1,0 +1,87 @@
+#pragma once
+// The soil bin (thesis 5.4: the 400 x 200 x 500 mm "virtual box") and the tine drawn through
+// it. A bed is filled from the particle factory, settled, skimmed flat at the preset's bed
+// height and relaxed; its bulk density is measured in a core away from the walls. It is
+// checkpointed once and read back for every treatment, so each run starts from the same bed.
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "draftlab/core/treatment.hpp"
+#include "draftlab/dem/geometry/mesh.hpp"
+#include "draftlab/dem/system.hpp"
+#include "draftlab/scenario/calibration.hpp"
+#include "draftlab/scenario/fidelity.hpp"
+#include "draftlab/scenario/steady_state.hpp"
+#include "draftlab/scenario/tine.hpp"
+
+namespace draftlab::scenario {
+
+using Progress = std::function<void(const std::string& stage, double done_fraction)>;
+
+struct BedInfo {
+  double surface_z_m = 0;            // the skimmed surface
+  double bulk_density_kg_per_m3 = 0; // in the core x 25-75 %, y 25-75 %, z 10 % .. surface - 2 R
+  long particles = 0;
+  long spheres = 0;
+  long factory_failed = 0;           // particles the factory could not place
+  double wall_s = 0;                 // to make it (0 when read from the checkpoint)
+  long sphere_steps = 0;
+};
+
+struct Bed {
+  dem::System system;
+  BedInfo info;
+  int soil = -1, steel = -1;
+};
+
+// Fills, settles, skims and relaxes a bed (no cache).
+Bed make_bed(const Fidelity& f, const ContactParameters& p, int threads = 0, const Progress& progress = {});
+
+// The bed from `dir` when its checkpoint is there (same fidelity and parameters: the name is a
+// hash of both), otherwise made and written there.
+Bed bed_from_cache(const std::filesystem::path& dir, const Fidelity& f, const ContactParameters& p, int threads = 0,
+                   const Progress& progress = {});
+
+// The tine: from the parametric geometry, or any STL in the tine's frame (tip at the origin,
+// travel +x, z up).
+dem::TriangleMesh to_mesh(const Triangles& t);
+// The parametric tine of a treatment: width from the treatment, the preset's thickness, a blade
+// of 10 cm vertical height (an assumption: the thesis gives width and rake only) and a shank
+// reaching 10 cm above the bin.
+TineGeometry tine_for(const Treatment& t, const Fidelity& f);
+
+struct TineRunOptions {
+  bool move = true;                                    // false: the tine stands in the bed
+  std::optional<double> duration_s;                    // default: travel to the end of the bin
+  std::optional<std::filesystem::path> vtk_dir;
+  std::optional<dem::TriangleMesh> stl_tine;            // replaces the parametric tine
+  SteadyStateOptions steady;
+  int threads = 0;
+  Progress progress;
+};
+
+struct ForceSeries {
+  std::vector<double> t_s;
+  std::vector<double> draft_N;    // horizontal, against the travel (-Fx of the soil on the tine)
+  std::vector<double> vertical_N; // Fz
+  std::vector<double> lateral_N;  // Fy
+};
+
+struct TineRun {
+  ForceSeries forces;
+  SteadyStateResult steady;  // of the draft
+  double mean_vertical_N = 0, mean_lateral_N = 0;  // over the steady window (or the whole run)
+  long sphere_steps = 0;
+  double wall_s = 0;
+  long removed_for_slot = 0;  // particles taken out where the tine is put in
+};
+
+// Validates the treatment against the bed (InputError naming depth_cm, speed_kph or rake_deg),
+// puts the tine in (particles in its way removed), drives it at the treatment's speed and
+// records the forces every force_sample_interval_s.
+TineRun run_tine(Bed& bed, const Fidelity& f, const Treatment& t, const TineRunOptions& o = {});
+
+}  // namespace draftlab::scenario

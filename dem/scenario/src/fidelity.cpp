@@ -1,0 +1,72 @@
+#include "draftlab/scenario/fidelity.hpp"
+
+#include <sstream>
+
+#include "draftlab/core/error.hpp"
+#include "draftlab/scenario/cache.hpp"
+
+namespace draftlab::scenario {
+
+std::vector<std::string> fidelity_names() { return {"fast", "thesis"}; }
+
+Fidelity fidelity_preset(const std::string& name) {
+  Fidelity f;
+  f.name = name;
+  if (name == "fast") {
+    f.particle_radius_m = 0.0125;
+    f.spheres_per_particle = 1;
+    f.size = {.kind = SizeKind::uniform, .min_scale = 0.9, .max_scale = 1.1};
+    f.settle_time_s = 0.5;
+    f.relax_time_s = 0.1;
+    return f;
+  }
+  if (name == "thesis") {
+    f.particle_radius_m = 0.004;
+    f.spheres_per_particle = 3;
+    // Table 5.8 as printed, read as the mean and sd of the radius scale; bounded to [0.5, 1.5]
+    // (an assumption: unbounded, it puts 15 % of particles below 0.2, whose Rayleigh step would
+    // set the whole run's time step).
+    f.size = {.kind = SizeKind::log_normal, .min_scale = 0.5, .max_scale = 1.5, .mean = 0.7769, .sd = 1.82261};
+    f.fill_rate_per_s = 4000;        // Table 5.7
+    f.fill_velocity_m_per_s = 20;    // Table 5.8
+    f.settle_time_s = 1.0;
+    f.relax_time_s = 0.2;
+    f.force_sample_interval_s = 0.001;
+    f.repose_particle_radius_m = 0.004;
+    f.repose_cylinder_radius_m = 0.05;
+    f.repose_fill_height_m = 0.15;
+    return f;
+  }
+  throw InputError({.field = "--fidelity"}, "unknown fidelity '" + name + "' (known: fast, thesis)");
+}
+
+std::string describe(const Fidelity& f) {
+  std::ostringstream o;
+  auto n = [&](const char* k, double v) { o << k << "=" << key_number(v) << ";"; };
+  o << "name=" << f.name << ";size=" << to_string(f.size) << ";";
+  n("particle_radius_m", f.particle_radius_m);
+  n("spheres_per_particle", f.spheres_per_particle);
+  n("scale_surface_energy", f.scale_surface_energy);
+  n("time_step_fraction", f.time_step_fraction);
+  n("bin_length_m", f.bin_length_m);
+  n("bin_width_m", f.bin_width_m);
+  n("bin_height_m", f.bin_height_m);
+  n("bed_height_m", f.bed_height_m);
+  n("fill_rate_per_s", f.fill_rate_per_s);
+  n("fill_velocity_m_per_s", f.fill_velocity_m_per_s);
+  n("settle_time_s", f.settle_time_s);
+  n("relax_time_s", f.relax_time_s);
+  n("tine_thickness_m", f.tine_thickness_m);
+  n("tine_start_x_m", f.tine_start_x_m);
+  n("tine_stop_before_end_m", f.tine_stop_before_end_m);
+  n("force_sample_interval_s", f.force_sample_interval_s);
+  n("repose_particle_radius_m", f.repose_particle_radius_m);
+  n("repose_cylinder_radius_m", f.repose_cylinder_radius_m);
+  n("repose_fill_height_m", f.repose_fill_height_m);
+  n("repose_lift_speed_m_per_s", f.repose_lift_speed_m_per_s);
+  n("repose_settle_time_s", f.repose_settle_time_s);
+  n("repose_particles", static_cast<double>(f.repose_particles));
+  return o.str();
+}
+
+}  // namespace draftlab::scenario

@@ -1,0 +1,90 @@
+#include "draftlab/scenario/soil.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace draftlab::scenario {
+namespace {
+
+// Lens of two spheres of radius R whose centres are s apart (s < 2R).
+double lens_volume(double R, double s) { return std::numbers::pi * (4 * R + s) * (2 * R - s) * (2 * R - s) / 12; }
+
+// Three equal spheres in a line at spacing d (d < R): by inclusion-exclusion the union is
+// 3 V - 2 lens(d), since the outer pair's lens lies inside the middle sphere.
+double line_union_volume(double R, double d) {
+  return 3 * 4.0 / 3.0 * std::numbers::pi * R * R * R - 2 * lens_volume(R, d);
+}
+
+constexpr double kThesisRadius = 0.004;
+constexpr double kThesisClumpVolume = 2.83314e-7;  // Table 5.6
+
+}  // namespace
+
+dem::Material soil_material() { return {"soil", 1e7, 0.25, 1818}; }
+dem::Material steel_material() { return {"steel", 7e10, 0.3, 7850}; }
+
+dem::Interaction soil_interaction(const ContactParameters& p, const Fidelity& f, double particle_radius_m) {
+  dem::Interaction in;
+  in.restitution = p.restitution;
+  in.static_friction = p.static_friction;
+  in.rolling_friction = p.rolling_friction;
+  in.rolling = dem::Rolling::constant_torque;
+  in.cohesion = p.surface_energy_J_per_m2 > 0 ? dem::Cohesion::jkr : dem::Cohesion::none;
+  const double k = particle_radius_m / kThesisRadius;
+  in.surface_energy_J_per_m2 = p.surface_energy_J_per_m2 * (f.scale_surface_energy ? k * k : 1.0);
+  return in;
+}
+
+dem::System make_soil_system(const ContactParameters& p, const Fidelity& f, double particle_radius_m,
+                             SoilIds& ids, int threads) {
+  dem::Settings st;
+  st.gravity = dem::Vec3(0, 0, -9.81);
+  st.threads = threads;
+  dem::System s(st);
+  ids.soil = s.add_material(soil_material());
+  ids.steel = s.add_material(steel_material());
+  const dem::Interaction in = soil_interaction(p, f, particle_radius_m);
+  s.set_interaction(ids.soil, ids.soil, in);
+  s.set_interaction(ids.soil, ids.steel, in);
+  dem::Interaction steel = in;
+  steel.cohesion = dem::Cohesion::none;
+  steel.surface_energy_J_per_m2 = 0;
+  s.set_interaction(ids.steel, ids.steel, steel);
+  return s;
+}
+
+dem::ClumpTemplate thesis_clump(double sphere_radius_m, double scale, double density_kg_per_m3) {
+  // Spacing by bisection on the union volume, at the thesis's 4 mm, then scaled with the radius.
+  double lo = 0, hi = kThesisRadius;
+  for (int i = 0; i < 60; ++i) {
+    const double mid = (lo + hi) / 2;
+    (line_union_volume(kThesisRadius, mid) < kThesisClumpVolume ? lo : hi) = mid;
+  }
+  const double k = sphere_radius_m / kThesisRadius * scale;
+  const double d = (lo + hi) / 2 * k, R = kThesisRadius * k;
+  dem::ClumpTemplate t = dem::make_clump({{{-d, 0, 0}, R}, {{0, 0, 0}, R}, {{d, 0, 0}, R}}, density_kg_per_m3,
+                                         dem::ClumpMass::sum_of_spheres);
+  // Mass and inertia of the union rather than the sum (EDEM's figure): scaled by their ratio.
+  const double ratio = line_union_volume(R, d) / (3 * 4.0 / 3.0 * std::numbers::pi * R * R * R);
+  t.mass_kg *= ratio;
+  t.volume_m3 *= ratio;
+  t.principal_inertia *= ratio;
+  return t;
+}
+
+double bounding_radius_m(const Fidelity& f, double sphere_radius_m) {
+  if (f.spheres_per_particle == 1) return sphere_radius_m;
+  const dem::ClumpTemplate t = thesis_clump(sphere_radius_m, 1.0, soil_material().density_kg_per_m3);
+  double r = 0;
+  for (const auto& s : t.spheres) r = std::max(r, s.position.norm() + s.radius);
+  return r;
+}
+
+dem::BodyId add_particle(dem::System& s, const Fidelity& f, double sphere_radius_m, int material,
+                         const Placement& p) {
+  if (f.spheres_per_particle == 1) return s.add_sphere(p.centre, sphere_radius_m * p.scale, material, p.velocity);
+  return s.add_clump(thesis_clump(sphere_radius_m, p.scale, soil_material().density_kg_per_m3), p.centre,
+                     p.orientation, material, p.velocity);
+}
+
+}  // namespace draftlab::scenario

@@ -1,0 +1,275 @@
+#include "draftlab/scenario/soil_bin.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <numbers>
+
+#include "draftlab/core/error.hpp"
+#include "draftlab/core/units.hpp"
+#include "draftlab/dem/io/vtk.hpp"
+#include "draftlab/scenario/cache.hpp"
+#include "draftlab/scenario/soil.hpp"
+
+namespace draftlab::scenario {
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double max_scale(const Fidelity& f) { return f.size.kind == SizeKind::fixed ? f.size.scale : f.size.max_scale; }
+
+double particle_volume_m3(const Fidelity& f) {
+  const double R = f.particle_radius_m;
+  return f.spheres_per_particle == 1 ? 4.0 / 3.0 * std::numbers::pi * R * R * R : thesis_clump(R, 1, 1818).volume_m3;
+}
+
+// Mean cube of the radius scale, by sampling (the log-normal is truncated).
+double mean_scale_cubed(const Fidelity& f) {
+  std::mt19937_64 rng(7);
+  double s = 0;
+  for (int i = 0; i < 20000; ++i) s += std::pow(draw_scale(f.size, rng), 3);
+  return s / 20000;
+}
+
+void run_for(dem::System& s, double seconds, long& sphere_steps, const Progress& progress, const std::string& stage) {
+  const long steps = static_cast<long>(std::ceil(seconds / s.time_step_s()));
+  const long chunk = std::max(1L, steps / 20);
+  for (long done = 0; done < steps; done += chunk) {
+    const long n = std::min(chunk, steps - done);
+    s.run(n);
+    sphere_steps += n * static_cast<long>(s.sphere_count());
+    if (progress) progress(stage, static_cast<double>(done + n) / static_cast<double>(steps));
+  }
+}
+
+// The bed's top: the 90th percentile of sphere tops in the bin's central part (away from the
+// walls, where a heap's edge would bias it).
+double bed_top_m(const dem::System& s, const Fidelity& f) {
+  std::vector<double> tops;
+  const auto pos = s.sphere_positions();
+  const auto rad = s.sphere_radii();
+  for (std::size_t i = 0; i < pos.size(); ++i)
+    if (pos[i].x() > 0.2 * f.bin_length_m && pos[i].x() < 0.8 * f.bin_length_m && pos[i].y() > 0.2 * f.bin_width_m &&
+        pos[i].y() < 0.8 * f.bin_width_m)
+      tops.push_back(pos[i].z() + rad[i]);
+  if (tops.empty()) return 0;
+  std::sort(tops.begin(), tops.end());
+  return tops[static_cast<std::size_t>(0.9 * static_cast<double>(tops.size() - 1))];
+}
+
+double core_bulk_density(const dem::System& s, const Fidelity& f, double surface_z) {
+  const double x0 = 0.25 * f.bin_length_m, x1 = 0.75 * f.bin_length_m, y0 = 0.25 * f.bin_width_m,
+               y1 = 0.75 * f.bin_width_m, z0 = 0.1 * surface_z, z1 = surface_z - 2 * f.particle_radius_m * max_scale(f);
+  double mass = 0;
+  for (const dem::BodyState& b : s.bodies())
+    if (b.position.x() >= x0 && b.position.x() < x1 && b.position.y() >= y0 && b.position.y() < y1 &&
+        b.position.z() >= z0 && b.position.z() < z1)
+      mass += b.mass_kg;
+  return mass / ((x1 - x0) * (y1 - y0) * (z1 - z0));
+}
+
+std::string contact_text(const ContactParameters& p) {
+  return "gamma=" + key_number(p.surface_energy_J_per_m2) + ";e=" + key_number(p.restitution) +
+         ";mu_s=" + key_number(p.static_friction) + ";mu_r=" + key_number(p.rolling_friction);
+}
+
+}  // namespace
+
+Bed make_bed(const Fidelity& f, const ContactParameters& p, int threads, const Progress& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const double R = f.particle_radius_m;
+  SoilIds ids;
+  Bed bed{make_soil_system(p, f, R, ids, threads), {}, ids.soil, ids.steel};
+  dem::System& s = bed.system;
+  s.add_box({0, 0, 0}, {f.bin_length_m, f.bin_width_m, f.bin_height_m}, ids.steel, true);
+
+  const double rb = bounding_radius_m(f, R) * max_scale(f);
+  // Enough particles to settle above the bed height (solid fraction ~0.58), 8 % spare to skim.
+  const double plan = f.bin_length_m * f.bin_width_m;
+  const long count = static_cast<long>(plan * f.bed_height_m * 0.58 * 1.08 / (particle_volume_m3(f) * mean_scale_cubed(f)));
+  FactorySpec fs;
+  fs.count = count;
+  fs.size = f.size;
+  fs.bounding_radius_m = bounding_radius_m(f, R);
+  fs.seed = 20250101;
+  if (f.fill_rate_per_s > 0) {
+    // Thesis: a plate on top of the bin, particles at a rate with a downward velocity.
+    fs.region = {{rb, rb, f.bin_height_m - rb}, {f.bin_length_m - rb, f.bin_width_m - rb, f.bin_height_m - rb}};
+    fs.rate_per_s = f.fill_rate_per_s;
+    fs.velocity = {0, 0, -f.fill_velocity_m_per_s};
+  } else {
+    // All at once in a column over the bin (its walls are planes, so they hold the column),
+    // loose enough for random placement to find room (solid fraction ~0.25).
+    const double top = count * particle_volume_m3(f) * mean_scale_cubed(f) / (plan * 0.25);
+    fs.region = {{rb, rb, rb}, {f.bin_length_m - rb, f.bin_width_m - rb, std::max(top, f.bin_height_m)}};
+    fs.attempts = 100;
+  }
+  ParticleFactory factory(fs);
+  auto add_due = [&](double t) {
+    const auto pos = s.sphere_positions();
+    const auto rad = s.sphere_radii();
+    for (const Placement& pl : factory.emit(t, pos, rad)) add_particle(s, f, R, ids.soil, pl);
+  };
+  add_due(0);
+  // The smallest particle the distribution can make sets the step (Table 5.9: 20 % Rayleigh).
+  const double r_min = R * (f.size.kind == SizeKind::fixed ? f.size.scale : f.size.min_scale);
+  s.set_time_step(f.time_step_fraction * dem::rayleigh_time_step(r_min, soil_material()));
+  if (f.fill_rate_per_s > 0) {
+    const double interval = 0.01;
+    while (!factory.finished()) {
+      run_for(s, interval, bed.info.sphere_steps, {}, "fill");
+      add_due(s.time_s());
+      if (progress) progress("fill", static_cast<double>(factory.created() + factory.failed()) / count);
+    }
+  }
+  run_for(s, f.settle_time_s, bed.info.sphere_steps, progress, "settle");
+  const double top = bed_top_m(s, f);
+  if (top < f.bed_height_m)
+    throw std::runtime_error("the bed settled to " + std::to_string(top) + " m, below the preset's bed height " +
+                             std::to_string(f.bed_height_m) + " m");
+  s.remove_bodies([&](const dem::BodyState& b) { return b.position.z() > f.bed_height_m; });
+  run_for(s, f.relax_time_s, bed.info.sphere_steps, progress, "relax");
+  bed.info.surface_z_m = bed_top_m(s, f);
+  bed.info.bulk_density_kg_per_m3 = core_bulk_density(s, f, bed.info.surface_z_m);
+  bed.info.particles = static_cast<long>(s.body_count());
+  bed.info.spheres = static_cast<long>(s.sphere_count());
+  bed.info.factory_failed = factory.failed();
+  bed.info.wall_s = seconds_since(t0);
+  return bed;
+}
+
+Bed bed_from_cache(const std::filesystem::path& dir, const Fidelity& f, const ContactParameters& p, int threads,
+                   const Progress& progress) {
+  const std::string key = describe(f) + "|" + contact_text(p) + "|bed/1";
+  const std::filesystem::path ckpt = dir / ("bed_" + fnv1a_hex(key) + ".dlckpt");
+  PredictionCache info_cache(dir);
+  if (const auto info = info_cache.find(key); info && std::filesystem::exists(ckpt)) {
+    Bed bed{dem::System::read_checkpoint(ckpt), {}, static_cast<int>(info->at("soil")),
+            static_cast<int>(info->at("steel"))};
+    bed.system.set_threads(threads);
+    bed.info.surface_z_m = info->at("surface_z_m");
+    bed.info.bulk_density_kg_per_m3 = info->at("bulk_density_kg_per_m3");
+    bed.info.particles = static_cast<long>(info->at("particles"));
+    bed.info.spheres = static_cast<long>(info->at("spheres"));
+    bed.info.factory_failed = static_cast<long>(info->at("factory_failed"));
+    return bed;
+  }
+  Bed bed = make_bed(f, p, threads, progress);
+  std::filesystem::create_directories(dir);
+  auto tmp = ckpt;
+  tmp += ".tmp";
+  bed.system.write_checkpoint(tmp);
+  std::filesystem::rename(tmp, ckpt);
+  info_cache.store(key, {{"soil", bed.soil},
+                         {"steel", bed.steel},
+                         {"surface_z_m", bed.info.surface_z_m},
+                         {"bulk_density_kg_per_m3", bed.info.bulk_density_kg_per_m3},
+                         {"particles", static_cast<double>(bed.info.particles)},
+                         {"spheres", static_cast<double>(bed.info.spheres)},
+                         {"factory_failed", static_cast<double>(bed.info.factory_failed)},
+                         {"wall_s", bed.info.wall_s},
+                         {"sphere_steps", static_cast<double>(bed.info.sphere_steps)}});
+  return bed;
+}
+
+dem::TriangleMesh to_mesh(const Triangles& t) {
+  dem::TriangleMesh m;
+  m.vertices = t.vertices;
+  m.triangles = t.triangles;
+  return m;
+}
+
+TineGeometry tine_for(const Treatment& t, const Fidelity& f) {
+  TineGeometry g;
+  g.width_m = units::cm_to_m(t.width_cm);
+  g.rake_deg = t.rake_deg;
+  g.thickness_m = f.tine_thickness_m;
+  const double blade_height = 0.10;
+  g.blade_length_m = blade_height / std::sin(t.rake_deg * std::numbers::pi / 180);
+  // From the blade's top (depth - 10 cm below the surface) to 10 cm above the surface.
+  g.shank_height_m = std::max(0.05, units::cm_to_m(t.working_depth_cm()));
+  return g;
+}
+
+TineRun run_tine(Bed& bed, const Fidelity& f, const Treatment& t, const TineRunOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  dem::System& s = bed.system;
+  const double depth_m = units::cm_to_m(t.working_depth_cm());
+  const double R = f.particle_radius_m * max_scale(f);
+  // Two particle diameters of soil must stay under the tip, or the floor carries the tine.
+  const double max_depth_m = bed.info.surface_z_m - 4 * R;
+  if (!(depth_m > 0) || depth_m > max_depth_m)
+    throw InputError({.field = "depth_cm"}, "depth " + std::to_string(t.working_depth_cm()) +
+                                                " cm is beyond the bin: the " + f.name + " bed allows up to " +
+                                                std::to_string(units::m_to_cm(max_depth_m)) + " cm");
+  if (o.move && !(t.speed_kph > 0)) throw InputError({.field = "speed_kph"}, "the tine needs a speed > 0");
+  const TineGeometry g = tine_for(t, f);
+  dem::TriangleMesh mesh = o.stl_tine ? *o.stl_tine : to_mesh(make_tine(g));  // make_tine checks rake_deg
+  double min_z = 1e300, max_x = -1e300;
+  for (const auto& v : mesh.vertices) min_z = std::min(min_z, v.z()), max_x = std::max(max_x, v.x());
+  // The lowest point at the working depth, the leading point at the start position.
+  const dem::Vec3 shift(f.tine_start_x_m - max_x, f.bin_width_m / 2, bed.info.surface_z_m - depth_m - min_z);
+  mesh.translate(shift);
+
+  TineRun run;
+  // The slot the tine is put into: particles within a bounding radius of its solid go.
+  const double rb = bounding_radius_m(f, f.particle_radius_m) * max_scale(f);
+  const std::size_t before = s.body_count();
+  if (o.stl_tine) {
+    s.remove_bodies([&](const dem::BodyState& b) {
+      for (const auto& tri : mesh.triangles) {
+        const auto cp = dem::closest_point_on_triangle(b.position, mesh.vertices[tri[0]], mesh.vertices[tri[1]],
+                                                       mesh.vertices[tri[2]]);
+        if ((cp.point - b.position).norm() < rb) return true;
+      }
+      return false;
+    });
+  } else {
+    s.remove_bodies([&](const dem::BodyState& b) { return tine_distance_m(g, b.position - shift) < rb; });
+  }
+  run.removed_for_slot = static_cast<long>(before - s.body_count());
+
+  const double v = o.move ? units::kph_to_m_per_s(t.speed_kph) : 0.0;
+  const int tine = s.add_mesh(std::move(mesh), bed.steel, {.velocity = dem::Vec3(v, 0, 0)}, "tine");
+  const double travel = f.bin_length_m - f.tine_stop_before_end_m - f.tine_start_x_m;
+  const double duration = o.duration_s.value_or(o.move ? travel / v : 0.2);
+  const long steps = static_cast<long>(std::ceil(duration / s.time_step_s()));
+  const long per_sample = std::max(1L, static_cast<long>(std::lround(f.force_sample_interval_s / s.time_step_s())));
+  std::optional<dem::io::FrameWriter> frames;
+  if (o.vtk_dir) frames.emplace(*o.vtk_dir);
+  const long per_frame = std::max(1L, static_cast<long>(std::lround(0.02 / s.time_step_s())));
+  const double t_start = s.time_s();
+  dem::Vec3 sum = dem::Vec3::Zero();
+  long in_sample = 0;
+  for (long k = 1; k <= steps; ++k) {
+    s.step();
+    sum += s.surface_load(tine).force;
+    if (++in_sample == per_sample) {
+      // The mean over the interval, not the last step's value, so the series is not aliased.
+      const dem::Vec3 mean = sum / static_cast<double>(in_sample);
+      run.forces.t_s.push_back(s.time_s() - t_start);
+      run.forces.draft_N.push_back(-mean.x());
+      run.forces.lateral_N.push_back(mean.y());
+      run.forces.vertical_N.push_back(mean.z());
+      sum.setZero();
+      in_sample = 0;
+    }
+    if (frames && k % per_frame == 0) frames->write(s);
+    if (o.progress && k % (per_sample * 10) == 0) o.progress("tine", static_cast<double>(k) / steps);
+  }
+  run.sphere_steps = steps * static_cast<long>(s.sphere_count());
+  run.steady = find_steady_window(run.forces.t_s, run.forces.draft_N, o.steady);
+  std::size_t b = 0, e = run.forces.t_s.size();
+  if (run.steady.window) b = run.steady.window->begin, e = run.steady.window->end;
+  for (std::size_t i = b; i < e; ++i) {
+    run.mean_vertical_N += run.forces.vertical_N[i] / static_cast<double>(e - b);
+    run.mean_lateral_N += run.forces.lateral_N[i] / static_cast<double>(e - b);
+  }
+  run.wall_s = seconds_since(t0);
+  return run;
+}
+
+}  // namespace draftlab::scenario

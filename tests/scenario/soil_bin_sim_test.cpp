@@ -1,0 +1,118 @@
+// The soil bin and tine at `fast` fidelity. The bed is made once (checkpointed in the build
+// folder) and read back by every test, as predict does.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "draftlab/core/error.hpp"
+#include "draftlab/scenario/dem_model.hpp"
+#include "draftlab/scenario/soil_bin.hpp"
+
+using namespace draftlab::scenario;
+using draftlab::Treatment;
+
+namespace {
+
+const std::filesystem::path kCache = std::filesystem::path(DRAFTLAB_BINARY_DIR) / "test_scratch" / "dem_cache";
+
+DemDraftModel model(std::optional<std::filesystem::path> calibration = std::nullopt) {
+  DemModelOptions o;
+  o.fidelity = "fast";
+  o.cache_dir = kCache;
+  o.calibration = calibration;
+  o.engine_version = "test";
+  return DemDraftModel(o);
+}
+
+Treatment treatment(double speed_kph, double rake_deg, double depth_cm) {
+  Treatment t;
+  t.speed_kph = speed_kph;
+  t.rake_deg = rake_deg;
+  t.depth_cm = depth_cm;
+  return t;
+}
+
+double draft_kN(const DemDraftModel& m, double speed, double rake, double depth) {
+  const auto p = m.predict(treatment(speed, rake, depth), {});
+  std::printf("%g km/h rake %g depth %g: %.4f kN [%.4f, %.4f], window %.3f-%.3f s\n", speed, rake, depth, p.draft_kN,
+              *p.draft_ci_low_kN, *p.draft_ci_high_kN, p.details.at("window_begin_s"), p.details.at("window_end_s"));
+  return p.draft_kN;
+}
+
+}  // namespace
+
+TEST(SoilBin, BedIsSettledFlatAndDenserThanLoosePlacement) {
+  const Fidelity f = fidelity_preset("fast");
+  const Bed bed = bed_from_cache(kCache, f, {});
+  std::printf("bed: %ld particles, surface %.3f m, bulk density %.0f kg/m3\n", bed.info.particles,
+              bed.info.surface_z_m, bed.info.bulk_density_kg_per_m3);
+  // Skimmed at 0.46 m: the 90th-percentile top lies within a particle diameter below it.
+  EXPECT_LE(bed.info.surface_z_m, f.bed_height_m + 1e-9);
+  EXPECT_GT(bed.info.surface_z_m, f.bed_height_m - 2 * f.particle_radius_m * 1.1);
+  // Random packings of spheres lie between loose (solid fraction 0.55) and close (0.64)
+  // (Scott & Kilgour 1969); with walls and the core sampled, 0.5-0.66 of 1818 kg/m3.
+  EXPECT_GT(bed.info.bulk_density_kg_per_m3, 0.50 * 1818);
+  EXPECT_LT(bed.info.bulk_density_kg_per_m3, 0.66 * 1818);
+}
+
+TEST(SoilBin, TineStandingStillFeelsNoNetTravelForce) {
+  // At rest the soil presses on the blade's front and back alike (earth pressure at rest), so
+  // the net horizontal force is small against the passive resistance of a moving tine.
+  const Fidelity f = fidelity_preset("fast");
+  Bed still = bed_from_cache(kCache, f, {});
+  TineRunOptions o;
+  o.move = false;
+  o.duration_s = 0.15;
+  const TineRun r = run_tine(still, f, treatment(3, 45, 25), o);
+  double mean = 0;
+  for (std::size_t i = r.forces.draft_N.size() / 2; i < r.forces.draft_N.size(); ++i) mean += r.forces.draft_N[i];
+  mean /= static_cast<double>(r.forces.draft_N.size() - r.forces.draft_N.size() / 2);
+  const double moving_N = 1000 * draft_kN(model(), 3, 45, 25);
+  std::printf("standing %.1f N, moving %.1f N\n", mean, moving_N);
+  EXPECT_LT(std::abs(mean), 0.15 * moving_N);
+}
+
+TEST(SoilBin, DraftRisesWithDepthAtEveryRake) {
+  // Passive earth pressure grows with depth (Rankine; McKyes 1985: draft ~ gamma d^2 N_gamma).
+  const DemDraftModel m = model();
+  for (double rake : {30.0, 45.0, 60.0, 75.0}) {
+    const double d15 = draft_kN(m, 3, rake, 15), d25 = draft_kN(m, 3, rake, 25), d40 = draft_kN(m, 3, rake, 40);
+    EXPECT_GT(d25, d15) << rake;
+    EXPECT_GT(d40, d25) << rake;
+  }
+}
+
+TEST(SoilBin, FasterIsHigherAtFortyCentimetres) {
+  // The soil ahead is accelerated to the tine's speed: an inertial term ~ rho v^2 (Godwin &
+  // O'Dogherty 2007) adds to the draft at 5 km/h over 3 km/h.
+  const DemDraftModel m = model();
+  for (double rake : {30.0, 75.0}) EXPECT_GT(draft_kN(m, 5, rake, 40), draft_kN(m, 3, rake, 40)) << rake;
+}
+
+TEST(SoilBin, CachedPredictionIsReusedAndAChangedParameterIsNot) {
+  const DemDraftModel m = model();
+  const double first = draft_kN(m, 3, 60, 15);
+  const int computed = m.stats().computed;
+  EXPECT_EQ(draft_kN(m, 3, 60, 15), first);
+  EXPECT_EQ(m.stats().computed, computed);  // reused
+  EXPECT_GE(m.stats().reused, 1);
+  Treatment wider = treatment(3, 60, 15);
+  wider.width_cm = 7.5;
+  m.predict(wider, {});
+  EXPECT_EQ(m.stats().computed, computed + 1);  // a changed tine width is a new simulation
+}
+
+TEST(SoilBin, BadTreatmentsNameTheField) {
+  const DemDraftModel m = model();
+  auto field_of = [&](const Treatment& t) {
+    try {
+      m.predict(t, {});
+    } catch (const draftlab::InputError& e) {
+      return e.where().field;
+    }
+    return std::string("none");
+  };
+  EXPECT_EQ(field_of(treatment(3, 50, 15)), "rake_deg");  // no tine with rake 50
+  EXPECT_EQ(field_of(treatment(3, 45, 48)), "depth_cm");  // the bed is 46 cm deep
+  EXPECT_THROW(model(std::filesystem::path("/nonexistent/calibration.txt")), draftlab::InputError);
+}

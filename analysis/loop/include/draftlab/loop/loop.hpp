@@ -1,0 +1,95 @@
+#pragma once
+// The closed loop: residuals of a model against measured draft, calibration of the model's
+// declared soil strength, then effects from the library added one at a time while they pay
+// in cross-validated error, with errors before, calibrated and after.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "draftlab/loop/baseline.hpp"
+#include "draftlab/loop/dataset.hpp"
+#include "draftlab/loop/effect.hpp"
+
+namespace draftlab::loop {
+
+struct LoopOptions {
+  bool calibrate = true;
+  // An effect pays when all hold: the nested F test on the (clipped) residual SS gives
+  // p < max_p, AICc falls by more than min_aicc_drop, and the robust cross-validated error
+  // falls by more than min_cv_gain (a fraction).
+  double max_p = 0.01;
+  double min_aicc_drop = 2.0;
+  double min_cv_gain = 0.03;
+  // Two paying effects are confounded when their fitted changes to the prediction correlate
+  // above this over the runs and the data prefer neither clearly (the cross-validated gain of
+  // the second is within confounded_gain_share of the first's).
+  double confounding_r = 0.9;
+  double confounded_gain_share = 0.75;
+  std::size_t k_folds = 8;  // when the data have fewer than three blocks
+  std::vector<std::string> effects;  // empty: the whole library
+};
+
+struct Metrics {
+  double rmse = 0.0, mae = 0.0, bias = 0.0, r2 = 0.0;  // in sample; bias = mean(measured - predicted)
+  double cv_rmse = 0.0, cv_mae = 0.0, cv_bias = 0.0, cv_r2 = 0.0;
+  double cv_robust_rmse = 0.0;  // cross-validated, residuals clipped at 3 robust sigma
+};
+
+struct FittedParameter {
+  std::string name, unit;
+  double value = 0.0;
+  double standard_error = 0.0;  // NaN where the data do not identify it
+  bool at_bound = false;
+};
+
+// One model: the baseline, its calibration and the effects, fitted, with its predictions.
+struct Stage {
+  std::string label;  // "before", "calibrated", "+ soil_layer", ...
+  std::vector<FittedParameter> calibration;
+  std::vector<std::pair<std::string, std::vector<FittedParameter>>> effects;
+  std::vector<double> predicted;     // in sample, per run
+  std::vector<double> cv_predicted;  // each run predicted by the fit without its fold
+  Metrics metrics;
+  std::size_t n_parameters = 0;
+  double scale = 0.0;  // robust sigma of the in-sample residuals
+};
+
+struct AddedEffect {
+  std::string name;
+  std::vector<FittedParameter> parameters;  // as fitted in the final model
+  std::vector<std::pair<std::string, std::string>> notes;
+  double cv_rmse_before = 0.0, cv_rmse_after = 0.0;
+  double cv_robust_before = 0.0, cv_robust_after = 0.0;
+  double p = 1.0;
+  double aicc_before = 0.0, aicc_after = 0.0;
+  Metrics after;  // the model once this effect was added
+};
+
+struct Rejected {
+  std::string name;
+  std::string reason;
+};
+
+struct LoopResult {
+  std::string model;
+  std::size_t n_runs = 0;
+  std::string cross_validation;  // "leave one block out (4 folds)" or "8-fold"
+  std::string calibration_meaning;
+  Stage before;
+  std::optional<Stage> calibrated;
+  Stage after;
+  std::vector<Stage> steps;  // the model after each effect added, in order
+  std::vector<AddedEffect> effects;
+  std::vector<Rejected> rejected;
+  std::vector<std::vector<std::string>> confounded;
+  std::vector<std::size_t> outliers;  // runs beyond 3.5 robust sigma under the final model
+};
+
+// The fold of each run: its block when there are three or more blocks, else run index mod k.
+std::vector<std::size_t> folds_for(const Dataset& data, std::size_t k_folds, std::string* description = nullptr);
+
+Metrics metrics_of(const Dataset& data, const std::vector<double>& predicted, const std::vector<double>& cv_predicted);
+
+LoopResult run_loop(const Dataset& data, const Baseline& baseline, const LoopOptions& options = {});
+
+}  // namespace draftlab::loop

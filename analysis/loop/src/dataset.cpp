@@ -1,0 +1,213 @@
+#include "draftlab/loop/dataset.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <set>
+
+#include "draftlab/core/error.hpp"
+
+namespace draftlab::loop {
+
+namespace {
+
+const std::set<std::string>& design_columns() {
+  static const std::set<std::string> names = {"block", "speed_kph", "rake_deg", "depth_cm", "width_cm",
+                                              "replicate", "measured_kN_per_cm", "predicted_kN_per_cm"};
+  return names;
+}
+
+bool is_number(const std::string& s) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  return end && *end == '\0' && std::isfinite(v);
+}
+
+// Days from 1970-01-01 to a civil date (proleptic Gregorian), after Hinnant's derivation.
+long days_from_civil(long y, unsigned m, unsigned d) {
+  y -= m <= 2;
+  const long era = (y >= 0 ? y : y - 399) / 400;
+  const unsigned yoe = static_cast<unsigned>(y - era * 400);
+  const unsigned doy = (153 * (m + (m > 2 ? -3 : 9)) + 2) / 5 + d - 1;
+  const unsigned doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
+  return era * 146097 + static_cast<long>(doe) - 719468;
+}
+
+}  // namespace
+
+std::optional<double> parse_utc(const std::string& text) {
+  int y = 0, mo = 0, d = 0, h = 0, mi = 0, consumed = 0;
+  double s = 0.0;
+  if (std::sscanf(text.c_str(), "%4d-%2d-%2dT%2d:%2d:%lf%n", &y, &mo, &d, &h, &mi, &s, &consumed) != 6)
+    return std::nullopt;
+  if (mo < 1 || mo > 12 || d < 1 || d > 31 || h > 23 || mi > 59 || s < 0.0 || s >= 61.0) return std::nullopt;
+  const std::string zone = text.substr(static_cast<std::size_t>(consumed));
+  double offset_s = 0.0;
+  if (zone == "Z" || zone == "z") {
+    offset_s = 0.0;
+  } else {
+    int oh = 0, om = 0;
+    char sign = 0;
+    if (std::sscanf(zone.c_str(), "%c%2d:%2d", &sign, &oh, &om) != 3 || (sign != '+' && sign != '-') ||
+        zone.size() != 6)
+      return std::nullopt;
+    offset_s = (sign == '+' ? 1.0 : -1.0) * (oh * 3600.0 + om * 60.0);
+  }
+  const double day_s = 86400.0 * static_cast<double>(days_from_civil(y, static_cast<unsigned>(mo),
+                                                                     static_cast<unsigned>(d)));
+  return day_s + h * 3600.0 + mi * 60.0 + s - offset_s;
+}
+
+bool Dataset::has_attained_depth() const {
+  return !runs.empty() && std::all_of(runs.begin(), runs.end(), [](const Run& r) { return r.attained_depth_cm; });
+}
+bool Dataset::has_run_order() const {
+  return !runs.empty() && std::all_of(runs.begin(), runs.end(), [](const Run& r) { return r.run_order; });
+}
+bool Dataset::has_start_times() const {
+  return !runs.empty() && std::all_of(runs.begin(), runs.end(), [](const Run& r) { return r.started_at_s; });
+}
+bool Dataset::has_predictions() const {
+  return !runs.empty() &&
+         std::all_of(runs.begin(), runs.end(), [](const Run& r) { return r.predicted_kN_per_cm; });
+}
+
+std::vector<int> Dataset::blocks() const {
+  std::set<int> b;
+  for (const auto& r : runs) b.insert(r.treatment.block);
+  return {b.begin(), b.end()};
+}
+
+double Dataset::covariate(std::size_t run, const std::string& name) const {
+  const Run& r = runs.at(run);
+  if (name == "run_order" && r.run_order) return *r.run_order;
+  if (name == "attained_depth_cm" && r.attained_depth_cm) return *r.attained_depth_cm;
+  if (name == "depth_shortfall_cm" && r.attained_depth_cm) return r.treatment.depth_cm - *r.attained_depth_cm;
+  if (name == "hours_since_first_run" && r.started_at_s) {
+    double first = *r.started_at_s;
+    for (const auto& o : runs)
+      if (o.started_at_s) first = std::min(first, *o.started_at_s);
+    return (*r.started_at_s - first) / 3600.0;
+  }
+  return r.columns.at(name);
+}
+
+namespace {
+
+void add_standard_covariates(Dataset& data) {
+  std::vector<std::string> out;
+  if (data.has_run_order()) out.push_back("run_order");
+  if (data.has_start_times()) out.push_back("hours_since_first_run");
+  if (data.has_attained_depth()) {
+    out.push_back("attained_depth_cm");
+    out.push_back("depth_shortfall_cm");
+  }
+  for (const auto& c : data.covariates)
+    if (std::find(out.begin(), out.end(), c) == out.end()) out.push_back(c);
+  data.covariates = out;
+}
+
+}  // namespace
+
+Dataset from_table(const csv::Table& table) {
+  const std::string& file_name = table.file;
+  Dataset data;
+  data.file = file_name;
+  const auto measured = table.require_column("measured_kN_per_cm");
+  const auto predicted = table.column("predicted_kN_per_cm");
+  const auto attained = table.column("attained_depth_cm");
+  const auto order = table.column("run_order");
+  const auto started = table.column("started_at_utc");
+  std::vector<Treatment> treatments = csv::read_treatments(table);
+  if (treatments.empty()) throw InputError({file_name, std::nullopt, "measured_kN_per_cm"}, "the file has no runs");
+
+  // Columns that are numbers in every row are candidate explanations; others (file names,
+  // notes) are not numbers and are left out.
+  std::vector<std::size_t> numeric;
+  for (std::size_t c = 0; c < table.header.size(); ++c) {
+    const std::string& name = table.header[c];
+    if (design_columns().count(name) || name == "attained_depth_cm" || name == "run_order" ||
+        name == "started_at_utc")
+      continue;
+    bool all = true;
+    for (std::size_t r = 0; r < table.rows.size() && all; ++r) all = is_number(table.cell(r, c));
+    if (all) numeric.push_back(c);
+  }
+
+  for (std::size_t r = 0; r < table.rows.size(); ++r) {
+    Run run;
+    run.treatment = treatments[r];
+    run.attained_depth_cm = run.treatment.attained_depth_cm;
+    run.treatment.attained_depth_cm.reset();
+    run.line = table.row_lines[r];
+    run.measured_kN_per_cm = table.number(r, measured);
+    if (predicted) run.predicted_kN_per_cm = table.optional_number(r, *predicted);
+    if (order) run.run_order = table.optional_number(r, *order);
+    if (started && !table.cell(r, *started).empty()) {
+      run.started_at_s = parse_utc(table.cell(r, *started));
+      if (!run.started_at_s)
+        throw InputError(table.where(r, *started),
+                         "'" + table.cell(r, *started) + "' is not an ISO 8601 UTC time (2026-03-14T09:30:00Z)");
+      run.treatment.run_time_s = run.started_at_s;
+    }
+    if (run.attained_depth_cm && (*run.attained_depth_cm <= 0.0 || *run.attained_depth_cm > 2.0 * run.treatment.depth_cm))
+      throw InputError(table.where(r, *attained), "attained depth must be positive and at most twice the nominal depth");
+    for (auto c : numeric) run.columns[table.header[c]] = table.number(r, c);
+    data.runs.push_back(std::move(run));
+  }
+  for (auto c : numeric) data.covariates.push_back(table.header[c]);
+  add_standard_covariates(data);
+  return data;
+}
+
+Dataset parse_measured(const std::string& text, const std::string& file_name) {
+  return from_table(csv::parse(text, file_name));
+}
+
+Dataset read_measured(const std::string& path) { return from_table(csv::read_file(path)); }
+
+void join_attained_depths(Dataset& data, const csv::Table& side) {
+  const auto rake = side.require_column("rake_deg");
+  const auto nominal = side.column("nominal_depth_cm") ? *side.column("nominal_depth_cm")
+                                                       : side.require_column("depth_cm");
+  const auto attained = side.require_column("attained_depth_cm");
+  const auto block = side.column("block");
+  const auto speed = side.column("speed_kph");
+  for (auto& run : data.runs) {
+    std::optional<double> found;
+    for (std::size_t r = 0; r < side.rows.size() && !found; ++r) {
+      const auto& t = run.treatment;
+      if (std::abs(side.number(r, rake) - t.rake_deg) > 1e-9) continue;
+      if (std::abs(side.number(r, nominal) - t.depth_cm) > 1e-9) continue;
+      if (block && side.integer(r, *block) != t.block) continue;
+      if (speed && std::abs(side.number(r, *speed) - t.speed_kph) > 1e-9) continue;
+      found = side.number(r, attained);
+      if (*found <= 0.0 || *found > 2.0 * t.depth_cm)
+        throw InputError(side.where(r, attained), "attained depth must be positive and at most twice the nominal");
+    }
+    if (!found)
+      throw InputError({data.file, run.line, "attained_depth_cm"},
+                       "no attained depth in " + side.file + " for " + describe(run.treatment));
+    run.attained_depth_cm = found;
+  }
+  add_standard_covariates(data);
+}
+
+void join_predictions(Dataset& data, const csv::Table& predicted) {
+  const auto value = predicted.require_column("predicted_kN_per_cm");
+  const bool by_block = predicted.column("block").has_value();
+  const std::vector<Treatment> treatments = csv::read_treatments(predicted);
+  std::map<std::string, double> by_key;
+  for (std::size_t r = 0; r < treatments.size(); ++r)
+    by_key[treatment_key(treatments[r], !by_block)] = predicted.number(r, value);
+  for (auto& run : data.runs) {
+    const auto it = by_key.find(treatment_key(run.treatment, !by_block));
+    if (it == by_key.end())
+      throw InputError({data.file, run.line, "predicted_kN_per_cm"},
+                       "no prediction in " + predicted.file + " for " + describe(run.treatment));
+    run.predicted_kN_per_cm = it->second;
+  }
+}
+
+}  // namespace draftlab::loop

@@ -1,0 +1,400 @@
+#include "draftlab/loop/loop.hpp"
+
+#include <algorithm>
+#include <boost/math/distributions/fisher_f.hpp>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+
+#include "draftlab/core/error.hpp"
+#include "draftlab/loop/fit.hpp"
+
+namespace draftlab::loop {
+
+namespace {
+
+std::string fmt(const char* format, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
+}
+
+// All combinations of each parameter's starts (its initial value and its other starts).
+std::vector<std::vector<double>> start_grid(const std::vector<ParameterSpec>& specs) {
+  std::vector<std::vector<double>> grid = {{}};
+  for (const auto& s : specs) {
+    std::vector<double> values = {s.initial};
+    values.insert(values.end(), s.other_starts.begin(), s.other_starts.end());
+    std::vector<std::vector<double>> next;
+    for (const auto& g : grid)
+      for (double v : values) {
+        auto row = g;
+        row.push_back(v);
+        next.push_back(std::move(row));
+      }
+    grid = std::move(next);
+  }
+  return grid;
+}
+
+double clipped_ss(const std::vector<double>& residuals, double tau) {
+  double s = 0.0;
+  for (double r : residuals) s += std::min(r * r, tau * tau);
+  return s;
+}
+
+std::vector<double> residuals_of(const Dataset& data, const std::vector<double>& predicted) {
+  std::vector<double> r(predicted.size());
+  for (std::size_t i = 0; i < r.size(); ++i) r[i] = data.runs[i].measured_kN_per_cm - predicted[i];
+  return r;
+}
+
+double aicc(double ss, std::size_t n, std::size_t k) {
+  const double nn = static_cast<double>(n), kk = static_cast<double>(k);
+  const double correction = nn - kk - 1.0 > 0.0 ? 2.0 * kk * (kk + 1.0) / (nn - kk - 1.0) : std::numeric_limits<double>::infinity();
+  return nn * std::log(std::max(ss, 1e-300) / nn) + 2.0 * kk + correction;
+}
+
+double correlation(const std::vector<double>& a, const std::vector<double>& b) {
+  const double n = static_cast<double>(a.size());
+  double ma = 0.0, mb = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ma += a[i] / n;
+    mb += b[i] / n;
+  }
+  double sab = 0.0, saa = 0.0, sbb = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    sab += (a[i] - ma) * (b[i] - mb);
+    saa += (a[i] - ma) * (a[i] - ma);
+    sbb += (b[i] - mb) * (b[i] - mb);
+  }
+  return saa > 0.0 && sbb > 0.0 ? sab / std::sqrt(saa * sbb) : 0.0;
+}
+
+// Fits models made of the baseline, its calibration (when calibrating) and a set of effects.
+class StageFitter {
+ public:
+  StageFitter(const Dataset& data, const Baseline& baseline, std::vector<std::size_t> folds, bool calibrate)
+      : data_(data), baseline_(baseline), folds_(std::move(folds)), calibrate_(calibrate) {
+    for (const auto& r : data.runs) response_.push_back(r.measured_kN_per_cm);
+    n_folds_ = folds_.empty() ? 0 : *std::max_element(folds_.begin(), folds_.end()) + 1;
+  }
+
+  // warm: the stage this one extends; its fitted values start the shared parameters.
+  Stage fit(const std::vector<const Effect*>& effects, const std::string& label, const Stage* warm) const {
+    std::vector<ParameterSpec> specs;
+    if (calibrate_) specs = baseline_.calibration();
+    for (const auto* e : effects) specs.insert(specs.end(), e->parameters().begin(), e->parameters().end());
+
+    Stage st;
+    st.label = label;
+    st.n_parameters = specs.size();
+    const PredictFn predict = [&](std::span<const double> theta, std::span<const std::size_t> rows,
+                                  std::vector<double>& out) { predict_rows(effects, theta, rows, out); };
+    std::vector<std::size_t> all(data_.runs.size());
+    for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+
+    if (specs.empty()) {
+      predict({}, all, st.predicted);
+      st.cv_predicted = st.predicted;
+      fill(st, effects, {}, {}, {});
+      return st;
+    }
+
+    FitProblem problem;
+    problem.predict = predict;
+    problem.response = &response_;
+    problem.rows = all;
+    for (const auto& s : specs) {
+      problem.lower.push_back(s.lower);
+      problem.upper.push_back(s.upper);
+    }
+    problem.starts = starts(effects, specs, warm);
+    const FitResult full = loop::fit(problem);
+    predict(full.theta, all, st.predicted);
+
+    // Cross-validation: refit without each fold, starting from the full fit, predict the fold.
+    st.cv_predicted.assign(all.size(), 0.0);
+    for (std::size_t f = 0; f < n_folds_; ++f) {
+      FitProblem p = problem;
+      p.rows.clear();
+      std::vector<std::size_t> held;
+      for (std::size_t i = 0; i < all.size(); ++i) (folds_[i] == f ? held : p.rows).push_back(i);
+      if (held.empty()) continue;
+      p.starts = {full.theta};
+      p.initial_scale = full.scale;
+      const FitResult r = loop::fit(p);
+      std::vector<double> out;
+      predict(r.theta, held, out);
+      for (std::size_t k = 0; k < held.size(); ++k) st.cv_predicted[held[k]] = out[k];
+    }
+    fill(st, effects, specs, full.theta, full);
+    return st;
+  }
+
+ private:
+  void predict_rows(const std::vector<const Effect*>& effects, std::span<const double> theta,
+                    std::span<const std::size_t> rows, std::vector<double>& out) const {
+    std::vector<double> cal;
+    std::size_t at = 0;
+    for (const auto& s : baseline_.calibration()) cal.push_back(calibrate_ ? theta[at++] : s.initial);
+    std::vector<AppliedEffect> applied;
+    for (const auto* e : effects) {
+      const std::size_t k = e->parameters().size();
+      applied.push_back({e, std::vector<double>(theta.begin() + static_cast<long>(at), theta.begin() + static_cast<long>(at + k))});
+      at += k;
+    }
+    out.resize(rows.size());
+    for (std::size_t i = 0; i < rows.size(); ++i) out[i] = evaluate(baseline_, data_, rows[i], cal, applied);
+  }
+
+  std::vector<std::vector<double>> starts(const std::vector<const Effect*>& effects,
+                                          const std::vector<ParameterSpec>& specs, const Stage* warm) const {
+    // Parameters the warm stage fitted start at its values; new effects at each of their starts.
+    std::vector<double> fixed;
+    std::vector<ParameterSpec> fresh;
+    if (calibrate_) {
+      for (std::size_t j = 0; j < baseline_.calibration().size(); ++j)
+        fixed.push_back(warm && j < warm->calibration.size() ? warm->calibration[j].value
+                                                             : baseline_.calibration()[j].initial);
+    }
+    std::vector<std::vector<double>> grid = {fixed};
+    for (const auto* e : effects) {
+      const std::vector<FittedParameter>* known = nullptr;
+      if (warm)
+        for (const auto& [name, params] : warm->effects)
+          if (name == e->name()) known = &params;
+      std::vector<std::vector<double>> values;
+      if (known) {
+        std::vector<double> v;
+        for (const auto& p : *known) v.push_back(p.value);
+        values.push_back(v);
+      } else {
+        values = start_grid(e->parameters());
+      }
+      std::vector<std::vector<double>> next;
+      for (const auto& g : grid)
+        for (const auto& v : values) {
+          auto row = g;
+          row.insert(row.end(), v.begin(), v.end());
+          next.push_back(std::move(row));
+        }
+      grid = std::move(next);
+    }
+    (void)specs;
+    return grid;
+  }
+
+  void fill(Stage& st, const std::vector<const Effect*>& effects, const std::vector<ParameterSpec>& specs,
+            const std::vector<double>& theta, const std::optional<FitResult>& result) const {
+    std::size_t at = 0;
+    auto take = [&](std::size_t count) {
+      std::vector<FittedParameter> out;
+      for (std::size_t k = 0; k < count; ++k, ++at)
+        out.push_back({specs[at].name, specs[at].unit, theta[at], result->standard_error[at], result->at_bound[at]});
+      return out;
+    };
+    if (calibrate_ && !specs.empty()) st.calibration = take(baseline_.calibration().size());
+    for (const auto* e : effects) st.effects.emplace_back(e->name(), specs.empty() ? std::vector<FittedParameter>{} : take(e->parameters().size()));
+    st.metrics = metrics_of(data_, st.predicted, st.cv_predicted);
+    const auto r = residuals_of(data_, st.predicted);
+    st.scale = robust_scale(r);
+  }
+
+  const Dataset& data_;
+  const Baseline& baseline_;
+  std::vector<std::size_t> folds_;
+  std::size_t n_folds_ = 0;
+  bool calibrate_;
+  std::vector<double> response_;
+};
+
+struct Candidate {
+  const Effect* effect = nullptr;
+  Stage stage;
+  double p = 1.0, aicc_current = 0.0, aicc = 0.0;
+  double score = 0.0;  // robust cross-validated RMSE at the round's common clip
+  bool pays = false;
+};
+
+std::string pay_summary(const Candidate& c, double current_score) {
+  return "cross-validated error " + fmt("%.4g", current_score) + " -> " + fmt("%.4g", c.score) +
+         " kN/cm (robust), p = " + fmt("%.3g", c.p) + ", AICc change " + fmt("%+.3g", c.aicc - c.aicc_current);
+}
+
+}  // namespace
+
+std::vector<std::size_t> folds_for(const Dataset& data, std::size_t k_folds, std::string* description) {
+  const auto blocks = data.blocks();
+  std::vector<std::size_t> folds(data.runs.size());
+  if (blocks.size() >= 3) {
+    std::map<int, std::size_t> index;
+    for (std::size_t b = 0; b < blocks.size(); ++b) index[blocks[b]] = b;
+    for (std::size_t i = 0; i < folds.size(); ++i) folds[i] = index[data.runs[i].treatment.block];
+    if (description) *description = "leave one block out (" + std::to_string(blocks.size()) + " folds)";
+  } else {
+    const std::size_t k = std::max<std::size_t>(2, std::min(k_folds, data.runs.size()));
+    for (std::size_t i = 0; i < folds.size(); ++i) folds[i] = i % k;
+    if (description) *description = std::to_string(k) + "-fold (run i in fold i mod " + std::to_string(k) + ")";
+  }
+  return folds;
+}
+
+Metrics metrics_of(const Dataset& data, const std::vector<double>& predicted, const std::vector<double>& cv_predicted) {
+  const double n = static_cast<double>(data.runs.size());
+  double mean = 0.0;
+  for (const auto& r : data.runs) mean += r.measured_kN_per_cm / n;
+  double ss_tot = 0.0;
+  for (const auto& r : data.runs) ss_tot += (r.measured_kN_per_cm - mean) * (r.measured_kN_per_cm - mean);
+  auto compute = [&](const std::vector<double>& p, double& rmse, double& mae, double& bias, double& r2) {
+    double ss = 0.0, abs_sum = 0.0, sum = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double e = data.runs[i].measured_kN_per_cm - p[i];
+      ss += e * e;
+      abs_sum += std::abs(e);
+      sum += e;
+    }
+    rmse = std::sqrt(ss / n);
+    mae = abs_sum / n;
+    bias = sum / n;
+    r2 = ss_tot > 0.0 ? 1.0 - ss / ss_tot : 0.0;
+  };
+  Metrics m;
+  compute(predicted, m.rmse, m.mae, m.bias, m.r2);
+  compute(cv_predicted, m.cv_rmse, m.cv_mae, m.cv_bias, m.cv_r2);
+  const auto r = residuals_of(data, cv_predicted);
+  m.cv_robust_rmse = std::sqrt(clipped_ss(r, 3.0 * robust_scale(r)) / n);
+  return m;
+}
+
+LoopResult run_loop(const Dataset& data, const Baseline& baseline, const LoopOptions& options) {
+  if (data.runs.size() < 8) throw InputError({data.file, std::nullopt, "measured_kN_per_cm"}, "the loop needs at least 8 runs");
+  LoopResult out;
+  out.model = baseline.name();
+  out.n_runs = data.runs.size();
+  out.calibration_meaning = baseline.calibration_meaning();
+  const auto folds = folds_for(data, options.k_folds, &out.cross_validation);
+  const std::size_t n = data.runs.size();
+
+  const StageFitter fixed(data, baseline, folds, false);
+  out.before = fixed.fit({}, "before", nullptr);
+  const bool calibrate = options.calibrate && !baseline.calibration().empty();
+  const StageFitter fitter(data, baseline, folds, calibrate);
+  Stage current = out.before;
+  if (calibrate) {
+    out.calibrated = fitter.fit({}, "calibrated", nullptr);
+    current = *out.calibrated;
+  }
+
+  const auto library = effect_library(data, baseline);
+  std::vector<const Effect*> remaining, chosen;
+  for (const auto& e : library) {
+    if (!options.effects.empty() &&
+        std::find(options.effects.begin(), options.effects.end(), e->name()) == options.effects.end()) {
+      out.rejected.push_back({e->name(), "not tried (not among the effects asked for)"});
+    } else if (auto why = e->not_applicable()) {
+      out.rejected.push_back({e->name(), "not applicable: " + *why});
+    } else {
+      remaining.push_back(e.get());
+    }
+  }
+
+  while (!remaining.empty()) {
+    std::vector<Candidate> cands;
+    for (const auto* e : remaining) {
+      auto set = chosen;
+      set.push_back(e);
+      cands.push_back({e, fitter.fit(set, "+ " + e->name(), &current)});
+    }
+    // A common clip for the round, so the robust scores compare.
+    double sigma = robust_scale(residuals_of(data, current.cv_predicted));
+    for (const auto& c : cands) sigma = std::min(sigma, robust_scale(residuals_of(data, c.stage.cv_predicted)));
+    const double tau = 3.0 * std::max(sigma, 1e-12);
+    const double current_score = std::sqrt(clipped_ss(residuals_of(data, current.cv_predicted), tau) / static_cast<double>(n));
+    for (auto& c : cands) {
+      c.score = std::sqrt(clipped_ss(residuals_of(data, c.stage.cv_predicted), tau) / static_cast<double>(n));
+      const double tau_fit = 3.0 * std::max(c.stage.scale, 1e-12);
+      const double ss0 = clipped_ss(residuals_of(data, current.predicted), tau_fit);
+      const double ss1 = clipped_ss(residuals_of(data, c.stage.predicted), tau_fit);
+      const std::size_t k0 = current.n_parameters, k1 = c.stage.n_parameters;
+      c.aicc_current = aicc(ss0, n, k0);
+      c.aicc = aicc(ss1, n, k1);
+      if (ss1 < ss0 && n > k1) {
+        const double df1 = static_cast<double>(k1 - k0), df2 = static_cast<double>(n - k1);
+        const double f = ((ss0 - ss1) / df1) / (std::max(ss1, 1e-300) / df2);
+        c.p = std::isfinite(f) ? boost::math::cdf(boost::math::complement(boost::math::fisher_f_distribution<double>(df1, df2), f)) : 0.0;
+      }
+      c.pays = c.p < options.max_p && c.aicc < c.aicc_current - options.min_aicc_drop &&
+               c.score < current_score * (1.0 - options.min_cv_gain);
+    }
+    std::vector<Candidate*> paying;
+    for (auto& c : cands)
+      if (c.pays) paying.push_back(&c);
+    if (paying.empty()) {
+      for (const auto& c : cands) out.rejected.push_back({c.effect->name(), "does not pay: " + pay_summary(c, current_score)});
+      break;
+    }
+    std::sort(paying.begin(), paying.end(), [](const Candidate* a, const Candidate* b) { return a->score < b->score; });
+    Candidate* best = paying.front();
+    std::vector<double> change_best(n);
+    for (std::size_t i = 0; i < n; ++i) change_best[i] = best->stage.predicted[i] - current.predicted[i];
+    std::vector<Candidate*> twins;
+    for (auto* o : paying) {
+      if (o == best) continue;
+      std::vector<double> change(n);
+      for (std::size_t i = 0; i < n; ++i) change[i] = o->stage.predicted[i] - current.predicted[i];
+      const double r = correlation(change_best, change);
+      if (r > options.confounding_r &&
+          current_score - o->score >= options.confounded_gain_share * (current_score - best->score))
+        twins.push_back(o);
+    }
+    if (!twins.empty()) {
+      std::vector<std::string> group = {best->effect->name()};
+      for (auto* t : twins) group.push_back(t->effect->name());
+      out.confounded.push_back(group);
+      twins.insert(twins.begin(), best);
+      for (auto* t : twins) {
+        std::string others;
+        for (const auto& g : group)
+          if (g != t->effect->name()) others += (others.empty() ? "" : ", ") + g;
+        out.rejected.push_back({t->effect->name(),
+                                "confounded with " + others +
+                                    " in this design: their fitted changes to the prediction correlate above " +
+                                    fmt("%.2g", options.confounding_r) +
+                                    " over the runs and both lower the error alike (" + pay_summary(*t, current_score) +
+                                    "); the data cannot tell them apart, so neither is claimed"});
+        remaining.erase(std::find(remaining.begin(), remaining.end(), t->effect));
+      }
+      continue;
+    }
+    AddedEffect added;
+    added.name = best->effect->name();
+    added.notes = best->effect->notes();
+    added.cv_rmse_before = current.metrics.cv_rmse;
+    added.cv_rmse_after = best->stage.metrics.cv_rmse;
+    added.cv_robust_before = current_score;
+    added.cv_robust_after = best->score;
+    added.p = best->p;
+    added.aicc_before = best->aicc_current;
+    added.aicc_after = best->aicc;
+    added.after = best->stage.metrics;
+    out.effects.push_back(added);
+    chosen.push_back(best->effect);
+    current = best->stage;
+    out.steps.push_back(current);
+    remaining.erase(std::find(remaining.begin(), remaining.end(), best->effect));
+  }
+  out.after = current;
+  out.after.label = "after";
+  // The parameters as the final joint fit has them.
+  for (auto& e : out.effects)
+    for (const auto& [name, params] : out.after.effects)
+      if (name == e.name) e.parameters = params;
+  const auto r = residuals_of(data, out.after.predicted);
+  for (std::size_t i = 0; i < n; ++i)
+    if (std::abs(r[i]) > 3.5 * out.after.scale && out.after.scale > 0.0) out.outliers.push_back(i);
+  return out;
+}
+
+}  // namespace draftlab::loop

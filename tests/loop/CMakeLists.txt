@@ -1,0 +1,1 @@
+draftlab_test(loop SOURCES loop_test.cpp DEPS draftlab::loop draftlab::core)

@@ -1,0 +1,129 @@
+// The closed loop on synthetic experiments: a model's prediction plus one effect the loop is
+// not told of, with noise and outliers. The loop must name the effect, recover its
+// parameters within their uncertainty and lower the cross-validated error well below the
+// calibrated model's; on pure noise it must add nothing.
+//
+// Sources of the numbers: every truth value is the test's own input (the effect's size); the
+// tolerances are the fit's own standard errors (3 se) and, for the error ratios, the noise:
+// once an effect is in, the cross-validated RMSE can fall no lower than the noise sigma.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "draftlab/loop/loop.hpp"
+#include "synthetic.hpp"
+
+namespace draftlab::loop {
+namespace {
+
+using testing::DesignRun;
+
+// The model's declared soil, and the field's real one: the calibration stage must find the
+// difference before any effect is claimed.
+Soil declared_soil() {
+  Soil s;
+  s.cohesion_kPa = 20.0;
+  s.friction_angle_deg = 20.0;
+  return s;
+}
+Soil field_soil() {
+  Soil s = declared_soil();
+  s.cohesion_kPa = 24.0;
+  s.friction_angle_deg = 17.0;
+  return s;
+}
+
+constexpr double kSigma = 0.02;  // kN/cm, about 3% of the mean draft of the designs below
+
+struct Outcome {
+  Dataset data;
+  LoopResult result;
+};
+
+Outcome run(const std::vector<DesignRun>& design, const std::function<double(const DesignRun&)>& truth,
+            testing::Noise noise, LoopOptions options = {}) {
+  Outcome o;
+  o.data = parse_measured(testing::measured_csv(design, truth, noise), "synthetic.csv");
+  auto model = std::make_shared<testing::WedgeTestModel>();
+  const auto baseline = model_baseline(model, declared_soil(), o.data);
+  o.result = run_loop(o.data, *baseline, options);
+  return o;
+}
+
+void print(const LoopResult& r) {
+  std::printf("before cv %.4f calibrated cv %.4f after cv %.4f (%s)\n", r.before.metrics.cv_rmse,
+              r.calibrated ? r.calibrated->metrics.cv_rmse : -1.0, r.after.metrics.cv_rmse, r.cross_validation.c_str());
+  for (const auto& e : r.effects) {
+    std::printf("  + %s p=%.3g cv %.4f -> %.4f:", e.name.c_str(), e.p, e.cv_rmse_before, e.cv_rmse_after);
+    for (const auto& p : e.parameters) std::printf(" %s=%.5g+-%.3g", p.name.c_str(), p.value, p.standard_error);
+    std::printf("\n");
+  }
+  for (const auto& x : r.rejected) std::printf("  - %s: %s\n", x.name.c_str(), x.reason.c_str());
+}
+
+const FittedParameter& parameter(const LoopResult& r, const std::string& name) {
+  for (const auto& e : r.effects)
+    for (const auto& p : e.parameters)
+      if (p.name == name) return p;
+  throw std::out_of_range(name);
+}
+
+void expect_within_uncertainty(const LoopResult& r, const std::string& name, double truth) {
+  const auto& p = parameter(r, name);
+  ASSERT_TRUE(std::isfinite(p.standard_error)) << name;
+  EXPECT_NEAR(p.value, truth, 3.0 * p.standard_error) << name << " se " << p.standard_error;
+}
+
+void expect_only(const LoopResult& r, const std::string& effect) {
+  ASSERT_EQ(r.effects.size(), 1u);
+  EXPECT_EQ(r.effects[0].name, effect);
+}
+
+std::vector<DesignRun> five_depths() { return testing::make_design({}); }
+
+testing::Noise noisy() {
+  testing::Noise n;
+  n.sigma_kN_per_cm = kSigma;
+  n.outlier_runs = {5, 77};
+  return n;
+}
+
+testing::WedgeTestModel model;
+
+TEST(Loop, PureNoiseAddsNothingAfterCalibration) {
+  // The field's soil differs from the declared one and the attained-depth column says some
+  // tines ran short, but the truth is the model at the nominal depth: nothing to add.
+  auto design = five_depths();
+  for (auto& r : design)
+    if (r.treatment.rake_deg >= 60 && r.treatment.depth_cm >= 20) r.attained_depth_cm = r.treatment.depth_cm - 3;
+  const auto o = run(design, [](const DesignRun& r) { return testing::specific(model, r.treatment, field_soil()); }, noisy());
+  print(o.result);
+  EXPECT_TRUE(o.result.effects.empty());
+  ASSERT_TRUE(o.result.calibrated);
+  // Calibration recovers the field's soil (the truth's input) within its uncertainty.
+  const auto& cal = o.result.calibrated->calibration;
+  EXPECT_NEAR(cal[0].value, 24.0, 3 * cal[0].standard_error);
+  EXPECT_NEAR(cal[1].value, 17.0, 3 * cal[1].standard_error);
+  // With the right soil the error left is the noise.
+  EXPECT_LT(o.result.calibrated->metrics.cv_robust_rmse, 1.3 * kSigma);
+}
+
+TEST(Loop, FindsAttainedDepthAtTwoSizes) {
+  for (double shortfall_cm : {3.0, 6.0}) {
+    auto design = five_depths();
+    for (auto& r : design)
+      if (r.treatment.rake_deg >= 60 && r.treatment.depth_cm >= 20) r.attained_depth_cm = r.treatment.depth_cm - shortfall_cm;
+    const auto o = run(design, [](const DesignRun& r) {
+      return testing::specific(model, r.treatment, field_soil(), r.attained_depth_cm);
+    }, noisy());
+    print(o.result);
+    expect_only(o.result, "attained_depth");
+    expect_within_uncertainty(o.result, "shortfall_fraction", 1.0);
+    EXPECT_LT(o.result.after.metrics.cv_rmse, 0.7 * o.result.calibrated->metrics.cv_rmse);
+  }
+}
+
+}  // namespace
+}  // namespace draftlab::loop

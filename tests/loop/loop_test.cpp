@@ -125,5 +125,103 @@ TEST(Loop, FindsAttainedDepthAtTwoSizes) {
   }
 }
 
+TEST(Loop, FindsASoilLayerBelowOrAboveAtTwoSizes) {
+  struct Case {
+    double depth_cm, ratio;
+  };
+  // A hardpan at 25 cm (strength x1.6), and loose soil below 17 cm (x0.6).
+  for (const Case c : {Case{25.0, 1.6}, Case{17.0, 0.6}}) {
+    const auto o = run(five_depths(), [c](const DesignRun& r) {
+      const Soil s = field_soil(), k = testing::scaled(s, c.ratio);
+      const double d = r.treatment.depth_cm;
+      if (d <= c.depth_cm) return testing::specific(model, r.treatment, s);
+      // The layered draft's definition (effect.hpp): each depth band at its own strength.
+      return testing::specific(model, r.treatment, s, c.depth_cm) + testing::specific(model, r.treatment, k) -
+             testing::specific(model, r.treatment, k, c.depth_cm);
+    }, noisy());
+    print(o.result);
+    expect_only(o.result, "soil_layer");
+    expect_within_uncertainty(o.result, "depth_cm", c.depth_cm);
+    expect_within_uncertainty(o.result, "strength_ratio", c.ratio);
+    EXPECT_LT(o.result.after.metrics.cv_rmse, 0.7 * o.result.calibrated->metrics.cv_rmse);
+  }
+}
+
+TEST(Loop, FindsASpatialStrengthGradientAtTwoSizes) {
+  // Strength rising 6% and 15% per block along the field (position_m = 10 m per block).
+  for (double per_block : {0.06, 0.15}) {
+    const auto o = run(five_depths(), [per_block](const DesignRun& r) {
+      return testing::specific(model, r.treatment, testing::scaled(field_soil(), 1.0 + per_block * (r.treatment.block - 2.5)));
+    }, noisy());
+    print(o.result);
+    expect_only(o.result, "spatial_strength");
+    expect_within_uncertainty(o.result, "gradient_per_m", per_block / 10.0);
+    EXPECT_LT(o.result.after.metrics.cv_rmse, 0.7 * o.result.calibrated->metrics.cv_rmse);
+  }
+}
+
+TEST(Loop, FindsToolAdhesionAtTwoSizes) {
+  for (double adhesion_kPa : {40.0, 80.0}) {
+    const auto o = run(five_depths(), [adhesion_kPa](const DesignRun& r) {
+      Soil s = field_soil();
+      s.adhesion_kPa = adhesion_kPa;
+      return testing::specific(model, r.treatment, s);
+    }, noisy());
+    print(o.result);
+    expect_only(o.result, "tool_adhesion");
+    expect_within_uncertainty(o.result, "adhesion_kPa", adhesion_kPa);
+    EXPECT_LT(o.result.after.metrics.cv_rmse, 0.7 * o.result.calibrated->metrics.cv_rmse);
+  }
+}
+
+TEST(Loop, FindsSpeedInertiaAtTwoSizesWithThreeSpeeds) {
+  testing::Design d;
+  d.speeds_kph = {2, 4, 6};
+  d.depths_cm = {15, 25, 40};
+  for (double factor : {10.0, 30.0}) {
+    const auto o = run(testing::make_design(d), [factor](const DesignRun& r) {
+      const double v = units::kph_to_m_per_s(r.treatment.speed_kph);
+      // f rho v^2 d per unit width, N/m -> kN/cm (effect.hpp).
+      return testing::specific(model, r.treatment, field_soil()) +
+             factor * field_soil().bulk_density_kg_per_m3 * v * v * r.treatment.depth_cm / 100.0 / 1.0e5;
+    }, noisy());
+    print(o.result);
+    expect_only(o.result, "speed_inertia");
+    expect_within_uncertainty(o.result, "inertia_factor", factor);
+    EXPECT_LT(o.result.after.metrics.cv_rmse, 0.7 * o.result.calibrated->metrics.cv_rmse);
+  }
+}
+
+TEST(Loop, FindsInstrumentDriftAtTwoSizes) {
+  for (double per_run : {0.0008, 0.002}) {
+    const auto o = run(five_depths(), [per_run](const DesignRun& r) {
+      return testing::specific(model, r.treatment, field_soil()) + per_run * (r.run_order - 1);
+    }, noisy());
+    print(o.result);
+    expect_only(o.result, "instrument_drift");
+    expect_within_uncertainty(o.result, "drift_kN_per_cm_per_run", per_run);
+    EXPECT_LT(o.result.after.metrics.cv_rmse, 0.7 * o.result.calibrated->metrics.cv_rmse);
+  }
+}
+
+TEST(Loop, ReportsDriftAndFieldGradientAsConfoundedWhenBlocksRunInOrderOnNearlyEqualDrafts) {
+  // One depth, one rake, five speeds: every draft nearly alike, so a strength gradient across
+  // the blocks (a multiplier) and a drift in run order (an offset) with the blocks run one
+  // after the other change the prediction in the same way.
+  testing::Design d;
+  d.speeds_kph = {3, 3.5, 4, 4.5, 5};
+  d.rakes_deg = {45, 50};
+  d.depths_cm = {25};
+  const auto o = run(testing::make_design(d), [](const DesignRun& r) {
+    return testing::specific(model, r.treatment, field_soil()) + 0.003 * (r.run_order - 1);
+  }, noisy());
+  print(o.result);
+  EXPECT_TRUE(o.result.effects.empty());
+  ASSERT_EQ(o.result.confounded.size(), 1u);
+  const auto& group = o.result.confounded[0];
+  EXPECT_NE(std::find(group.begin(), group.end(), "instrument_drift"), group.end());
+  EXPECT_NE(std::find(group.begin(), group.end(), "spatial_strength"), group.end());
+}
+
 }  // namespace
 }  // namespace draftlab::loop

@@ -340,14 +340,17 @@ LoopResult run_loop(const Dataset& data, const Baseline& baseline, const LoopOpt
     std::vector<double> change_best(n);
     for (std::size_t i = 0; i < n; ++i) change_best[i] = best->stage.predicted[i] - current.predicted[i];
     std::vector<Candidate*> twins;
+    std::map<const Candidate*, double> twin_r;
     for (auto* o : paying) {
       if (o == best) continue;
       std::vector<double> change(n);
       for (std::size_t i = 0; i < n; ++i) change[i] = o->stage.predicted[i] - current.predicted[i];
       const double r = correlation(change_best, change);
       if (r > options.confounding_r &&
-          current_score - o->score >= options.confounded_gain_share * (current_score - best->score))
+          current_score - o->score >= options.confounded_gain_share * (current_score - best->score)) {
         twins.push_back(o);
+        twin_r[o] = r;
+      }
     }
     if (!twins.empty()) {
       std::vector<std::string> group = {best->effect->name()};
@@ -358,10 +361,11 @@ LoopResult run_loop(const Dataset& data, const Baseline& baseline, const LoopOpt
         std::string others;
         for (const auto& g : group)
           if (g != t->effect->name()) others += (others.empty() ? "" : ", ") + g;
+        const double r = t == best ? twin_r.begin()->second : twin_r[t];
         out.rejected.push_back({t->effect->name(),
                                 "confounded with " + others +
-                                    " in this design: their fitted changes to the prediction correlate above " +
-                                    fmt("%.2g", options.confounding_r) +
+                                    " in this design: their fitted changes to the prediction correlate (r = " +
+                                    fmt("%.3f", r) + ") over the runs" +
                                     " over the runs and both lower the error alike (" + pay_summary(*t, current_score) +
                                     "); the data cannot tell them apart, so neither is claimed"});
         remaining.erase(std::find(remaining.begin(), remaining.end(), t->effect));

@@ -14,6 +14,7 @@ int cmd_replay(const QStringList& args);
 int cmd_runs(const QStringList& args);
 int cmd_export(const QStringList& args);
 int cmd_compare(const QStringList& args);
+int cmd_loop(const QStringList& args);
 
 const std::vector<Command>& commands() {
   static const std::vector<Command> table = {
@@ -28,6 +29,7 @@ const std::vector<Command>& commands() {
       {"predict", "predict draft per treatment with an analytical model (mckyes|godwin|asabe|analytical)", cmd_predict},
       {"log", "log a run (or a run sheet) live from a serial port", cmd_log},
       {"compare", "side-by-side report of measured against predicted draft", cmd_compare},
+      {"loop", "closed loop: find the residual's cause, add the effect, error before and after", cmd_loop},
   };
   return table;
 }

@@ -38,11 +38,15 @@ std::vector<std::vector<double>> start_grid(const std::vector<ParameterSpec>& sp
   return grid;
 }
 
-double clipped_ss(const std::vector<double>& residuals, double tau) {
+// The residual sum of squares with the Huber loss beyond tau: r^2 inside, 2 tau |r| - tau^2
+// outside, so an outlier counts in proportion to its size, not its square.
+double huber_ss(const std::vector<double>& residuals, double tau) {
   double s = 0.0;
-  for (double r : residuals) s += std::min(r * r, tau * tau);
+  for (double r : residuals) s += std::abs(r) <= tau ? r * r : 2.0 * tau * std::abs(r) - tau * tau;
   return s;
 }
+
+constexpr double kScoreTau = 2.5;  // robust sigmas where the scores' loss turns linear
 
 std::vector<double> residuals_of(const Dataset& data, const std::vector<double>& predicted) {
   std::vector<double> r(predicted.size());
@@ -225,6 +229,10 @@ std::string pay_summary(const Candidate& c, double current_score) {
 
 }  // namespace
 
+std::vector<double> residuals(const Dataset& data, const std::vector<double>& predicted) {
+  return residuals_of(data, predicted);
+}
+
 std::vector<std::size_t> folds_for(const Dataset& data, std::size_t k_folds, std::string* description) {
   const auto blocks = data.blocks();
   std::vector<std::size_t> folds(data.runs.size());
@@ -264,7 +272,7 @@ Metrics metrics_of(const Dataset& data, const std::vector<double>& predicted, co
   compute(predicted, m.rmse, m.mae, m.bias, m.r2);
   compute(cv_predicted, m.cv_rmse, m.cv_mae, m.cv_bias, m.cv_r2);
   const auto r = residuals_of(data, cv_predicted);
-  m.cv_robust_rmse = std::sqrt(clipped_ss(r, 3.0 * robust_scale(r)) / n);
+  m.cv_robust_rmse = std::sqrt(huber_ss(r, kScoreTau * robust_scale(r)) / n);
   return m;
 }
 
@@ -310,13 +318,13 @@ LoopResult run_loop(const Dataset& data, const Baseline& baseline, const LoopOpt
     // A common clip for the round, so the robust scores compare.
     double sigma = robust_scale(residuals_of(data, current.cv_predicted));
     for (const auto& c : cands) sigma = std::min(sigma, robust_scale(residuals_of(data, c.stage.cv_predicted)));
-    const double tau = 3.0 * std::max(sigma, 1e-12);
-    const double current_score = std::sqrt(clipped_ss(residuals_of(data, current.cv_predicted), tau) / static_cast<double>(n));
+    const double tau = kScoreTau * std::max(sigma, 1e-12);
+    const double current_score = std::sqrt(huber_ss(residuals_of(data, current.cv_predicted), tau) / static_cast<double>(n));
     for (auto& c : cands) {
-      c.score = std::sqrt(clipped_ss(residuals_of(data, c.stage.cv_predicted), tau) / static_cast<double>(n));
-      const double tau_fit = 3.0 * std::max(c.stage.scale, 1e-12);
-      const double ss0 = clipped_ss(residuals_of(data, current.predicted), tau_fit);
-      const double ss1 = clipped_ss(residuals_of(data, c.stage.predicted), tau_fit);
+      c.score = std::sqrt(huber_ss(residuals_of(data, c.stage.cv_predicted), tau) / static_cast<double>(n));
+      const double tau_fit = kScoreTau * std::max(c.stage.scale, 1e-12);
+      const double ss0 = huber_ss(residuals_of(data, current.predicted), tau_fit);
+      const double ss1 = huber_ss(residuals_of(data, c.stage.predicted), tau_fit);
       const std::size_t k0 = current.n_parameters, k1 = c.stage.n_parameters;
       c.aicc_current = aicc(ss0, n, k0);
       c.aicc = aicc(ss1, n, k1);
@@ -375,6 +383,9 @@ LoopResult run_loop(const Dataset& data, const Baseline& baseline, const LoopOpt
     AddedEffect added;
     added.name = best->effect->name();
     added.notes = best->effect->notes();
+    added.meaning = best->effect->meaning();
+    added.signature = best->effect->signature();
+    added.extension = best->effect->extension();
     added.cv_rmse_before = current.metrics.cv_rmse;
     added.cv_rmse_after = best->stage.metrics.cv_rmse;
     added.cv_robust_before = current_score;
@@ -398,6 +409,10 @@ LoopResult run_loop(const Dataset& data, const Baseline& baseline, const LoopOpt
   const auto r = residuals_of(data, out.after.predicted);
   for (std::size_t i = 0; i < n; ++i)
     if (std::abs(r[i]) > 3.5 * out.after.scale && out.after.scale > 0.0) out.outliers.push_back(i);
+  out.structure.emplace_back("before", residual_structure(data, residuals_of(data, out.before.predicted)));
+  if (out.calibrated)
+    out.structure.emplace_back("calibrated", residual_structure(data, residuals_of(data, out.calibrated->predicted)));
+  out.structure.emplace_back("after", residual_structure(data, r));
   return out;
 }
 

@@ -9,12 +9,14 @@
 #include "draftlab/loop/baseline.hpp"
 #include "draftlab/loop/dataset.hpp"
 #include "draftlab/loop/effect.hpp"
+#include "draftlab/loop/structure.hpp"
 
 namespace draftlab::loop {
 
 struct LoopOptions {
   bool calibrate = true;
-  // An effect pays when all hold: the nested F test on the (clipped) residual SS gives
+  // An effect pays when all hold: the nested F test on the robust residual SS (squares
+  // within 2.5 robust sigma, linear beyond, the Huber form) gives
   // p < max_p, AICc falls by more than min_aicc_drop, and the robust cross-validated error
   // falls by more than min_cv_gain (a fraction).
   double max_p = 0.01;
@@ -32,7 +34,7 @@ struct LoopOptions {
 struct Metrics {
   double rmse = 0.0, mae = 0.0, bias = 0.0, r2 = 0.0;  // in sample; bias = mean(measured - predicted)
   double cv_rmse = 0.0, cv_mae = 0.0, cv_bias = 0.0, cv_r2 = 0.0;
-  double cv_robust_rmse = 0.0;  // cross-validated, residuals clipped at 3 robust sigma
+  double cv_robust_rmse = 0.0;  // cross-validated, Huber form beyond 2.5 robust sigma
 };
 
 struct FittedParameter {
@@ -56,6 +58,7 @@ struct Stage {
 
 struct AddedEffect {
   std::string name;
+  std::string meaning, signature, extension;
   std::vector<FittedParameter> parameters;  // as fitted in the final model
   std::vector<std::pair<std::string, std::string>> notes;
   double cv_rmse_before = 0.0, cv_rmse_after = 0.0;
@@ -83,6 +86,8 @@ struct LoopResult {
   std::vector<Rejected> rejected;
   std::vector<std::vector<std::string>> confounded;
   std::vector<std::size_t> outliers;  // runs beyond 3.5 robust sigma under the final model
+  // Residual ANOVA and covariate regressions of the before, calibrated and after residuals.
+  std::vector<std::pair<std::string, ResidualStructure>> structure;
 };
 
 // The fold of each run: its block when there are three or more blocks, else run index mod k.
@@ -91,5 +96,13 @@ std::vector<std::size_t> folds_for(const Dataset& data, std::size_t k_folds, std
 Metrics metrics_of(const Dataset& data, const std::vector<double>& predicted, const std::vector<double>& cv_predicted);
 
 LoopResult run_loop(const Dataset& data, const Baseline& baseline, const LoopOptions& options = {});
+
+// The JSON: {"model", "n_runs", "before", "calibrated", "after", "effects", "rejected"}
+// and, beyond it, the cross-validation scheme, the confounded groups, the outliers, the
+// residual structure at each stage and every run's predictions and residuals.
+std::string to_json(const LoopResult& result, const Dataset& data);
+
+// residual = measured - predicted, per run.
+std::vector<double> residuals(const Dataset& data, const std::vector<double>& predicted);
 
 }  // namespace draftlab::loop

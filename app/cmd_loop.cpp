@@ -7,6 +7,8 @@
 #include "draftlab/core/csv.hpp"
 #include "draftlab/core/error.hpp"
 #include "draftlab/loop/loop.hpp"
+#include "draftlab/models/registry.hpp"
+#include "draftlab/models/soil_file.hpp"
 
 namespace draftlab::app {
 
@@ -64,6 +66,8 @@ void print_summary(const loop::LoopResult& r) {
 int cmd_loop(const QStringList& args) {
   QCommandLineParser p;
   p.addOption({"measured", "measured dataset (block,speed_kph,rake_deg,depth_cm,measured_kN_per_cm, other columns)", "FILE"});
+  p.addOption({"model", "the model to extend: " + QString::fromStdString(models::analytical_models().names()), "NAME"});
+  p.addOption({"soil", "the model's declared soil, key,value CSV (default: the thesis's site, Table 5.1)", "FILE"});
   p.addOption({"predicted",
                "predictions to extend: a CSV with the treatment columns and predicted_kN_per_cm (the measured file "
                "itself to use its own predicted_kN_per_cm column)",
@@ -84,18 +88,26 @@ int cmd_loop(const QStringList& args) {
   return guarded("loop", [&] {
     const std::string measured_path = to_std(required_value(p, "measured"));
     const std::string json_path = to_std(required_value(p, "json"));
-    if (!p.isSet("predicted")) throw InputError({"", std::nullopt, "--predicted"}, "give --predicted FILE");
+    if (p.isSet("predicted") == p.isSet("model"))
+      throw InputError({"", std::nullopt, "--model"}, "give either --model NAME or --predicted FILE");
     loop::Dataset data = loop::read_measured(measured_path);
     if (p.isSet("attained")) loop::join_attained_depths(data, csv::read_file(to_std(p.value("attained"))));
 
     std::unique_ptr<loop::Baseline> baseline;
-    const std::string predicted_path = to_std(p.value("predicted"));
-    std::error_code ec;
-    const bool same = std::filesystem::equivalent(predicted_path, measured_path, ec);
-    if (!same) loop::join_predictions(data, csv::read_file(predicted_path));
-    else if (!data.has_predictions())
-      throw InputError({measured_path, std::nullopt, "predicted_kN_per_cm"}, "the file has no predicted_kN_per_cm column to extend");
-    baseline = loop::table_baseline(data, std::filesystem::path(predicted_path).filename().string());
+    if (p.isSet("model")) {
+      const Soil soil = p.isSet("soil") ? models::read_soil_file(to_std(p.value("soil"))) : Soil{};
+      std::shared_ptr<const DraftModel> model = models::make_model(to_std(p.value("model")));
+      baseline = loop::model_baseline(model, soil, data);
+    } else {
+      const std::string predicted_path = to_std(p.value("predicted"));
+      std::error_code ec;
+      if (!std::filesystem::equivalent(predicted_path, measured_path, ec))
+        loop::join_predictions(data, csv::read_file(predicted_path));
+      else if (!data.has_predictions())
+        throw InputError({measured_path, std::nullopt, "predicted_kN_per_cm"},
+                         "the file has no predicted_kN_per_cm column to extend");
+      baseline = loop::table_baseline(data, std::filesystem::path(predicted_path).filename().string());
+    }
 
     loop::LoopOptions options;
     options.calibrate = !p.isSet("no-calibration");

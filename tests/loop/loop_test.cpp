@@ -223,5 +223,41 @@ TEST(Loop, ReportsDriftAndFieldGradientAsConfoundedWhenBlocksRunInOrderOnNearlyE
   EXPECT_NE(std::find(group.begin(), group.end(), "spatial_strength"), group.end());
 }
 
+TEST(Loop, OneStepCrossValidationAgreesWithExactRefits) {
+  // The default cross-validation takes one Gauss-Newton step per fold instead of refitting;
+  // on a nonlinear effect (a layer's depth) it must give nearly the refits' error.
+  const auto truth = [](const DesignRun& r) {
+    const Soil s = field_soil(), k = testing::scaled(s, 1.4);
+    const double z = 22.0;
+    if (r.treatment.depth_cm <= z) return testing::specific(model, r.treatment, s);
+    return testing::specific(model, r.treatment, s, z) + testing::specific(model, r.treatment, k) -
+           testing::specific(model, r.treatment, k, z);
+  };
+  LoopOptions exact;
+  exact.exact_cv = true;
+  const auto a = run(five_depths(), truth, noisy());
+  const auto b = run(five_depths(), truth, noisy(), exact);
+  ASSERT_EQ(a.result.effects.size(), b.result.effects.size());
+  EXPECT_NEAR(a.result.after.metrics.cv_rmse, b.result.after.metrics.cv_rmse, 0.05 * b.result.after.metrics.cv_rmse);
+  EXPECT_NEAR(a.result.calibrated->metrics.cv_rmse, b.result.calibrated->metrics.cv_rmse,
+              0.05 * b.result.calibrated->metrics.cv_rmse);
+}
+
+TEST(Loop, KFoldWithoutBlocks) {
+  // One block: no leave-one-block-out; k-fold by run index instead.
+  testing::Design d;
+  d.blocks = {1};
+  d.speeds_kph = {3, 4, 5};
+  const auto o = run(testing::make_design(d), [](const DesignRun& r) {
+    Soil s = field_soil();
+    s.adhesion_kPa = 60.0;
+    return testing::specific(model, r.treatment, s);
+  }, noisy());
+  print(o.result);
+  EXPECT_EQ(o.result.cross_validation.rfind("8-fold", 0), 0u);
+  expect_only(o.result, "tool_adhesion");
+  expect_within_uncertainty(o.result, "adhesion_kPa", 60.0);
+}
+
 }  // namespace
 }  // namespace draftlab::loop

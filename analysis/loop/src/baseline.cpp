@@ -3,6 +3,7 @@
 #include <cmath>
 #include <map>
 #include <tuple>
+#include <unordered_map>
 
 #include "draftlab/core/error.hpp"
 #include "draftlab/core/units.hpp"
@@ -11,28 +12,80 @@ namespace draftlab::loop {
 
 namespace {
 
+// A query a model answers the same whatever the run's block or replicate: the loop asks the
+// same one many times (every block of a treatment, the steps of a fit that move only
+// parameters outside the soil), and a wedge model that searches its failure angle costs tens
+// of microseconds a call.
+struct QueryKey {
+  std::size_t group;
+  double depth_cm, ratio, adhesion_kPa, c0, c1;
+  bool operator==(const QueryKey&) const = default;
+};
+struct QueryHash {
+  std::size_t operator()(const QueryKey& k) const {
+    std::size_t h = std::hash<std::size_t>{}(k.group);
+    for (double v : {k.depth_cm, k.ratio, k.adhesion_kPa, k.c0, k.c1})
+      h ^= std::hash<double>{}(v) + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
+    return h;
+  }
+};
+
 class ModelBaseline final : public Baseline {
  public:
   ModelBaseline(std::shared_ptr<const DraftModel> model, Soil soil, const Dataset& data)
       : model_(std::move(model)), soil_(std::move(soil)) {
-    for (const auto& r : data.runs) treatments_.push_back(r.treatment);
+    std::map<std::tuple<double, double, double>, std::size_t> groups;
+    for (const auto& r : data.runs) {
+      treatments_.push_back(r.treatment);
+      const auto key = std::make_tuple(r.treatment.speed_kph, r.treatment.rake_deg, r.treatment.width_cm);
+      group_.push_back(groups.emplace(key, groups.size()).first->second);
+    }
     calibration_ = {
         {"cohesion_kPa", "kPa", 0.01, std::max(60.0, 10.0 * soil_.cohesion_kPa), soil_.cohesion_kPa, {}},
         {"friction_angle_deg", "deg", 0.0, 40.0, soil_.friction_angle_deg, {}},
     };
     if (!treatments_.empty()) {
-      Soil with = soil_;
-      with.adhesion_kPa += 20.0;
+      // Ask the model what it represents: a parameter that does not move the draft is not in it.
       const Treatment& t = treatments_.front();
-      adhesion_ = std::abs(model_->predict(t, with).draft_kN - model_->predict(t, soil_).draft_kN) > 1e-12;
+      const double f0 = model_->predict(t, soil_).draft_kN;
+      auto moves = [&](auto change) {
+        Soil s = soil_;
+        change(s);
+        return std::abs(model_->predict(t, s).draft_kN - f0) > 1e-12 * std::max(1.0, std::abs(f0));
+      };
+      adhesion_ = moves([](Soil& s) { s.adhesion_kPa += 20.0; });
+      strength_ = moves([](Soil& s) { s.cohesion_kPa *= 1.5; }) || moves([](Soil& s) { s.friction_angle_deg *= 1.2; });
     }
+    if (!strength_) calibration_ = {{"strength_scale", "", 0.2, 5.0, 1.0, {}}};
   }
   std::string name() const override { return model_->name(); }
   const std::vector<ParameterSpec>& calibration() const override { return calibration_; }
   std::string calibration_meaning() const override {
-    return "the soil's cohesion and internal friction angle refitted in the model's equations";
+    return strength_ ? "the soil's cohesion and internal friction angle refitted in the model's equations"
+                     : "the model has no soil-strength parameters (its draft does not move with cohesion or friction "
+                       "angle), so a strength scale multiplies its draft";
   }
   double specific_draft(std::size_t run, const BaselineQuery& q, std::span<const double> cal) const override {
+    const QueryKey key{group_.at(run), q.working_depth_cm, q.strength_ratio, q.adhesion_kPa, cal[0],
+                       cal.size() > 1 ? cal[1] : 0.0};
+    if (const auto it = cache_.find(key); it != cache_.end()) return it->second;
+    if (cache_.size() > 500000) cache_.clear();
+    const double f = compute(run, q, cal);
+    cache_.emplace(key, f);
+    return f;
+  }
+  bool represents_adhesion() const override { return adhesion_; }
+  double bulk_density_kg_per_m3() const override { return soil_.bulk_density_kg_per_m3; }
+
+ private:
+  double compute(std::size_t run, const BaselineQuery& q, std::span<const double> cal) const {
+    if (!strength_) {
+      Treatment t = treatments_.at(run);
+      t.attained_depth_cm = q.working_depth_cm;
+      Soil s = soil_;
+      s.adhesion_kPa += q.adhesion_kPa;
+      return model_->predict(t, s).draft_kN / t.width_cm * q.strength_ratio * cal[0];
+    }
     Soil s = soil_;
     s.cohesion_kPa = cal[0] * q.strength_ratio;
     const double tan_phi = std::tan(units::deg_to_rad(cal[1])) * q.strength_ratio;
@@ -42,15 +95,16 @@ class ModelBaseline final : public Baseline {
     t.attained_depth_cm = q.working_depth_cm;
     return model_->predict(t, s).draft_kN / t.width_cm;
   }
-  bool represents_adhesion() const override { return adhesion_; }
-  double bulk_density_kg_per_m3() const override { return soil_.bulk_density_kg_per_m3; }
 
- private:
   std::shared_ptr<const DraftModel> model_;
   Soil soil_;
   std::vector<Treatment> treatments_;
+  std::vector<std::size_t> group_;  // same speed, rake and width: same answers
   std::vector<ParameterSpec> calibration_;
+  // Not thread-safe: a baseline serves one loop at a time.
+  mutable std::unordered_map<QueryKey, double, QueryHash> cache_;
   bool adhesion_ = false;
+  bool strength_ = true;
 };
 
 // Draft against depth for one speed, rake and width: the mean prediction at each depth level.

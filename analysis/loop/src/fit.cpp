@@ -132,7 +132,7 @@ LmState levenberg_marquardt(const Evaluator& ev, std::vector<double> theta, doub
         cost = trial_cost;
         lambda = std::max(lambda / 3.0, 1e-12);
         accepted = true;
-        if (gain < 1e-9 || moved < 1e-9) it = max_iterations;  // converged
+        if (gain < 1e-7 || moved < 1e-7) it = max_iterations;  // converged (far below the noise)
         break;
       }
       lambda *= 4.0;
@@ -169,7 +169,7 @@ FitResult fit(const FitProblem& problem) {
       clamp_all(start);
       LmState s;
       try {
-        s = levenberg_marquardt(ev, start, 0.0, 12);
+        s = levenberg_marquardt(ev, start, 0.0, 4);
       } catch (const std::runtime_error&) {
         continue;
       }
@@ -193,7 +193,7 @@ FitResult fit(const FitProblem& problem) {
     s = levenberg_marquardt(ev, theta, problem.robust ? kHuber * std::max(scale, 1e-12) : 0.0);
     theta = s.theta;
     const double next = robust_scale(s.r);
-    const bool settled = std::abs(next - scale) <= 0.05 * std::max(scale, 1e-300);
+    const bool settled = std::abs(next - scale) <= 0.1 * std::max(scale, 1e-300);
     scale = next;
     if (settled) break;
   }
@@ -226,6 +226,7 @@ FitResult fit(const FitProblem& problem) {
     const Eigen::MatrixXd A = J.transpose() * wv.asDiagonal() * J;
     const double s2 = weighted_ss(out.residuals, out.weights) / static_cast<double>(n - m);
     Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(A);
+    out.jacobian.assign(J.data(), J.data() + J.size());
     if (cod.rank() == static_cast<long>(m)) {
       const Eigen::MatrixXd cov = s2 * cod.pseudoInverse();
       for (std::size_t j = 0; j < m; ++j) out.standard_error[j] = std::sqrt(std::max(0.0, cov(static_cast<long>(j), static_cast<long>(j))));

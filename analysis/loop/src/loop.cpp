@@ -1,6 +1,7 @@
 #include "draftlab/loop/loop.hpp"
 
 #include <algorithm>
+#include <Eigen/Dense>
 #include <boost/math/distributions/fisher_f.hpp>
 #include <cmath>
 #include <cstdio>
@@ -79,8 +80,9 @@ double correlation(const std::vector<double>& a, const std::vector<double>& b) {
 // Fits models made of the baseline, its calibration (when calibrating) and a set of effects.
 class StageFitter {
  public:
-  StageFitter(const Dataset& data, const Baseline& baseline, std::vector<std::size_t> folds, bool calibrate)
-      : data_(data), baseline_(baseline), folds_(std::move(folds)), calibrate_(calibrate) {
+  StageFitter(const Dataset& data, const Baseline& baseline, std::vector<std::size_t> folds, bool calibrate,
+              bool exact_cv)
+      : data_(data), baseline_(baseline), folds_(std::move(folds)), calibrate_(calibrate), exact_cv_(exact_cv) {
     for (const auto& r : data.runs) response_.push_back(r.measured_kN_per_cm);
     n_folds_ = folds_.empty() ? 0 : *std::max_element(folds_.begin(), folds_.end()) + 1;
   }
@@ -118,19 +120,29 @@ class StageFitter {
     const FitResult full = loop::fit(problem);
     predict(full.theta, all, st.predicted);
 
-    // Cross-validation: refit without each fold, starting from the full fit, predict the fold.
+    // Cross-validation: the fit without each fold, then the fold predicted. Exact: a refit from
+    // the full fit. One-step (default): one Gauss-Newton step from the full fit on the
+    // training rows with the full fit's Jacobian and Huber weights, the parameters clamped to
+    // their bounds (the infinitesimal-jackknife approximation; it needs no new model runs for
+    // the fit, which matters for models that cost tens of microseconds a call).
     st.cv_predicted.assign(all.size(), 0.0);
+    const std::size_t m = specs.size();
     for (std::size_t f = 0; f < n_folds_; ++f) {
-      FitProblem p = problem;
-      p.rows.clear();
-      std::vector<std::size_t> held;
-      for (std::size_t i = 0; i < all.size(); ++i) (folds_[i] == f ? held : p.rows).push_back(i);
+      std::vector<std::size_t> held, train;
+      for (std::size_t i = 0; i < all.size(); ++i) (folds_[i] == f ? held : train).push_back(i);
       if (held.empty()) continue;
-      p.starts = {full.theta};
-      p.initial_scale = full.scale;
-      const FitResult r = loop::fit(p);
+      std::vector<double> theta_f;
+      if (exact_cv_ || full.jacobian.size() != all.size() * m) {
+        FitProblem p = problem;
+        p.rows = train;
+        p.starts = {full.theta};
+        p.initial_scale = full.scale;
+        theta_f = loop::fit(p).theta;
+      } else {
+        theta_f = one_step(full, train, problem, predict);
+      }
       std::vector<double> out;
-      predict(r.theta, held, out);
+      predict(theta_f, held, out);
       for (std::size_t k = 0; k < held.size(); ++k) st.cv_predicted[held[k]] = out[k];
     }
     fill(st, effects, specs, full.theta, full);
@@ -138,6 +150,48 @@ class StageFitter {
   }
 
  private:
+  // The step is halved until the training rows' weighted SS falls (at most four times), so a
+  // strongly nonlinear parameter cannot overshoot.
+  static std::vector<double> one_step(const FitResult& full, const std::vector<std::size_t>& train, const FitProblem& problem,
+                                      const PredictFn& predict) {
+    const std::size_t n = problem.rows.size(), m = full.theta.size();
+    Eigen::Map<const Eigen::MatrixXd> J(full.jacobian.data(), static_cast<long>(n), static_cast<long>(m));
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(static_cast<long>(m), static_cast<long>(m));
+    Eigen::VectorXd g = Eigen::VectorXd::Zero(static_cast<long>(m));
+    for (auto i : train) {
+      const auto row = J.row(static_cast<long>(i));
+      A.noalias() += full.weights[i] * row.transpose() * row;
+      g.noalias() += full.weights[i] * full.residuals[i] * row.transpose();
+    }
+    for (long j = 0; j < A.rows(); ++j) A(j, j) += 1e-10 * std::max(A(j, j), 1e-300);
+    const Eigen::VectorXd delta = A.completeOrthogonalDecomposition().solve(g);
+    auto weighted_ss = [&](const std::vector<double>& theta) {
+      std::vector<double> out;
+      predict(theta, train, out);
+      double ss = 0.0;
+      for (std::size_t k = 0; k < train.size(); ++k) {
+        const double r = (*problem.response)[train[k]] - out[k];
+        ss += full.weights[train[k]] * r * r;
+      }
+      return std::isfinite(ss) ? ss : std::numeric_limits<double>::infinity();
+    };
+    double ss0 = 0.0;
+    for (auto i : train) ss0 += full.weights[i] * full.residuals[i] * full.residuals[i];
+    double step = 1.0;
+    for (int halving = 0; halving < 5; ++halving, step *= 0.5) {
+      std::vector<double> theta = full.theta;
+      for (std::size_t j = 0; j < m; ++j)
+        theta[j] = std::clamp(theta[j] + step * delta(static_cast<long>(j)), problem.lower[j], problem.upper[j]);
+      double ss = std::numeric_limits<double>::infinity();
+      try {
+        ss = weighted_ss(theta);
+      } catch (const std::exception&) {
+      }
+      if (ss <= ss0) return theta;
+    }
+    return full.theta;
+  }
+
   void predict_rows(const std::vector<const Effect*>& effects, std::span<const double> theta,
                     std::span<const std::size_t> rows, std::vector<double>& out) const {
     std::vector<double> cal;
@@ -211,6 +265,7 @@ class StageFitter {
   std::vector<std::size_t> folds_;
   std::size_t n_folds_ = 0;
   bool calibrate_;
+  bool exact_cv_;
   std::vector<double> response_;
 };
 
@@ -285,10 +340,10 @@ LoopResult run_loop(const Dataset& data, const Baseline& baseline, const LoopOpt
   const auto folds = folds_for(data, options.k_folds, &out.cross_validation);
   const std::size_t n = data.runs.size();
 
-  const StageFitter fixed(data, baseline, folds, false);
+  const StageFitter fixed(data, baseline, folds, false, options.exact_cv);
   out.before = fixed.fit({}, "before", nullptr);
   const bool calibrate = options.calibrate && !baseline.calibration().empty();
-  const StageFitter fitter(data, baseline, folds, calibrate);
+  const StageFitter fitter(data, baseline, folds, calibrate, options.exact_cv);
   Stage current = out.before;
   if (calibrate) {
     out.calibrated = fitter.fit({}, "calibrated", nullptr);

@@ -36,6 +36,9 @@ struct FitResult {
   std::vector<double> weights;    // the final Huber weights, for problem.rows
   double scale = 0.0;             // robust residual scale, 1.4826 MAD
   int iterations = 0;
+  // d predicted / d theta at the optimum, column-major (rows: problem.rows), for one-step
+  // cross-validation; empty when not computed.
+  std::vector<double> jacobian;
 };
 
 FitResult fit(const FitProblem& problem);

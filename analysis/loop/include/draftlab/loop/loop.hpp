@@ -29,6 +29,9 @@ struct LoopOptions {
   double confounded_gain_share = 0.75;
   std::size_t k_folds = 8;  // when the data have fewer than three blocks
   std::vector<std::string> effects;  // empty: the whole library
+  // Cross-validation by refitting without each fold (exact) or by one Gauss-Newton step from
+  // the full fit (default; see loop.cpp).
+  bool exact_cv = false;
 };
 
 struct Metrics {

@@ -1,0 +1,126 @@
+// draftlab loop end to end on the command line: the JSON's shape, its numbers against an
+// independent computation from the input file, and bad input.
+#include <gtest/gtest.h>
+
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "draftlab/core/csv.hpp"
+#include "run_process.hpp"
+
+namespace {
+
+using draftlab::testing::run_process;
+
+const std::string kThesis = std::string(DRAFTLAB_SOURCE_DIR) + "/data/thesis/thesis_appendix_b_specific_draft.csv";
+const std::string kAttained = std::string(DRAFTLAB_SOURCE_DIR) + "/data/thesis/thesis_attained_depth.csv";
+
+std::string temp_path(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / "draftlab-loop-cli";
+  std::filesystem::create_directories(dir);
+  return (dir / name).string();
+}
+
+QJsonObject read_json(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return QJsonDocument::fromJson(QByteArray::fromStdString(ss.str())).object();
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(LoopCli, ThesisAgainstItsEdemColumnWritesTheIssuesJson) {
+  const std::string json = temp_path("thesis-edem.json");
+  const auto r = run_process(DRAFTLAB_EXE, {"loop", "--measured", kThesis, "--predicted", kThesis, "--attained",
+                                            kAttained, "--json", json});
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  const auto o = read_json(json);
+  EXPECT_EQ(o["n_runs"].toInt(), 96);
+  for (const char* k : {"model", "before", "calibrated", "after", "effects", "rejected"}) EXPECT_TRUE(o.contains(k)) << k;
+  for (const char* k : {"rmse", "mae", "bias", "r2", "cv_rmse"}) {
+    EXPECT_TRUE(o["before"].toObject()[k].isDouble()) << k;
+    EXPECT_TRUE(o["after"].toObject()[k].isDouble()) << k;
+  }
+  EXPECT_TRUE(o["calibrated"].toObject()["parameters"].toObject().contains("strength_scale"));
+  // Before = the EDEM column as given: its RMSE, bias and 1:1 R^2 computed here straight from
+  // Appendix B. (A fixed prediction has nothing fitted, so its cv_rmse is its rmse.)
+  const auto table = draftlab::csv::read_file(kThesis);
+  const auto m = table.require_column("measured_kN_per_cm"), p = table.require_column("predicted_kN_per_cm");
+  double ss = 0, sum = 0, mean = 0;
+  const double n = static_cast<double>(table.rows.size());
+  for (std::size_t i = 0; i < table.rows.size(); ++i) mean += table.number(i, m) / n;
+  double ss_tot = 0;
+  for (std::size_t i = 0; i < table.rows.size(); ++i) {
+    const double e = table.number(i, m) - table.number(i, p);
+    ss += e * e;
+    sum += e;
+    ss_tot += (table.number(i, m) - mean) * (table.number(i, m) - mean);
+  }
+  const auto before = o["before"].toObject();
+  EXPECT_NEAR(before["rmse"].toDouble(), std::sqrt(ss / n), 1e-12);
+  EXPECT_NEAR(before["cv_rmse"].toDouble(), std::sqrt(ss / n), 1e-12);
+  EXPECT_NEAR(before["bias"].toDouble(), sum / n, 1e-12);
+  EXPECT_NEAR(before["r2"].toDouble(), 1.0 - ss / ss_tot, 1e-12);
+  // Every effect of the library is either added or rejected with a reason.
+  EXPECT_EQ(o["effects"].toArray().size() + o["rejected"].toArray().size(), 6);
+  for (const auto& e : o["effects"].toArray()) {
+    const auto ev = e.toObject()["evidence"].toObject();
+    EXPECT_LT(ev["cv_rmse_after"].toDouble(), ev["cv_rmse_before"].toDouble());
+    EXPECT_LT(ev["p"].toDouble(), 0.01);
+  }
+  EXPECT_EQ(o["runs"].toArray().size(), 96);
+}
+
+TEST(LoopCli, MissingMeasuredColumnIsBadInputNamingFileAndColumnAndLeavesTheJsonAlone) {
+  const std::string bad = temp_path("no-measured.csv");
+  std::ofstream(bad) << "block,speed_kph,rake_deg,depth_cm,predicted_kN_per_cm\n1,3,30,15,0.4\n";
+  const std::string json = temp_path("kept.json");
+  std::ofstream(json) << "old";
+  const auto r = run_process(DRAFTLAB_EXE, {"loop", "--measured", bad, "--predicted", bad, "--json", json});
+  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_NE(r.err.find("no-measured.csv"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("measured_kN_per_cm"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(json), "old");
+}
+
+TEST(LoopCli, NonNumericCellIsBadInputNamingTheLine) {
+  const std::string bad = temp_path("bad-cell.csv");
+  std::ofstream(bad) << "block,speed_kph,rake_deg,depth_cm,measured_kN_per_cm,predicted_kN_per_cm\n1,3,30,15,0.4,0.4\n"
+                        "1,3,30,25,lots,0.9\n";
+  const auto r = run_process(DRAFTLAB_EXE, {"loop", "--measured", bad, "--predicted", bad, "--json", temp_path("x.json")});
+  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_NE(r.err.find(":3"), std::string::npos) << r.err;
+}
+
+TEST(LoopCli, ModelAndPredictedTogetherOrUnknownEffectAreBadInput) {
+  const std::string json = temp_path("y.json");
+  auto r = run_process(DRAFTLAB_EXE, {"loop", "--measured", kThesis, "--predicted", kThesis, "--model", "mckyes", "--json", json});
+  EXPECT_EQ(r.exit_status, 2);
+  r = run_process(DRAFTLAB_EXE, {"loop", "--measured", kThesis, "--predicted", kThesis, "--effects", "gremlins", "--json", json});
+  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_NE(r.err.find("gremlins"), std::string::npos);
+  r = run_process(DRAFTLAB_EXE, {"loop", "--measured", kThesis, "--model", "no-such-model", "--json", json});
+  EXPECT_EQ(r.exit_status, 2);
+}
+
+TEST(LoopCli, AttainedSideTableWithoutTheRunsLevelsIsBadInput) {
+  const std::string side = temp_path("attained-short.csv");
+  std::ofstream(side) << "rake_deg,nominal_depth_cm,attained_depth_cm\n30,15,15\n";
+  const auto r = run_process(DRAFTLAB_EXE, {"loop", "--measured", kThesis, "--predicted", kThesis, "--attained", side,
+                                            "--json", temp_path("z.json")});
+  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_NE(r.err.find("attained_depth_cm"), std::string::npos) << r.err;
+}
+
+}  // namespace

@@ -6,7 +6,9 @@
 #include "command.hpp"
 #include "draftlab/core/csv.hpp"
 #include "draftlab/core/error.hpp"
+#include "draftlab/loop/html.hpp"
 #include "draftlab/loop/loop.hpp"
+#include "draftlab/report/gui.hpp"
 #include "draftlab/models/registry.hpp"
 #include "draftlab/models/soil_file.hpp"
 
@@ -120,6 +122,10 @@ int cmd_loop(const QStringList& args) {
     }
     const auto result = loop::run_loop(data, *baseline, options);
     write_atomically(json_path, loop::to_json(result, data), "--json");
+    if (p.isSet("html")) {
+      const report::GuiSession gui;
+      loop::write_html(result, data, to_std(p.value("html")));
+    }
     print_summary(result);
     return 0;
   });

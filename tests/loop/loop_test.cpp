@@ -204,6 +204,15 @@ TEST(Loop, FindsInstrumentDriftAtTwoSizes) {
   }
 }
 
+// The Wald criterion off: in this design the gradient's own standard error is large (about
+// 1.1 se from no effect), so with the defaults the loop keeps the drift (the truth) alone;
+// here the test is of the confounding check itself.
+LoopOptions confounding_options() {
+  LoopOptions o;
+  o.min_wald_z = 0.0;
+  return o;
+}
+
 TEST(Loop, ReportsDriftAndFieldGradientAsConfoundedWhenBlocksRunInOrderOnNearlyEqualDrafts) {
   // One depth, one rake, five speeds: every draft nearly alike, so a strength gradient across
   // the blocks (a multiplier) and a drift in run order (an offset) with the blocks run one
@@ -214,7 +223,7 @@ TEST(Loop, ReportsDriftAndFieldGradientAsConfoundedWhenBlocksRunInOrderOnNearlyE
   d.depths_cm = {25};
   const auto o = run(testing::make_design(d), [](const DesignRun& r) {
     return testing::specific(model, r.treatment, field_soil()) + 0.003 * (r.run_order - 1);
-  }, noisy());
+  }, noisy(), confounding_options());
   print(o.result);
   EXPECT_TRUE(o.result.effects.empty());
   ASSERT_EQ(o.result.confounded.size(), 1u);

@@ -62,7 +62,8 @@ class SoilLayer final : public Effect {
     for (std::size_t i = 1; i < depths.size(); ++i) mids.push_back(0.5 * (depths[i - 1] + depths[i]));
     const double first = mids.empty() ? 0.5 * (lo + hi) : mids.back();
     if (!mids.empty()) mids.pop_back();
-    parameters_ = {{"depth_cm", "cm", lo, hi, first, mids}, {"strength_ratio", "", 0.2, 5.0, 1.5, {0.67}}};
+    parameters_ = {{"depth_cm", "cm", lo, hi, first, mids, std::numeric_limits<double>::quiet_NaN()},
+                   {"strength_ratio", "", 0.2, 5.0, 1.5, {0.67}, 1.0}};
   }
   std::string name() const override { return "soil_layer"; }
   std::string meaning() const override {

@@ -210,14 +210,17 @@ class StageFitter {
   std::vector<std::vector<double>> starts(const std::vector<const Effect*>& effects,
                                           const std::vector<ParameterSpec>& specs, const Stage* warm) const {
     // Parameters the warm stage fitted start at its values; new effects at each of their starts.
-    std::vector<double> fixed;
-    std::vector<ParameterSpec> fresh;
+    // The calibration starts both where the stage being extended left it and at the declared
+    // soil: a calibration that ran to a bound to mimic the missing effect is a poor start.
+    std::vector<double> warm_cal, declared_cal;
     if (calibrate_) {
-      for (std::size_t j = 0; j < baseline_.calibration().size(); ++j)
-        fixed.push_back(warm && j < warm->calibration.size() ? warm->calibration[j].value
-                                                             : baseline_.calibration()[j].initial);
+      for (std::size_t j = 0; j < baseline_.calibration().size(); ++j) {
+        declared_cal.push_back(baseline_.calibration()[j].initial);
+        warm_cal.push_back(warm && j < warm->calibration.size() ? warm->calibration[j].value : declared_cal.back());
+      }
     }
-    std::vector<std::vector<double>> grid = {fixed};
+    std::vector<std::vector<double>> grid = {warm_cal};
+    if (warm_cal != declared_cal) grid.push_back(declared_cal);
     for (const auto* e : effects) {
       const std::vector<FittedParameter>* known = nullptr;
       if (warm)
@@ -274,12 +277,14 @@ struct Candidate {
   Stage stage;
   double p = 1.0, aicc_current = 0.0, aicc = 0.0;
   double score = 0.0;  // robust cross-validated RMSE at the round's common clip
+  double wald_z = 0.0;  // largest |value - null| / se of the effect's parameters
   bool pays = false;
 };
 
 std::string pay_summary(const Candidate& c, double current_score) {
   return "cross-validated error " + fmt("%.4g", current_score) + " -> " + fmt("%.4g", c.score) +
-         " kN/cm (robust), p = " + fmt("%.3g", c.p) + ", AICc change " + fmt("%+.3g", c.aicc - c.aicc_current);
+         " kN/cm (robust), p = " + fmt("%.3g", c.p) + ", AICc change " + fmt("%+.3g", c.aicc - c.aicc_current) +
+         ", parameter " + fmt("%.3g", c.wald_z) + " se from no effect";
 }
 
 }  // namespace
@@ -388,8 +393,16 @@ LoopResult run_loop(const Dataset& data, const Baseline& baseline, const LoopOpt
         const double f = ((ss0 - ss1) / df1) / (std::max(ss1, 1e-300) / df2);
         c.p = std::isfinite(f) ? boost::math::cdf(boost::math::complement(boost::math::fisher_f_distribution<double>(df1, df2), f)) : 0.0;
       }
+      c.wald_z = 0.0;
+      for (const auto& [name, params] : c.stage.effects)
+        if (name == c.effect->name())
+          for (std::size_t j = 0; j < params.size(); ++j) {
+            const double null = c.effect->parameters()[j].null_value;
+            if (std::isfinite(null) && std::isfinite(params[j].standard_error) && params[j].standard_error > 0.0)
+              c.wald_z = std::max(c.wald_z, std::abs(params[j].value - null) / params[j].standard_error);
+          }
       c.pays = c.p < options.max_p && c.aicc < c.aicc_current - options.min_aicc_drop &&
-               c.score < current_score * (1.0 - options.min_cv_gain);
+               c.score < current_score * (1.0 - options.min_cv_gain) && c.wald_z >= options.min_wald_z;
     }
     std::vector<Candidate*> paying;
     for (auto& c : cands)
@@ -428,8 +441,7 @@ LoopResult run_loop(const Dataset& data, const Baseline& baseline, const LoopOpt
         out.rejected.push_back({t->effect->name(),
                                 "confounded with " + others +
                                     " in this design: their fitted changes to the prediction correlate (r = " +
-                                    fmt("%.3f", r) + ") over the runs" +
-                                    " over the runs and both lower the error alike (" + pay_summary(*t, current_score) +
+                                    fmt("%.3f", r) + ") over the runs and both lower the error alike (" + pay_summary(*t, current_score) +
                                     "); the data cannot tell them apart, so neither is claimed"});
         remaining.erase(std::find(remaining.begin(), remaining.end(), t->effect));
       }

@@ -22,6 +22,9 @@ struct LoopOptions {
   double max_p = 0.01;
   double min_aicc_drop = 2.0;
   double min_cv_gain = 0.03;
+  // ... and one of its parameters lies this many standard errors from its null value (a
+  // gain that comes from the shared calibration moving, not from the effect, fails this).
+  double min_wald_z = 2.5;
   // Two paying effects are confounded when their fitted changes to the prediction correlate
   // above this over the runs and the data prefer neither clearly (the cross-validated gain of
   // the second is within confounded_gain_share of the first's).

@@ -1,4 +1,5 @@
 #pragma once
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,10 @@ struct ParameterSpec {
   double upper = 0.0;
   double initial = 0.0;
   std::vector<double> other_starts;
+  // Where the effect vanishes (0 for most, 1 for a ratio); NaN for a parameter that has no
+  // such value (a layer's depth). An effect pays only if one of its parameters is away from
+  // its null by more than the loop's Wald threshold in standard errors.
+  double null_value = 0.0;
 };
 
 }  // namespace draftlab::loop

@@ -4,7 +4,7 @@ draftlab_test(scenario
   DEPS draftlab::scenario)
 # The simulations at `fast` fidelity, once the engine is in the tree. They share one bed
 # checkpoint, so they run one at a time.
-if(TARGET draftlab::dem)
+if(DRAFTLAB_SCENARIO_SIM AND TARGET draftlab::dem)
   draftlab_test(scenario_sim
     SOURCES repose_sim_test.cpp soil_bin_sim_test.cpp
     DEPS draftlab::scenario

@@ -2,13 +2,16 @@
 // shows (the thesis's Appendix C varies the same parameters).
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "draftlab/scenario/repose.hpp"
 
 using namespace draftlab::scenario;
 
 namespace {
 
-double angle(double mu_s, double mu_r, double gamma = 5.0) {
+// Without cohesion, so that friction alone sets the slope (JKR lumps make a small heap ragged).
+HeapAngle angle(double mu_s, double mu_r, double gamma = 0.0) {
   ContactParameters p;
   p.static_friction = mu_s;
   p.rolling_friction = mu_r;
@@ -16,18 +19,27 @@ double angle(double mu_s, double mu_r, double gamma = 5.0) {
   const ReposeResult r = run_repose(fidelity_preset("fast"), p);
   std::printf("mu_s %.2f mu_r %.2f gamma %.1f: %.1f deg (spread %.1f, %d azimuths, %ld particles, %.1f s)\n", mu_s,
               mu_r, gamma, r.angle.mean_deg, r.angle.spread_deg, r.angle.fitted_azimuths, r.particles, r.wall_s);
-  return r.angle.mean_deg;
+  return r.angle;
+}
+
+// The higher angle exceeds the lower by more than twice the standard error of the difference
+// (the azimuths' spread over the root of their number): a rise at about 95 % confidence.
+void expect_rise(const HeapAngle& low, const HeapAngle& high) {
+  const double se = std::hypot(low.spread_deg / std::sqrt(std::max(1, low.fitted_azimuths)),
+                               high.spread_deg / std::sqrt(std::max(1, high.fitted_azimuths)));
+  EXPECT_GT(high.mean_deg - low.mean_deg, std::max(2 * se, 1.0))
+      << low.mean_deg << " -> " << high.mean_deg << " deg, standard error " << se;
 }
 
 }  // namespace
 
 // A steeper stable slope needs more friction: the limit slope of a frictional surface layer is
 // tan(angle) ~ mu (Coulomb); more static friction gives a steeper heap.
-TEST(Repose, AngleRisesWithStaticFriction) { EXPECT_GT(angle(0.6, 0.06), angle(0.2, 0.06) + 3.0); }
+TEST(Repose, AngleRisesWithStaticFriction) { expect_rise(angle(0.2, 0.06), angle(0.6, 0.06)); }
 
 // Rolling resistance stops spheres rolling down the flank (Zhou et al. 1999, Physica A 269:
 // the angle of repose of spheres rises with the rolling friction coefficient).
-TEST(Repose, AngleRisesWithRollingFriction) { EXPECT_GT(angle(0.4, 0.12), angle(0.4, 0.0) + 3.0); }
+TEST(Repose, AngleRisesWithRollingFriction) { expect_rise(angle(0.4, 0.0), angle(0.4, 0.12)); }
 
 // Frictionless, cohesionless spheres cannot hold a slope: the heap spreads into a flat layer.
-TEST(Repose, FrictionlessSpheresSpreadFlat) { EXPECT_LT(angle(0.0, 0.0, 0.0), 5.0); }
+TEST(Repose, FrictionlessSpheresSpreadFlat) { EXPECT_LT(angle(0.0, 0.0, 0.0).mean_deg, 3.0); }

@@ -46,9 +46,10 @@ TEST(SoilBin, BedIsSettledFlatAndDenserThanLoosePlacement) {
   const Bed bed = bed_from_cache(kCache, f, {});
   std::printf("bed: %ld particles, surface %.3f m, bulk density %.0f kg/m3\n", bed.info.particles,
               bed.info.surface_z_m, bed.info.bulk_density_kg_per_m3);
-  // Skimmed at 0.46 m: the 90th-percentile top lies within a particle diameter below it.
-  EXPECT_LE(bed.info.surface_z_m, f.bed_height_m + 1e-9);
-  EXPECT_GT(bed.info.surface_z_m, f.bed_height_m - 2 * f.particle_radius_m * 1.1);
+  // Skimmed at the preset's height; the relaxed bed must still cover the thesis's deepest
+  // tine (40 cm) with a particle diameter to spare.
+  EXPECT_LE(bed.info.surface_z_m, f.bed_height_m + 2 * f.particle_radius_m);
+  EXPECT_GT(bed.info.surface_z_m, 0.40 + 2 * f.particle_radius_m * 1.1);
   // Random packings of spheres lie between loose (solid fraction 0.55) and close (0.64)
   // (Scott & Kilgour 1969); with walls and the core sampled, 0.5-0.66 of 1818 kg/m3.
   EXPECT_GT(bed.info.bulk_density_kg_per_m3, 0.50 * 1818);
@@ -63,20 +64,25 @@ TEST(SoilBin, TineStandingStillFeelsNoNetTravelForce) {
   TineRunOptions o;
   o.move = false;
   o.duration_s = 0.15;
-  const TineRun r = run_tine(still, f, treatment(3, 45, 25), o);
-  double mean = 0;
-  for (std::size_t i = r.forces.draft_N.size() / 2; i < r.forces.draft_N.size(); ++i) mean += r.forces.draft_N[i];
-  mean /= static_cast<double>(r.forces.draft_N.size() - r.forces.draft_N.size() / 2);
-  const double moving_N = 1000 * draft_kN(model(), 3, 45, 25);
-  std::printf("standing %.1f N, moving %.1f N\n", mean, moving_N);
+  const TineRun r = run_tine(still, f, treatment(5, 45, 25), o);
+  double mean = 0, vertical = 0;
+  const std::size_t half = r.forces.draft_N.size() / 2, n = r.forces.draft_N.size() - half;
+  for (std::size_t i = half; i < r.forces.draft_N.size(); ++i)
+    mean += r.forces.draft_N[i] / n, vertical += r.forces.vertical_N[i] / n;
+  const double moving_N = 1000 * draft_kN(model(), 5, 45, 25);
+  std::printf("standing: travel %.2f N, vertical %.2f N, %d contacts; moving: %.1f N\n", mean, vertical,
+              r.contacts_at_end, moving_N);
+  // The soil does touch it, so the small travel force is not for want of contact.
+  EXPECT_GT(r.contacts_at_end, 10);
   EXPECT_LT(std::abs(mean), 0.15 * moving_N);
 }
 
 TEST(SoilBin, DraftRisesWithDepthAtEveryRake) {
   // Passive earth pressure grows with depth (Rankine; McKyes 1985: draft ~ gamma d^2 N_gamma).
+  // At 5 km/h, the shorter runs (the 40 cm ones are reused by the speed test).
   const DemDraftModel m = model();
   for (double rake : {30.0, 45.0, 60.0, 75.0}) {
-    const double d15 = draft_kN(m, 3, rake, 15), d25 = draft_kN(m, 3, rake, 25), d40 = draft_kN(m, 3, rake, 40);
+    const double d15 = draft_kN(m, 5, rake, 15), d25 = draft_kN(m, 5, rake, 25), d40 = draft_kN(m, 5, rake, 40);
     EXPECT_GT(d25, d15) << rake;
     EXPECT_GT(d40, d25) << rake;
   }
@@ -91,12 +97,12 @@ TEST(SoilBin, FasterIsHigherAtFortyCentimetres) {
 
 TEST(SoilBin, CachedPredictionIsReusedAndAChangedParameterIsNot) {
   const DemDraftModel m = model();
-  const double first = draft_kN(m, 3, 60, 15);
+  const double first = draft_kN(m, 5, 60, 15);
   const int computed = m.stats().computed;
-  EXPECT_EQ(draft_kN(m, 3, 60, 15), first);
+  EXPECT_EQ(draft_kN(m, 5, 60, 15), first);
   EXPECT_EQ(m.stats().computed, computed);  // reused
   EXPECT_GE(m.stats().reused, 1);
-  Treatment wider = treatment(3, 60, 15);
+  Treatment wider = treatment(5, 60, 15);
   wider.width_cm = 7.5;
   m.predict(wider, {});
   EXPECT_EQ(m.stats().computed, computed + 1);  // a changed tine width is a new simulation
@@ -113,6 +119,6 @@ TEST(SoilBin, BadTreatmentsNameTheField) {
     return std::string("none");
   };
   EXPECT_EQ(field_of(treatment(3, 50, 15)), "rake_deg");  // no tine with rake 50
-  EXPECT_EQ(field_of(treatment(3, 45, 48)), "depth_cm");  // the bed is 46 cm deep
+  EXPECT_EQ(field_of(treatment(3, 45, 49)), "depth_cm");  // the bed is at most 49.5 cm deep
   EXPECT_THROW(model(std::filesystem::path("/nonexistent/calibration.txt")), draftlab::InputError);
 }

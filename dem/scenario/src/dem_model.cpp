@@ -63,7 +63,8 @@ DraftPrediction DemDraftModel::predict(const Treatment& t, const Soil&) const {
   const double depth_m = units::cm_to_m(t.working_depth_cm());
   const double r = fidelity_.particle_radius_m * (fidelity_.size.kind == SizeKind::fixed ? fidelity_.size.scale
                                                                                           : fidelity_.size.max_scale);
-  const double max_depth_m = fidelity_.bed_height_m - 4 * r;
+  // The bed settles below its skim height; the bin's own check (run_tine) uses the real surface.
+  const double max_depth_m = fidelity_.bed_height_m - 2 * r;
   if (!(depth_m > 0) || depth_m > max_depth_m)
     throw InputError({.field = "depth_cm"}, "depth " + key_number(t.working_depth_cm()) +
                                                 " cm is beyond the bin: the " + fidelity_.name +

@@ -18,6 +18,9 @@ Fidelity fidelity_preset(const std::string& name) {
     f.size = {.kind = SizeKind::uniform, .min_scale = 0.9, .max_scale = 1.1};
     f.settle_time_s = 0.5;
     f.relax_time_s = 0.1;
+    // Skimmed at the bin's rim: the loose fill then settles ~3 cm, leaving 2.4 particle
+    // diameters under a 40 cm tine.
+    f.bed_height_m = 0.495;
     return f;
   }
   if (name == "thesis") {

@@ -60,7 +60,7 @@ ReposeResult run_repose(const Fidelity& f, const ContactParameters& p, const Rep
 
   ReposeResult r;
   r.particles = static_cast<long>(s.body_count());
-  const double lift_time = 2.6 * h / f.repose_lift_speed_m_per_s;  // until the tube clears the fill
+  const double lift_time = 1.3 * h / f.repose_lift_speed_m_per_s;  // until the tube clears the settled fill
   const double total = 2 * f.repose_settle_time_s + lift_time;
   std::optional<dem::io::FrameWriter> frames;
   if (o.vtk_dir) frames.emplace(*o.vtk_dir);

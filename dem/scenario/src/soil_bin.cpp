@@ -199,8 +199,8 @@ TineRun run_tine(Bed& bed, const Fidelity& f, const Treatment& t, const TineRunO
   dem::System& s = bed.system;
   const double depth_m = units::cm_to_m(t.working_depth_cm());
   const double R = f.particle_radius_m * max_scale(f);
-  // Two particle diameters of soil must stay under the tip, or the floor carries the tine.
-  const double max_depth_m = bed.info.surface_z_m - 4 * R;
+  // A particle diameter of soil must stay under the tip, or the floor carries the tine.
+  const double max_depth_m = bed.info.surface_z_m - 2 * R;
   if (!(depth_m > 0) || depth_m > max_depth_m)
     throw InputError({.field = "depth_cm"}, "depth " + std::to_string(t.working_depth_cm()) +
                                                 " cm is beyond the bin: the " + f.name + " bed allows up to " +
@@ -261,6 +261,7 @@ TineRun run_tine(Bed& bed, const Fidelity& f, const Treatment& t, const TineRunO
     if (o.progress && k % (per_sample * 10) == 0) o.progress("tine", static_cast<double>(k) / steps);
   }
   run.sphere_steps = steps * static_cast<long>(s.sphere_count());
+  run.contacts_at_end = s.surface_load(tine).contacts;
   run.steady = find_steady_window(run.forces.t_s, run.forces.draft_N, o.steady);
   std::size_t b = 0, e = run.forces.t_s.size();
   if (run.steady.window) b = run.steady.window->begin, e = run.steady.window->end;

@@ -25,7 +25,7 @@ struct Fidelity {
   double bin_length_m = 0.4;
   double bin_width_m = 0.2;
   double bin_height_m = 0.5;
-  double bed_height_m = 0.46;        // the bed is skimmed flat at this height after settling
+  double bed_height_m = 0.495;       // the bed is skimmed flat at this height after settling
   double fill_rate_per_s = 0;        // 0: the whole fill placed at once in the bin and let fall
   double fill_velocity_m_per_s = 0;  // downwards, for a rate fill (Table 5.8: 20)
   double settle_time_s = 0.5;        // after the fill, before skimming
@@ -33,14 +33,15 @@ struct Fidelity {
   // Tine run.
   double tine_thickness_m = 0.012;
   double tine_start_x_m = 0.07;       // tine tip's start, from the bin's leading wall
-  double tine_stop_before_end_m = 0.05;
+  // The pass stops 12 cm short of the far wall: nearer, the soil ahead jams against it.
+  double tine_stop_before_end_m = 0.12;
   double force_sample_interval_s = 0.002;
   // Angle of repose (lifted cylinder on a plane).
   double repose_particle_radius_m = 0.006;
   double repose_cylinder_radius_m = 0.05;
   double repose_fill_height_m = 0.12;
   double repose_lift_speed_m_per_s = 0.2;
-  double repose_settle_time_s = 0.35;  // before the lift and again after it
+  double repose_settle_time_s = 0.3;   // before the lift and again after it
   long repose_particles = 0;           // 0: enough for the fill height
 };
 

@@ -77,6 +77,7 @@ struct TineRun {
   long sphere_steps = 0;
   double wall_s = 0;
   long removed_for_slot = 0;  // particles taken out where the tine is put in
+  int contacts_at_end = 0;    // particle contacts on the tine in the last step
 };
 
 // Validates the treatment against the bed (InputError naming depth_cm, speed_kph or rake_deg),

@@ -1,0 +1,143 @@
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+
+#include "command.hpp"
+#include "draftlab/core/error.hpp"
+#include "draftlab/scenario/cache.hpp"
+#include "draftlab/scenario/calibration.hpp"
+#include "draftlab/scenario/repose.hpp"
+
+namespace draftlab::app {
+
+namespace {
+
+std::string describe_parameters(const scenario::ContactParameters& p) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "surface_energy=%g J/m2 restitution=%g static_friction=%g rolling_friction=%g",
+                p.surface_energy_J_per_m2, p.restitution, p.static_friction, p.rolling_friction);
+  return buf;
+}
+
+scenario::ContactParameters parse_start(const std::string& text) {
+  double v[4];
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%lf,%lf,%lf,%lf%c", &v[0], &v[1], &v[2], &v[3], &tail) != 4)
+    throw InputError({.field = "--start"}, "expected GAMMA,E,MU_S,MU_R, got '" + text + "'");
+  return {v[0], v[1], v[2], v[3]};
+}
+
+}  // namespace
+
+int cmd_calibrate(const QStringList& args) {
+  QCommandLineParser p;
+  p.addPositionalArgument("test", "the calibration test: repose (the angle of repose)");
+  p.addOption({"target", "target angle of repose in degrees (thesis Table 5.1: 34)", "deg"});
+  p.addOption({"grid", "run the thesis's Appendix C grid (94 runs) instead of the optimiser"});
+  p.addOption({"appendix-c", "the Appendix C table for --grid", "file",
+               QString(DRAFTLAB_SOURCE_DIR) + "/data/thesis/thesis_appendix_c_calibration.csv"});
+  p.addOption({"grid-out", "with --grid: CSV of every run beside the thesis's angle", "file"});
+  p.addOption({"out", "calibration file to write (read by predict --calibration)", "file", "dem-calibration.txt"});
+  p.addOption({"fidelity", "fast (tests, quick looks) or thesis", "name", "fast"});
+  p.addOption({"start", "start of the search GAMMA,E,MU_S,MU_R (default thesis Table 5.10: 5,0.2,0.4,0.06)",
+               "list", "5,0.2,0.4,0.06"});
+  p.addOption({"max-runs", "most simulations the optimiser may use", "n", "30"});
+  p.addOption({"tolerance", "accept an angle within this many degrees of the target", "deg", "0.5"});
+  p.addOption({"threads", "OpenMP threads (0: the default)", "n", "0"});
+  int status = 0;
+  if (!parse_or_exit(p, args,
+                     "Calibrate the DEM soil by the angle of repose: find surface energy, restitution, static and "
+                     "rolling friction that give the target angle, with an optimiser (default) or the thesis's "
+                     "Appendix C grid, and write a calibration file.",
+                     status))
+    return status;
+  return guarded("calibrate", [&] {
+    const QStringList pos = p.positionalArguments();
+    if (pos.size() != 1 || pos[0] != "repose")
+      throw InputError({.field = "test"}, "give the calibration test: draftlab calibrate repose --target DEG");
+    const double target = number_value(p, "target");
+    if (!(target > 0 && target < 90)) throw InputError({.field = "--target"}, "the angle must lie in (0, 90) deg");
+    const double tolerance = number_value(p, "tolerance");
+    if (!(tolerance > 0)) throw InputError({.field = "--tolerance"}, "must be positive");
+    const int max_runs = static_cast<int>(number_value(p, "max-runs"));
+    if (max_runs < 1) throw InputError({.field = "--max-runs"}, "must be at least 1");
+    const scenario::Fidelity fidelity = scenario::fidelity_preset(to_std(p.value("fidelity")));
+    const std::string out = to_std(p.value("out"));
+    scenario::ReposeOptions ro;
+    ro.threads = static_cast<int>(number_value(p, "threads"));
+    const bool tty = isatty(fileno(stderr));
+    int run_no = 0;
+    auto angle_of = [&](const scenario::ContactParameters& c) {
+      ++run_no;
+      if (tty)
+        ro.progress = [&](double f) {
+          std::fprintf(stderr, "\rrun %d: %3d%%\x1b[K", run_no, static_cast<int>(f * 100));
+          std::fflush(stderr);
+        };
+      const scenario::ReposeResult r = scenario::run_repose(fidelity, c, ro);
+      std::fprintf(stderr, "%srun %d: %s -> %.1f deg (spread %.1f over %d azimuths, %ld particles, %.0f s)\n",
+                   tty ? "\r\x1b[K" : "", run_no, describe_parameters(c).c_str(), r.angle.mean_deg,
+                   r.angle.spread_deg, r.angle.fitted_azimuths, r.particles, r.wall_s);
+      return r.angle.mean_deg;
+    };
+
+    scenario::Calibration cal;
+    cal.target_angle_deg = target;
+    cal.fidelity = fidelity.name;
+    cal.engine_version = DRAFTLAB_VERSION;
+    if (p.isSet("grid")) {
+      const auto rows = scenario::read_appendix_c(to_std(p.value("appendix-c")));
+      std::string csv = "sim_no,surface_energy_J_m2,restitution,static_friction,rolling_friction,"
+                        "thesis_angle_deg,draftlab_angle_deg\n";
+      double best_err = 1e300;
+      for (const auto& row : rows) {
+        const double a = angle_of(row.parameters);
+        char line[200];
+        std::snprintf(line, sizeof line, "%d,%g,%g,%g,%g,%s,%.2f\n", row.sim_no, row.parameters.surface_energy_J_per_m2,
+                      row.parameters.restitution, row.parameters.static_friction, row.parameters.rolling_friction,
+                      row.thesis_angle_deg ? scenario::key_number(*row.thesis_angle_deg).c_str() : "sticky", a);
+        csv += line;
+        std::fputs(line, stdout);
+        if (std::abs(a - target) < best_err) {
+          best_err = std::abs(a - target);
+          cal.contact = row.parameters;
+          cal.measured_angle_deg = a;
+        }
+      }
+      cal.method = "grid";
+      cal.simulations = static_cast<int>(rows.size());
+      if (p.isSet("grid-out")) {
+        std::ofstream g(to_std(p.value("grid-out")), std::ios::trunc);
+        g << csv;
+        if (!g.flush()) throw std::runtime_error("cannot write " + to_std(p.value("grid-out")));
+      }
+    } else {
+      scenario::CalibrationSearch s;
+      s.start = parse_start(to_std(p.value("start")));
+      s.target_deg = target;
+      s.tolerance_deg = tolerance;
+      s.max_simulations = max_runs;
+      const auto outcome = scenario::calibrate_repose(angle_of, s);
+      cal.contact = outcome.best;
+      cal.measured_angle_deg = outcome.angle_deg;
+      cal.method = "nelder-mead";
+      cal.simulations = static_cast<int>(outcome.runs.size());
+      if (!outcome.converged) {
+        std::fprintf(stderr,
+                     "calibrate: no run within %.2f deg of %.2f deg after %d simulations; best %.2f deg (%s). "
+                     "No calibration file written.\n",
+                     tolerance, target, cal.simulations, outcome.angle_deg, describe_parameters(outcome.best).c_str());
+        return kExitFailure;
+      }
+    }
+    scenario::write_calibration(out, cal);
+    std::printf("calibration: %s -> %.2f deg (target %.2f, %s, %d simulations, %s fidelity) written to %s\n",
+                describe_parameters(cal.contact).c_str(), cal.measured_angle_deg, target, cal.method.c_str(),
+                cal.simulations, cal.fidelity.c_str(), out.c_str());
+    return 0;
+  });
+}
+
+}  // namespace draftlab::app

@@ -15,6 +15,7 @@ int cmd_runs(const QStringList& args);
 int cmd_export(const QStringList& args);
 int cmd_compare(const QStringList& args);
 int cmd_loop(const QStringList& args);
+int cmd_bench(const QStringList& args);
 
 const std::vector<Command>& commands() {
   static const std::vector<Command> table = {
@@ -30,6 +31,7 @@ const std::vector<Command>& commands() {
       {"log", "log a run (or a run sheet) live from a serial port", cmd_log},
       {"compare", "side-by-side report of measured against predicted draft", cmd_compare},
       {"loop", "closed loop: find the residual's cause, add the effect, error before and after", cmd_loop},
+      {"bench", "DEM benchmark bed (same bed and physics as the LIGGGHTS anchor)", cmd_bench},
   };
   return table;
 }

@@ -1,0 +1,60 @@
+#pragma once
+// Materials and per-pair interaction properties, and the coefficients the force loop reads.
+#include <string>
+
+namespace draftlab::dem {
+
+struct Material {
+  std::string name;
+  double shear_modulus_Pa = 0;
+  double poisson_ratio = 0;
+  double density_kg_per_m3 = 0;
+  double youngs_modulus_Pa() const { return 2.0 * shear_modulus_Pa * (1.0 + poisson_ratio); }
+};
+
+enum class Cohesion {
+  none,
+  jkr,   // EDEM's Hertz-Mindlin with JKR: surface energy, pull-off 1.5 pi gamma R*
+  sjkr,  // LIGGGHTS's simplified JKR: F = k A (cohesion energy density times contact area)
+};
+
+enum class Rolling {
+  none,
+  constant_torque,  // EDEM's standard model: tau_i = -mu_r Fn R_i omega_i/|omega_i|
+  epsd2,            // LIGGGHTS's elastic-plastic spring (Iwashita & Oda): k_r = k_t R*^2
+};
+
+// What the user states for one pair of materials (EDEM's "interaction" table).
+struct Interaction {
+  double restitution = 0.5;       // 0 < e <= 1
+  double static_friction = 0.5;   // mu_s
+  double rolling_friction = 0.0;  // mu_r
+  Cohesion cohesion = Cohesion::none;
+  double surface_energy_J_per_m2 = 0.0;            // JKR gamma
+  double cohesion_energy_density_J_per_m3 = 0.0;   // SJKR k
+  Rolling rolling = Rolling::constant_torque;
+};
+
+// Pair constants derived once from two materials and their interaction.
+struct PairCoefficients {
+  double E_eff = 0;        // 1/E* = (1-nu_i^2)/E_i + (1-nu_j^2)/E_j
+  double G_eff = 0;        // 1/G* = (2-nu_i)/G_i + (2-nu_j)/G_j
+  double damping = 0;      // 2 sqrt(5/6) |beta|, beta = ln e / sqrt(ln^2 e + pi^2)
+  double mu_s = 0;
+  double mu_r = 0;
+  Cohesion cohesion = Cohesion::none;
+  double gamma = 0;        // surface energy (JKR)
+  double k_cohesion = 0;   // cohesion energy density (SJKR)
+  Rolling rolling = Rolling::none;
+};
+
+// Throws InputError (field named) on a property out of range.
+PairCoefficients pair_coefficients(const Material& a, const Material& b, const Interaction& in);
+
+// EDEM's and LIGGGHTS's damping ratio from restitution (0 for e = 1).
+double restitution_beta(double restitution);
+
+// Rayleigh time step of a sphere: pi R sqrt(rho/G) / (0.1631 nu + 0.8766).
+double rayleigh_time_step(double radius_m, const Material& m);
+
+}  // namespace draftlab::dem

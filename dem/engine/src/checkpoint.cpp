@@ -1,0 +1,156 @@
+#include <cstring>
+#include <fstream>
+#include <type_traits>
+
+#include "draftlab/core/error.hpp"
+#include "system_impl.hpp"
+
+namespace draftlab::dem {
+namespace {
+
+constexpr char kMagic[8] = {'D', 'L', 'D', 'E', 'M', 'C', 'K', '1'};
+
+class Writer {
+ public:
+  explicit Writer(const std::filesystem::path& f) : out_(f, std::ios::binary), file_(f.string()) {
+    if (!out_) throw std::runtime_error("cannot write checkpoint " + file_);
+  }
+  template <class T>
+  void pod(const T& v) {
+    // Eigen's fixed-size vectors and quaternions are plain arrays of doubles in memory.
+    out_.write(reinterpret_cast<const char*>(&v), sizeof(T));
+  }
+  template <class T>
+  void vec(const std::vector<T>& v) {
+    pod<std::uint64_t>(v.size());
+    if (!v.empty()) out_.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(T)));
+  }
+  void str(const std::string& s) {
+    pod<std::uint64_t>(s.size());
+    out_.write(s.data(), static_cast<std::streamsize>(s.size()));
+  }
+  void finish() {
+    out_.flush();
+    if (!out_) throw std::runtime_error("cannot write checkpoint " + file_);
+  }
+
+ private:
+  std::ofstream out_;
+  std::string file_;
+};
+
+class Reader {
+ public:
+  explicit Reader(const std::filesystem::path& f) : in_(f, std::ios::binary), file_(f.string()) {
+    if (!in_) throw InputError({.file = file_}, "cannot open checkpoint");
+  }
+  template <class T>
+  void pod(T& v) {
+    in_.read(reinterpret_cast<char*>(&v), sizeof(T));
+    if (!in_) fail();
+  }
+  template <class T>
+  void vec(std::vector<T>& v) {
+    std::uint64_t n = 0;
+    pod(n);
+    if (n > (1ull << 34) / sizeof(T)) fail();
+    v.resize(n);
+    if (n) in_.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(n * sizeof(T)));
+    if (!in_) fail();
+  }
+  void str(std::string& s) {
+    std::uint64_t n = 0;
+    pod(n);
+    if (n > (1u << 20)) fail();
+    s.resize(n);
+    in_.read(s.data(), static_cast<std::streamsize>(n));
+    if (!in_) fail();
+  }
+  [[noreturn]] void fail() { throw InputError({.file = file_}, "checkpoint is truncated or corrupt"); }
+
+ private:
+  std::ifstream in_;
+  std::string file_;
+};
+
+// One list of every field, used for both directions so that writing and reading cannot diverge.
+template <class IO>
+void fields(IO& io, System::Impl& s) {
+  io.pod(s.settings);
+  std::uint64_t nm = s.materials.size();
+  io.pod(nm);
+  s.materials.resize(nm);
+  s.interactions.resize(nm);
+  for (auto& m : s.materials) {
+    io.str(m.name);
+    io.pod(m.shear_modulus_Pa);
+    io.pod(m.poisson_ratio);
+    io.pod(m.density_kg_per_m3);
+  }
+  for (auto& row : s.interactions) {
+    row.resize(nm);
+    for (auto& in : row) {
+      std::uint8_t has = in.has_value();
+      io.pod(has);
+      if (has) {
+        if (!in) in = Interaction{};
+        io.pod(*in);
+      } else {
+        in.reset();
+      }
+    }
+  }
+  Bodies& b = s.bodies;
+  io.vec(b.tag), io.vec(b.kind), io.vec(b.prescribed), io.vec(b.x), io.vec(b.v), io.vec(b.w), io.vec(b.q);
+  io.vec(b.mass), io.vec(b.inv_mass), io.vec(b.inertia), io.vec(b.force), io.vec(b.torque);
+  io.vec(b.sphere_begin), io.vec(b.sphere_count);
+  Spheres& p = s.spheres;
+  io.vec(p.body), io.vec(p.tag), io.vec(p.offset), io.vec(p.radius), io.vec(p.material), io.vec(p.x), io.vec(p.v);
+  io.vec(p.w), io.vec(p.lever), io.vec(p.inv_mass), io.vec(p.force), io.vec(p.torque), io.vec(p.x_at_build);
+  Pairs& q = s.pairs;
+  io.vec(q.begin), io.vec(q.second), io.vec(q.rev_begin), io.vec(q.rev_pair), io.vec(q.shear), io.vec(q.roll);
+  io.vec(q.touching), io.vec(q.active), io.vec(q.force), io.vec(q.torque_i), io.vec(q.torque_j), io.vec(q.elastic_energy);
+  SurfaceContacts& c = s.contacts;
+  io.vec(c.begin), io.vec(c.surface), io.vec(c.element), io.vec(c.shear), io.vec(c.roll), io.vec(c.touching);
+  io.vec(c.active), io.vec(c.force), io.vec(c.torque), io.vec(c.point), io.vec(c.closest), io.vec(c.feature), io.vec(c.elastic_energy);
+  std::uint64_t ns = s.surfaces.size();
+  io.pod(ns);
+  s.surfaces.resize(ns);
+  for (auto& f : s.surfaces) {
+    io.str(f.name);
+    io.pod(f.is_mesh), io.pod(f.material), io.pod(f.plane), io.pod(f.motion), io.pod(f.moved_since_build);
+    io.vec(f.mesh.vertices), io.vec(f.mesh.triangles);
+    io.pod(f.load.force), io.pod(f.load.torque), io.pod(f.load.contacts), io.vec(f.load.triangle_force);
+  }
+  io.vec(s.body_index);
+  io.pod(s.next_body_tag), io.pod(s.next_sphere_tag), io.pod(s.dt), io.pod(s.time), io.pod(s.steps);
+  io.pod(s.rebuilds), io.pod(s.lists_dirty), io.pod(s.forces_valid), io.pod(s.max_overlap);
+  io.pod(s.active_pairs), io.pod(s.active_surface), io.pod(s.skin), io.pod(s.range);
+}
+
+}  // namespace
+
+void System::write_checkpoint(const std::filesystem::path& file) const {
+  // Written beside the target and renamed, so that a crash never leaves a half checkpoint.
+  const std::filesystem::path tmp = file.string() + ".tmp";
+  {
+    Writer w(tmp);
+    for (char c : kMagic) w.pod(c);
+    fields(w, *impl_);
+    w.finish();
+  }
+  std::filesystem::rename(tmp, file);
+}
+
+System System::read_checkpoint(const std::filesystem::path& file) {
+  Reader r(file);
+  char magic[8];
+  for (char& c : magic) r.pod(c);
+  if (std::memcmp(magic, kMagic, 8) != 0) throw InputError({.file = file.string()}, "not a draftlab DEM checkpoint");
+  System s;
+  fields(r, *s.impl_);
+  s.impl_->table_dirty = true;
+  return s;
+}
+
+}  // namespace draftlab::dem

@@ -1,0 +1,350 @@
+// Contact detection: a uniform cell grid over the particles' bounding box, bodies reordered by
+// cell for locality, a half Verlet list of sphere pairs within contact range plus a skin, and the
+// sphere-surface candidates. Contact history is carried across rebuilds keyed by the stable
+// sphere tags, so reordering never loses it.
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <sstream>
+
+#include "draftlab/dem/contact/jkr.hpp"
+#include "system_impl.hpp"
+
+namespace draftlab::dem {
+namespace {
+
+struct Grid {
+  Vec3 lo;
+  double cell = 1;
+  long nx = 1, ny = 1, nz = 1;
+  long cell_of(const Vec3& x) const {
+    const long i = std::clamp(static_cast<long>((x.x() - lo.x()) / cell), 0L, nx - 1);
+    const long j = std::clamp(static_cast<long>((x.y() - lo.y()) / cell), 0L, ny - 1);
+    const long k = std::clamp(static_cast<long>((x.z() - lo.z()) / cell), 0L, nz - 1);
+    return (k * ny + j) * nx + i;
+  }
+  long count() const { return nx * ny * nz; }
+};
+
+Grid make_grid(const std::vector<Vec3>& x, double cell) {
+  Grid g;
+  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+  for (const Vec3& p : x) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  if (x.empty()) lo = hi = Vec3::Zero();
+  g.lo = lo;
+  g.cell = cell;
+  // A few particles flung far away must not blow up the grid: coarsen until it is at most ~4 cells
+  // per particle (a coarse grid is slower, never wrong).
+  const double limit = 4.0 * static_cast<double>(std::max<std::size_t>(x.size(), 64));
+  for (;;) {
+    g.nx = static_cast<long>((hi.x() - lo.x()) / g.cell) + 1;
+    g.ny = static_cast<long>((hi.y() - lo.y()) / g.cell) + 1;
+    g.nz = static_cast<long>((hi.z() - lo.z()) / g.cell) + 1;
+    if (static_cast<double>(g.nx) * g.ny * g.nz <= limit) break;
+    g.cell *= 1.5;
+  }
+  return g;
+}
+
+template <class T>
+void permute(std::vector<T>& v, const std::vector<std::uint32_t>& order) {
+  std::vector<T> out(order.size());
+  for (std::size_t i = 0; i < order.size(); ++i) out[i] = v[order[i]];
+  v = std::move(out);
+}
+
+// Saved history of one contact: pair (tag_a < tag_b) or sphere-surface (tag, surface, element).
+struct SavedContact {
+  std::uint64_t key_hi, key_lo;
+  Vec3 shear, roll;
+  std::uint8_t touching;
+  bool operator<(const SavedContact& o) const { return key_hi != o.key_hi ? key_hi < o.key_hi : key_lo < o.key_lo; }
+};
+
+std::uint64_t pair_key(std::uint32_t a, std::uint32_t b) {
+  return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
+}
+
+const SavedContact* find(const std::vector<SavedContact>& v, std::uint64_t hi, std::uint64_t lo) {
+  SavedContact probe{hi, lo, {}, {}, 0};
+  auto it = std::lower_bound(v.begin(), v.end(), probe);
+  if (it == v.end() || it->key_hi != hi || it->key_lo != lo) return nullptr;
+  return &*it;
+}
+
+bool has_history(const Vec3& shear, const Vec3& roll, std::uint8_t touching) {
+  return touching || !shear.isZero(0) || !roll.isZero(0);
+}
+
+}  // namespace
+
+bool System::Impl::needs_rebuild() const {
+  if (lists_dirty) return true;
+  const Spheres& S = spheres;
+  const long n = static_cast<long>(S.size());
+  double max2 = 0;
+#pragma omp parallel for schedule(static) reduction(max : max2) num_threads(threads()) if (static_cast<long>(n) > settings.parallel_threshold)
+  for (long i = 0; i < n; ++i) max2 = std::max(max2, (S.x[i] - S.x_at_build[i]).squaredNorm());
+  if (!(max2 >= 0) || !std::isfinite(max2)) {
+    std::ostringstream m;
+    m << "step " << steps << " (t = " << time << " s): a sphere position is no longer a finite number";
+    throw InstabilityError(m.str());
+  }
+  const double d = std::sqrt(max2);
+  double surface = 0;
+  for (const auto& s : surfaces) surface = std::max(surface, s.moved_since_build);
+  return 2 * d > skin || d + surface > skin;
+}
+
+void System::Impl::rebuild() {
+  ++rebuilds;
+  Spheres& S = spheres;
+  Bodies& B = bodies;
+  Pairs& P = pairs;
+  SurfaceContacts& C = contacts;
+
+  // 1. Keep the history of every contact that has one, keyed by tags.
+  std::vector<SavedContact> saved_pairs, saved_surf;
+  for (std::size_t i = 0; i + 1 < P.begin.size(); ++i)
+    for (std::uint32_t p = P.begin[i]; p < P.begin[i + 1]; ++p) {
+      if (!has_history(P.shear[p], P.roll[p], P.touching[p])) continue;
+      const std::uint32_t ta = S.tag[i], tb = S.tag[P.second[p]];
+      const double sign = ta < tb ? 1.0 : -1.0;  // stored as seen from the smaller tag
+      saved_pairs.push_back({pair_key(ta, tb), 0, sign * P.shear[p], sign * P.roll[p], P.touching[p]});
+    }
+  for (std::size_t i = 0; i + 1 < C.begin.size(); ++i)
+    for (std::uint32_t k = C.begin[i]; k < C.begin[i + 1]; ++k)
+      if (has_history(C.shear[k], C.roll[k], C.touching[k]))
+        saved_surf.push_back({S.tag[i], (static_cast<std::uint64_t>(C.surface[k]) << 32) | C.element[k], C.shear[k],
+                              C.roll[k], C.touching[k]});
+  std::sort(saved_pairs.begin(), saved_pairs.end());
+  std::sort(saved_surf.begin(), saved_surf.end());
+
+  // 2. Contact range: the largest sphere pair, the skin and the JKR gap.
+  double r_max = 0;
+  for (double r : S.radius) r_max = std::max(r_max, r);
+  skin = settings.skin_m > 0 ? settings.skin_m : 0.5 * r_max;
+  range = 0;
+  const std::size_t nm = materials.size();
+  for (std::size_t a = 0; a < nm; ++a)
+    for (std::size_t b = 0; b < nm; ++b) {
+      const PairCoefficients& c = table[a * nm + b];
+      if (c.cohesion == Cohesion::jkr)
+        range = std::max(range, -contact::jkr_critical_overlap(c.E_eff, r_max, c.gamma));  // grows with R*
+    }
+  const double reach = skin + range;
+
+  // 3. Reorder bodies by the cell of their centre, spheres follow their bodies.
+  const Grid body_grid = make_grid(B.x, 2 * r_max + reach);
+  {
+    std::vector<long> cell(B.size());
+    for (std::size_t b = 0; b < B.size(); ++b) cell[b] = body_grid.cell_of(B.x[b]);
+    std::vector<std::uint32_t> order(B.size());
+    std::iota(order.begin(), order.end(), 0u);
+    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return cell[a] < cell[b]; });
+    std::vector<std::uint32_t> sphere_order;
+    sphere_order.reserve(S.size());
+    for (std::uint32_t b : order)
+      for (std::uint32_t k = 0; k < B.sphere_count[b]; ++k) sphere_order.push_back(B.sphere_begin[b] + k);
+    permute(B.tag, order);
+    permute(B.kind, order);
+    permute(B.prescribed, order);
+    permute(B.x, order);
+    permute(B.v, order);
+    permute(B.w, order);
+    permute(B.q, order);
+    permute(B.mass, order);
+    permute(B.inv_mass, order);
+    permute(B.inertia, order);
+    permute(B.force, order);
+    permute(B.torque, order);
+    permute(B.sphere_count, order);
+    std::uint32_t next = 0;
+    for (std::size_t b = 0; b < B.size(); ++b) {
+      B.sphere_begin[b] = next;
+      next += B.sphere_count[b];
+      body_index[B.tag[b]] = static_cast<std::uint32_t>(b);
+    }
+    permute(S.tag, sphere_order);
+    permute(S.offset, sphere_order);
+    permute(S.radius, sphere_order);
+    permute(S.material, sphere_order);
+    permute(S.x, sphere_order);
+    permute(S.v, sphere_order);
+    permute(S.w, sphere_order);
+    permute(S.lever, sphere_order);
+    permute(S.inv_mass, sphere_order);
+    permute(S.force, sphere_order);
+    permute(S.torque, sphere_order);
+    for (std::size_t b = 0; b < B.size(); ++b)
+      for (std::uint32_t k = B.sphere_begin[b]; k < B.sphere_begin[b] + B.sphere_count[b]; ++k) S.body[k] = static_cast<std::uint32_t>(b);
+    S.x_at_build = S.x;
+  }
+
+  // 4. Bin spheres (counting sort by cell).
+  const std::size_t n = S.size();
+  const Grid grid = make_grid(S.x, 2 * r_max + reach);
+  std::vector<long> cell_of(n);
+  std::vector<std::uint32_t> cell_start(grid.count() + 1, 0), cell_items(n);
+  for (std::size_t i = 0; i < n; ++i) cell_start[(cell_of[i] = grid.cell_of(S.x[i])) + 1]++;
+  for (long c = 0; c < grid.count(); ++c) cell_start[c + 1] += cell_start[c];
+  {
+    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) cell_items[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+  }
+  auto for_each_near = [&](std::size_t i, auto&& visit) {
+    const long c = cell_of[i];
+    const long ci = c % grid.nx, cj = (c / grid.nx) % grid.ny, ck = c / (grid.nx * grid.ny);
+    for (long dk = -1; dk <= 1; ++dk) {
+      const long k = ck + dk;
+      if (k < 0 || k >= grid.nz) continue;
+      for (long dj = -1; dj <= 1; ++dj) {
+        const long j = cj + dj;
+        if (j < 0 || j >= grid.ny) continue;
+        for (long di = -1; di <= 1; ++di) {
+          const long ii = ci + di;
+          if (ii < 0 || ii >= grid.nx) continue;
+          const long cc = (k * grid.ny + j) * grid.nx + ii;
+          for (std::uint32_t q = cell_start[cc]; q < cell_start[cc + 1]; ++q) visit(cell_items[q]);
+        }
+      }
+    }
+  };
+
+  // 5. Half pair list: count, prefix sum, fill; each sphere's list is sorted, so the list does not
+  // depend on the number of threads.
+  const long ln = static_cast<long>(n);
+  std::vector<std::uint32_t> counts(n + 1, 0);
+  auto near = [&](std::size_t i, std::uint32_t j) {
+    if (j <= i || S.body[j] == S.body[i]) return false;
+    const double r = S.radius[i] + S.radius[j] + reach;
+    return (S.x[i] - S.x[j]).squaredNorm() < r * r;
+  };
+#pragma omp parallel for schedule(static) num_threads(threads()) if (static_cast<long>(n) > settings.parallel_threshold)
+  for (long i = 0; i < ln; ++i) {
+    std::uint32_t c = 0;
+    for_each_near(i, [&](std::uint32_t j) { c += near(i, j); });
+    counts[i + 1] = c;
+  }
+  P.begin.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) P.begin[i + 1] = P.begin[i] + counts[i + 1];
+  const std::size_t np = P.begin[n];
+  P.second.assign(np, 0);
+#pragma omp parallel for schedule(static) num_threads(threads()) if (static_cast<long>(n) > settings.parallel_threshold)
+  for (long i = 0; i < ln; ++i) {
+    std::uint32_t at = P.begin[i];
+    for_each_near(i, [&](std::uint32_t j) {
+      if (near(i, j)) P.second[at++] = j;
+    });
+    std::sort(P.second.begin() + P.begin[i], P.second.begin() + at);
+  }
+  P.rev_begin.assign(n + 1, 0);
+  for (std::size_t p = 0; p < np; ++p) P.rev_begin[P.second[p] + 1]++;
+  for (std::size_t i = 0; i < n; ++i) P.rev_begin[i + 1] += P.rev_begin[i];
+  P.rev_pair.assign(np, 0);
+  {
+    std::vector<std::uint32_t> fill(P.rev_begin.begin(), P.rev_begin.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::uint32_t p = P.begin[i]; p < P.begin[i + 1]; ++p) P.rev_pair[fill[P.second[p]]++] = p;
+  }
+  P.shear.assign(np, Vec3::Zero());
+  P.roll.assign(np, Vec3::Zero());
+  P.touching.assign(np, 0);
+  P.active.assign(np, 0);
+  P.force.assign(np, Vec3::Zero());
+  P.torque_i.assign(np, Vec3::Zero());
+  P.torque_j.assign(np, Vec3::Zero());
+  P.elastic_energy.assign(np, 0.0);
+  if (!saved_pairs.empty())
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::uint32_t p = P.begin[i]; p < P.begin[i + 1]; ++p) {
+        const std::uint32_t ta = S.tag[i], tb = S.tag[P.second[p]];
+        if (const SavedContact* h = find(saved_pairs, pair_key(ta, tb), 0)) {
+          const double sign = ta < tb ? 1.0 : -1.0;
+          P.shear[p] = sign * h->shear;
+          P.roll[p] = sign * h->roll;
+          P.touching[p] = h->touching;
+        }
+      }
+
+  // 6. Sphere-surface candidates, sorted by (sphere, surface, element).
+  struct Candidate {
+    std::uint32_t sphere, surface, element;
+    bool operator<(const Candidate& o) const {
+      if (sphere != o.sphere) return sphere < o.sphere;
+      if (surface != o.surface) return surface < o.surface;
+      return element < o.element;
+    }
+  };
+  std::vector<Candidate> cand;
+  for (std::size_t f = 0; f < surfaces.size(); ++f) {
+    Surface& s = surfaces[f];
+    s.moved_since_build = 0;
+    if (!s.is_mesh) {
+      for (std::size_t i = 0; i < n; ++i)
+        if ((S.x[i] - s.plane.point).dot(s.plane.normal) < S.radius[i] + reach)
+          cand.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(f), 0});
+      continue;
+    }
+    for (std::size_t t = 0; t < s.mesh.triangles.size(); ++t) {
+      const auto& tri = s.mesh.triangles[t];
+      const Vec3 &a = s.mesh.vertices[tri[0]], &b = s.mesh.vertices[tri[1]], &c = s.mesh.vertices[tri[2]];
+      const Vec3 lo = a.cwiseMin(b).cwiseMin(c) - Vec3::Constant(r_max + reach);
+      const Vec3 hi = a.cwiseMax(b).cwiseMax(c) + Vec3::Constant(r_max + reach);
+      auto idx = [&](double v, double o, long nmax) { return std::clamp(static_cast<long>(std::floor((v - o) / grid.cell)), 0L, nmax - 1); };
+      const Vec3 gmax = grid.lo + Vec3(grid.nx, grid.ny, grid.nz) * grid.cell;
+      if ((hi.array() < grid.lo.array() - grid.cell).any() || (lo.array() > gmax.array() + grid.cell).any()) continue;
+      const long i0 = idx(lo.x(), grid.lo.x(), grid.nx), i1 = idx(hi.x(), grid.lo.x(), grid.nx);
+      const long j0 = idx(lo.y(), grid.lo.y(), grid.ny), j1 = idx(hi.y(), grid.lo.y(), grid.ny);
+      const long k0 = idx(lo.z(), grid.lo.z(), grid.nz), k1 = idx(hi.z(), grid.lo.z(), grid.nz);
+      for (long k = k0; k <= k1; ++k)
+        for (long j = j0; j <= j1; ++j)
+          for (long i = i0; i <= i1; ++i) {
+            const long cc = (k * grid.ny + j) * grid.nx + i;
+            for (std::uint32_t q = cell_start[cc]; q < cell_start[cc + 1]; ++q) {
+              const std::uint32_t sp = cell_items[q];
+              const Vec3 cp = closest_point_on_triangle(S.x[sp], a, b, c).point;
+              const double r = S.radius[sp] + reach;
+              if ((S.x[sp] - cp).squaredNorm() < r * r)
+                cand.push_back({sp, static_cast<std::uint32_t>(f), static_cast<std::uint32_t>(t)});
+            }
+          }
+    }
+  }
+  std::sort(cand.begin(), cand.end());
+  const std::size_t nc = cand.size();
+  C.begin.assign(n + 1, 0);
+  C.surface.resize(nc);
+  C.element.resize(nc);
+  for (std::size_t k = 0; k < nc; ++k) {
+    C.begin[cand[k].sphere + 1]++;
+    C.surface[k] = cand[k].surface;
+    C.element[k] = cand[k].element;
+  }
+  for (std::size_t i = 0; i < n; ++i) C.begin[i + 1] += C.begin[i];
+  C.shear.assign(nc, Vec3::Zero());
+  C.roll.assign(nc, Vec3::Zero());
+  C.touching.assign(nc, 0);
+  C.active.assign(nc, 0);
+  C.force.assign(nc, Vec3::Zero());
+  C.torque.assign(nc, Vec3::Zero());
+  C.point.assign(nc, Vec3::Zero());
+  C.closest.assign(nc, Vec3::Zero());
+  C.feature.assign(nc, 0);
+  C.elastic_energy.assign(nc, 0.0);
+  if (!saved_surf.empty())
+    for (std::size_t k = 0; k < nc; ++k) {
+      const std::uint64_t lo = (static_cast<std::uint64_t>(C.surface[k]) << 32) | C.element[k];
+      if (const SavedContact* h = find(saved_surf, S.tag[cand[k].sphere], lo)) {
+        C.shear[k] = h->shear;
+        C.roll[k] = h->roll;
+        C.touching[k] = h->touching;
+      }
+    }
+  lists_dirty = false;
+}
+
+}  // namespace draftlab::dem

@@ -1,0 +1,521 @@
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "draftlab/core/error.hpp"
+#include "system_impl.hpp"
+
+namespace draftlab::dem {
+
+System::System(Settings settings) : impl_(std::make_unique<Impl>()) { impl_->settings = settings; }
+System::~System() = default;
+System::System(System&&) noexcept = default;
+System& System::operator=(System&&) noexcept = default;
+
+int System::Impl::threads() const { return settings.threads > 0 ? settings.threads : omp_get_max_threads(); }
+
+// --- materials --------------------------------------------------------------------------------
+
+int System::add_material(const Material& m) {
+  pair_coefficients(m, m, Interaction{});  // validates the material
+  impl_->materials.push_back(m);
+  for (auto& row : impl_->interactions) row.resize(impl_->materials.size());
+  impl_->interactions.emplace_back(impl_->materials.size());
+  impl_->table_dirty = true;
+  return static_cast<int>(impl_->materials.size()) - 1;
+}
+
+void System::set_interaction(int a, int b, const Interaction& in) {
+  const int n = static_cast<int>(impl_->materials.size());
+  if (a < 0 || a >= n || b < 0 || b >= n) throw InputError({.field = "material"}, "unknown material id");
+  pair_coefficients(impl_->materials[a], impl_->materials[b], in);  // validates
+  impl_->interactions[a][b] = in;
+  impl_->interactions[b][a] = in;
+  impl_->table_dirty = true;
+  impl_->forces_valid = false;
+}
+
+const Material& System::material(int id) const { return impl_->materials.at(id); }
+
+void System::Impl::refresh_table() {
+  if (!table_dirty) return;
+  const std::size_t n = materials.size();
+  table.assign(n * n, PairCoefficients{});
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = 0; b < n; ++b)
+      if (interactions[a][b]) table[a * n + b] = pair_coefficients(materials[a], materials[b], *interactions[a][b]);
+  table_dirty = false;
+}
+
+const PairCoefficients& System::coefficients(int a, int b) const {
+  impl_->refresh_table();
+  if (!impl_->interactions.at(a).at(b))
+    throw InputError({.field = "interaction"}, "no interaction set between materials '" + impl_->materials[a].name +
+                                                   "' and '" + impl_->materials[b].name + "'");
+  return impl_->table[a * impl_->materials.size() + b];
+}
+
+// --- bodies -----------------------------------------------------------------------------------
+
+void System::Impl::append_body_spheres(std::size_t b, const std::vector<ClumpSphere>& s, int material) {
+  bodies.sphere_begin.push_back(static_cast<std::uint32_t>(spheres.size()));
+  bodies.sphere_count.push_back(static_cast<std::uint32_t>(s.size()));
+  const Mat3 r = bodies.q[b].toRotationMatrix();
+  for (const auto& sp : s) {
+    spheres.body.push_back(static_cast<std::uint32_t>(b));
+    spheres.tag.push_back(next_sphere_tag++);
+    spheres.offset.push_back(sp.position);
+    spheres.radius.push_back(sp.radius);
+    spheres.material.push_back(static_cast<std::uint16_t>(material));
+    const Vec3 lever = r * sp.position;
+    spheres.lever.push_back(lever);
+    spheres.x.push_back(bodies.x[b] + lever);
+    spheres.v.push_back(bodies.v[b] + bodies.w[b].cross(lever));
+    spheres.w.push_back(bodies.w[b]);
+    spheres.inv_mass.push_back(bodies.inv_mass[b]);
+    spheres.force.push_back(Vec3::Zero());
+    spheres.torque.push_back(Vec3::Zero());
+    spheres.x_at_build.push_back(spheres.x.back());
+  }
+}
+
+namespace {
+
+void check_material_id(const System::Impl& s, int material) {
+  if (material < 0 || material >= static_cast<int>(s.materials.size()))
+    throw InputError({.field = "material"}, "unknown material id " + std::to_string(material));
+}
+
+void check_finite(const Vec3& v, const char* field) {
+  if (!v.allFinite()) throw InputError({.field = field}, "must be finite");
+}
+
+}  // namespace
+
+static BodyId push_body(System::Impl& s, std::uint8_t kind, const Vec3& x, const Vec3& v, const Vec3& w,
+                        const Quat& q, double mass, const Vec3& inertia) {
+  Bodies& b = s.bodies;
+  const BodyId id = s.next_body_tag++;
+  b.tag.push_back(id);
+  b.kind.push_back(kind);
+  b.prescribed.push_back(0);
+  b.x.push_back(x);
+  b.v.push_back(v);
+  b.w.push_back(w);
+  b.q.push_back(q.normalized());
+  b.mass.push_back(mass);
+  b.inv_mass.push_back(1.0 / mass);
+  b.inertia.push_back(inertia);
+  b.force.push_back(Vec3::Zero());
+  b.torque.push_back(Vec3::Zero());
+  s.body_index.push_back(static_cast<std::uint32_t>(b.size() - 1));
+  s.lists_dirty = true;
+  s.forces_valid = false;
+  return id;
+}
+
+BodyId System::add_sphere(const Vec3& x, double r, int material, const Vec3& v, const Vec3& w) {
+  check_material_id(*impl_, material);
+  if (!(r > 0)) throw InputError({.field = "radius_m"}, "sphere radius must be > 0");
+  check_finite(x, "position");
+  check_finite(v, "velocity");
+  check_finite(w, "angular_velocity");
+  const double rho = impl_->materials[material].density_kg_per_m3;
+  const double m = rho * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  const double I = 0.4 * m * r * r;
+  const BodyId id = push_body(*impl_, kBodySphere, x, v, w, Quat::Identity(), m, Vec3::Constant(I));
+  impl_->append_body_spheres(impl_->bodies.size() - 1, {{Vec3::Zero(), r}}, material);
+  return id;
+}
+
+BodyId System::add_clump(const ClumpTemplate& c, const Vec3& centre, const Quat& q, int material, const Vec3& v,
+                         const Vec3& w) {
+  check_material_id(*impl_, material);
+  if (c.spheres.empty() || !(c.mass_kg > 0)) throw InputError({.field = "clump"}, "clump template is empty");
+  check_finite(centre, "position");
+  const BodyId id = push_body(*impl_, kBodyClump, centre, v, w, q, c.mass_kg, c.principal_inertia);
+  impl_->append_body_spheres(impl_->bodies.size() - 1, c.spheres, material);
+  return id;
+}
+
+std::size_t System::Impl::index_of(BodyId id) const {
+  if (id >= body_index.size() || body_index[id] == kNoBody)
+    throw InputError({.field = "body"}, "no body with id " + std::to_string(id));
+  return body_index[id];
+}
+
+void System::set_prescribed_velocity(BodyId id, const Vec3& v, const Vec3& w) {
+  const std::size_t b = impl_->index_of(id);
+  Bodies& B = impl_->bodies;
+  B.prescribed[b] = 1;
+  B.v[b] = v;
+  B.w[b] = w;
+  B.inv_mass[b] = 0;
+  for (std::uint32_t s = B.sphere_begin[b]; s < B.sphere_begin[b] + B.sphere_count[b]; ++s) impl_->spheres.inv_mass[s] = 0;
+  impl_->update_spheres();
+  impl_->forces_valid = false;
+}
+
+void System::remove_bodies(const std::function<bool(const BodyState&)>& predicate) {
+  const std::vector<BodyState> all = bodies();
+  std::vector<char> keep(all.size(), 1);
+  bool any = false;
+  for (std::size_t i = 0; i < all.size(); ++i)
+    if (predicate(all[i])) keep[i] = 0, any = true;
+  if (!any) return;
+  Impl& s = *impl_;
+  Bodies nb;
+  Spheres ns;
+  auto copy_body = [&](std::size_t b) {
+    nb.tag.push_back(s.bodies.tag[b]);
+    nb.kind.push_back(s.bodies.kind[b]);
+    nb.prescribed.push_back(s.bodies.prescribed[b]);
+    nb.x.push_back(s.bodies.x[b]);
+    nb.v.push_back(s.bodies.v[b]);
+    nb.w.push_back(s.bodies.w[b]);
+    nb.q.push_back(s.bodies.q[b]);
+    nb.mass.push_back(s.bodies.mass[b]);
+    nb.inv_mass.push_back(s.bodies.inv_mass[b]);
+    nb.inertia.push_back(s.bodies.inertia[b]);
+    nb.force.push_back(s.bodies.force[b]);
+    nb.torque.push_back(s.bodies.torque[b]);
+    nb.sphere_begin.push_back(static_cast<std::uint32_t>(ns.size()));
+    nb.sphere_count.push_back(s.bodies.sphere_count[b]);
+    for (std::uint32_t k = s.bodies.sphere_begin[b]; k < s.bodies.sphere_begin[b] + s.bodies.sphere_count[b]; ++k) {
+      ns.body.push_back(static_cast<std::uint32_t>(nb.size() - 1));
+      ns.tag.push_back(s.spheres.tag[k]);
+      ns.offset.push_back(s.spheres.offset[k]);
+      ns.radius.push_back(s.spheres.radius[k]);
+      ns.material.push_back(s.spheres.material[k]);
+      ns.x.push_back(s.spheres.x[k]);
+      ns.v.push_back(s.spheres.v[k]);
+      ns.w.push_back(s.spheres.w[k]);
+      ns.lever.push_back(s.spheres.lever[k]);
+      ns.inv_mass.push_back(s.spheres.inv_mass[k]);
+      ns.force.push_back(s.spheres.force[k]);
+      ns.torque.push_back(s.spheres.torque[k]);
+      ns.x_at_build.push_back(s.spheres.x_at_build[k]);
+    }
+  };
+  for (std::size_t b = 0; b < all.size(); ++b)
+    if (keep[b]) copy_body(b);
+    else s.body_index[s.bodies.tag[b]] = kNoBody;
+  s.bodies = std::move(nb);
+  s.spheres = std::move(ns);
+  for (std::size_t b = 0; b < s.bodies.size(); ++b) s.body_index[s.bodies.tag[b]] = static_cast<std::uint32_t>(b);
+  s.lists_dirty = true;
+  s.forces_valid = false;
+}
+
+// --- surfaces ---------------------------------------------------------------------------------
+
+int System::add_plane(const Plane& p, int material, const Motion& motion, const std::string& name) {
+  check_material_id(*impl_, material);
+  if (!(p.normal.norm() > 0)) throw InputError({.field = "normal"}, "plane normal must be non-zero");
+  Surface s;
+  s.name = name;
+  s.material = material;
+  s.plane = {p.point, p.normal.normalized()};
+  s.motion = motion;
+  impl_->surfaces.push_back(std::move(s));
+  impl_->lists_dirty = true;
+  impl_->forces_valid = false;
+  return static_cast<int>(impl_->surfaces.size()) - 1;
+}
+
+int System::add_box(const Vec3& lo, const Vec3& hi, int material, bool open_top) {
+  const int first = add_plane({lo, {1, 0, 0}}, material, {}, "box_x_min");
+  add_plane({hi, {-1, 0, 0}}, material, {}, "box_x_max");
+  add_plane({lo, {0, 1, 0}}, material, {}, "box_y_min");
+  add_plane({hi, {0, -1, 0}}, material, {}, "box_y_max");
+  add_plane({lo, {0, 0, 1}}, material, {}, "box_z_min");
+  if (!open_top) add_plane({hi, {0, 0, -1}}, material, {}, "box_z_max");
+  return first;
+}
+
+int System::add_mesh(TriangleMesh mesh, int material, const Motion& motion, const std::string& name) {
+  check_material_id(*impl_, material);
+  if (mesh.triangles.empty()) throw InputError({.field = name}, "mesh has no triangles");
+  for (const auto& t : mesh.triangles)
+    for (int k : t)
+      if (k < 0 || k >= static_cast<int>(mesh.vertices.size()))
+        throw InputError({.field = name}, "triangle refers to a missing vertex");
+  Surface s;
+  s.name = name;
+  s.is_mesh = true;
+  s.material = material;
+  s.load.triangle_force.assign(mesh.triangles.size(), Vec3::Zero());
+  s.mesh = std::move(mesh);
+  s.motion = motion;
+  impl_->surfaces.push_back(std::move(s));
+  impl_->lists_dirty = true;
+  impl_->forces_valid = false;
+  return static_cast<int>(impl_->surfaces.size()) - 1;
+}
+
+void System::set_motion(int surface, const Motion& motion) { impl_->surfaces.at(surface).motion = motion; }
+
+void System::Impl::move_surfaces(double h) {
+  for (auto& s : surfaces) {
+    const Motion& m = s.motion;
+    const double w = m.angular_velocity.norm();
+    if (m.velocity.isZero(0) && w == 0) continue;
+    const Eigen::AngleAxisd rot(w * h, w > 0 ? Vec3(m.angular_velocity / w) : Vec3::UnitZ());
+    const Mat3 R = rot.toRotationMatrix();
+    double moved = 0;
+    auto move = [&](Vec3& p) {
+      const Vec3 np = m.pivot + m.velocity * h + R * (p - m.pivot);
+      moved = std::max(moved, (np - p).norm());
+      p = np;
+    };
+    if (s.is_mesh) {
+      for (auto& v : s.mesh.vertices) move(v);
+    } else {
+      // A plane is unbounded: its displacement along the normal is what brings it nearer.
+      const Vec3 old = s.plane.point;
+      move(s.plane.point);
+      s.plane.normal = (R * s.plane.normal).normalized();
+      moved = std::abs((s.plane.point - old).dot(s.plane.normal)) + (w > 0 ? 1e300 : 0.0);
+    }
+    s.motion.pivot += m.velocity * h;
+    s.moved_since_build += moved;
+  }
+}
+
+// --- time step --------------------------------------------------------------------------------
+
+double System::rayleigh_time_step() const {
+  double t = 1e300;
+  for (std::size_t i = 0; i < impl_->spheres.size(); ++i)
+    t = std::min(t, dem::rayleigh_time_step(impl_->spheres.radius[i], impl_->materials[impl_->spheres.material[i]]));
+  if (t == 1e300) throw InputError({.field = "time_step_s"}, "the Rayleigh step needs at least one sphere");
+  return t;
+}
+
+void System::Impl::check_time_step() const {
+  if (!(dt > 0)) throw InputError({.field = "time_step_s"}, "set a time step > 0 before stepping");
+  double tr = 1e300;
+  for (std::size_t i = 0; i < spheres.size(); ++i)
+    tr = std::min(tr, dem::rayleigh_time_step(spheres.radius[i], materials[spheres.material[i]]));
+  if (dt > settings.max_rayleigh_fraction * tr) {
+    std::ostringstream m;
+    m << "time step " << dt << " s exceeds " << settings.max_rayleigh_fraction * 100 << " % of the Rayleigh step "
+      << tr << " s of the smallest sphere; the explicit integration would be unstable";
+    throw InputError({.field = "time_step_s"}, m.str());
+  }
+}
+
+void System::set_time_step(double dt) {
+  const double old = impl_->dt;
+  impl_->dt = dt;
+  if (impl_->spheres.size() > 0) {
+    try {
+      impl_->check_time_step();
+    } catch (...) {
+      impl_->dt = old;
+      throw;
+    }
+  } else if (!(dt > 0)) {
+    impl_->dt = old;
+    throw InputError({.field = "time_step_s"}, "time step must be > 0");
+  }
+}
+
+void System::set_threads(int threads) { impl_->settings.threads = threads; }
+void System::set_gravity(const Vec3& g) {
+  check_finite(g, "gravity");
+  impl_->settings.gravity = g;
+}
+
+// --- integration (velocity Verlet) ------------------------------------------------------------
+
+namespace {
+
+Mat3 world_inverse_inertia(const Quat& q, const Vec3& I) {
+  const Mat3 R = q.toRotationMatrix();
+  return R * I.cwiseInverse().asDiagonal() * R.transpose();
+}
+
+Mat3 world_inertia(const Quat& q, const Vec3& I) {
+  const Mat3 R = q.toRotationMatrix();
+  return R * I.asDiagonal() * R.transpose();
+}
+
+Quat rotation_of(const Vec3& w, double h) {
+  const double a = w.norm() * h;
+  if (a == 0) return Quat::Identity();
+  return Quat(Eigen::AngleAxisd(a, w.normalized()));
+}
+
+}  // namespace
+
+// v(t+h/2) = v(t) + h/2 a(t), likewise the angular momentum; for a clump omega follows from
+// L through the current orientation.
+void System::Impl::integrate_second_half() {
+  Bodies& B = bodies;
+  const double h = 0.5 * dt;
+  const Vec3 g = settings.gravity;
+  const long n = static_cast<long>(B.size());
+#pragma omp parallel for schedule(static) num_threads(threads()) if (n > settings.parallel_threshold)
+  for (long b = 0; b < n; ++b) {
+    if (B.prescribed[b]) continue;
+    B.v[b] += h * (B.force[b] * B.inv_mass[b] + g);
+    if (B.kind[b] == kBodySphere) {
+      B.w[b] += (h / B.inertia[b].x()) * B.torque[b];
+    } else {
+      const Vec3 L = world_inertia(B.q[b], B.inertia[b]) * B.w[b] + h * B.torque[b];
+      B.w[b] = world_inverse_inertia(B.q[b], B.inertia[b]) * L;
+    }
+  }
+}
+
+// Kick by h/2, then drift by h. A clump's orientation advances with the angular momentum held
+// fixed: a half rotation gives the midpoint orientation, whose omega turns the full step.
+void System::Impl::integrate_first_half() {
+  integrate_second_half();
+  Bodies& B = bodies;
+  const double h = dt;
+  const long n = static_cast<long>(B.size());
+#pragma omp parallel for schedule(static) num_threads(threads()) if (n > settings.parallel_threshold)
+  for (long b = 0; b < n; ++b) {
+    B.x[b] += h * B.v[b];
+    if (B.kind[b] == kBodyClump && !B.w[b].isZero(0)) {
+      const Vec3 L = world_inertia(B.q[b], B.inertia[b]) * B.w[b];
+      const Quat q_mid = (rotation_of(B.w[b], 0.5 * h) * B.q[b]).normalized();
+      const Vec3 w_mid = world_inverse_inertia(q_mid, B.inertia[b]) * L;
+      B.q[b] = (rotation_of(w_mid, h) * B.q[b]).normalized();
+      if (!B.prescribed[b]) B.w[b] = world_inverse_inertia(B.q[b], B.inertia[b]) * L;
+    }
+  }
+}
+
+void System::Impl::update_spheres() {
+  Spheres& S = spheres;
+  const Bodies& B = bodies;
+  const long n = static_cast<long>(S.size());
+#pragma omp parallel for schedule(static) num_threads(threads()) if (n > settings.parallel_threshold)
+  for (long i = 0; i < n; ++i) {
+    const std::uint32_t b = S.body[i];
+    if (B.kind[b] == kBodySphere) {
+      S.x[i] = B.x[b];
+      S.v[i] = B.v[b];
+    } else {
+      S.lever[i] = B.q[b] * S.offset[i];
+      S.x[i] = B.x[b] + S.lever[i];
+      S.v[i] = B.v[b] + B.w[b].cross(S.lever[i]);
+    }
+    S.w[i] = B.w[b];
+  }
+}
+
+void System::step() {
+  Impl& s = *impl_;
+  s.check_time_step();
+  s.refresh_table();
+  if (!s.forces_valid) {
+    s.update_spheres();
+    if (s.needs_rebuild()) s.rebuild();
+    s.compute_forces();
+  }
+  s.integrate_first_half();
+  s.move_surfaces(s.dt);
+  s.update_spheres();
+  if (s.needs_rebuild()) s.rebuild();
+  s.compute_forces();
+  s.integrate_second_half();
+  s.update_spheres();  // velocities at t + dt for queries and output
+  s.time += s.dt;
+  ++s.steps;
+  check_speeds(s.bodies, s.settings.speed_limit_m_per_s, s.steps, s.time, s.threads(), s.settings.parallel_threshold);
+}
+
+void System::run(long n) {
+  for (long i = 0; i < n; ++i) step();
+}
+
+// --- queries ----------------------------------------------------------------------------------
+
+double System::time_s() const { return impl_->time; }
+long System::step_count() const { return impl_->steps; }
+double System::time_step_s() const { return impl_->dt; }
+std::size_t System::body_count() const { return impl_->bodies.size(); }
+std::size_t System::sphere_count() const { return impl_->spheres.size(); }
+bool System::has_body(BodyId id) const { return id < impl_->body_index.size() && impl_->body_index[id] != kNoBody; }
+
+BodyState System::body(BodyId id) const {
+  const std::size_t b = impl_->index_of(id);
+  const Bodies& B = impl_->bodies;
+  return {B.tag[b], B.x[b], B.v[b], B.w[b], B.q[b], B.mass[b], static_cast<int>(B.sphere_count[b])};
+}
+
+std::vector<BodyState> System::bodies() const {
+  const Bodies& B = impl_->bodies;
+  std::vector<BodyState> out;
+  out.reserve(B.size());
+  for (std::size_t b = 0; b < B.size(); ++b)
+    out.push_back({B.tag[b], B.x[b], B.v[b], B.w[b], B.q[b], B.mass[b], static_cast<int>(B.sphere_count[b])});
+  return out;
+}
+
+Vec3 System::position(BodyId id) const { return impl_->bodies.x[impl_->index_of(id)]; }
+Vec3 System::velocity(BodyId id) const { return impl_->bodies.v[impl_->index_of(id)]; }
+Vec3 System::angular_velocity(BodyId id) const { return impl_->bodies.w[impl_->index_of(id)]; }
+Quat System::orientation(BodyId id) const { return impl_->bodies.q[impl_->index_of(id)]; }
+Vec3 System::contact_force(BodyId id) const { return impl_->bodies.force[impl_->index_of(id)]; }
+
+std::span<const Vec3> System::sphere_positions() const { return impl_->spheres.x; }
+std::span<const double> System::sphere_radii() const { return impl_->spheres.radius; }
+std::span<const Vec3> System::sphere_velocities() const { return impl_->spheres.v; }
+std::vector<BodyId> System::sphere_bodies() const {
+  std::vector<BodyId> out;
+  for (std::uint32_t b : impl_->spheres.body) out.push_back(impl_->bodies.tag[b]);
+  return out;
+}
+
+double System::kinetic_energy_J() const {
+  const Bodies& B = impl_->bodies;
+  double e = 0;
+  for (std::size_t b = 0; b < B.size(); ++b) {
+    e += 0.5 * B.mass[b] * B.v[b].squaredNorm();
+    e += 0.5 * B.w[b].dot(world_inertia(B.q[b], B.inertia[b]) * B.w[b]);
+  }
+  return e;
+}
+
+double System::potential_energy_J() const {
+  const Bodies& B = impl_->bodies;
+  double e = 0;
+  for (std::size_t b = 0; b < B.size(); ++b) e -= B.mass[b] * impl_->settings.gravity.dot(B.x[b]);
+  return e;
+}
+
+double System::elastic_energy_J() const {
+  double e = 0;
+  for (std::size_t p = 0; p < impl_->pairs.size(); ++p)
+    if (impl_->pairs.active[p]) e += impl_->pairs.elastic_energy[p];
+  for (std::size_t k = 0; k < impl_->contacts.size(); ++k)
+    if (impl_->contacts.active[k]) e += impl_->contacts.elastic_energy[k];
+  return e;
+}
+
+std::size_t System::contact_count() const { return impl_->active_pairs; }
+std::size_t System::surface_contact_count() const { return impl_->active_surface; }
+double System::max_overlap_ratio() const { return impl_->max_overlap; }
+std::size_t System::neighbour_rebuilds() const { return impl_->rebuilds; }
+std::size_t System::surface_count() const { return impl_->surfaces.size(); }
+const std::string& System::surface_name(int s) const { return impl_->surfaces.at(s).name; }
+const SurfaceLoad& System::surface_load(int s) const { return impl_->surfaces.at(s).load; }
+const TriangleMesh* System::mesh(int s) const {
+  const Surface& f = impl_->surfaces.at(s);
+  return f.is_mesh ? &f.mesh : nullptr;
+}
+Plane System::plane(int s) const {
+  const Surface& f = impl_->surfaces.at(s);
+  if (f.is_mesh) throw std::invalid_argument("surface " + std::to_string(s) + " is a mesh, not a plane");
+  return f.plane;
+}
+
+}  // namespace draftlab::dem

@@ -1,0 +1,120 @@
+// JKR cohesion (EDEM's Hertz-Mindlin with JKR, stated pull-off) and LIGGGHTS's SJKR, against
+// the JKR theory (Johnson, Kendall & Roberts 1971) and the SJKR definition.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "draftlab/dem/contact/jkr.hpp"
+#include "draftlab/dem/contact/sjkr.hpp"
+#include "support.hpp"
+
+namespace draftlab::dem {
+namespace {
+
+using testing::make_system;
+constexpr double kR = 0.004;
+constexpr double kGamma = 5.0;  // thesis surface energy, J/m2 (Appendix C choice)
+
+Interaction jkr(double e) {
+  return {.restitution = e, .static_friction = 0.4, .rolling_friction = 0, .cohesion = Cohesion::jkr,
+          .surface_energy_J_per_m2 = kGamma};
+}
+
+TEST(Jkr, ContactRadiusInvertsTheOverlapRelation) {
+  // delta(a) = a^2/R - sqrt(2 pi gamma a / E*) must be inverted on the stable branch.
+  const double E = 1.3333e7, R = 0.002;
+  const double ac = contact::jkr_critical_contact_radius(E, R, kGamma);
+  for (double a : {1.01 * ac, 2 * ac, 10 * ac, 100 * ac}) {
+    const double d = contact::jkr_overlap(E, R, kGamma, a);
+    EXPECT_NEAR(contact::jkr_contact_radius(E, R, kGamma, d), a, 1e-9 * a);
+  }
+  // The minimum of F(a) is the pull-off force -3/2 pi gamma R (JKR theory).
+  double fmin = 0;
+  for (double a = ac; a < 20 * ac; a += 1e-4 * ac) fmin = std::min(fmin, contact::jkr_force(E, R, kGamma, a));
+  EXPECT_NEAR(fmin, -1.5 * std::numbers::pi * kGamma * R, 1e-6 * 1.5 * std::numbers::pi * kGamma * R);
+}
+
+// Two spheres pulled apart slowly (prescribed velocity, e = 1 so no dashpot): the most attractive
+// force is the JKR pull-off 3/2 pi gamma R*, and the contact breaks at the critical separation.
+TEST(Jkr, PullOffForceIsOnePointFivePiGammaR) {
+  auto t = make_system(jkr(1.0));
+  const double E = t.system.coefficients(t.soil, t.soil).E_eff, Rs = kR / 2;
+  const double a0 = contact::jkr_equilibrium_contact_radius(E, Rs, kGamma);
+  const double d0 = contact::jkr_overlap(E, Rs, kGamma, a0);
+  const BodyId a = t.system.add_sphere({-kR + 0.5 * d0, 0, 0}, kR, t.soil);
+  const BodyId b = t.system.add_sphere({kR - 0.5 * d0, 0, 0}, kR, t.soil);
+  const double v = 1e-3;
+  t.system.set_prescribed_velocity(a, {-0.5 * v, 0, 0});
+  t.system.set_prescribed_velocity(b, {0.5 * v, 0, 0});
+  t.system.set_time_step(0.05 * t.system.rayleigh_time_step());
+  double fmin = 0, gap_at_break = 0;
+  for (int i = 0; i < 20000; ++i) {
+    t.system.step();
+    if (t.system.contact_count() == 0) {
+      gap_at_break = (t.system.position(b) - t.system.position(a)).norm() - 2 * kR;
+      break;
+    }
+    fmin = std::min(fmin, t.system.contact_force(b).x());
+  }
+  const double pull_off = 1.5 * std::numbers::pi * kGamma * Rs;
+  EXPECT_NEAR(-fmin, pull_off, 0.01 * pull_off);
+  const double step_travel = v * t.system.time_step_s();
+  EXPECT_NEAR(gap_at_break, -contact::jkr_critical_overlap(E, Rs, kGamma), 2 * step_travel);
+}
+
+// A cohesive pair brought just into contact (delta = 0) is pulled to the JKR equilibrium overlap
+// (F(a0) = 0, a0^3 = 9 pi gamma R*^2 / (2 E*)) and stays there.
+TEST(Jkr, PairAtRestSettlesAtEquilibriumOverlap) {
+  auto t = make_system(jkr(0.3));
+  const double E = t.system.coefficients(t.soil, t.soil).E_eff, Rs = kR / 2;
+  const double d0 = contact::jkr_overlap(E, Rs, kGamma, contact::jkr_equilibrium_contact_radius(E, Rs, kGamma));
+  const BodyId a = t.system.add_sphere({-kR, 0, 0}, kR, t.soil);
+  const BodyId b = t.system.add_sphere({kR, 0, 0}, kR, t.soil);
+  t.system.set_time_step(0.2 * t.system.rayleigh_time_step());
+  t.system.run(20000);
+  const double overlap = 2 * kR - (t.system.position(b) - t.system.position(a)).norm();
+  EXPECT_NEAR(overlap, d0, 1e-3 * d0);
+  EXPECT_LT(t.system.velocity(a).norm(), 1e-6);
+  // Started at the equilibrium, it does not move at all.
+  auto u = make_system(jkr(0.3));
+  const BodyId c = u.system.add_sphere({-kR + 0.5 * d0, 0, 0}, kR, u.soil);
+  const BodyId d = u.system.add_sphere({kR - 0.5 * d0, 0, 0}, kR, u.soil);
+  u.system.set_time_step(0.2 * u.system.rayleigh_time_step());
+  u.system.run(5000);
+  EXPECT_NEAR(2 * kR - (u.system.position(d) - u.system.position(c)).norm(), d0, 1e-6 * d0);
+}
+
+TEST(Jkr, SeparatedSpheresDoNotAttract) {
+  // JKR acts only once the surfaces have touched (EDEM: contact forms at delta = 0).
+  auto t = make_system(jkr(0.3));
+  const BodyId a = t.system.add_sphere({-kR - 2e-6, 0, 0}, kR, t.soil);
+  t.system.add_sphere({kR + 2e-6, 0, 0}, kR, t.soil);
+  t.system.set_time_step(0.2 * t.system.rayleigh_time_step());
+  t.system.run(100);
+  EXPECT_EQ(t.system.velocity(a).norm(), 0.0);
+}
+
+// LIGGGHTS sjkr: F = -k A with A the intersection circle of the two spheres. Static pair with
+// prescribed positions: measured normal force = Hertz 4/3 E* sqrt(R*) delta^3/2 - k A.
+TEST(Sjkr, ForceIsHertzMinusEnergyDensityTimesArea) {
+  const double k = 5e4;
+  auto t = make_system({.restitution = 0.5, .static_friction = 0.4, .cohesion = Cohesion::sjkr,
+                        .cohesion_energy_density_J_per_m3 = k});
+  const double delta = 2e-5, d = 2 * kR - delta;
+  const BodyId a = t.system.add_sphere({-0.5 * d, 0, 0}, kR, t.soil);
+  const BodyId b = t.system.add_sphere({0.5 * d, 0, 0}, kR, t.soil);
+  t.system.set_prescribed_velocity(a, Vec3::Zero());
+  t.system.set_prescribed_velocity(b, Vec3::Zero());
+  t.system.set_time_step(0.2 * t.system.rayleigh_time_step());
+  t.system.step();
+  const double E = t.system.coefficients(t.soil, t.soil).E_eff, Rs = kR / 2;
+  // Circle of intersection of equal spheres: radius^2 = R^2 - (d/2)^2.
+  const double area = std::numbers::pi * (kR * kR - 0.25 * d * d);
+  EXPECT_NEAR(contact::sjkr_area_spheres(d, kR, kR), area, 1e-9 * area);
+  const double expected = 4.0 / 3.0 * E * std::sqrt(Rs) * std::pow(delta, 1.5) - k * area;
+  EXPECT_NEAR(t.system.contact_force(b).x(), expected, 1e-9 * std::abs(expected));
+}
+
+}  // namespace
+}  // namespace draftlab::dem

@@ -1,0 +1,160 @@
+// Whole-system behaviour: same physics on 1 and 2 threads (bitwise), checkpoint/restart bit for
+// bit, refusal of unstable steps, blow-up detection, input errors.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <fstream>
+#include <random>
+
+#include "draftlab/core/error.hpp"
+#include "support.hpp"
+
+namespace draftlab::dem {
+namespace {
+
+constexpr double kR = 0.004;
+
+// A cohesive pile of spheres and clumps falling into a box onto a moving plate: every code path
+// of the force loop (pairs, planes, mesh, JKR, rolling, clumps).
+System make_pile(int threads) {
+  Settings st;
+  st.threads = threads;
+  st.parallel_threshold = 0;  // run every loop in parallel even for this small pile
+  System s(st);
+  const int soil = s.add_material(testing::soil());
+  const int steel = s.add_material(testing::steel());
+  s.set_interaction(soil, soil, {.restitution = 0.2, .static_friction = 0.4, .rolling_friction = 0.06,
+                                 .cohesion = Cohesion::jkr, .surface_energy_J_per_m2 = 5.0,
+                                 .rolling = Rolling::constant_torque});
+  s.set_interaction(soil, steel, {.restitution = 0.3, .static_friction = 0.5, .rolling_friction = 0.05,
+                                  .cohesion = Cohesion::sjkr, .cohesion_energy_density_J_per_m3 = 5e4,
+                                  .rolling = Rolling::epsd2});
+  s.set_interaction(steel, steel, {});
+  s.add_box({-0.035, -0.035, 0}, {0.035, 0.035, 0.3}, steel);
+  s.add_mesh(make_rectangle(2, 0.004, {-0.02, -0.02, 0}, {0.02, 0.02, 0}), steel, {.velocity = {0.01, 0, 0}}, "plate");
+  const ClumpTemplate clump = make_clump({{{-0.6 * kR, 0, 0}, 0.6 * kR}, {{0.6 * kR, 0, 0}, 0.6 * kR}, {{0, 0.6 * kR, 0}, 0.6 * kR}}, 1818);
+  // A jittered lattice (no initial overlaps) with random velocities, so that collisions start at once.
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> jitter(-0.001, 0.001), u(-0.3, 0.3);
+  for (int k = 0; k < 300; ++k) {
+    const int i = k % 4, j = (k / 4) % 4, layer = k / 16;
+    const Vec3 p(-0.021 + 0.014 * i + jitter(rng), -0.021 + 0.014 * j + jitter(rng), 0.0096 + 0.014 * layer);
+    const Vec3 v(u(rng), u(rng), -0.5 + u(rng));
+    if (k % 5 == 0) s.add_clump(clump, p, Quat(Eigen::AngleAxisd(k, Vec3(1, 2, 3).normalized())), soil, v);
+    else s.add_sphere(p, kR * (0.8 + 0.4 * (k % 7) / 6.0), soil, v);
+  }
+  s.set_time_step(0.2 * s.rayleigh_time_step());
+  return s;
+}
+
+bool same_bits(const System& a, const System& b) {
+  const auto pa = a.sphere_positions(), pb = b.sphere_positions();
+  const auto va = a.sphere_velocities(), vb = b.sphere_velocities();
+  return pa.size() == pb.size() && std::memcmp(pa.data(), pb.data(), pa.size_bytes()) == 0 &&
+         std::memcmp(va.data(), vb.data(), va.size_bytes()) == 0;
+}
+
+TEST(Determinism, PileSettlesBitwiseEqualOnOneAndTwoThreads) {
+  System one = make_pile(1), two = make_pile(2);
+  std::size_t surface_contacts = 0, contacts = 0;
+  for (int k = 0; k < 20; ++k) {
+    one.run(100);
+    two.run(100);
+    surface_contacts = std::max(surface_contacts, one.surface_contact_count());
+    contacts = std::max(contacts, one.contact_count());
+  }
+  EXPECT_GT(contacts, 20u);
+  EXPECT_GT(surface_contacts, 2u);
+  EXPECT_GT(one.neighbour_rebuilds(), 2u);
+  EXPECT_TRUE(same_bits(one, two));
+  EXPECT_EQ(one.kinetic_energy_J(), two.kinetic_energy_J());
+  EXPECT_EQ(one.surface_load(5).force, two.surface_load(5).force);
+}
+
+TEST(Checkpoint, RestartContinuesBitForBit) {
+  System straight = make_pile(2);
+  straight.run(1200);
+  System first = make_pile(2);
+  first.run(600);
+  const auto file = std::filesystem::path(DRAFTLAB_BINARY_DIR) / "tests" / "dem" / "pile.dlckpt";
+  first.write_checkpoint(file);
+  System restarted = System::read_checkpoint(file);
+  restarted.run(600);
+  EXPECT_EQ(restarted.step_count(), 1200);
+  EXPECT_TRUE(same_bits(straight, restarted));
+  EXPECT_EQ(straight.surface_load(5).force, restarted.surface_load(5).force);
+}
+
+TEST(Checkpoint, CorruptFileIsAnInputError) {
+  const auto file = std::filesystem::path(DRAFTLAB_BINARY_DIR) / "tests" / "dem" / "corrupt.dlckpt";
+  {
+    std::ofstream out(file, std::ios::binary);
+    out << "DLDEMCK1 and then nothing useful";
+  }
+  EXPECT_THROW(System::read_checkpoint(file), InputError);
+}
+
+TEST(TimeStep, StepsAboveHalfTheRayleighStepAreRefused) {
+  auto t = testing::make_system({});
+  t.system.add_sphere({0, 0, 0}, kR, t.soil);
+  const double tr = t.system.rayleigh_time_step();
+  // pi R sqrt(rho/G) / (0.1631 nu + 0.8766) for the thesis soil: 1.84697e-4 s (bench/dem/liggghts/in.common).
+  EXPECT_NEAR(tr, 1.84697e-4, 1e-9);
+  EXPECT_NO_THROW(t.system.set_time_step(0.2 * tr));
+  try {
+    t.system.set_time_step(0.6 * tr);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().field, "time_step_s");
+  }
+  EXPECT_EQ(t.system.time_step_s(), 0.2 * tr);  // the refused step left the old one in place
+}
+
+TEST(Stability, OverlapBlowUpAbortsWithAClearMessage) {
+  Settings st;
+  st.max_rayleigh_fraction = 100;  // let a far too large step through, to see the guard fire
+  st.gravity = Vec3::Zero();
+  System s(st);
+  const int soil = s.add_material(testing::soil());
+  s.set_interaction(soil, soil, {.restitution = 0.9});
+  s.add_sphere({-kR, 0, 0}, kR, soil, {2, 0, 0});
+  s.add_sphere({kR, 0, 0}, kR, soil, {-2, 0, 0});
+  s.set_time_step(3 * s.rayleigh_time_step());
+  try {
+    s.run(100);
+    FAIL() << "no instability detected";
+  } catch (const InstabilityError& e) {
+    EXPECT_NE(std::string(e.what()).find("unstable at step"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Setup, MissingInteractionAndBadMaterialAreInputErrors) {
+  System s;
+  EXPECT_THROW(s.add_material({"mud", -1, 0.3, 1000}), InputError);
+  const int a = s.add_material(testing::soil());
+  const int b = s.add_material(testing::steel());
+  s.set_interaction(a, a, {});
+  EXPECT_THROW(s.coefficients(a, b), InputError);
+  EXPECT_THROW(s.set_interaction(a, b, {.restitution = 0}), InputError);
+  EXPECT_THROW(s.add_sphere({0, 0, 0}, 0.0, a), InputError);
+  EXPECT_THROW(s.add_sphere({0, 0, 0}, kR, 7), InputError);
+}
+
+TEST(Setup, RemovedBodiesLeaveTheOthersAndTheirIds) {
+  auto t = testing::make_system({}, {0, 0, -9.81});
+  const BodyId a = t.system.add_sphere({0, 0, 0}, kR, t.soil);
+  const BodyId b = t.system.add_sphere({0.1, 0, 0}, kR, t.soil);
+  t.system.set_time_step(0.2 * t.system.rayleigh_time_step());
+  t.system.run(10);
+  t.system.remove_bodies([](const BodyState& s) { return s.position.x() > 0.05; });
+  EXPECT_EQ(t.system.body_count(), 1u);
+  EXPECT_TRUE(t.system.has_body(a));
+  EXPECT_FALSE(t.system.has_body(b));
+  t.system.run(10);
+  // Free fall: z = -g t^2 / 2 (velocity Verlet is exact for constant acceleration).
+  const double T = t.system.time_s();
+  EXPECT_NEAR(t.system.position(a).z(), -0.5 * 9.81 * T * T, 1e-12);
+}
+
+}  // namespace
+}  // namespace draftlab::dem

@@ -51,7 +51,7 @@ bool same_bits(const System& a, const System& b) {
   const auto pa = a.sphere_positions(), pb = b.sphere_positions();
   const auto va = a.sphere_velocities(), vb = b.sphere_velocities();
   return pa.size() == pb.size() && std::memcmp(pa.data(), pb.data(), pa.size_bytes()) == 0 &&
-         std::memcmp(va.data(), vb.data(), va.size_bytes()) == 0;
+         std::memcmp(va.data(), vb.data(), va.size() * sizeof(Vec3)) == 0;
 }
 
 TEST(Determinism, PileSettlesBitwiseEqualOnOneAndTwoThreads) {

@@ -53,8 +53,11 @@ void System::Impl::compute_forces() {
       const PairCoefficients& c = tab[mi * nm + S.material[j]];
       if (dist2 > sum * sum && !P.touching[p]) {
         // Not touching: the common case, kept cheap.
-        P.active[p] = 0;
-        if (!P.shear[p].isZero(0) || !P.roll[p].isZero(0)) P.shear[p].setZero(), P.roll[p].setZero();
+        if (P.active[p]) {
+          P.active[p] = 0;
+          P.shear[p].setZero();
+          P.roll[p].setZero();
+        }
         continue;
       }
       const double dist = std::sqrt(dist2);

@@ -41,6 +41,7 @@ PairCoefficients pair_coefficients(const Material& a, const Material& b, const I
   c.E_eff = 1.0 / ((1 - a.poisson_ratio * a.poisson_ratio) / Ea + (1 - b.poisson_ratio * b.poisson_ratio) / Eb);
   c.G_eff = 1.0 / ((2 - a.poisson_ratio) / a.shear_modulus_Pa + (2 - b.poisson_ratio) / b.shear_modulus_Pa);
   c.damping = 2.0 * std::sqrt(5.0 / 6.0) * std::abs(restitution_beta(in.restitution));
+  c.tangential_ratio = std::sqrt(4.0 * c.G_eff / c.E_eff);
   c.mu_s = in.static_friction;
   c.mu_r = in.rolling_friction;
   c.cohesion = in.cohesion;

@@ -311,6 +311,7 @@ void System::Impl::check_time_step() const {
 void System::set_time_step(double dt) {
   const double old = impl_->dt;
   impl_->dt = dt;
+  impl_->step_checked = false;
   if (impl_->spheres.size() > 0) {
     try {
       impl_->check_time_step();
@@ -413,7 +414,8 @@ void System::Impl::update_spheres() {
 
 void System::step() {
   Impl& s = *impl_;
-  s.check_time_step();
+  if (!s.step_checked || s.lists_dirty) s.check_time_step();
+  s.step_checked = true;
   s.refresh_table();
   if (!s.forces_valid) {
     s.update_spheres();
@@ -426,7 +428,6 @@ void System::step() {
   if (s.needs_rebuild()) s.rebuild();
   s.compute_forces();
   s.integrate_second_half();
-  s.update_spheres();  // velocities at t + dt for queries and output
   s.time += s.dt;
   ++s.steps;
   check_speeds(s.bodies, s.settings.speed_limit_m_per_s, s.steps, s.time, s.threads(), s.settings.parallel_threshold);
@@ -468,7 +469,13 @@ Vec3 System::contact_force(BodyId id) const { return impl_->bodies.force[impl_->
 
 std::span<const Vec3> System::sphere_positions() const { return impl_->spheres.x; }
 std::span<const double> System::sphere_radii() const { return impl_->spheres.radius; }
-std::span<const Vec3> System::sphere_velocities() const { return impl_->spheres.v; }
+std::vector<Vec3> System::sphere_velocities() const {
+  const Spheres& S = impl_->spheres;
+  const Bodies& B = impl_->bodies;
+  std::vector<Vec3> v(S.size());
+  for (std::size_t i = 0; i < S.size(); ++i) v[i] = B.v[S.body[i]] + B.w[S.body[i]].cross(S.lever[i]);
+  return v;
+}
 std::vector<BodyId> System::sphere_bodies() const {
   std::vector<BodyId> out;
   for (std::uint32_t b : impl_->spheres.body) out.push_back(impl_->bodies.tag[b]);

@@ -105,6 +105,7 @@ struct System::Impl {
   std::size_t rebuilds = 0;
   bool lists_dirty = true;    // a body was added or removed
   bool forces_valid = false;  // forces belong to the current positions
+  bool step_checked = false;  // dt checked against the spheres present
   double max_overlap = 0;
   std::size_t active_pairs = 0, active_surface = 0;
 

@@ -40,6 +40,7 @@ struct PairCoefficients {
   double E_eff = 0;        // 1/E* = (1-nu_i^2)/E_i + (1-nu_j^2)/E_j
   double G_eff = 0;        // 1/G* = (2-nu_i)/G_i + (2-nu_j)/G_j
   double damping = 0;      // 2 sqrt(5/6) |beta|, beta = ln e / sqrt(ln^2 e + pi^2)
+  double tangential_ratio = 0;  // sqrt(St / Sn) = sqrt(4 G* / E*)
   double mu_s = 0;
   double mu_r = 0;
   Cohesion cohesion = Cohesion::none;

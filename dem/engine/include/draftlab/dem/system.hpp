@@ -130,7 +130,7 @@ class System {
 
   std::span<const Vec3> sphere_positions() const;
   std::span<const double> sphere_radii() const;
-  std::span<const Vec3> sphere_velocities() const;
+  std::vector<Vec3> sphere_velocities() const;  // centre velocities at the current time
   std::vector<BodyId> sphere_bodies() const;
 
   double kinetic_energy_J() const;       // translational + rotational

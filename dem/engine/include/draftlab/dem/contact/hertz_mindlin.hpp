@@ -21,17 +21,12 @@ inline double viscous_coefficient(double damping, double stiffness, double m_eff
 }
 
 // Tangential force with history (LIGGGHTS tangential_model_history): the stored displacement is
-// turned into the current tangent plane keeping its length, incremented by vt dt, and limited by
-// Coulomb; while sliding the dashpot is off and the spring holds exactly the friction force.
+// projected into the current tangent plane, incremented by vt dt, and limited by Coulomb; while
+// sliding the dashpot is off and the spring holds exactly the friction force.
 // shear: history (in/out); vt: tangential relative velocity of i w.r.t. j; returns force on i.
 inline Vec3 mindlin_tangential_force(Vec3& shear, const Vec3& n, const Vec3& vt, double St, double ct,
                                      double friction_limit, double dt) {
-  const double s2_old = shear.squaredNorm();
-  if (s2_old > 0) {
-    shear -= shear.dot(n) * n;
-    const double s2_new = shear.squaredNorm();
-    if (s2_new > 0) shear *= std::sqrt(s2_old / s2_new);
-  }
+  shear -= shear.dot(n) * n;
   shear += vt * dt;
   const Vec3 spring = -St * shear;
   const double spring2 = spring.squaredNorm();

@@ -78,11 +78,12 @@ inline Result evaluate(const PairCoefficients& c, const Geometry& g, History h, 
   const Vec3 vt = g.v_rel - vn * g.n;
   const double Sn = hertz_normal_stiffness(c.E_eff, a);
   const double St = mindlin_tangential_stiffness(c.G_eff, a);
-  double fn = fn_elastic - viscous_coefficient(c.damping, Sn, g.m_eff) * vn;
+  const double cn = viscous_coefficient(c.damping, Sn, g.m_eff);
+  double fn = fn_elastic - cn * vn;
   if (c.cohesion == Cohesion::sjkr) fn -= c.k_cohesion * g.sjkr_area;
   if (c.cohesion != Cohesion::jkr) fn_friction = fn;  // LIGGGHTS: the total normal force
   out.normal_force = fn;
-  const Vec3 ft = mindlin_tangential_force(*h.shear, g.n, vt, St, viscous_coefficient(c.damping, St, g.m_eff),
+  const Vec3 ft = mindlin_tangential_force(*h.shear, g.n, vt, St, cn * c.tangential_ratio,
                                            c.mu_s * std::abs(fn_friction), dt);
   out.force_i = fn * g.n + ft;
   switch (c.rolling) {

@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# Side by side, in one run: LIGGGHTS 3.8 (Debian package) and `draftlab bench bed` on the same
+# settled cohesive bed and the same physics (bench/dem/liggghts/in.common), 1 and 2 ranks/threads,
+# at the anchor size (4,787 spheres) and ten times larger. Prints a table and writes
+# bench/dem/results/compare.csv. Both codes run in the same script, one after the other, so a
+# busy machine slows both; run it when the machine is quiet.
+#   bench/dem/compare_liggghts.sh                  # both sizes
+#   SIZES=1 STEPS=20000 bench/dem/compare_liggghts.sh
+set -euo pipefail
+root=$(cd "$(dirname "$0")/../.." && pwd)
+draftlab=${DRAFTLAB:-$root/build/app/draftlab}
+sizes=${SIZES:-"1 10"}
+steps=${STEPS:-20000}        # timed steps at the anchor size
+steps10=${STEPS10:-2000}     # timed steps at ten times the size
+out=${OUT:-$root/bench/dem/results}
+mkdir -p "$out"
+if ! command -v liggghts >/dev/null || ! command -v mpirun >/dev/null; then
+  sudo=""; [ "$(id -u)" = 0 ] || sudo="sudo"
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q liggghts openmpi-bin
+fi
+[ -x "$draftlab" ] || { echo "build draftlab first (scripts/setup.sh)" >&2; exit 1; }
+work="$out/liggghts_work"
+mkdir -p "$work"
+cp "$root"/bench/dem/liggghts/in.* "$work"/
+mpi=(mpirun --allow-run-as-root --oversubscribe)
+
+# particle-steps/s of the last "Loop time of T on P procs for S steps with A atoms" in a log
+rate() { awk '/^Loop time of/ {t=$4; s=$9; a=$12} END {printf "%.4g %d %.4g", a*s/t, a, t}' "$1"; }
+
+echo "size,code,workers,spheres,steps,seconds,particle_steps_per_s" > "$out/compare.csv"
+for scale in $sizes; do
+  n=$(( 4787 * scale )); s=$steps; [ "$scale" = 1 ] || s=$steps10
+  ( cd "$work"
+    if [ ! -f "settled_${scale}.restart" ]; then
+      echo "LIGGGHTS: settling the bed (x$scale) ..." >&2
+      "${mpi[@]}" -np 2 liggghts -in in.settle.scaled -var scale "$scale" -log "settle_${scale}.log" > /dev/null
+    fi )
+  for w in 1 2; do
+    ( cd "$work"; "${mpi[@]}" -np "$w" liggghts -in in.bench.scaled -var scale "$scale" -var nsteps "$s" \
+        -log "bench_${scale}_${w}.log" > /dev/null )
+    read -r lr la lt < <(rate "$work/bench_${scale}_${w}.log")
+    echo "x$scale,liggghts,$w,$la,$s,$lt,$lr" >> "$out/compare.csv"
+    OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-active} "$draftlab" bench bed --spheres "$n" --steps "$s" --threads "$w" \
+      --cache "$out/draftlab_cache" --json "$out/draftlab_${scale}_${w}.json" > /dev/null
+    python3 - "$out/draftlab_${scale}_${w}.json" "$scale" "$w" "$s" >> "$out/compare.csv" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+print(f"x{sys.argv[2]},draftlab,{sys.argv[3]},{j['spheres']},{j['steps']},{j['seconds']:.4g},{j['particle_steps_per_s']:.4g}")
+PY
+  done
+done
+python3 - "$out/compare.csv" <<'PY'
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+print(f"{'bed':>5} {'workers':>7} {'LIGGGHTS p-steps/s':>19} {'draftlab p-steps/s':>19} {'ratio':>6}")
+for size in dict.fromkeys(r['size'] for r in rows):
+    for w in ('1', '2'):
+        l = [r for r in rows if r['size'] == size and r['workers'] == w and r['code'] == 'liggghts']
+        d = [r for r in rows if r['size'] == size and r['workers'] == w and r['code'] == 'draftlab']
+        if l and d:
+            lr, dr = float(l[0]['particle_steps_per_s']), float(d[0]['particle_steps_per_s'])
+            print(f"{size:>5} {w:>7} {lr:>19.3g} {dr:>19.3g} {dr / lr:>6.2f}")
+PY
+echo "(load average during the run: $(cut -d' ' -f1-3 /proc/loadavg))"

@@ -13,6 +13,8 @@
 #include "draftlab/core/csv.hpp"
 #include "draftlab/core/error.hpp"
 #include "draftlab/core/units.hpp"
+#include "draftlab/loop/html.hpp"
+#include "draftlab/loop/loop.hpp"
 #include "draftlab/models/predict_table.hpp"
 #include "draftlab/models/registry.hpp"
 #include "draftlab/report/gui.hpp"
@@ -73,6 +75,19 @@ fs::path write_report(const compare::MeasuredSet& measured, const fs::path& pred
   return compare::build_report(comparison).write(dir);
 }
 
+// The closed loop on one baseline: residuals, calibration, effects; JSON and HTML in out_dir.
+void write_loop(const loop::Dataset& data, const loop::Baseline& baseline, const fs::path& out_dir,
+                const std::string& name) {
+  const auto result = loop::run_loop(data, baseline, loop::LoopOptions{});
+  write_text(out_dir / ("loop_" + name + ".json"), loop::to_json(result, data));
+  loop::write_html(result, data, (out_dir / ("loop_" + name)).string());
+  std::printf("Closed loop, %s: cv_rmse %.4f -> %.4f kN/cm;", name.c_str(), result.before.metrics.cv_rmse,
+              result.after.metrics.cv_rmse);
+  for (const auto& e : result.effects) std::printf(" + %s", e.name.c_str());
+  if (result.effects.empty()) std::printf(" no effect added");
+  std::printf("\n");
+}
+
 std::string errors_table(const std::vector<ScoredModel>& scored) {
   std::string text = "model,n,rmse_kN_per_cm,mae_kN_per_cm,bias_kN_per_cm,r_squared,r\n";
   char line[256];
@@ -91,11 +106,13 @@ int cmd_study(const QStringList& args) {
   p.addOption({"measured",
                "measured dataset (DESIGN.md layout); default the thesis's Appendix B embedded in data/thesis/",
                "FILE", DRAFTLAB_DATA_DIR "/thesis_appendix_b_specific_draft.csv"});
+  p.addOption({"attained", "attained depths (rake_deg,nominal_depth_cm,attained_depth_cm) for the closed loop",
+               "FILE", DRAFTLAB_DATA_DIR "/thesis_attained_depth.csv"});
   p.addOption({"out", "folder for the results (created)", "DIR"});
   int status = 0;
   if (!parse_or_exit(p, args,
                      "The study end to end: statistics of the measured (and predicted) specific draft as the "
-                     "thesis's SPSS tables, every analytical model's prediction of each run and its error, and the side-by-side HTML reports (analytical model; the file's own predicted column when it has one). "
+                     "thesis's SPSS tables, every analytical model's prediction of each run and its error, and the side-by-side HTML reports (analytical model; the file's own predicted column when it has one), and the closed loop on both. "
                      "The DEM is not run here (see 'draftlab predict --model dem').",
                      status))
     return status;
@@ -125,6 +142,17 @@ int cmd_study(const QStringList& args) {
     std::printf("Written to %s: stats.txt, stats.json, model_errors.csv, predicted_MODEL.csv\n",
                 out_dir.string().c_str());
     for (const auto& r : reports) std::printf("Report: %s\n", r.string().c_str());
+
+    // The closed loop, with the attained depths of the embedded study (thesis Table 5.16).
+    loop::Dataset loop_data = loop::read_measured(measured.file);
+    loop::join_attained_depths(loop_data, csv::read_file(to_std(p.value("attained"))));
+    std::printf("\n");
+    write_loop(loop_data,
+               *loop::model_baseline(models::make_model(models::kDefaultAnalyticalModel), Soil{}, loop_data),
+               out_dir, "analytical");
+    if (loop_data.has_predictions())
+      write_loop(loop_data, *loop::table_baseline(loop_data, "file_predicted"), out_dir, "file_predicted");
+    std::printf("Closed-loop results: %s/loop_*.json and loop_*/index.html\n", out_dir.string().c_str());
     return 0;
   });
 }

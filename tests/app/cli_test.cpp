@@ -61,7 +61,8 @@ TEST(Cli, StudyRunsTheThesisEndToEnd) {
   EXPECT_NE(r.out.find("(thesis: EDEM),96,0.0995,"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(".986"), std::string::npos);
   for (const char* f : {"/stats.txt", "/stats.json", "/model_errors.csv", "/predicted_mckyes.csv",
-                        "/report_analytical/index.html", "/report_file_predicted/index.html"})
+                        "/report_analytical/index.html", "/report_file_predicted/index.html",
+                        "/loop_analytical.json", "/loop_file_predicted.json", "/loop_analytical/index.html"})
     EXPECT_TRUE(std::ifstream(out + f).good()) << f;
 }
 

@@ -25,7 +25,7 @@ cp "$root"/bench/dem/liggghts/in.* "$work"/
 mpi=(mpirun --allow-run-as-root --oversubscribe)
 
 # particle-steps/s of the last "Loop time of T on P procs for S steps with A atoms" in a log
-rate() { awk '/^Loop time of/ {t=$4; s=$9; a=$12} END {printf "%.4g %d %.4g", a*s/t, a, t}' "$1"; }
+rate() { awk '/^Loop time of/ {t=$4; s=$9; a=$12} END {printf "%.4g %d %.4g\n", a*s/t, a, t}' "$1"; }
 
 echo "size,code,workers,spheres,steps,seconds,particle_steps_per_s" > "$out/compare.csv"
 for scale in $sizes; do

@@ -21,7 +21,7 @@ const std::vector<Command>& commands() {
   static const std::vector<Command> table = {
       {"units", "convert speed, force and specific draft between units", cmd_units},
       {"ports", "list serial ports with USB descriptions and by-id names", cmd_ports},
-      {"study", "the thesis study end to end on the embedded data: statistics, models, errors", cmd_study},
+      {"study", "the thesis study end to end on the embedded data: statistics, models, reports, closed loop", cmd_study},
       {"plan", "randomised run sheet of the factorial block design", cmd_plan},
       {"replay", "ingest recorded captures through the MSI parser into the store", cmd_replay},
       {"runs", "per-run summary: median, rolling resistance, specific draft", cmd_runs},

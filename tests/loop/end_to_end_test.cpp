@@ -151,4 +151,40 @@ TEST(LoopEndToEnd, McKyesWithUndeclaredHardpanOnFiveDepthLevels) {
   EXPECT_NEAR(e["parameters"].toObject()["depth_cm"].toDouble(), z, 3.0 * e["standard_errors"].toObject()["depth_cm"].toDouble());
 }
 
+// The three effects below mirror loop_test.cpp's library-level truths, now through the binaries.
+TEST(LoopEndToEnd, McKyesWithUndeclaredSpatialStrengthGradient) {
+  const auto model = draftlab::models::make_model("mckyes");
+  const double per_block = 0.15;  // strength +15 % per block along the field
+  const auto p = run_pipeline("spatial", draftlab::loop::testing::make_design({}), [&](const DesignRun& r) {
+    return specific(*model, r.treatment,
+                    draftlab::loop::testing::scaled(field_soil(), 1.0 + per_block * (r.treatment.block - 2.5)));
+  }, 0.01, "mckyes");
+  expect_found(p, "spatial_strength", "gradient_per_block", per_block, 0.7);
+}
+
+TEST(LoopEndToEnd, McKyesWithUndeclaredToolAdhesion) {
+  const auto model = draftlab::models::make_model("mckyes");
+  Soil s = field_soil();
+  s.adhesion_kPa = 80.0;
+  const auto p = run_pipeline("adhesion", draftlab::loop::testing::make_design({}), [&](const DesignRun& r) {
+    return specific(*model, r.treatment, s);
+  }, 0.01, "mckyes");
+  expect_found(p, "tool_adhesion", "adhesion_kPa", 80.0, 0.7);
+}
+
+TEST(LoopEndToEnd, McKyesWithUndeclaredSpeedInertiaOnThreeSpeeds) {
+  const auto model = draftlab::models::make_model("mckyes");
+  draftlab::loop::testing::Design d;
+  d.speeds_kph = {2, 4, 6};
+  d.depths_cm = {15, 25, 40};
+  const double factor = 30.0;
+  const auto p = run_pipeline("inertia", draftlab::loop::testing::make_design(d), [&](const DesignRun& r) {
+    const double v = r.treatment.speed_kph / 3.6;
+    // f rho v^2 d per unit width, N/m -> kN/cm (effect.hpp), as in loop_test.cpp.
+    return specific(*model, r.treatment, field_soil()) +
+           factor * field_soil().bulk_density_kg_per_m3 * v * v * r.treatment.depth_cm / 100.0 / 1.0e5;
+  }, 0.01, "mckyes");
+  expect_found(p, "speed_inertia", "inertia_factor", factor, 0.7);
+}
+
 }  // namespace

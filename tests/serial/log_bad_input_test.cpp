@@ -8,25 +8,14 @@
 
 #include <filesystem>
 
+#include "pty_fixture.hpp"
 #include "run_process.hpp"
 
 using draftlab::testing::run_process;
 namespace fs = std::filesystem;
 
 namespace {
-struct Pty {
-  int master = -1, slave = -1;
-  std::string name;
-  Pty() {
-    char buf[128];
-    if (openpty(&master, &slave, buf, nullptr, nullptr) != 0) throw std::runtime_error("openpty");
-    name = buf;
-  }
-  ~Pty() {
-    ::close(master);
-    ::close(slave);
-  }
-};
+using draftlab::testing::Pty;
 
 const std::vector<std::string> kTags = {"--block", "1", "--speed-kph", "3", "--rake-deg", "45", "--depth-cm", "20"};
 

@@ -13,24 +13,13 @@
 #include "draftlab/core/error.hpp"
 #include "draftlab/serial/line_settings.hpp"
 #include "draftlab/serial/ports.hpp"
+#include "pty_fixture.hpp"
 
 using namespace draftlab::serial;
 namespace fs = std::filesystem;
 
 namespace {
-struct Pty {
-  int master = -1, slave = -1;
-  std::string name;
-  Pty() {
-    char buf[128];
-    if (openpty(&master, &slave, buf, nullptr, nullptr) != 0) throw std::runtime_error("openpty");
-    name = buf;
-  }
-  ~Pty() {
-    ::close(master);
-    ::close(slave);
-  }
-};
+using draftlab::testing::Pty;
 
 fs::path temp_dir(const std::string& tag) {
   fs::path d = fs::temp_directory_path() / ("draftlab-serial-" + tag + "-" + std::to_string(getpid()));

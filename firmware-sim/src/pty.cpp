@@ -142,9 +142,12 @@ void serve_pty(const Profile& profile, const PtyOptions& options, std::FILE* ann
         const double t = since_start_s();
         const bool gone = vanishes && t >= options.vanish_at_s && t < options.vanish_at_s + options.vanish_for_s;
         if (gone && port) {
-          port.reset();  // both ends closed: the reader sees end of stream, the name disappears
+          // The link goes before the pty closes: a closed pty's number is free for the next
+          // openpty anywhere on the machine, and a link still naming it would lead a reopening
+          // logger to someone else's terminal.
           std::error_code ec;
           if (!options.link.empty()) fs::remove(options.link, ec);
+          port.reset();  // both ends closed: the reader sees end of stream
           std::fputs("vanished\n", announce);
           std::fflush(announce);
         } else if (!gone && !port) {
@@ -167,6 +170,8 @@ void serve_pty(const Profile& profile, const PtyOptions& options, std::FILE* ann
   } while (options.loop);
   if (!port) port = appear();
   std::this_thread::sleep_for(std::chrono::duration<double>(options.linger_s));
+  std::error_code ec;
+  if (!options.link.empty()) fs::remove(options.link, ec);  // before the pty closes, as above
 }
 
 }  // namespace draftlab::firmware

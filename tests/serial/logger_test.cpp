@@ -114,10 +114,13 @@ TEST(Logger, ReadsLinesDetectsSilenceAndReopensAVanishedDeviceBySamePath) {
     else if (step == 21) write_line(first->master, "R 11");
     else if (step == 22) {
       ::write(first->master, "R 9", 3);  // a partial line, then the device goes away
+      // The by-id link goes first, as udev removes it on unplug: once the pty closes its
+      // number is free, and a concurrent test's new pty may take it; a link still naming it
+      // would have this logger open and lock another process's device.
+      fs::remove(link);
       first->close();
     } else if (step == 30) {
       second = std::make_unique<Pty>();  // comes back under a new name; the link follows
-      fs::remove(link);
       fs::create_symlink(second->name, link);
     } else if (step >= 40 && step < 50) {
       if (second) write_line(second->master, "R " + std::to_string(step - 28));  // 12..21

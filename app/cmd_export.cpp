@@ -12,13 +12,7 @@ namespace draftlab::app {
 
 namespace {
 
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
-
-std::string opt(const std::optional<double>& v) { return v ? num(*v) : ""; }
+using csv::number_field;
 
 // One row per draft run: the measured dataset of DESIGN.md.
 void write_dataset(std::ostream& out, const store::Store& store, const std::vector<runs::RunSummary>& summaries,
@@ -30,10 +24,10 @@ void write_dataset(std::ostream& out, const store::Store& store, const std::vect
   out << "# draftlab export: measured dataset\n# database: " << store.path() << "\n# " << describe(options) << "\n";
   out << "# specific draft = (median - rolling resistance) / width_cm\n";
   for (const auto& s : summaries) {
-    out << "# run " << s.run.id << " " << s.run.info.kind << " " << s.run.info.source << ": readings " << s.count
-        << ", lines rejected " << s.rejected << ", median " << opt(s.median_kN) << " kN";
+    out << "# run " << s.run.id << " " << s.run.info.kind << " " << s.run.info.source << ": readings "
+        << s.count << ", lines rejected " << s.rejected << ", median " << number_field(s.median_kN) << " kN";
     if (s.run.info.kind == "run") {
-      out << ", rolling " << opt(s.rolling_kN) << " kN";
+      out << ", rolling " << number_field(s.rolling_kN) << " kN";
       if (s.rolling_run) out << " (run " << *s.rolling_run << ")";
     }
     out << "\n";
@@ -44,9 +38,9 @@ void write_dataset(std::ostream& out, const store::Store& store, const std::vect
   for (const auto& s : summaries) {
     if (s.run.info.kind != "run") continue;
     const auto& i = s.run.info;
-    out << *i.block << "," << num(*i.speed_kph) << "," << num(*i.rake_deg) << "," << num(*i.depth_cm) << ","
-        << num(i.width_cm) << "," << i.replicate << "," << num(*s.specific_draft_kN_per_cm) << ","
-        << store::format_utc(i.started_at_s);
+    out << *i.block << "," << number_field(*i.speed_kph) << "," << number_field(*i.rake_deg) << ","
+        << number_field(*i.depth_cm) << "," << number_field(i.width_cm) << "," << i.replicate << ","
+        << number_field(*s.specific_draft_kN_per_cm) << "," << store::format_utc(i.started_at_s);
     for (const auto& e : extras) {
       std::string value;
       for (const auto& [name, v] : i.extras)
@@ -63,15 +57,16 @@ void write_readings(std::ostream& out, const store::Store& store, const std::vec
     const auto& i = s.run.info;
     out << "# run " << s.run.id << " " << i.kind << " " << i.source;
     if (i.kind == "run")
-      out << " block=" << *i.block << " speed_kph=" << num(*i.speed_kph) << " rake_deg=" << num(*i.rake_deg)
-          << " depth_cm=" << num(*i.depth_cm) << " width_cm=" << num(i.width_cm);
+      out << " block=" << *i.block << " speed_kph=" << number_field(*i.speed_kph)
+          << " rake_deg=" << number_field(*i.rake_deg) << " depth_cm=" << number_field(*i.depth_cm)
+          << " width_cm=" << number_field(i.width_cm);
     out << " started_at_utc=" << store::format_utc(i.started_at_s) << "\n";
   }
   out << "run,sequence,received_at_utc,kN,mode\n";
   for (const auto& s : summaries)
     for (const auto& r : store.readings(s.run.id))
-      out << s.run.id << "," << r.sequence << "," << store::format_utc(r.received_at_s) << "," << num(r.kN) << ","
-          << r.mode << "\n";
+      out << s.run.id << "," << r.sequence << "," << store::format_utc(r.received_at_s) << ","
+          << number_field(r.kN) << "," << r.mode << "\n";
 }
 
 }  // namespace

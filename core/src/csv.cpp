@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -62,6 +63,14 @@ std::string escape(const std::string& field) {
   }
   return out + "\"";
 }
+
+std::string number_field(double value) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.10g", value);
+  return buf;
+}
+
+std::string number_field(const std::optional<double>& value) { return value ? number_field(*value) : ""; }
 
 Table parse(const std::string& text, const std::string& file_name) {
   Table t;

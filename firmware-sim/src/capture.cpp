@@ -15,13 +15,7 @@ namespace draftlab::firmware {
 
 namespace {
 
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
-
-std::string opt(const std::optional<double>& v) { return v ? num(*v) : ""; }
+using csv::number_field;
 
 // Fields joined by commas, built by appending (GCC 12 warns falsely on chains of operator+).
 std::string join(std::initializer_list<std::string> fields) {
@@ -87,7 +81,7 @@ std::string write_capture(const Profile& profile, const std::string& directory) 
     std::size_t valid = 0, garbage = 0, frozen = 0;
     for (const auto& l : rendered.lines) {
       lines += join({std::to_string(l.line), store::format_utc(l.sent_at_s), std::to_string(l.end_offset),
-                     to_string(l.kind), l.kind == TruthLine::Kind::garbage ? "" : num(l.kN)}) +
+                     to_string(l.kind), l.kind == TruthLine::Kind::garbage ? "" : number_field(l.kN)}) +
                "\n";
       valid += l.kind == TruthLine::Kind::valid;
       garbage += l.kind == TruthLine::Kind::garbage;
@@ -97,10 +91,10 @@ std::string write_capture(const Profile& profile, const std::string& directory) 
 
     const bool rolling = run.kind == "rolling";
     manifest += join({cap, run.kind, rolling || !run.block ? "" : std::to_string(*run.block),
-                      rolling ? "" : opt(run.speed_kph), rolling ? "" : opt(run.rake_deg),
-                      rolling ? "" : opt(run.depth_cm), num(run.width_cm), std::to_string(run.replicate),
-                      store::format_utc(rendered.started_at_s), profile.format, std::string(msi::to_string(profile.unit)),
-                      csv::escape(run.note)});
+                      rolling ? "" : number_field(run.speed_kph), rolling ? "" : number_field(run.rake_deg),
+                      rolling ? "" : number_field(run.depth_cm), number_field(run.width_cm),
+                      std::to_string(run.replicate), store::format_utc(rendered.started_at_s), profile.format,
+                      std::string(msi::to_string(profile.unit)), csv::escape(run.note)});
     for (const auto& e : extras) {
       std::string value;
       for (const auto& [name, v] : run.extra)
@@ -110,10 +104,11 @@ std::string write_capture(const Profile& profile, const std::string& directory) 
     }
     manifest += "\n";
     const auto& t = run.truth;
-    truth += join({cap, run.kind, num(t.steady_kN), num(t.noise_sd_kN), num(t.spike_rate_hz), num(t.spike_amplitude_kN),
-                   num(t.start_transient_s), num(t.stop_transient_s), num(t.transient_from_kN),
-                   std::to_string(rendered.lines.size()), std::to_string(valid), std::to_string(garbage),
-                   std::to_string(frozen)}) +
+    truth += join({cap, run.kind, number_field(t.steady_kN), number_field(t.noise_sd_kN),
+                   number_field(t.spike_rate_hz), number_field(t.spike_amplitude_kN),
+                   number_field(t.start_transient_s), number_field(t.stop_transient_s),
+                   number_field(t.transient_from_kN), std::to_string(rendered.lines.size()),
+                   std::to_string(valid), std::to_string(garbage), std::to_string(frozen)}) +
              "\n";
   }
   const auto manifest_path = fs::path(directory) / "manifest.csv";

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "spawn.hpp"
+#include "child.hpp"
 
 namespace draftlab::testing {
 

@@ -13,28 +13,15 @@
 #include <functional>
 #include <memory>
 
+#include "pty_fixture.hpp"
+
 using namespace draftlab::serial;
+using draftlab::testing::Pty;
 using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 namespace asio = boost::asio;
 
 namespace {
-
-struct Pty {
-  int master = -1, slave = -1;
-  std::string name;
-  Pty() {
-    char buf[128];
-    if (openpty(&master, &slave, buf, nullptr, nullptr) != 0) throw std::runtime_error("openpty");
-    name = buf;
-  }
-  void close() {
-    if (master >= 0) ::close(master);
-    if (slave >= 0) ::close(slave);
-    master = slave = -1;
-  }
-  ~Pty() { close(); }
-};
 
 // Lines "R <value>" are readings, anything else is rejected; a partial line is dropped on reopen.
 class FakeIngest : public Ingest {

@@ -16,10 +16,13 @@ struct Pty {
     if (openpty(&master, &slave, buf, nullptr, nullptr) != 0) throw std::runtime_error("openpty");
     name = buf;
   }
-  ~Pty() {
-    ::close(master);
-    ::close(slave);
+  // Both ends closed: a reader of the slave sees the device vanish.
+  void close() {
+    if (master >= 0) ::close(master);
+    if (slave >= 0) ::close(slave);
+    master = slave = -1;
   }
+  ~Pty() { close(); }
 };
 
 }  // namespace draftlab::testing

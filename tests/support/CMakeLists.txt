@@ -1,4 +1,4 @@
-# Helpers shared by the end-to-end tests: run a binary, capture its output.
-add_library(draftlab_testing STATIC run_process.cpp)
+# Helpers shared by the end-to-end tests: run a binary (to its end, or in the background) and capture its output.
+add_library(draftlab_testing STATIC run_process.cpp child.cpp)
 target_include_directories(draftlab_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(draftlab_testing PRIVATE draftlab_warnings)

@@ -36,6 +36,9 @@ Table parse(const std::string& text, const std::string& file_name);
 std::vector<std::string> split_record(const std::string& line);
 // Quote a field if it needs it.
 std::string escape(const std::string& field);
+// A number as a field: ten significant digits, as the exports write them; an absent one is empty.
+std::string number_field(double value);
+std::string number_field(const std::optional<double>& value);
 
 // Treatments from any CSV with the treatment columns block,speed_kph,rake_deg,depth_cm
 // (block optional; width_cm, attained_depth_cm, replicate optional; other columns ignored).

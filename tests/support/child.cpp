@@ -1,5 +1,6 @@
-#include "spawn.hpp"
+#include "child.hpp"
 
+#include <errno.h>
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -20,8 +21,8 @@ std::string slurp_file(const std::string& path) {
 }
 
 Child::Child(const std::string& exe, const std::vector<std::string>& args, bool pipe_stdin) {
-  char out_path[] = "/tmp/draftlab-child-out-XXXXXX";
-  char err_path[] = "/tmp/draftlab-child-err-XXXXXX";
+  char out_path[] = "/tmp/draftlab-test-out-XXXXXX";
+  char err_path[] = "/tmp/draftlab-test-err-XXXXXX";
   const int out_fd = mkstemp(out_path);
   const int err_fd = mkstemp(err_path);
   if (out_fd < 0 || err_fd < 0) throw std::runtime_error("mkstemp failed");
@@ -95,6 +96,17 @@ bool Child::running() {
 int Child::wait(std::chrono::milliseconds timeout) {
   wait_until([&] { return !running(); }, timeout);
   return reaped_ ? status_ : -1;
+}
+
+int Child::wait() {
+  if (!reaped_) {
+    int status = 0;
+    while (waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+    }
+    reaped_ = true;
+    status_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  }
+  return status_;
 }
 
 std::string Child::out() const { return slurp_file(out_path_); }

@@ -1,6 +1,6 @@
 #pragma once
-// Background processes for the end-to-end logging tests: the simulator and the logger run
-// side by side, and the tests signal or kill them at chosen moments.
+// A child process for the end-to-end tests: run_process waits for it to end; the logging tests
+// run the simulator and the logger side by side and signal or kill them at chosen moments.
 #include <sys/types.h>
 
 #include <chrono>
@@ -24,6 +24,7 @@ class Child {
   void close_stdin();
   // Exit status (128 + signal when killed), or -1 when it did not end within timeout.
   int wait(std::chrono::milliseconds timeout);
+  int wait();  // until it ends
   bool running();
   std::string out() const;
   std::string err() const;

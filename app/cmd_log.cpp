@@ -204,33 +204,22 @@ std::vector<RunTags> read_plan(const std::string& path) {
   const csv::Table table = csv::read_file(path);
   const auto kind_col = table.column("kind");
   const auto order_col = table.column("run_order");
-  const auto speed = table.require_column("speed_kph");
-  const auto rake = table.require_column("rake_deg");
-  const auto depth = table.require_column("depth_cm");
-  const auto block = table.column("block");
-  const auto width = table.column("width_cm");
-  const auto replicate = table.column("replicate");
+  const auto columns = csv::treatment_columns(table);
   std::vector<RunTags> plan;
   for (std::size_t r = 0; r < table.rows.size(); ++r) {
     RunTags tags;
     tags.info.kind = kind_col ? table.cell(r, *kind_col) : "run";
     if (tags.info.kind != "run" && tags.info.kind != "rolling")
       throw InputError(table.where(r, *kind_col), "'" + tags.info.kind + "' is not run or rolling");
-    tags.info.width_cm = width ? table.optional_number(r, *width).value_or(5.0) : 5.0;
+    tags.info.width_cm = columns.width_cm ? table.optional_number(r, *columns.width_cm).value_or(5.0) : 5.0;
     if (order_col) tags.info.extras.push_back({"run_order", table.cell(r, *order_col)});
     if (tags.info.kind == "rolling") {
       plan.push_back(tags);
       continue;
     }
-    Treatment t;
-    if (block && !table.cell(r, *block).empty()) t.block = static_cast<int>(table.integer(r, *block));
-    t.speed_kph = table.number(r, speed);
-    t.rake_deg = table.number(r, rake);
-    t.depth_cm = table.number(r, depth);
-    t.width_cm = tags.info.width_cm;
-    if (replicate && !table.cell(r, *replicate).empty()) t.replicate = static_cast<int>(table.integer(r, *replicate));
-    validate(t, table.file, table.row_lines[r]);
-    if (t.speed_kph <= 0.0) throw InputError(table.where(r, speed), "a run needs a travel speed above 0 km/h");
+    const Treatment t = csv::read_treatment(table, r, columns);
+    if (t.speed_kph <= 0.0)
+      throw InputError(table.where(r, columns.speed_kph), "a run needs a travel speed above 0 km/h");
     if (t.block > 0) tags.info.block = t.block;
     tags.info.speed_kph = t.speed_kph;
     tags.info.rake_deg = t.rake_deg;

@@ -144,29 +144,31 @@ long Table::integer(std::size_t row, std::size_t col) const {
   return v;
 }
 
+TreatmentColumns treatment_columns(const Table& table) {
+  return {table.column("block"),        table.require_column("speed_kph"), table.require_column("rake_deg"),
+          table.require_column("depth_cm"), table.column("width_cm"),       table.column("attained_depth_cm"),
+          table.column("replicate")};
+}
+
+Treatment read_treatment(const Table& table, std::size_t r, const TreatmentColumns& c, double default_width_cm) {
+  Treatment t;
+  if (c.block && !table.cell(r, *c.block).empty()) t.block = static_cast<int>(table.integer(r, *c.block));
+  t.speed_kph = table.number(r, c.speed_kph);
+  t.rake_deg = table.number(r, c.rake_deg);
+  t.depth_cm = table.number(r, c.depth_cm);
+  t.width_cm = c.width_cm ? table.optional_number(r, *c.width_cm).value_or(default_width_cm) : default_width_cm;
+  if (c.attained_depth_cm) t.attained_depth_cm = table.optional_number(r, *c.attained_depth_cm);
+  if (c.replicate && !table.cell(r, *c.replicate).empty())
+    t.replicate = static_cast<int>(table.integer(r, *c.replicate));
+  validate(t, table.file, table.row_lines[r]);
+  return t;
+}
+
 std::vector<Treatment> read_treatments(const Table& table, double default_width_cm) {
-  const auto speed = table.require_column("speed_kph");
-  const auto rake = table.require_column("rake_deg");
-  const auto depth = table.require_column("depth_cm");
-  const auto block = table.column("block");
-  const auto width = table.column("width_cm");
-  const auto attained = table.column("attained_depth_cm");
-  const auto replicate = table.column("replicate");
+  const TreatmentColumns columns = treatment_columns(table);
   std::vector<Treatment> out;
   out.reserve(table.rows.size());
-  for (std::size_t r = 0; r < table.rows.size(); ++r) {
-    Treatment t;
-    if (block && !table.cell(r, *block).empty()) t.block = static_cast<int>(table.integer(r, *block));
-    t.speed_kph = table.number(r, speed);
-    t.rake_deg = table.number(r, rake);
-    t.depth_cm = table.number(r, depth);
-    t.width_cm = width ? table.optional_number(r, *width).value_or(default_width_cm) : default_width_cm;
-    if (attained) t.attained_depth_cm = table.optional_number(r, *attained);
-    if (replicate && !table.cell(r, *replicate).empty())
-      t.replicate = static_cast<int>(table.integer(r, *replicate));
-    validate(t, table.file, table.row_lines[r]);
-    out.push_back(t);
-  }
+  for (std::size_t r = 0; r < table.rows.size(); ++r) out.push_back(read_treatment(table, r, columns, default_width_cm));
   return out;
 }
 

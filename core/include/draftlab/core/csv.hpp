@@ -45,4 +45,15 @@ std::string number_field(const std::optional<double>& value);
 // Each is validated; errors name the file, line and column.
 std::vector<Treatment> read_treatments(const Table& table, double default_width_cm = 5.0);
 
+// The same, one row at a time, for files that mix treatment rows with others (a run sheet's
+// rolling rows leave the treatment empty).
+struct TreatmentColumns {
+  std::optional<std::size_t> block;
+  std::size_t speed_kph, rake_deg, depth_cm;
+  std::optional<std::size_t> width_cm, attained_depth_cm, replicate;
+};
+TreatmentColumns treatment_columns(const Table& table);  // throws InputError naming a missing column
+Treatment read_treatment(const Table& table, std::size_t row, const TreatmentColumns& columns,
+                         double default_width_cm = 5.0);
+
 }  // namespace draftlab::csv

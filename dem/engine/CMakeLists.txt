@@ -9,6 +9,7 @@ draftlab_library(dem
     src/system.cpp
     src/neighbors.cpp
     src/forces.cpp
+    src/stepper.cpp
     src/checkpoint.cpp
     src/vtk.cpp
     src/force_csv.cpp

@@ -89,7 +89,7 @@ TEST(Checkpoint, CorruptFileIsAnInputError) {
   const auto file = std::filesystem::path(DRAFTLAB_BINARY_DIR) / "tests" / "dem" / "corrupt.dlckpt";
   {
     std::ofstream out(file, std::ios::binary);
-    out << "DLDEMCK1 and then nothing useful";
+    out << "DLDEMCK2 and then nothing useful";
   }
   EXPECT_THROW(System::read_checkpoint(file), InputError);
 }

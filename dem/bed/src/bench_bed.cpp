@@ -86,9 +86,13 @@ dem::System settled_bed(std::size_t spheres, int threads, const std::filesystem:
                         const std::function<void(long, long)>& progress) {
   const std::filesystem::path file = cache_file(cache_dir, spheres);
   if (std::filesystem::exists(file)) {
-    dem::System sys = dem::System::read_checkpoint(file);
-    sys.set_threads(threads);
-    return sys;
+    try {
+      dem::System sys = dem::System::read_checkpoint(file);
+      sys.set_threads(threads);
+      return sys;
+    } catch (const InputError&) {
+      // A bed cached by an older checkpoint format: settle it again and replace it.
+    }
   }
   dem::System sys = make_unsettled_bed(spheres, threads);
   const long chunk = 1000;

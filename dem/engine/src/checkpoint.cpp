@@ -8,7 +8,7 @@
 namespace draftlab::dem {
 namespace {
 
-constexpr char kMagic[8] = {'D', 'L', 'D', 'E', 'M', 'C', 'K', '1'};
+constexpr char kMagic[8] = {'D', 'L', 'D', 'E', 'M', 'C', 'K', '2'};
 
 class Writer {
  public:
@@ -109,10 +109,10 @@ void fields(IO& io, System::Impl& s) {
   io.vec(p.w), io.vec(p.lever), io.vec(p.inv_mass), io.vec(p.force), io.vec(p.torque), io.vec(p.x_at_build);
   Pairs& q = s.pairs;
   io.vec(q.begin), io.vec(q.second), io.vec(q.rev_begin), io.vec(q.rev_pair), io.vec(q.shear), io.vec(q.roll);
-  io.vec(q.touching), io.vec(q.active), io.vec(q.force), io.vec(q.torque_i), io.vec(q.torque_j), io.vec(q.elastic_energy);
+  io.vec(q.touching), io.vec(q.active), io.vec(q.overlap);
   SurfaceContacts& c = s.contacts;
   io.vec(c.begin), io.vec(c.surface), io.vec(c.element), io.vec(c.shear), io.vec(c.roll), io.vec(c.touching);
-  io.vec(c.active), io.vec(c.force), io.vec(c.torque), io.vec(c.point), io.vec(c.closest), io.vec(c.feature), io.vec(c.elastic_energy);
+  io.vec(c.active), io.vec(c.force), io.vec(c.torque), io.vec(c.point), io.vec(c.closest), io.vec(c.feature), io.vec(c.overlap);
   std::uint64_t ns = s.surfaces.size();
   io.pod(ns);
   s.surfaces.resize(ns);
@@ -149,6 +149,12 @@ System System::read_checkpoint(const std::filesystem::path& file) {
   if (std::memcmp(magic, kMagic, 8) != 0) throw InputError({.file = file.string()}, "not a draftlab DEM checkpoint");
   System s;
   fields(r, *s.impl_);
+  // The reactions are scratch that the force pass keeps at zero for inactive pairs; the lists
+  // come back as written, so the next step continues exactly.
+  if (s.impl_->pairs.rev_pair.size() != s.impl_->pairs.second.size()) r.fail();
+  for (std::uint32_t p : s.impl_->pairs.rev_pair)
+    if (p >= s.impl_->pairs.second.size()) r.fail();
+  s.impl_->pairs.reset_scratch();
   s.impl_->table_dirty = true;
   return s;
 }

@@ -254,10 +254,8 @@ void System::Impl::rebuild() {
   P.roll.assign(np, Vec3::Zero());
   P.touching.assign(np, 0);
   P.active.assign(np, 0);
-  P.force.assign(np, Vec3::Zero());
-  P.torque_i.assign(np, Vec3::Zero());
-  P.torque_j.assign(np, Vec3::Zero());
-  P.elastic_energy.assign(np, 0.0);
+  P.overlap.assign(np, 0.0);
+  P.reset_scratch();
   if (!saved_pairs.empty())
     for (std::size_t i = 0; i < n; ++i)
       for (std::uint32_t p = P.begin[i]; p < P.begin[i + 1]; ++p) {
@@ -334,7 +332,7 @@ void System::Impl::rebuild() {
   C.point.assign(nc, Vec3::Zero());
   C.closest.assign(nc, Vec3::Zero());
   C.feature.assign(nc, 0);
-  C.elastic_energy.assign(nc, 0.0);
+  C.overlap.assign(nc, 0.0);
   if (!saved_surf.empty())
     for (std::size_t k = 0; k < nc; ++k) {
       const std::uint64_t lo = (static_cast<std::uint64_t>(C.surface[k]) << 32) | C.element[k];

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "draftlab/core/error.hpp"
+#include "draftlab/dem/contact/hertz_mindlin.hpp"
 #include "system_impl.hpp"
 
 namespace draftlab::dem {
@@ -331,67 +332,22 @@ void System::set_gravity(const Vec3& g) {
   impl_->settings.gravity = g;
 }
 
-// --- integration (velocity Verlet) ------------------------------------------------------------
+// --- stepping (velocity Verlet; the loop is in stepper.cpp) ----------------------------------
 
 namespace {
-
-Mat3 world_inverse_inertia(const Quat& q, const Vec3& I) {
-  const Mat3 R = q.toRotationMatrix();
-  return R * I.cwiseInverse().asDiagonal() * R.transpose();
-}
 
 Mat3 world_inertia(const Quat& q, const Vec3& I) {
   const Mat3 R = q.toRotationMatrix();
   return R * I.asDiagonal() * R.transpose();
 }
 
-Quat rotation_of(const Vec3& w, double h) {
-  const double a = w.norm() * h;
-  if (a == 0) return Quat::Identity();
-  return Quat(Eigen::AngleAxisd(a, w.normalized()));
+// Elastic energy stored in a Hertz contact: integral of 4/3 E* sqrt(R) d^3/2 = 2/5 Fn delta.
+double hertz_energy(const PairCoefficients& c, double r_eff, double delta) {
+  if (delta <= 0) return 0;
+  return 0.4 * contact::hertz_elastic_force(c.E_eff, r_eff, std::sqrt(r_eff * delta)) * delta;
 }
 
 }  // namespace
-
-// v(t+h/2) = v(t) + h/2 a(t), likewise the angular momentum; for a clump omega follows from
-// L through the current orientation.
-void System::Impl::integrate_second_half() {
-  Bodies& B = bodies;
-  const double h = 0.5 * dt;
-  const Vec3 g = settings.gravity;
-  const long n = static_cast<long>(B.size());
-#pragma omp parallel for schedule(static) num_threads(threads()) if (n > settings.parallel_threshold)
-  for (long b = 0; b < n; ++b) {
-    if (B.prescribed[b]) continue;
-    B.v[b] += h * (B.force[b] * B.inv_mass[b] + g);
-    if (B.kind[b] == kBodySphere) {
-      B.w[b] += (h / B.inertia[b].x()) * B.torque[b];
-    } else {
-      const Vec3 L = world_inertia(B.q[b], B.inertia[b]) * B.w[b] + h * B.torque[b];
-      B.w[b] = world_inverse_inertia(B.q[b], B.inertia[b]) * L;
-    }
-  }
-}
-
-// Kick by h/2, then drift by h. A clump's orientation advances with the angular momentum held
-// fixed: a half rotation gives the midpoint orientation, whose omega turns the full step.
-void System::Impl::integrate_first_half() {
-  integrate_second_half();
-  Bodies& B = bodies;
-  const double h = dt;
-  const long n = static_cast<long>(B.size());
-#pragma omp parallel for schedule(static) num_threads(threads()) if (n > settings.parallel_threshold)
-  for (long b = 0; b < n; ++b) {
-    B.x[b] += h * B.v[b];
-    if (B.kind[b] == kBodyClump && !B.w[b].isZero(0)) {
-      const Vec3 L = world_inertia(B.q[b], B.inertia[b]) * B.w[b];
-      const Quat q_mid = (rotation_of(B.w[b], 0.5 * h) * B.q[b]).normalized();
-      const Vec3 w_mid = world_inverse_inertia(q_mid, B.inertia[b]) * L;
-      B.q[b] = (rotation_of(w_mid, h) * B.q[b]).normalized();
-      if (!B.prescribed[b]) B.w[b] = world_inverse_inertia(B.q[b], B.inertia[b]) * L;
-    }
-  }
-}
 
 void System::Impl::update_spheres() {
   Spheres& S = spheres;
@@ -412,29 +368,15 @@ void System::Impl::update_spheres() {
   }
 }
 
-void System::step() {
+void System::step() { run(1); }
+
+void System::run(long n) {
+  if (n <= 0) return;
   Impl& s = *impl_;
   if (!s.step_checked || s.lists_dirty) s.check_time_step();
   s.step_checked = true;
   s.refresh_table();
-  if (!s.forces_valid) {
-    s.update_spheres();
-    if (s.needs_rebuild()) s.rebuild();
-    s.compute_forces();
-  }
-  s.integrate_first_half();
-  s.move_surfaces(s.dt);
-  s.update_spheres();
-  if (s.needs_rebuild()) s.rebuild();
-  s.compute_forces();
-  s.integrate_second_half();
-  s.time += s.dt;
-  ++s.steps;
-  check_speeds(s.bodies, s.settings.speed_limit_m_per_s, s.steps, s.time, s.threads(), s.settings.parallel_threshold);
-}
-
-void System::run(long n) {
-  for (long i = 0; i < n; ++i) step();
+  s.run_steps(n);
 }
 
 // --- queries ----------------------------------------------------------------------------------
@@ -500,11 +442,33 @@ double System::potential_energy_J() const {
 }
 
 double System::elastic_energy_J() const {
+  const Impl& s = *impl_;
+  // From the overlaps of the last step, with the current coefficients.
+  std::vector<PairCoefficients> fresh;
+  if (s.table_dirty) {
+    Impl copy;
+    copy.materials = s.materials;
+    copy.interactions = s.interactions;
+    copy.refresh_table();
+    fresh = std::move(copy.table);
+  }
+  const std::vector<PairCoefficients>& table = s.table_dirty ? fresh : s.table;
+  const Spheres& S = s.spheres;
+  const Pairs& P = s.pairs;
+  const SurfaceContacts& C = s.contacts;
+  const std::size_t nm = s.materials.size();
   double e = 0;
-  for (std::size_t p = 0; p < impl_->pairs.size(); ++p)
-    if (impl_->pairs.active[p]) e += impl_->pairs.elastic_energy[p];
-  for (std::size_t k = 0; k < impl_->contacts.size(); ++k)
-    if (impl_->contacts.active[k]) e += impl_->contacts.elastic_energy[k];
+  for (std::size_t i = 0; i + 1 < P.begin.size(); ++i)
+    for (std::uint32_t p = P.begin[i]; p < P.begin[i + 1]; ++p) {
+      if (!P.active[p]) continue;
+      const std::uint32_t j = P.second[p];
+      const double r_eff = S.radius[i] * S.radius[j] / (S.radius[i] + S.radius[j]);
+      e += hertz_energy(table[S.material[i] * nm + S.material[j]], r_eff, P.overlap[p]);
+    }
+  for (std::size_t i = 0; i + 1 < C.begin.size(); ++i)
+    for (std::uint32_t k = C.begin[i]; k < C.begin[i + 1]; ++k)
+      if (C.active[k])
+        e += hertz_energy(table[S.material[i] * nm + s.surfaces[C.surface[k]].material], S.radius[i], C.overlap[k]);
   return e;
 }
 

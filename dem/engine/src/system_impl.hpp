@@ -2,6 +2,7 @@
 // Private state of System. Everything is a flat array (structure of arrays) so that the force
 // loop streams through memory, reordering by cell is a permutation, and a checkpoint is a dump.
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "draftlab/dem/system.hpp"
@@ -33,24 +34,35 @@ struct Spheres {
   std::vector<Vec3> x, v, w;             // world centre, centre velocity, body angular velocity
   std::vector<Vec3> lever;               // world offset from the body centre
   std::vector<double> inv_mass;          // of the body (0 when prescribed)
-  std::vector<Vec3> force, torque;       // gathered from the contacts (torque about the sphere centre)
+  std::vector<Vec3> force, torque;       // forward pairs and surfaces of the last force pass (about the centre)
   std::vector<Vec3> x_at_build;
   std::size_t size() const { return tag.size(); }
 };
 
 // Half neighbour list (each pair once, first < second) in CSR form by first sphere, plus the
 // reverse index used by the race-free gather, and per-pair history and per-step results.
+// The reaction on the second sphere is stored in reverse-list order (slot), so that the gather
+// streams through it; a slot holds zero whenever its pair is not active, so the gather needs no
+// test (the force pass writes a slot when its pair is active or has just stopped being so).
 struct Pairs {
   std::vector<std::uint32_t> begin;      // size n+1
   std::vector<std::uint32_t> second;
   std::vector<std::uint32_t> rev_begin;  // size n+1
-  std::vector<std::uint32_t> rev_pair;
+  std::vector<std::uint32_t> rev_pair;   // slot -> pair
+  std::vector<std::uint32_t> rev_slot;   // pair -> slot (derived from rev_pair)
   std::vector<Vec3> shear, roll;
   std::vector<std::uint8_t> touching;
   std::vector<std::uint8_t> active;
-  std::vector<Vec3> force, torque_i, torque_j;  // force on first; torques about each centre
-  std::vector<double> elastic_energy;
+  std::vector<double> overlap;           // of the last step, while active (for the elastic energy)
+  std::vector<Vec3> reaction_force, reaction_torque;  // by slot: force on and torque about the second sphere
   std::size_t size() const { return second.size(); }
+  // Derives rev_slot and clears the reactions; called after the list is built or read back.
+  void reset_scratch() {
+    rev_slot.assign(second.size(), 0);
+    for (std::uint32_t r = 0; r < rev_pair.size(); ++r) rev_slot[rev_pair[r]] = r;
+    reaction_force.assign(second.size(), Vec3::Zero());
+    reaction_torque.assign(second.size(), Vec3::Zero());
+  }
 };
 
 // Sphere-surface (plane or triangle) candidates in CSR form by sphere.
@@ -66,7 +78,7 @@ struct SurfaceContacts {
   std::vector<Vec3> point;             // contact point (world)
   std::vector<Vec3> closest;           // closest point of the surface to the sphere centre
   std::vector<std::uint8_t> feature;   // triangle feature of the closest point (scratch)
-  std::vector<double> elastic_energy;
+  std::vector<double> overlap;         // of the last step, while active
   std::size_t size() const { return surface.size(); }
 };
 
@@ -81,7 +93,23 @@ struct Surface {
   SurfaceLoad load;
 };
 
-void check_speeds(const Bodies& b, double limit_m_per_s, long step, double time, int threads, long parallel_threshold);
+// What one thread found in one phase of a step; read by every thread after the barrier that
+// ends the phase (max and integer sums, so the order of the threads does not matter).
+struct alignas(64) PhaseStats {
+  double max_overlap_ratio = 0;
+  long active_pairs = 0, active_surface = 0;
+  double max_displacement2 = 0;  // since the last list build
+  double max_speed2 = 0;
+  bool non_finite = false;
+};
+
+// Which parts of the per-body phase run: the gather of contact forces into bodies, the second
+// half kick that ends a step, and the first half kick plus drift that begins the next one.
+struct BodyPhase {
+  bool gather = false;
+  bool end_step = false;
+  bool begin_step = false;
+};
 
 struct System::Impl {
   Settings settings;
@@ -118,10 +146,21 @@ struct System::Impl {
   void check_time_step() const;
   void update_spheres();
   bool needs_rebuild() const;
+  bool needs_rebuild(double max_displacement2) const;
   void rebuild();
-  void compute_forces();
-  void integrate_first_half();
-  void integrate_second_half();
+  // The steps themselves (stepper.cpp): one OpenMP parallel region per run of steps between
+  // neighbour-list rebuilds, two barriers per step.
+  void run_steps(long n);
+  enum class Entry { fresh, begin_step, mid_step };
+  struct RegionEnd {
+    bool done = false;
+    std::string error;  // non-empty: the InstabilityError to throw
+  };
+  RegionEnd run_region(Entry entry, long& steps_left);
+  // Phase kernels over a range of spheres / bodies, called by each thread for its own range.
+  void contacts_range(long i0, long i1, PhaseStats& st);
+  void bodies_range(long b0, long b1, BodyPhase what, PhaseStats& st);
+  void surface_loads();
   void move_surfaces(double dt);
   std::size_t index_of(BodyId id) const;
   void append_body_spheres(std::size_t b, const std::vector<ClumpSphere>& s, int material);

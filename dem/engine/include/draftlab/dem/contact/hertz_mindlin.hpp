@@ -12,6 +12,8 @@
 namespace draftlab::dem::contact {
 
 inline double hertz_elastic_force(double E_eff, double r_eff, double a) { return (4.0 / 3.0) * E_eff * a * a * a / r_eff; }
+// The same for a Hertz contact, where a^2 = R* delta: 4/3 E* a delta, without a division.
+inline double hertz_elastic_force_at_overlap(double E_eff, double a, double delta) { return (4.0 / 3.0) * E_eff * a * delta; }
 inline double hertz_normal_stiffness(double E_eff, double a) { return 2.0 * E_eff * a; }
 inline double mindlin_tangential_stiffness(double G_eff, double a) { return 8.0 * G_eff * a; }
 

@@ -50,7 +50,9 @@ inline void forget(History& h) {
   *h.touching = 0;
 }
 
-inline Result evaluate(const PairCoefficients& c, const Geometry& g, History h, double dt) {
+// Always inlined: it is the body of the force loop, and a call would pass the geometry and the
+// result through memory.
+[[gnu::always_inline]] inline Result evaluate(const PairCoefficients& c, const Geometry& g, History h, double dt) {
   Result out;
   double a = 0;           // contact radius
   double fn_elastic = 0;  // conservative normal force (Hertz or JKR)
@@ -71,7 +73,7 @@ inline Result evaluate(const PairCoefficients& c, const Geometry& g, History h, 
       return out;
     }
     a = std::sqrt(g.r_eff * g.overlap);
-    fn_elastic = hertz_elastic_force(c.E_eff, g.r_eff, a);
+    fn_elastic = hertz_elastic_force_at_overlap(c.E_eff, a, g.overlap);
   }
   out.active = true;
   const double vn = g.v_rel.dot(g.n);  // < 0 while approaching

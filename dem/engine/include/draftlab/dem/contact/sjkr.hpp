@@ -11,6 +11,11 @@ inline double sjkr_area_spheres(double d, double ri, double rj) {
   return -std::numbers::pi / 4.0 * ((d - ri - rj) * (d + ri - rj) * (d - ri + rj) * (d + ri + rj)) / (d * d);
 }
 
+// The same with 1/d known (the force loop has it), saving a division.
+inline double sjkr_area_spheres(double d, double inv_d, double ri, double rj) {
+  return -std::numbers::pi / 4.0 * ((d - ri - rj) * (d + ri - rj) * (d - ri + rj) * (d + ri + rj)) * (inv_d * inv_d);
+}
+
 inline double sjkr_area_wall(double r, double delta) {
   const double h = r - delta;
   return std::numbers::pi * (r * r - h * h);

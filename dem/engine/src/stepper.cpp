@@ -1,0 +1,252 @@
+// The time loop. A run of steps is one OpenMP parallel region (left only to rebuild the
+// neighbour lists, which has its own parallel loops), with two phases and two barriers per step:
+//   contacts: each thread evaluates the contacts of its range of spheres (forces.cpp);
+//   bodies:   each thread gathers the reactions into its range of bodies, ends the step with the
+//             second half kick (velocity Verlet) and, unless it is the last, begins the next one
+//             at once with the first half kick and the drift, updating its spheres.
+// Fusing the end of one step with the start of the next changes no arithmetic: each body sees
+// the same operations in the same order as with separate loops. Nothing is allocated per step.
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "system_impl.hpp"
+
+namespace draftlab::dem {
+namespace {
+
+Mat3 world_inverse_inertia(const Quat& q, const Vec3& I) {
+  const Mat3 R = q.toRotationMatrix();
+  return R * I.cwiseInverse().asDiagonal() * R.transpose();
+}
+
+Mat3 world_inertia(const Quat& q, const Vec3& I) {
+  const Mat3 R = q.toRotationMatrix();
+  return R * I.asDiagonal() * R.transpose();
+}
+
+Quat rotation_of(const Vec3& w, double h) {
+  const double a = w.norm() * h;
+  if (a == 0) return Quat::Identity();
+  return Quat(Eigen::AngleAxisd(a, w.normalized()));
+}
+
+std::string unstable(long step, double time, const std::string& what) {
+  std::ostringstream m;
+  m << "simulation unstable at step " << step << " (t = " << time << " s): " << what
+    << "; reduce the time step, or check stiffness, velocities and the initial overlaps";
+  return m.str();
+}
+
+// [begin, end) of item range k of `parts` equal parts.
+std::pair<long, long> part(long n, int k, int parts) {
+  return {n * k / parts, n * (k + 1) / parts};
+}
+
+}  // namespace
+
+// v += h/2 a for a body (angular: L += h/2 T, omega from L through the current orientation).
+[[gnu::always_inline]] static inline void kick(Bodies& B, long b, const Vec3& f, const Vec3& t, double h, const Vec3& g) {
+  B.v[b] += h * (f * B.inv_mass[b] + g);
+  if (B.kind[b] == kBodySphere) {
+    B.w[b] += (h / B.inertia[b].x()) * t;
+  } else {
+    const Vec3 L = world_inertia(B.q[b], B.inertia[b]) * B.w[b] + h * t;
+    B.w[b] = world_inverse_inertia(B.q[b], B.inertia[b]) * L;
+  }
+}
+
+void System::Impl::bodies_range(long b0, long b1, BodyPhase what, PhaseStats& st) {
+  Bodies& B = bodies;
+  Spheres& S = spheres;
+  const Pairs& P = pairs;
+  const double half = 0.5 * dt;
+  const Vec3 g = settings.gravity;
+  double speed2 = 0, disp2 = 0;
+  bool bad = false;
+  for (long b = b0; b < b1; ++b) {
+    const std::uint32_t s0 = B.sphere_begin[b], s1 = s0 + B.sphere_count[b];
+    if (what.gather) {
+      // Reactions in reverse-list order; a clump sums its spheres' forces and moments.
+      Vec3 fb = Vec3::Zero(), tb = Vec3::Zero();
+      for (std::uint32_t s = s0; s < s1; ++s) {
+        Vec3 f = S.force[s], t = S.torque[s];
+        for (std::uint32_t r = P.rev_begin[s]; r < P.rev_begin[s + 1]; ++r) {
+          f -= P.reaction_force[r];
+          t += P.reaction_torque[r];
+        }
+        if (B.kind[b] == kBodySphere) {
+          fb = f;
+          tb = t;
+        } else {
+          fb += f;
+          tb += t + S.lever[s].cross(f);
+        }
+      }
+      B.force[b] = fb;
+      B.torque[b] = tb;
+    }
+    if (what.end_step) {
+      if (!B.prescribed[b]) kick(B, b, B.force[b], B.torque[b], half, g);
+      speed2 = std::max(speed2, B.v[b].squaredNorm());
+    }
+    if (!what.begin_step) continue;
+    // Kick by h/2, then drift by h. A clump's orientation advances with the angular momentum
+    // held fixed: a half rotation gives the midpoint orientation, whose omega turns the full step.
+    if (!B.prescribed[b]) kick(B, b, B.force[b], B.torque[b], half, g);
+    B.x[b] += dt * B.v[b];
+    if (B.kind[b] == kBodyClump && !B.w[b].isZero(0)) {
+      const Vec3 L = world_inertia(B.q[b], B.inertia[b]) * B.w[b];
+      const Quat q_mid = (rotation_of(B.w[b], half) * B.q[b]).normalized();
+      const Vec3 w_mid = world_inverse_inertia(q_mid, B.inertia[b]) * L;
+      B.q[b] = (rotation_of(w_mid, dt) * B.q[b]).normalized();
+      if (!B.prescribed[b]) B.w[b] = world_inverse_inertia(B.q[b], B.inertia[b]) * L;
+    }
+    for (std::uint32_t s = s0; s < s1; ++s) {
+      if (B.kind[b] == kBodySphere) {
+        S.x[s] = B.x[b];
+        S.v[s] = B.v[b];
+      } else {
+        S.lever[s] = B.q[b] * S.offset[s];
+        S.x[s] = B.x[b] + S.lever[s];
+        S.v[s] = B.v[b] + B.w[b].cross(S.lever[s]);
+      }
+      S.w[s] = B.w[b];
+      const double d2 = (S.x[s] - S.x_at_build[s]).squaredNorm();
+      if (!(d2 <= 1e300)) bad = true;  // also catches NaN
+      disp2 = std::max(disp2, d2);
+    }
+  }
+  st.max_speed2 = std::max(st.max_speed2, speed2);
+  st.max_displacement2 = std::max(st.max_displacement2, disp2);
+  st.non_finite = st.non_finite || bad;
+}
+
+bool System::Impl::needs_rebuild(double max2) const {
+  if (lists_dirty) return true;
+  const double d = std::sqrt(max2);
+  double surface = 0;
+  for (const auto& s : surfaces) surface = std::max(surface, s.moved_since_build);
+  return 2 * d > skin || d + surface > skin;
+}
+
+// Runs steps until steps_left is 0 (done) or the lists need a rebuild (not done: the first half
+// of the next step has been made, so the caller rebuilds and comes back with Entry::mid_step).
+System::Impl::RegionEnd System::Impl::run_region(Entry entry, long& steps_left) {
+  const long ns = static_cast<long>(spheres.size()), nb = static_cast<long>(bodies.size());
+  const int nt = ns > settings.parallel_threshold ? threads() : 1;
+  std::vector<PhaseStats> contact_stats(nt), body_stats(nt);
+  RegionEnd end;
+  long left = steps_left;
+#pragma omp parallel num_threads(nt)
+  {
+    const int tid = omp_get_thread_num(), team = omp_get_num_threads();
+    const auto [i0, i1] = part(ns, tid, team);
+    const auto [b0, b1] = part(nb, tid, team);
+    Entry at = entry;
+    long my_left = left;  // every thread counts the same steps
+    for (;;) {
+      BodyPhase what;
+      if (at == Entry::begin_step) {
+        what.begin_step = true;
+      } else {
+        contact_stats[tid] = {};
+        contacts_range(i0, i1, contact_stats[tid]);
+#pragma omp barrier
+        PhaseStats c;
+        for (int k = 0; k < team; ++k) {
+          c.max_overlap_ratio = std::max(c.max_overlap_ratio, contact_stats[k].max_overlap_ratio);
+          c.active_pairs += contact_stats[k].active_pairs;
+          c.active_surface += contact_stats[k].active_surface;
+        }
+        if (!(c.max_overlap_ratio <= settings.overlap_limit)) {
+#pragma omp master
+          {
+            max_overlap = c.max_overlap_ratio;
+            std::ostringstream m;
+            m << "an overlap reached " << c.max_overlap_ratio * 100 << " % of the smaller radius (limit "
+              << settings.overlap_limit * 100 << " %)";
+            end.error = unstable(steps, time, m.str());
+          }
+          break;
+        }
+        what.gather = true;
+        what.end_step = at == Entry::mid_step;
+        if (what.end_step) --my_left;
+        what.begin_step = my_left > 0;
+#pragma omp master
+        {
+          max_overlap = c.max_overlap_ratio;
+          active_pairs = static_cast<std::size_t>(c.active_pairs);
+          active_surface = static_cast<std::size_t>(c.active_surface);
+          forces_valid = true;
+          surface_loads();
+          if (what.end_step) time += dt, ++steps;
+        }
+      }
+      body_stats[tid] = {};
+#pragma omp master
+      if (what.begin_step) move_surfaces(dt);
+      bodies_range(b0, b1, what, body_stats[tid]);
+#pragma omp barrier
+      PhaseStats b;
+      for (int k = 0; k < team; ++k) {
+        b.max_speed2 = std::max(b.max_speed2, body_stats[k].max_speed2);
+        b.max_displacement2 = std::max(b.max_displacement2, body_stats[k].max_displacement2);
+        b.non_finite = b.non_finite || body_stats[k].non_finite;
+      }
+      const double limit = settings.speed_limit_m_per_s;
+      if (what.end_step && !(b.max_speed2 <= limit * limit)) {
+#pragma omp master
+        {
+          std::ostringstream m;
+          m << "a body reached " << std::sqrt(b.max_speed2) << " m/s (limit " << limit << " m/s)";
+          end.error = unstable(steps, time, m.str());
+        }
+        break;
+      }
+      if (!what.begin_step) {
+#pragma omp master
+        end.done = true;
+        break;
+      }
+      if (b.non_finite) {
+#pragma omp master
+        {
+          std::ostringstream m;
+          m << "step " << steps << " (t = " << time << " s): a sphere position is no longer a finite number";
+          end.error = m.str();
+        }
+        break;
+      }
+      if (needs_rebuild(b.max_displacement2)) break;  // the first half of the next step is made
+      at = Entry::mid_step;
+    }
+#pragma omp master
+    left = my_left;
+  }
+  steps_left = left;
+  return end;
+}
+
+void System::Impl::run_steps(long n) {
+  if (n <= 0) return;
+  Entry entry = Entry::begin_step;
+  if (!forces_valid) {
+    update_spheres();
+    if (needs_rebuild()) rebuild();
+    entry = Entry::fresh;
+  }
+  long left = n;
+  for (;;) {
+    const RegionEnd end = run_region(entry, left);
+    if (!end.error.empty()) throw InstabilityError(end.error);
+    if (end.done) return;
+    rebuild();
+    entry = Entry::mid_step;
+  }
+}
+
+}  // namespace draftlab::dem

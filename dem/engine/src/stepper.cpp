@@ -45,17 +45,36 @@ std::pair<long, long> part(long n, int k, int parts) {
   return {n * k / parts, n * (k + 1) / parts};
 }
 
+// Sphere ranges for the force pass with about equal work: a sphere costs one unit, a listed pair
+// one more, a surface candidate two (the lists fix the cost; the result does not depend on it).
+std::vector<long> balanced_bounds(const std::vector<std::uint32_t>& pair_begin,
+                                  const std::vector<std::uint32_t>& surface_begin, long n, int parts) {
+  auto cost = [&](long i) {
+    return static_cast<double>(i) + pair_begin[i] + 2.0 * surface_begin[i];
+  };
+  std::vector<long> bounds(parts + 1, n);
+  bounds[0] = 0;
+  if (pair_begin.size() != static_cast<std::size_t>(n + 1) || surface_begin.size() != pair_begin.size()) {
+    for (int k = 1; k < parts; ++k) bounds[k] = part(n, k, parts).first;
+    return bounds;
+  }
+  const double total = cost(n);
+  long i = 0;
+  for (int k = 1; k < parts; ++k) {
+    const double target = total * k / parts;
+    while (i < n && cost(i) < target) ++i;
+    bounds[k] = i;
+  }
+  return bounds;
+}
+
 }  // namespace
 
-// v += h/2 a for a body (angular: L += h/2 T, omega from L through the current orientation).
+// v += h/2 a for a clump (angular: L += h/2 T, omega from L through the current orientation).
 [[gnu::always_inline]] static inline void kick(Bodies& B, long b, const Vec3& f, const Vec3& t, double h, const Vec3& g) {
   B.v[b] += h * (f * B.inv_mass[b] + g);
-  if (B.kind[b] == kBodySphere) {
-    B.w[b] += (h / B.inertia[b].x()) * t;
-  } else {
-    const Vec3 L = world_inertia(B.q[b], B.inertia[b]) * B.w[b] + h * t;
-    B.w[b] = world_inverse_inertia(B.q[b], B.inertia[b]) * L;
-  }
+  const Vec3 L = world_inertia(B.q[b], B.inertia[b]) * B.w[b] + h * t;
+  B.w[b] = world_inverse_inertia(B.q[b], B.inertia[b]) * L;
 }
 
 void System::Impl::bodies_range(long b0, long b1, BodyPhase what, PhaseStats& st) {
@@ -68,6 +87,45 @@ void System::Impl::bodies_range(long b0, long b1, BodyPhase what, PhaseStats& st
   bool bad = false;
   for (long b = b0; b < b1; ++b) {
     const std::uint32_t s0 = B.sphere_begin[b], s1 = s0 + B.sphere_count[b];
+    if (B.kind[b] == kBodySphere) {
+      // A single sphere, the bulk of a bed: body and sphere are one, the state stays in registers.
+      Vec3 f, t;
+      if (what.gather) {
+        f = S.force[s0];
+        t = S.torque[s0];
+        for (std::uint32_t r = P.rev_begin[s0]; r < P.rev_begin[s0 + 1]; ++r) {
+          f -= P.reaction_force[r];
+          t += P.reaction_torque[r];
+        }
+        B.force[b] = f;
+        B.torque[b] = t;
+      } else {
+        f = B.force[b];
+        t = B.torque[b];
+      }
+      const bool free = !B.prescribed[b];
+      const Vec3 dv = half * (f * B.inv_mass[b] + g);  // the same kick ends a step and begins the next
+      const Vec3 dw = (half / B.inertia[b].x()) * t;
+      Vec3 v = B.v[b], w = B.w[b];
+      if (what.end_step) {
+        if (free) v += dv, w += dw;
+        speed2 = std::max(speed2, v.squaredNorm());
+      }
+      if (what.begin_step) {
+        if (free) v += dv, w += dw;
+        const Vec3 x = B.x[b] + dt * v;
+        B.x[b] = x;
+        S.x[s0] = x;
+        S.v[s0] = v;
+        S.w[s0] = w;
+        const double d2 = (x - S.x_at_build[s0]).squaredNorm();
+        if (!(d2 <= 1e300)) bad = true;  // also catches NaN
+        disp2 = std::max(disp2, d2);
+      }
+      B.v[b] = v;
+      B.w[b] = w;
+      continue;
+    }
     if (what.gather) {
       // Reactions in reverse-list order; a clump sums its spheres' forces and moments.
       Vec3 fb = Vec3::Zero(), tb = Vec3::Zero();
@@ -77,13 +135,8 @@ void System::Impl::bodies_range(long b0, long b1, BodyPhase what, PhaseStats& st
           f -= P.reaction_force[r];
           t += P.reaction_torque[r];
         }
-        if (B.kind[b] == kBodySphere) {
-          fb = f;
-          tb = t;
-        } else {
-          fb += f;
-          tb += t + S.lever[s].cross(f);
-        }
+        fb += f;
+        tb += t + S.lever[s].cross(f);
       }
       B.force[b] = fb;
       B.torque[b] = tb;
@@ -97,7 +150,7 @@ void System::Impl::bodies_range(long b0, long b1, BodyPhase what, PhaseStats& st
     // held fixed: a half rotation gives the midpoint orientation, whose omega turns the full step.
     if (!B.prescribed[b]) kick(B, b, B.force[b], B.torque[b], half, g);
     B.x[b] += dt * B.v[b];
-    if (B.kind[b] == kBodyClump && !B.w[b].isZero(0)) {
+    if (!B.w[b].isZero(0)) {
       const Vec3 L = world_inertia(B.q[b], B.inertia[b]) * B.w[b];
       const Quat q_mid = (rotation_of(B.w[b], half) * B.q[b]).normalized();
       const Vec3 w_mid = world_inverse_inertia(q_mid, B.inertia[b]) * L;
@@ -105,14 +158,9 @@ void System::Impl::bodies_range(long b0, long b1, BodyPhase what, PhaseStats& st
       if (!B.prescribed[b]) B.w[b] = world_inverse_inertia(B.q[b], B.inertia[b]) * L;
     }
     for (std::uint32_t s = s0; s < s1; ++s) {
-      if (B.kind[b] == kBodySphere) {
-        S.x[s] = B.x[b];
-        S.v[s] = B.v[b];
-      } else {
-        S.lever[s] = B.q[b] * S.offset[s];
-        S.x[s] = B.x[b] + S.lever[s];
-        S.v[s] = B.v[b] + B.w[b].cross(S.lever[s]);
-      }
+      S.lever[s] = B.q[b] * S.offset[s];
+      S.x[s] = B.x[b] + S.lever[s];
+      S.v[s] = B.v[b] + B.w[b].cross(S.lever[s]);
       S.w[s] = B.w[b];
       const double d2 = (S.x[s] - S.x_at_build[s]).squaredNorm();
       if (!(d2 <= 1e300)) bad = true;  // also catches NaN
@@ -138,12 +186,14 @@ System::Impl::RegionEnd System::Impl::run_region(Entry entry, long& steps_left) 
   const long ns = static_cast<long>(spheres.size()), nb = static_cast<long>(bodies.size());
   const int nt = ns > settings.parallel_threshold ? threads() : 1;
   std::vector<PhaseStats> contact_stats(nt), body_stats(nt);
+  const std::vector<long> sphere_bounds = balanced_bounds(pairs.begin, contacts.begin, ns, nt);
   RegionEnd end;
   long left = steps_left;
 #pragma omp parallel num_threads(nt)
   {
     const int tid = omp_get_thread_num(), team = omp_get_num_threads();
-    const auto [i0, i1] = part(ns, tid, team);
+    const long i0 = team == nt ? sphere_bounds[tid] : part(ns, tid, team).first;
+    const long i1 = team == nt ? sphere_bounds[tid + 1] : part(ns, tid, team).second;
     const auto [b0, b1] = part(nb, tid, team);
     Entry at = entry;
     long my_left = left;  // every thread counts the same steps

@@ -3,7 +3,9 @@
 # settled cohesive bed and the same physics (bench/dem/liggghts/in.common), 1 and 2 ranks/threads,
 # at the anchor size (4,787 spheres) and ten times larger. Prints a table and writes
 # bench/dem/results/compare.csv. Both codes run in the same script, one after the other, so a
-# busy machine slows both; run it when the machine is quiet.
+# busy machine slows both; run it when the machine is quiet. Each row records the 1-minute load
+# average when it finished. draftlab's OpenMP threads wait passively at barriers (OMP_WAIT_POLICY
+# overrides): on a shared machine a spinning thread takes the core its partner needs.
 #   bench/dem/compare_liggghts.sh                  # both sizes
 #   SIZES=1 STEPS=20000 bench/dem/compare_liggghts.sh
 set -euo pipefail
@@ -27,7 +29,9 @@ mpi=(mpirun --allow-run-as-root --oversubscribe)
 # particle-steps/s of the last "Loop time of T on P procs for S steps with A atoms" in a log
 rate() { awk '/^Loop time of/ {t=$4; s=$9; a=$12} END {printf "%.4g %d %.4g\n", a*s/t, a, t}' "$1"; }
 
-echo "size,code,workers,spheres,steps,seconds,particle_steps_per_s" > "$out/compare.csv"
+load1() { cut -d" " -f1 /proc/loadavg; }
+echo "(load average at the start: $(cut -d' ' -f1-3 /proc/loadavg))"
+echo "size,code,workers,spheres,steps,seconds,particle_steps_per_s,load1" > "$out/compare.csv"
 for scale in $sizes; do
   n=$(( 4787 * scale )); s=$steps; [ "$scale" = 1 ] || s=$steps10
   ( cd "$work"
@@ -39,26 +43,26 @@ for scale in $sizes; do
     ( cd "$work"; "${mpi[@]}" -np "$w" liggghts -in in.bench.scaled -var scale "$scale" -var nsteps "$s" \
         -log "bench_${scale}_${w}.log" > /dev/null )
     read -r lr la lt < <(rate "$work/bench_${scale}_${w}.log")
-    echo "x$scale,liggghts,$w,$la,$s,$lt,$lr" >> "$out/compare.csv"
-    OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-active} "$draftlab" bench bed --spheres "$n" --steps "$s" --threads "$w" \
+    echo "x$scale,liggghts,$w,$la,$s,$lt,$lr,$(load1)" >> "$out/compare.csv"
+    OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive} "$draftlab" bench bed --spheres "$n" --steps "$s" --threads "$w" \
       --cache "$out/draftlab_cache" --json "$out/draftlab_${scale}_${w}.json" > /dev/null
-    python3 - "$out/draftlab_${scale}_${w}.json" "$scale" "$w" "$s" >> "$out/compare.csv" <<'PY'
+    python3 - "$out/draftlab_${scale}_${w}.json" "$scale" "$w" "$(load1)" >> "$out/compare.csv" <<'PY'
 import json, sys
 j = json.load(open(sys.argv[1]))
-print(f"x{sys.argv[2]},draftlab,{sys.argv[3]},{j['spheres']},{j['steps']},{j['seconds']:.4g},{j['particle_steps_per_s']:.4g}")
+print(f"x{sys.argv[2]},draftlab,{sys.argv[3]},{j['spheres']},{j['steps']},{j['seconds']:.4g},{j['particle_steps_per_s']:.4g},{sys.argv[4]}")
 PY
   done
 done
 python3 - "$out/compare.csv" <<'PY'
 import csv, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
-print(f"{'bed':>5} {'workers':>7} {'LIGGGHTS p-steps/s':>19} {'draftlab p-steps/s':>19} {'ratio':>6}")
+print(f"{'bed':>5} {'workers':>7} {'LIGGGHTS p-steps/s':>19} {'draftlab p-steps/s':>19} {'ratio':>6} {'load':>5}")
 for size in dict.fromkeys(r['size'] for r in rows):
     for w in ('1', '2'):
         l = [r for r in rows if r['size'] == size and r['workers'] == w and r['code'] == 'liggghts']
         d = [r for r in rows if r['size'] == size and r['workers'] == w and r['code'] == 'draftlab']
         if l and d:
             lr, dr = float(l[0]['particle_steps_per_s']), float(d[0]['particle_steps_per_s'])
-            print(f"{size:>5} {w:>7} {lr:>19.3g} {dr:>19.3g} {dr / lr:>6.2f}")
+            print(f"{size:>5} {w:>7} {lr:>19.3g} {dr:>19.3g} {dr / lr:>6.2f} {d[0]['load1']:>5}")
 PY
-echo "(load average during the run: $(cut -d' ' -f1-3 /proc/loadavg))"
+echo "(load average at the end: $(cut -d' ' -f1-3 /proc/loadavg))"

@@ -107,6 +107,9 @@ dem::System settled_bed(std::size_t spheres, int threads, const std::filesystem:
 
 BenchResult time_bed(dem::System& bed, long steps, int threads) {
   bed.set_threads(threads);
+  // Lists built and bodies sorted afresh, as LIGGGHTS does after read_restart (its atoms are
+  // sorted spatially at setup), so that the cached bed's order does not depend on its history.
+  bed.request_rebuild();
   bed.run(kWarmupSteps);
   const auto t0 = std::chrono::steady_clock::now();
   bed.run(steps);

@@ -24,6 +24,20 @@ struct Grid {
     return (k * ny + j) * nx + i;
   }
   long count() const { return nx * ny * nz; }
+  std::uint64_t morton_of(const Vec3& x) const {
+    const long c = cell_of(x);
+    return spread(c % nx) | spread((c / nx) % ny) << 1 | spread(c / (nx * ny)) << 2;
+  }
+  // The low 21 bits of v, two zero bits after each.
+  static std::uint64_t spread(long v) {
+    std::uint64_t x = static_cast<std::uint64_t>(v) & 0x1fffff;
+    x = (x | x << 32) & 0x1f00000000ffffull;
+    x = (x | x << 16) & 0x1f0000ff0000ffull;
+    x = (x | x << 8) & 0x100f00f00f00f00full;
+    x = (x | x << 4) & 0x10c30c30c30c30c3ull;
+    x = (x | x << 2) & 0x1249249249249249ull;
+    return x;
+  }
 };
 
 Grid make_grid(const std::vector<Vec3>& x, double cell) {
@@ -140,8 +154,10 @@ void System::Impl::rebuild() {
   // 3. Reorder bodies by the cell of their centre, spheres follow their bodies.
   const Grid body_grid = make_grid(B.x, 2 * r_max + reach);
   {
-    std::vector<long> cell(B.size());
-    for (std::size_t b = 0; b < B.size(); ++b) cell[b] = body_grid.cell_of(B.x[b]);
+    // Bodies follow the Morton (Z-order) curve through the cells: neighbours in any direction
+    // are near in memory, and a thread's range of bodies is a compact block of the bed.
+    std::vector<std::uint64_t> cell(B.size());
+    for (std::size_t b = 0; b < B.size(); ++b) cell[b] = body_grid.morton_of(B.x[b]);
     std::vector<std::uint32_t> order(B.size());
     std::iota(order.begin(), order.end(), 0u);
     std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return cell[a] < cell[b]; });

@@ -368,6 +368,8 @@ void System::Impl::update_spheres() {
   }
 }
 
+void System::request_rebuild() { impl_->lists_dirty = true; }
+
 void System::step() { run(1); }
 
 void System::run(long n) {

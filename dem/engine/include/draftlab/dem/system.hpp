@@ -109,6 +109,9 @@ class System {
   void set_gravity(const Vec3& g);
 
   // --- running ------------------------------------------------------------------------------
+  // Rebuild the neighbour lists (and reorder the bodies for locality) at the next step, as after
+  // adding bodies; e.g. for a state read from a checkpoint written by an older ordering.
+  void request_rebuild();
   void step();
   void run(long steps);
 

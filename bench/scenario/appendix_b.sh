@@ -1,0 +1,74 @@
+#!/usr/bin/env bash
+# The DEM prediction of the thesis's field data (issue 7): calibrate the `fast` DEM on the angle of
+# repose alone (34 deg, thesis Table 5.1), predict every treatment of Appendix B with it and score
+# the prediction against the measured specific draft, beside the same score of the thesis's EDEM
+# column (predicted_kN_per_cm of the same file).
+#
+#   bench/scenario/appendix_b.sh [BUILD_DIR]          # default build/; THREADS=1, FIDELITY=fast
+#
+# Writes bench/scenario/results/appendix_b.csv (model,n,rmse,mae,bias,r_squared,r; kN/cm, per run,
+# bias = predicted - measured), appendix_b_dem_predictions.csv (the predict output),
+# appendix_b_calibration.txt and appendix_b_calibrate.log. The calibration and the DEM cache live in
+# WORK (default /tmp/draftlab-appendix-b), so an interrupted run resumes; delete it to start again.
+# When the calibration finds no parameter set or a treatment gives no steady state, the row for
+# the DEM says so (no number is made up) and the script exits 1.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+build=${1:-build}
+exe=$build/app/draftlab
+[ -x "$exe" ] || { echo "build $exe first" >&2; exit 2; }
+fidelity=${FIDELITY:-fast}
+threads=${THREADS:-1}
+work=${WORK:-/tmp/draftlab-appendix-b}
+data=data/thesis/thesis_appendix_b_specific_draft.csv
+results=bench/scenario/results
+mkdir -p "$results" "$work"
+summary=$results/appendix_b.csv
+calibration=$work/calibration-$fidelity.txt
+
+# The thesis's EDEM column, scored with the definitions of `predict --score-against`
+# (models::summarise_errors): RMSE, MAE, bias = mean(predicted - measured), R^2 = 1 - SS_res/SS_tot
+# about the measured mean, r = Pearson.
+edem=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) col[$i] = i; next }
+  { m[++n] = $col["measured_kN_per_cm"]; p[n] = $col["predicted_kN_per_cm"]; sm += m[n]; sp += p[n] }
+  END { sm /= n; sp /= n
+    for (i = 1; i <= n; ++i) { e = p[i] - m[i]; res += e * e; ae += (e < 0 ? -e : e); b += e
+      tot += (m[i] - sm)^2; pp += (p[i] - sp)^2; cr += (m[i] - sm) * (p[i] - sp) }
+    printf "thesis EDEM (predicted_kN_per_cm),%d,%.4f,%.4f,%.4f,%.4f,%.4f,", n, sqrt(res / n), ae / n, b / n,
+      1 - res / tot, cr / sqrt(tot * pp) }' "$data")
+
+write_summary() {  # $1: the DEM row
+  {
+    echo "model,n,rmse_kN_per_cm,mae_kN_per_cm,bias_kN_per_cm,r_squared,r,note"
+    echo "$1"
+    echo "$edem"
+  } > "$summary"
+  cat "$summary"
+}
+
+if [ ! -f "$calibration" ]; then
+  echo "calibrating ($fidelity) on the angle of repose, target 34 deg" >&2
+  if ! nice -n 10 "$exe" calibrate repose --target 34 --fidelity "$fidelity" --threads "$threads" \
+      --out "$calibration" 2>&1 | tee "$results/appendix_b_calibrate.log"; then
+    reason=$(grep -m1 'calibrate:' "$results/appendix_b_calibrate.log" | tr ',' ';' || echo "calibrate failed")
+    write_summary "dem ($fidelity; repose 34 deg),,,,,,,not available: $reason"
+    exit 1
+  fi
+fi
+cp "$calibration" "$results/appendix_b_calibration.txt"
+
+score=$work/score-$fidelity.txt
+if ! nice -n 10 "$exe" predict --model dem --fidelity "$fidelity" --calibration "$calibration" \
+    --cache "$work/cache" --threads "$threads" --treatments "$data" \
+    --out "$results/appendix_b_dem_predictions.csv" --score-against measured_kN_per_cm > "$score" 2> "$work/predict.log"; then
+  reason=$(grep -m1 -i 'error\|steady' "$work/predict.log" | tr ',' ';' || echo "predict failed")
+  cp "$work/predict.log" "$results/appendix_b_predict.log"
+  write_summary "dem ($fidelity; repose 34 deg),,,,,,,not available: $reason"
+  exit 1
+fi
+cat "$score" >&2
+# model=dem n=96 rmse_kN_per_cm=... mae_kN_per_cm=... bias_kN_per_cm=... r_squared=... r=...
+dem=$(grep -m1 '^model=' "$score" | awk '{ for (i = 1; i <= NF; ++i) { split($i, kv, "="); v[kv[1]] = kv[2] }
+  printf "dem (%s; repose 34 deg),%s,%s,%s,%s,%s,%s,", f, v["n"], v["rmse_kN_per_cm"], v["mae_kN_per_cm"],
+    v["bias_kN_per_cm"], v["r_squared"], v["r"] }' f="$fidelity")
+write_summary "$dem"

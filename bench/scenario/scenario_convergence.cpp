@@ -1,0 +1,188 @@
+// scenario_convergence KEY=VALUE...
+//
+// One point of the convergence study (issue 7): the `fast` preset with the particle radius, bin
+// length and bin width changed, one bed made (fill, settle, skim, relax) and a tine drawn
+// through a fresh copy of it for each depth asked for. Appends one row per depth to `out`, and
+// the draft series of every pass to `series` when given, so the steady-state window can be
+// checked by eye. Nothing is extrapolated: every figure is this run's.
+//
+//   scenario_convergence out=results/convergence.csv radius_mm=12.5 length_m=0.4 width_m=0.2
+//     speed_kph=3 rake_deg=45 depths_cm=25,40 threads=1 [series=FILE] [label=TEXT]
+//
+// Keys (defaults: the fast preset and the treatment above): radius_mm, length_m, width_m,
+// height_m (bin), bed_height_m, speed_kph, rake_deg, depths_cm, threads, settle_s, relax_s.
+// The pass starts 7 cm from the leading wall and stops 12 cm short of the far one (the preset's
+// rule), so a longer bin gives a longer pass.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+#include "draftlab/core/treatment.hpp"
+#include "draftlab/core/units.hpp"
+#include "draftlab/scenario/cache.hpp"
+#include "draftlab/scenario/fidelity.hpp"
+#include "draftlab/scenario/soil_bin.hpp"
+
+using namespace draftlab;
+using namespace draftlab::scenario;
+
+namespace {
+
+std::map<std::string, std::string> parse_args(int argc, char** argv) {
+  std::map<std::string, std::string> a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string s = argv[i];
+    const auto eq = s.find('=');
+    if (eq == std::string::npos) throw std::invalid_argument("argument '" + s + "' is not KEY=VALUE");
+    a[s.substr(0, eq)] = s.substr(eq + 1);
+  }
+  return a;
+}
+
+double number(const std::map<std::string, std::string>& a, const std::string& k, double fallback) {
+  const auto it = a.find(k);
+  if (it == a.end()) return fallback;
+  std::size_t used = 0;
+  const double v = std::stod(it->second, &used);
+  if (used != it->second.size()) throw std::invalid_argument(k + "=" + it->second + " is not a number");
+  return v;
+}
+
+std::vector<double> numbers(const std::string& text) {
+  std::vector<double> v;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) v.push_back(std::stod(item));
+  return v;
+}
+
+double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+
+double since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Mean draft over the second half of the pass: a diagnostic beside the steady window (it is not
+// a steady-state estimate and is labelled so in the output).
+double second_half_mean(const ForceSeries& f) {
+  const std::size_t n = f.draft_N.size();
+  if (n < 2) return NAN;
+  double s = 0;
+  for (std::size_t i = n / 2; i < n; ++i) s += f.draft_N[i];
+  return s / static_cast<double>(n - n / 2);
+}
+
+void write_header_if_new(const std::filesystem::path& p, const char* header) {
+  if (std::filesystem::exists(p) && std::filesystem::file_size(p) > 0) return;
+  std::ofstream(p) << header << "\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const auto a = parse_args(argc, argv);
+    if (!a.count("out")) throw std::invalid_argument("out=FILE is required");
+    Fidelity f = fidelity_preset("fast");
+    f.particle_radius_m = number(a, "radius_mm", f.particle_radius_m * 1000) / 1000;
+    f.bin_length_m = number(a, "length_m", f.bin_length_m);
+    f.bin_width_m = number(a, "width_m", f.bin_width_m);
+    f.bin_height_m = number(a, "height_m", f.bin_height_m);
+    f.bed_height_m = number(a, "bed_height_m", f.bed_height_m);
+    f.settle_time_s = number(a, "settle_s", f.settle_time_s);
+    f.relax_time_s = number(a, "relax_s", f.relax_time_s);
+    f.name = "fast-variant";
+    const int threads = static_cast<int>(number(a, "threads", 1));
+    Treatment t;
+    t.speed_kph = number(a, "speed_kph", 3);
+    t.rake_deg = number(a, "rake_deg", 45);
+    const std::vector<double> depths = numbers(a.count("depths_cm") ? a.at("depths_cm") : "25");
+    const std::string label = a.count("label") ? a.at("label") : "";
+
+    // The whole variant (every field of the preset), hashed: rows made from a changed `fast`
+    // preset are told apart from older ones.
+    const std::string preset_hash = fnv1a_hex(describe(f));
+    std::fprintf(stderr, "variant %s: %s\n", preset_hash.c_str(), describe(f).c_str());
+    const ContactParameters contact;  // thesis Table 5.10 (the library's default)
+    const double cpu0 = cpu_seconds();
+    const auto w0 = std::chrono::steady_clock::now();
+    Bed bed = make_bed(f, contact, threads);
+    const double bed_wall = since(w0), bed_cpu = cpu_seconds() - cpu0;
+    const BedInfo info = bed.info;
+    std::fprintf(stderr, "bed: %ld particles, surface %.4f m, %.0f kg/m3, %.1f s wall, %.1f s CPU\n", info.particles,
+                 info.surface_z_m, info.bulk_density_kg_per_m3, bed_wall, bed_cpu);
+    const auto ckpt = std::filesystem::temp_directory_path() /
+                      ("scenario_convergence_" + std::to_string(::getpid()) + ".dlckpt");
+    bed.system.write_checkpoint(ckpt);
+    const double dt = bed.system.time_step_s();
+
+    const std::filesystem::path out = a.at("out");
+    write_header_if_new(out,
+                        "label,radius_mm,bin_length_m,bin_width_m,bed_height_m,speed_kph,rake_deg,depth_cm,"
+                        "particles,spheres,surface_z_m,bulk_density_kg_per_m3,dt_s,pass_m,pass_s,steady,draft_kN,"
+                        "ci_low_kN,ci_high_kN,window_begin_s,window_end_s,second_half_mean_kN,vertical_kN,"
+                        "removed_for_slot,bed_wall_s,bed_cpu_s,tine_wall_s,tine_cpu_s,threads,preset_hash,reason");
+    std::optional<std::ofstream> series;
+    if (a.count("series")) {
+      write_header_if_new(a.at("series"), "label,radius_mm,bin_length_m,bin_width_m,depth_cm,t_s,draft_kN");
+      series.emplace(a.at("series"), std::ios::app);
+    }
+    for (double d : depths) {
+      t.depth_cm = d;
+      Bed run_bed{dem::System::read_checkpoint(ckpt), info, bed.soil, bed.steel};
+      run_bed.system.set_threads(threads);
+      const double c0 = cpu_seconds();
+      std::string reason;
+      TineRun run;
+      try {
+        TineRunOptions o;
+        o.threads = threads;
+        run = run_tine(run_bed, f, t, o);
+        if (!run.steady.window) reason = run.steady.reason;
+      } catch (const std::exception& e) {
+        reason = std::string("aborted: ") + e.what();
+      }
+      const double tine_cpu = cpu_seconds() - c0;
+      const double pass_m = f.bin_length_m - f.tine_stop_before_end_m - f.tine_start_x_m;
+      for (char& c : reason)
+        if (c == ',' || c == '\n') c = ';';
+      std::ofstream o(out, std::ios::app);
+      o.precision(6);
+      o << label << "," << f.particle_radius_m * 1000 << "," << f.bin_length_m << "," << f.bin_width_m << ","
+        << f.bed_height_m << "," << t.speed_kph << "," << t.rake_deg << "," << d << "," << info.particles << ","
+        << info.spheres << "," << info.surface_z_m << "," << info.bulk_density_kg_per_m3 << "," << dt << "," << pass_m
+        << "," << pass_m / units::kph_to_m_per_s(t.speed_kph) << ",";
+      if (run.steady.window) {
+        const SteadyWindow& w = *run.steady.window;
+        o << "yes," << w.mean / 1000 << "," << w.ci_low / 1000 << "," << w.ci_high / 1000 << "," << w.t_begin_s << ","
+          << w.t_end_s << ",";
+      } else {
+        o << "no,,,,,,";
+      }
+      o << second_half_mean(run.forces) / 1000 << "," << run.mean_vertical_N / 1000 << "," << run.removed_for_slot
+        << "," << bed_wall << "," << bed_cpu << "," << run.wall_s << "," << tine_cpu << "," << threads << ","
+        << preset_hash << "," << reason << "\n";
+      if (series)
+        for (std::size_t i = 0; i < run.forces.t_s.size(); ++i)
+          *series << label << "," << f.particle_radius_m * 1000 << "," << f.bin_length_m << "," << f.bin_width_m
+                  << "," << d << "," << run.forces.t_s[i] << "," << run.forces.draft_N[i] / 1000 << "\n";
+      std::fprintf(stderr, "depth %.0f cm: %s %.3f kN, pass %.1f s wall %.1f s CPU %s\n", d,
+                   run.steady.window ? "steady" : "NO steady state,",
+                   run.steady.window ? run.steady.window->mean / 1000 : second_half_mean(run.forces) / 1000,
+                   run.wall_s, tine_cpu, reason.c_str());
+    }
+    std::filesystem::remove(ckpt);
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "scenario_convergence: %s\n", e.what());
+    return 2;
+  }
+}

@@ -2,10 +2,12 @@
 //
 // What the `thesis` fidelity really costs here, measured on a bed of the thesis's particles
 // (clumps of three 4 mm spheres, Table 5.8's size distribution, the thesis time step) that is
-// actually filled, settled, skimmed and relaxed, in a small bin (default 0.16 x 0.10 m, bed
-// 0.09 m), with a thesis tine then driven through it for a fixed stretch. The small bin is the
+// actually filled, settled, skimmed and relaxed, in a small bin (default 0.12 x 0.08 m, bed
+// 0.07 m), with a thesis tine then driven through it for a fixed stretch. The small bin is the
 // only change from the preset: the bed falls in at once and settles for 0.3 s (the preset's
-// plate fill at 4000/s would take 23 s of simulated time), and the tine works 4 cm deep.
+// plate fill at 4000/s would take 23 s of simulated time), and the tine works 4 cm deep. The bed
+// is made here, by make_bed's steps, with 25 % spare particles instead of its 8 %: with 8 %, the
+// clumps settled to 0.0698 m, under the 0.07 m skim height, and make_bed refused the bed.
 //
 // Prints the measured rates (sphere-steps per second of wall and of CPU) for the bed and for the
 // tine pass, then the 24-treatment study at the full preset, labelled as an extrapolation, with
@@ -18,6 +20,9 @@
 #include <ctime>
 #include <numbers>
 #include <random>
+#include <stdexcept>
+#include <vector>
+#include <algorithm>
 
 #include "draftlab/core/treatment.hpp"
 #include "draftlab/core/units.hpp"
@@ -32,14 +37,75 @@ namespace {
 
 double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
-// Particle count of a preset's bed, as make_bed computes it (solid fraction 0.58, 8 % to skim).
-double bed_particles(const Fidelity& f) {
+// Mean volume of one of the preset's clumps (the radius scale's mean cube, by sampling: the
+// log-normal is truncated).
+double mean_particle_volume_m3(const Fidelity& f) {
   std::mt19937_64 rng(7);
   double s3 = 0;
   for (int i = 0; i < 20000; ++i) s3 += std::pow(draw_scale(f.size, rng), 3);
-  s3 /= 20000;
-  const double vp = thesis_clump(f.particle_radius_m, 1, 1818).volume_m3 * s3;
-  return f.bin_length_m * f.bin_width_m * f.bed_height_m * 0.58 * 1.08 / vp;
+  return thesis_clump(f.particle_radius_m, 1, 1818).volume_m3 * s3 / 20000;
+}
+
+// Particle count of a preset's bed, as make_bed computes it (solid fraction 0.58, 8 % to skim).
+double bed_particles(const Fidelity& f) {
+  return f.bin_length_m * f.bin_width_m * f.bed_height_m * 0.58 * 1.08 / mean_particle_volume_m3(f);
+}
+
+double since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The 90th percentile of sphere tops away from the walls (as make_bed measures the surface).
+double bed_top_m(const dem::System& s, const Fidelity& f) {
+  std::vector<double> tops;
+  const auto pos = s.sphere_positions();
+  const auto rad = s.sphere_radii();
+  for (std::size_t i = 0; i < pos.size(); ++i)
+    if (pos[i].x() > 0.2 * f.bin_length_m && pos[i].x() < 0.8 * f.bin_length_m && pos[i].y() > 0.2 * f.bin_width_m &&
+        pos[i].y() < 0.8 * f.bin_width_m)
+      tops.push_back(pos[i].z() + rad[i]);
+  std::sort(tops.begin(), tops.end());
+  return tops.empty() ? 0 : tops[static_cast<std::size_t>(0.9 * static_cast<double>(tops.size() - 1))];
+}
+
+// A bed of the preset's particles dropped into the bin at once, settled, skimmed and relaxed.
+Bed small_bed(const Fidelity& f, int threads) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const double R = f.particle_radius_m;
+  SoilIds ids;
+  Bed bed{make_soil_system({}, f, R, ids, threads), {}, ids.soil, ids.steel};
+  dem::System& s = bed.system;
+  s.add_box({0, 0, 0}, {f.bin_length_m, f.bin_width_m, f.bin_height_m}, ids.steel, true);
+  const double vp = mean_particle_volume_m3(f);
+  const double plan = f.bin_length_m * f.bin_width_m;
+  const long count = static_cast<long>(plan * f.bed_height_m * 0.58 * 1.25 / vp);
+  const double rb = bounding_radius_m(f, R) * f.size.max_scale;
+  FactorySpec fs;
+  fs.count = count;
+  fs.size = f.size;
+  fs.bounding_radius_m = bounding_radius_m(f, R);
+  fs.seed = 20250101;
+  fs.region = {{rb, rb, rb}, {f.bin_length_m - rb, f.bin_width_m - rb, std::max(count * vp / (plan * 0.25), f.bin_height_m)}};
+  fs.attempts = 100;
+  ParticleFactory factory(fs);
+  for (const Placement& p : factory.emit(0)) add_particle(s, f, R, ids.soil, p);
+  s.set_time_step(f.time_step_fraction * dem::rayleigh_time_step(R * f.size.min_scale, soil_material()));
+  auto run_for = [&](double seconds) {
+    const long steps = static_cast<long>(std::ceil(seconds / s.time_step_s()));
+    s.run(steps);
+    bed.info.sphere_steps += steps * static_cast<long>(s.sphere_count());
+  };
+  run_for(f.settle_time_s);
+  const double top = bed_top_m(s, f);
+  if (top < f.bed_height_m) throw std::runtime_error("the small bed settled to " + std::to_string(top) + " m");
+  s.remove_bodies([&](const dem::BodyState& b) { return b.position.z() > f.bed_height_m; });
+  run_for(f.relax_time_s);
+  bed.info.surface_z_m = bed_top_m(s, f);
+  bed.info.particles = static_cast<long>(s.body_count());
+  bed.info.spheres = static_cast<long>(s.sphere_count());
+  bed.info.factory_failed = factory.failed();
+  bed.info.wall_s = since(t0);
+  return bed;
 }
 
 }  // namespace
@@ -49,26 +115,26 @@ int main(int argc, char** argv) {
   const Fidelity full = fidelity_preset("thesis");
   Fidelity f = full;
   f.name = "thesis-small-bin";
-  f.bin_length_m = argc > 4 ? std::atof(argv[2]) : 0.16;
-  f.bin_width_m = argc > 4 ? std::atof(argv[3]) : 0.10;
-  f.bed_height_m = argc > 4 ? std::atof(argv[4]) : 0.09;
+  f.bin_length_m = argc > 4 ? std::atof(argv[2]) : 0.12;
+  f.bin_width_m = argc > 4 ? std::atof(argv[3]) : 0.08;
+  f.bed_height_m = argc > 4 ? std::atof(argv[4]) : 0.07;
   f.bin_height_m = f.bed_height_m + 0.03;
   f.fill_rate_per_s = 0;
   f.settle_time_s = 0.3;
   f.relax_time_s = 0.05;
-  f.tine_start_x_m = 0.03;
+  f.tine_start_x_m = 0.05;
 
   const double c0 = cpu_seconds();
-  Bed bed = make_bed(f, {}, threads);
+  Bed bed = small_bed(f, threads);
   const double bed_cpu = cpu_seconds() - c0;
   const double bed_rate_wall = static_cast<double>(bed.info.sphere_steps) / bed.info.wall_s;
   const double bed_rate_cpu = static_cast<double>(bed.info.sphere_steps) / bed_cpu;
   const double dt = bed.system.time_step_s();
   std::printf("measured: small thesis bed %.2f x %.2f m, %ld clumps (%ld spheres, %ld not placed), surface %.4f m, "
-              "core bulk density %.0f kg/m3, dt %.3g s; fill+settle+relax %.2f s simulated, %.3g sphere-steps in "
+              "dt %.3g s; fill+settle+relax %.2f s simulated, %.3g sphere-steps in "
               "%.1f s wall / %.1f s CPU: %.3g sphere-steps/s wall, %.3g per CPU s\n",
               f.bin_length_m, f.bin_width_m, bed.info.particles, bed.info.spheres, bed.info.factory_failed,
-              bed.info.surface_z_m, bed.info.bulk_density_kg_per_m3, dt, f.settle_time_s + f.relax_time_s,
+              bed.info.surface_z_m, dt, f.settle_time_s + f.relax_time_s,
               static_cast<double>(bed.info.sphere_steps), bed.info.wall_s, bed_cpu, bed_rate_wall, bed_rate_cpu);
 
   Treatment t;

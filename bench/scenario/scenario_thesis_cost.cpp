@@ -51,6 +51,16 @@ double bed_particles(const Fidelity& f) {
   return f.bin_length_m * f.bin_width_m * f.bed_height_m * 0.58 * 1.08 / mean_particle_volume_m3(f);
 }
 
+// All of a count-only factory's particles. The factory's call is being renamed emit -> place_due
+// (emit is a Qt macro); this builds against either.
+template <class Factory>
+std::vector<Placement> place_all(Factory& factory) {
+  if constexpr (requires { factory.place_due(0.0); })
+    return factory.place_due(0.0);
+  else
+    return factory.emit(0.0);
+}
+
 double since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -88,7 +98,7 @@ Bed small_bed(const Fidelity& f, int threads) {
   fs.region = {{rb, rb, rb}, {f.bin_length_m - rb, f.bin_width_m - rb, std::max(count * vp / (plan * 0.25), f.bin_height_m)}};
   fs.attempts = 100;
   ParticleFactory factory(fs);
-  for (const Placement& p : factory.emit(0)) add_particle(s, f, R, ids.soil, p);
+  for (const Placement& p : place_all(factory)) add_particle(s, f, R, ids.soil, p);
   s.set_time_step(f.time_step_fraction * dem::rayleigh_time_step(R * f.size.min_scale, soil_material()));
   auto run_for = [&](double seconds) {
     const long steps = static_cast<long>(std::ceil(seconds / s.time_step_s()));

@@ -61,6 +61,15 @@ std::vector<Placement> place_all(Factory& factory) {
     return factory.emit(0.0);
 }
 
+// The tine's travel at a depth (the scenario library is adding a stop that grows with depth,
+// tine_stop_per_depth; this builds with or without it).
+template <class F>
+double pass_length_m(const F& f, double depth_m) {
+  double stop = f.tine_stop_before_end_m;
+  if constexpr (requires { f.tine_stop_per_depth; }) stop += f.tine_stop_per_depth * depth_m;
+  return f.bin_length_m - stop - f.tine_start_x_m;
+}
+
 double since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -173,9 +182,13 @@ int main(int argc, char** argv) {
   const double clumps = bed_particles(full);
   const double spheres = 3 * clumps;
   const double fill_s = clumps / full.fill_rate_per_s;
-  const double travel_m = full.bin_length_m - full.tine_stop_before_end_m - full.tine_start_x_m;
-  double passes_s = 0;
-  for (double v : {3.0, 5.0}) passes_s += 12 * travel_m / units::kph_to_m_per_s(v);
+  // 4 rakes at each of 3 depths and 2 speeds.
+  double passes_s = 0, travel_m = 0;
+  for (double depth_cm : {15.0, 25.0, 40.0}) {
+    const double travel = pass_length_m(full, units::cm_to_m(depth_cm));
+    travel_m += travel / 3;
+    for (double v : {3.0, 5.0}) passes_s += 4 * travel / units::kph_to_m_per_s(v);
+  }
   const double ss_fill = 0.5 * spheres * fill_s / dt;
   const double ss_settle = spheres * (full.settle_time_s + full.relax_time_s) / dt;
   const double ss_tines = spheres * passes_s / dt;
@@ -184,7 +197,7 @@ int main(int argc, char** argv) {
   std::printf("EXTRAPOLATED (not measured): thesis preset %.0f clumps = %.0f spheres, dt %.3g s.\n"
               "  fill %.1f s (%.0f clumps / %.0f per s) -> 0.5 x spheres x fill / dt = %.3g sphere-steps\n"
               "  settle + relax %.1f s -> spheres x t / dt = %.3g sphere-steps\n"
-              "  24 passes: 12 x %.2f m at 3 km/h + 12 at 5 km/h = %.2f s -> spheres x t / dt = %.3g sphere-steps\n"
+              "  24 passes: 12 x %.2f m (mean over the depths) at 3 km/h + 12 at 5 km/h = %.2f s -> spheres x t / dt = %.3g sphere-steps\n"
               "  at the measured rates (bed phases at the bed rate, passes at the tine rate): %.1f h wall with "
               "%d thread(s) on this machine as loaded now, %.1f h of CPU; the 1 h aim needs %.3g sphere-steps/s\n",
               clumps, spheres, dt, fill_s, clumps, full.fill_rate_per_s, ss_fill, full.settle_time_s + full.relax_time_s,

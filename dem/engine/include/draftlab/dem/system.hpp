@@ -44,6 +44,7 @@ struct Settings {
 };
 
 // Thrown when the state blows up (overlap, speed or a non-finite number): names step, time and cause.
+// The state after it is for diagnosis only: the step that failed may be partly made.
 class InstabilityError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;

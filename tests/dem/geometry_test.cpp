@@ -122,6 +122,35 @@ TEST(MeshContact, SphereOnConvexEdgeHasOneHertzContact) {
   EXPECT_TRUE((-u.system.surface_load(box).force).isApprox(f * n, 1e-6)) << u.system.surface_load(box).force.transpose();
 }
 
+// A sphere resting on a floor face and pressed against the top edge of a low step that is part
+// of the same mesh (not a neighbour of the floor's triangles): two contacts, each with the Hertz
+// force of R* = R, 4/3 E* sqrt(R) delta^3/2, along its own normal (floor: +z; edge: from the
+// edge to the centre).
+TEST(MeshContact, FaceContactKeepsAnEdgeOfAnotherPartOfTheMesh) {
+  auto u = make_system({.restitution = 0.3, .static_friction = 0.5});
+  TriangleMesh m = make_rectangle(2, 0.0, {-0.05, -0.05, 0}, {0.05, 0.05, 0});
+  const double h = 0.5 * kR;  // step height
+  const TriangleMesh step = make_box_surface({0, -0.02, 0}, {0.02, 0.02, h});
+  const int base = static_cast<int>(m.vertices.size());
+  m.vertices.insert(m.vertices.end(), step.vertices.begin(), step.vertices.end());
+  for (auto t : step.triangles) m.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+  const int mesh = u.system.add_mesh(m, u.steel, {}, "floor_and_step");
+  const double delta = 1e-6;
+  // Centre at height R - delta and at distance R - delta from the edge line x = 0, z = h.
+  const double z = kR - delta;
+  const double x = -std::sqrt((kR - delta) * (kR - delta) - (z - h) * (z - h));
+  const BodyId b = u.system.add_sphere({x, 0, z}, kR, u.soil);
+  u.system.set_prescribed_velocity(b, Vec3::Zero());
+  u.system.set_time_step(0.2 * u.system.rayleigh_time_step());
+  u.system.step();
+  EXPECT_EQ(u.system.surface_contact_count(), 2u);
+  const double E = u.system.coefficients(u.soil, u.steel).E_eff;
+  const double f = 4.0 / 3.0 * E * std::sqrt(kR) * std::pow(delta, 1.5);
+  const Vec3 n_edge = (Vec3(x, 0, z) - Vec3(0, 0, h)).normalized();
+  const Vec3 expected = f * (Vec3::UnitZ() + n_edge);
+  EXPECT_TRUE((-u.system.surface_load(mesh).force).isApprox(expected, 1e-6)) << u.system.surface_load(mesh).force.transpose();
+}
+
 // Per-triangle forces add up to the mesh's total, and a mesh moving at v pushes a sphere ahead.
 TEST(MeshContact, MovingPlatePushesSphereAndTriangleForcesSumToTotal) {
   auto t = make_system({.restitution = 0.3, .static_friction = 0.3}, {0, 0, 0});

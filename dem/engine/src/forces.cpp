@@ -92,9 +92,11 @@ void System::Impl::contacts_range(long i0, long i1, PhaseStats& st) {
       P.overlap[p] = g.overlap;
     }
 
-    // Sphere-surface. A sphere touching several triangles of one mesh: face contacts win;
-    // without one, coincident edge or vertex contacts (a shared edge seen from both triangles)
-    // count once. Edge/vertex contacts next to a face contact belong to the same flat patch.
+    // Sphere-surface. A sphere touching several triangles of one mesh: an edge or vertex contact
+    // whose point lies on a triangle the sphere touches on its face is that face's boundary seen
+    // from a neighbour (a shared edge or vertex) and is dropped; any other edge or vertex (a step,
+    // the rim of another part of the mesh) is a contact of its own. Coincident edge or vertex
+    // contacts (a shared edge seen from both triangles) count once.
     const std::uint32_t k1 = C.begin[i + 1];
     for (std::uint32_t k = C.begin[i]; k < k1;) {
       const std::uint32_t fs = C.surface[k];
@@ -122,7 +124,16 @@ void System::Impl::contacts_range(long i0, long i1, PhaseStats& st) {
         contact::History hist{&C.shear[q], &C.roll[q], &C.touching[q]};
         bool keep = true;
         if (s.is_mesh) {
-          keep = C.feature[q] == 0 || !face_contact;
+          if (C.feature[q] != 0 && face_contact) {
+            const double reach = ri + gap;
+            for (std::uint32_t e = k; keep && e < kend; ++e) {
+              if (C.feature[e] != 0 || (xi - C.closest[e]).squaredNorm() >= reach * reach) continue;
+              const auto& tri = s.mesh.triangles[C.element[e]];
+              const Vec3 on = closest_point_on_triangle(C.closest[q], s.mesh.vertices[tri[0]], s.mesh.vertices[tri[1]],
+                                                        s.mesh.vertices[tri[2]]).point;
+              if ((on - C.closest[q]).squaredNorm() < 1e-18 * ri * ri) keep = false;
+            }
+          }
           // The same point reached through two triangles (a shared edge or vertex, where rounding
           // may call either side a face) is one contact.
           for (std::uint32_t e = k; keep && e < q; ++e)

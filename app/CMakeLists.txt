@@ -11,3 +11,4 @@ target_link_libraries(draftlab PRIVATE draftlab::plan draftlab::replay draftlab:
 target_link_libraries(draftlab PRIVATE draftlab::compare draftlab::report)
 target_link_libraries(draftlab PRIVATE draftlab::loop)
 target_link_libraries(draftlab PRIVATE draftlab::dem_bed)
+target_link_libraries(draftlab PRIVATE draftlab::scenario)

@@ -1,5 +1,9 @@
+#include <unistd.h>
+
 #include <cstdio>
 #include <fstream>
+#include <memory>
+#include <set>
 #include <sstream>
 
 #include "command.hpp"
@@ -9,6 +13,7 @@
 #include "draftlab/models/predict_table.hpp"
 #include "draftlab/models/registry.hpp"
 #include "draftlab/models/soil_file.hpp"
+#include "draftlab/scenario/dem_model.hpp"
 
 namespace draftlab::app {
 
@@ -16,6 +21,20 @@ namespace {
 
 // Every model `predict` can name. The DEM scenario registers "dem" here over its placeholder.
 models::ModelRegistry prediction_models() { return models::analytical_models(); }
+
+// The DEM's options (the analytical models ignore them).
+scenario::DemModelOptions dem_options(const QCommandLineParser& p) {
+  scenario::DemModelOptions o;
+  o.fidelity = to_std(p.value("fidelity"));
+  if (p.isSet("calibration")) o.calibration = to_std(p.value("calibration"));
+  o.cache_dir = to_std(p.value("cache"));
+  if (p.isSet("vtk")) o.vtk_dir = to_std(p.value("vtk"));
+  if (p.isSet("tine-stl")) o.tine_stl = to_std(p.value("tine-stl"));
+  o.threads = static_cast<int>(number_value(p, "threads"));
+  o.progress = isatty(fileno(stderr)) ? stderr : nullptr;
+  o.engine_version = DRAFTLAB_VERSION;
+  return o;
+}
 
 void print_score(std::FILE* to, const std::string& model, const csv::Table& table, const std::string& column,
                  const std::vector<models::PredictedRow>& rows) {
@@ -58,20 +77,31 @@ int cmd_predict(const QStringList& args) {
   p.addOption({"score-against",
                "a column of measured kN/cm in the treatments file: print RMSE, MAE, bias, R^2", "column"});
   p.addOption({"list-models", "list the models and exit"});
+  p.addOption({"fidelity", "dem: fast (coarse, quick) or thesis (the thesis's bin and particles)", "name", "fast"});
+  p.addOption({"calibration", "dem: calibration file from `draftlab calibrate repose` (default thesis Table 5.10)",
+               "file"});
+  p.addOption({"cache", "dem: folder of cached beds and results (a rerun resumes from it)", "dir", "dem-cache"});
+  p.addOption({"vtk", "dem: write ParaView frames of each treatment under this folder", "dir"});
+  p.addOption({"tine-stl", "dem: any tine as STL (tip at the origin, travel +x, z up)", "file"});
+  p.addOption({"threads", "dem: OpenMP threads (0: the default)", "n", "0"});
   int status = 0;
   if (!parse_or_exit(
           p, args,
           "Predict the draft of each treatment with an analytical model (McKyes-Ali, Godwin-O'Dogherty, "
-          "ASABE D497), with drawbar power, tractor power and energy per hectare.",
+          "ASABE D497) or the DEM tine in a soil bin (--model dem), with drawbar power, tractor power and "
+          "energy per hectare.",
           status))
     return status;
   return guarded("predict", [&] {
+    auto models_now = registry;
+    models_now.add("dem", "discrete element model of the tine in a soil bin (dem/scenario)",
+                   [&] { return std::make_unique<scenario::DemDraftModel>(dem_options(p)); });
     if (p.isSet("list-models")) {
-      for (const auto& e : registry.entries())
+      for (const auto& e : models_now.entries())
         std::printf("%-18s %s%s\n", e.name.c_str(), e.summary.c_str(), e.factory ? "" : " [not available]");
       return 0;
     }
-    const auto model = registry.make(to_std(p.value("model")));
+    const auto model = models_now.make(to_std(p.value("model")));
     const std::string treatments_path = to_std(required_value(p, "treatments"));
     const std::string out_path = to_std(required_value(p, "out"));
     const double width_cm = number_value(p, "width-cm");
@@ -88,6 +118,12 @@ int cmd_predict(const QStringList& args) {
     const Soil soil = p.isSet("soil") ? models::read_soil_file(to_std(p.value("soil"))) : Soil{};
     const auto table = csv::read_file(treatments_path);
     const auto treatments = csv::read_treatments(table, width_cm);
+    if (const auto* dem = dynamic_cast<const scenario::DemDraftModel*>(model.get())) {
+      std::set<std::string> distinct;
+      for (const auto& t : treatments)
+        distinct.insert(treatment_key(t, true) + "@" + std::to_string(t.working_depth_cm()));
+      dem->expect(static_cast<int>(distinct.size()));
+    }
     const auto rows = models::predict_table(*model, treatments, soil);
 
     // Everything is computed before the output is touched, so bad input leaves it as it was.

@@ -16,6 +16,7 @@ int cmd_export(const QStringList& args);
 int cmd_compare(const QStringList& args);
 int cmd_loop(const QStringList& args);
 int cmd_bench(const QStringList& args);
+int cmd_calibrate(const QStringList& args);
 
 const std::vector<Command>& commands() {
   static const std::vector<Command> table = {
@@ -32,6 +33,7 @@ const std::vector<Command>& commands() {
       {"compare", "side-by-side report of measured against predicted draft", cmd_compare},
       {"loop", "closed loop: find the residual's cause, add the effect, error before and after", cmd_loop},
       {"bench", "DEM benchmark bed (same bed and physics as the LIGGGHTS anchor)", cmd_bench},
+      {"calibrate", "calibrate the DEM soil by the angle of repose (optimiser or the Appendix C grid)", cmd_calibrate},
   };
   return table;
 }

@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
   fs.attempts = 100;
   ParticleFactory factory(fs);
   const auto t_place = std::chrono::steady_clock::now();
-  for (const Placement& p : factory.emit(0)) add_particle(s, f, R, ids.soil, p);
+  for (const Placement& p : factory.place_due(0)) add_particle(s, f, R, ids.soil, p);
   const double place_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_place).count();
   const double r_min = R * (f.size.kind == SizeKind::fixed ? f.size.scale : f.size.min_scale);
   s.set_time_step(f.time_step_fraction * dem::rayleigh_time_step(r_min, soil_material()));

@@ -27,8 +27,8 @@ TEST(Factory, RateGivesTheNumberDueAtEachTime) {
   s.rate_per_s = 4000;
   s.bounding_radius_m = 0.004;
   ParticleFactory f(s);
-  EXPECT_EQ(f.emit(0.01).size(), 40u);
-  EXPECT_EQ(f.emit(0.025).size(), 60u);
+  EXPECT_EQ(f.place_due(0.01).size(), 40u);
+  EXPECT_EQ(f.place_due(0.025).size(), 60u);
   EXPECT_EQ(f.created(), 100);
   EXPECT_FALSE(f.finished());  // unlimited in number
 }
@@ -39,9 +39,9 @@ TEST(Factory, CountCapsARateAndFinishes) {
   s.rate_per_s = 1000;
   s.count = 50;
   ParticleFactory f(s);
-  EXPECT_EQ(f.emit(1.0).size(), 50u);
+  EXPECT_EQ(f.place_due(1.0).size(), 50u);
   EXPECT_TRUE(f.finished());
-  EXPECT_TRUE(f.emit(2.0).empty());
+  EXPECT_TRUE(f.place_due(2.0).empty());
 }
 
 TEST(Factory, PlacementsNeverOverlapEachOtherOrObstacles) {
@@ -54,7 +54,7 @@ TEST(Factory, PlacementsNeverOverlapEachOtherOrObstacles) {
   const std::vector<Eigen::Vector3d> obstacles = {{0.025, 0.025, 0.025}};
   const std::vector<double> radii = {0.01};
   ParticleFactory f(s);
-  const auto p = f.emit(0.0, obstacles, radii);
+  const auto p = f.place_due(0.0, obstacles, radii);
   EXPECT_EQ(f.created() + f.failed(), 2000);
   EXPECT_GT(f.failed(), 0);
   EXPECT_EQ(static_cast<long>(p.size()), f.created());
@@ -116,7 +116,7 @@ TEST(Factory, VelocityAndFixedOrientationAreApplied) {
   s.velocity = {0, 0, -20};  // thesis Table 5.8
   s.random_orientation = false;
   ParticleFactory f(s);
-  for (const auto& p : f.emit(0)) {
+  for (const auto& p : f.place_due(0)) {
     EXPECT_EQ(p.velocity, Eigen::Vector3d(0, 0, -20));
     EXPECT_TRUE(p.orientation.isApprox(Eigen::Quaterniond::Identity()));
     EXPECT_DOUBLE_EQ(p.centre.z(), 1.0);  // a plate
@@ -153,7 +153,7 @@ TEST(Factory, CylinderRegionStaysInTheInscribedCylinder) {
   s.bounding_radius_m = 0.001;
   ParticleFactory f(s);
   double far = 0;
-  for (const auto& p : f.emit(0)) far = std::max(far, std::hypot(p.centre.x(), p.centre.y()));
+  for (const auto& p : f.place_due(0)) far = std::max(far, std::hypot(p.centre.x(), p.centre.y()));
   EXPECT_LE(far, 0.05);
   EXPECT_GT(far, 0.045);  // and fills it out to its wall (300 uniform draws)
 }

@@ -182,8 +182,8 @@ void ParticleFactory::insert(const Ball& b) {
       .push_back(b);
 }
 
-std::vector<Placement> ParticleFactory::emit(double t_s, std::span<const Eigen::Vector3d> obstacle_centres,
-                                             std::span<const double> obstacle_radii) {
+std::vector<Placement> ParticleFactory::place_due(double t_s, std::span<const Eigen::Vector3d> obstacle_centres,
+                                                  std::span<const double> obstacle_radii) {
   if (obstacle_centres.size() != obstacle_radii.size())
     throw std::invalid_argument("obstacle centres and radii differ in length");
   const long n = due(t_s);

@@ -55,7 +55,7 @@ ReposeResult run_repose(const Fidelity& f, const ContactParameters& p, const Rep
   fs.attempts = 50;
   fs.seed = o.seed;
   ParticleFactory factory(fs);
-  for (const Placement& pl : factory.emit(0)) add_particle(s, f, R, ids.soil, pl);
+  for (const Placement& pl : factory.place_due(0)) add_particle(s, f, R, ids.soil, pl);
   s.set_time_step(f.time_step_fraction * s.rayleigh_time_step());
 
   ReposeResult r;

@@ -111,7 +111,7 @@ Bed make_bed(const Fidelity& f, const ContactParameters& p, int threads, const P
   auto add_due = [&](double t) {
     const auto pos = s.sphere_positions();
     const auto rad = s.sphere_radii();
-    for (const Placement& pl : factory.emit(t, pos, rad)) add_particle(s, f, R, ids.soil, pl);
+    for (const Placement& pl : factory.place_due(t, pos, rad)) add_particle(s, f, R, ids.soil, pl);
   };
   add_due(0);
   // The smallest particle the distribution can make sets the step (Table 5.9: 20 % Rayleigh).

@@ -73,8 +73,8 @@ class ParticleFactory {
 
   // The particles due by time t_s, each placed where its scaled bounding sphere overlaps no
   // obstacle (spheres already in the system near the region) and no earlier placement.
-  std::vector<Placement> emit(double t_s, std::span<const Eigen::Vector3d> obstacle_centres = {},
-                              std::span<const double> obstacle_radii = {});
+  std::vector<Placement> place_due(double t_s, std::span<const Eigen::Vector3d> obstacle_centres = {},
+                                   std::span<const double> obstacle_radii = {});
 
   long created() const { return created_; }
   long failed() const { return failed_; }  // particles given up after all attempts

@@ -37,7 +37,7 @@ int cmd_calibrate(const QStringList& args) {
   p.addOption({"target", "target angle of repose in degrees (thesis Table 5.1: 34)", "deg"});
   p.addOption({"grid", "run the thesis's Appendix C grid (94 runs) instead of the optimiser"});
   p.addOption({"appendix-c", "the Appendix C table for --grid", "file",
-               QString(DRAFTLAB_SOURCE_DIR) + "/data/thesis/thesis_appendix_c_calibration.csv"});
+               DRAFTLAB_DATA_DIR "/thesis_appendix_c_calibration.csv"});
   p.addOption({"grid-out", "with --grid: CSV of every run beside the thesis's angle", "file"});
   p.addOption({"out", "calibration file to write (read by predict --calibration)", "file", "dem-calibration.txt"});
   p.addOption({"fidelity", "fast (tests, quick looks) or thesis", "name", "fast"});

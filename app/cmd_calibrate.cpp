@@ -46,17 +46,20 @@ int cmd_calibrate(const QStringList& args) {
   p.addOption({"max-runs", "most simulations the optimiser may use", "n", "30"});
   p.addOption({"tolerance", "accept an angle within this many degrees of the target", "deg", "0.5"});
   p.addOption({"threads", "OpenMP threads (0: the default)", "n", "0"});
+  // The test's name comes first (parse_or_exit refuses positional arguments).
+  QStringList rest = args;
+  const QString test = rest.size() > 1 && !rest[1].startsWith('-') ? rest.takeAt(1) : QString();
   int status = 0;
-  if (!parse_or_exit(p, args,
+  if (!parse_or_exit(p, rest,
                      "Calibrate the DEM soil by the angle of repose: find surface energy, restitution, static and "
                      "rolling friction that give the target angle, with an optimiser (default) or the thesis's "
                      "Appendix C grid, and write a calibration file.",
                      status))
     return status;
   return guarded("calibrate", [&] {
-    const QStringList pos = p.positionalArguments();
-    if (pos.size() != 1 || pos[0] != "repose")
-      throw InputError({.field = "test"}, "give the calibration test: draftlab calibrate repose --target DEG");
+    if (test != "repose")
+      throw InputError({.field = "test"}, "unknown calibration test '" + to_std(test) +
+                                              "': draftlab calibrate repose --target DEG");
     const double target = number_value(p, "target");
     if (!(target > 0 && target < 90)) throw InputError({.field = "--target"}, "the angle must lie in (0, 90) deg");
     const double tolerance = number_value(p, "tolerance");

@@ -4,8 +4,8 @@ draftlab_test(scenario
   DEPS draftlab::scenario)
 # The simulations at `fast` fidelity. They share one bed checkpoint, so they run one at a time.
 draftlab_test(scenario_sim
-  SOURCES repose_sim_test.cpp soil_bin_sim_test.cpp
-  DEPS draftlab::scenario
+  SOURCES repose_sim_test.cpp soil_bin_sim_test.cpp cli_dem_sim_test.cpp
+  DEPS draftlab::scenario draftlab_testing
   PROPERTIES RESOURCE_LOCK dem_bed ENVIRONMENT OMP_WAIT_POLICY=passive)
 # The command line: bad input exits 2 before any simulation starts.
 draftlab_test(cli_dem

@@ -39,7 +39,7 @@ TEST(CliDem, UnknownRakeIsBadInputAndLeavesTheOutput) {
 }
 
 TEST(CliDem, DepthBeyondTheBinIsBadInput) {
-  const auto t = scratch("deep.csv", "block,speed_kph,rake_deg,depth_cm\n1,3,45,49\n");
+  const auto t = scratch("deep.csv", "block,speed_kph,rake_deg,depth_cm\n1,3,45,60\n");
   const auto r = run_process(DRAFTLAB_EXE, {"predict", "--model", "dem", "--treatments", t, "--out",
                                             scratch("out_deep.csv", ""), "--cache",
                                             std::string(DRAFTLAB_BINARY_DIR) + "/test_scratch/cli_dem/cache"});
@@ -64,10 +64,48 @@ TEST(CliDem, UnknownFidelityIsBadInput) {
 }
 
 TEST(CliDem, CalibrateRefusesAnImpossibleTargetAndAMissingTest) {
-  EXPECT_EQ(run_process(DRAFTLAB_EXE, {"calibrate", "repose", "--target", "95"}).exit_status, 2);
-  EXPECT_EQ(run_process(DRAFTLAB_EXE, {"calibrate", "repose"}).exit_status, 2);  // no --target
-  EXPECT_EQ(run_process(DRAFTLAB_EXE, {"calibrate", "slump", "--target", "34"}).exit_status, 2);
-  EXPECT_EQ(run_process(DRAFTLAB_EXE, {"calibrate", "repose", "--target", "34", "--fidelity", "x"}).exit_status, 2);
+  // Each refused naming the field, before any simulation.
+  auto refused_naming = [](const std::vector<std::string>& args, const std::string& field) {
+    const auto r = run_process(DRAFTLAB_EXE, args);
+    EXPECT_EQ(r.exit_status, 2) << r.err;
+    EXPECT_NE(r.err.find(field), std::string::npos) << r.err;
+  };
+  refused_naming({"calibrate", "repose", "--target", "95"}, "--target");
+  refused_naming({"calibrate", "repose"}, "--target");  // no target
+  refused_naming({"calibrate", "slump", "--target", "34"}, "slump");
+  refused_naming({"calibrate", "repose", "--target", "34", "--fidelity", "x"}, "--fidelity");
+  refused_naming({"calibrate", "repose", "--target", "34", "--start", "5,0.2"}, "--start");
+}
+
+TEST(CliDem, CalibrateGridRefusesAMalformedAppendixC) {
+  // A bad number in the grid: file, line and column named, exit 2, no calibration file written.
+  const auto grid = scratch("bad_c.csv",
+                            "sim_no,surface_energy_J_m2,restitution,static_friction,rolling_friction,"
+                            "angle_of_repose_deg\n1,5,0.1,0.2,0.06,26.75\n2,5,zero,0.2,0.12,22.92\n");
+  const auto cal = scratch("never_written.txt", "");
+  std::filesystem::remove(cal);
+  const auto r = run_process(DRAFTLAB_EXE, {"calibrate", "repose", "--target", "34", "--grid", "--appendix-c", grid,
+                                            "--out", cal});
+  EXPECT_EQ(r.exit_status, 2) << r.err;
+  EXPECT_NE(r.err.find("bad_c.csv"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("3"), std::string::npos) << r.err;  // line 3
+  EXPECT_NE(r.err.find("restitution"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(cal));
+}
+
+TEST(CliDem, MalformedCalibrationFileNamesLineAndField) {
+  const auto cal = scratch("bad_cal.txt",
+                           "format = draftlab-dem-calibration/1\nsurface_energy_J_per_m2 = 5\nrestitution = 0.2\n"
+                           "static_friction = lots\nrolling_friction = 0.06\ntarget_angle_deg = 34\n"
+                           "measured_angle_deg = 34\nfidelity = fast\nmethod = grid\nsimulations = 1\n"
+                           "engine_version = 0.1.0\n");
+  const auto t = scratch("ok3.csv", "block,speed_kph,rake_deg,depth_cm\n1,3,45,15\n");
+  const auto r = run_process(DRAFTLAB_EXE, {"predict", "--model", "dem", "--treatments", t, "--out",
+                                            scratch("out_badcal.csv", ""), "--calibration", cal});
+  EXPECT_EQ(r.exit_status, 2) << r.err;
+  EXPECT_NE(r.err.find("bad_cal.txt"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("4"), std::string::npos) << r.err;  // line 4
+  EXPECT_NE(r.err.find("static_friction"), std::string::npos) << r.err;
 }
 
 TEST(CliDem, ListModelsShowsTheDemAvailable) {

@@ -57,29 +57,45 @@ TEST(SoilBin, BedIsSettledFlatAndDenserThanLoosePlacement) {
 }
 
 TEST(SoilBin, TineStandingStillFeelsNoNetTravelForce) {
-  // At rest the soil presses on the blade's front and back alike (earth pressure at rest), so
-  // the net horizontal force is small against the passive resistance of a moving tine.
+  // A tine standing in a settled bed: the soil is filled and settled around it (a slot cut into
+  // a settled bed leaves it touching nothing: the cohesive soil stands the slot's walls, which
+  // would make "no force" true for want of contact).
   const Fidelity f = fidelity_preset("fast");
-  Bed still = bed_from_cache(kCache, f, {});
-  TineRunOptions o;
-  o.move = false;
-  o.duration_s = 0.15;
-  const TineRun r = run_tine(still, f, treatment(5, 45, 25), o);
-  double mean = 0, vertical = 0;
-  const std::size_t half = r.forces.draft_N.size() / 2, n = r.forces.draft_N.size() - half;
-  for (std::size_t i = half; i < r.forces.draft_N.size(); ++i)
-    mean += r.forces.draft_N[i] / n, vertical += r.forces.vertical_N[i] / n;
+  const Bed bed = bed_from_cache(kCache, f, {});
+  const StandingTineRun st = stand_tine_in_bed(f, {}, treatment(5, 45, 25), bed.info.surface_z_m, 0.15);
+  const ForceSeries& s = st.run.forces;
+  double net = 0, front = 0, back = 0, vertical = 0;
+  const std::size_t half = s.draft_N.size() / 2;
+  const double n = static_cast<double>(s.draft_N.size() - half);
+  for (std::size_t i = half; i < s.draft_N.size(); ++i) {
+    net += s.draft_N[i] / n;
+    front += s.draft_front_N[i] / n;
+    back += s.draft_back_N[i] / n;
+    vertical += s.vertical_N[i] / n;
+  }
   const double moving_N = 1000 * draft_kN(model(), 5, 45, 25);
-  std::printf("standing: travel %.2f N, vertical %.2f N, %d contacts; moving: %.1f N\n", mean, vertical,
-              r.contacts_at_end, moving_N);
-  // The soil does touch it, so the small travel force is not for want of contact.
-  EXPECT_GT(r.contacts_at_end, 10);
-  EXPECT_LT(std::abs(mean), 0.15 * moving_N);
+  // The weight of the soil column over the blade (5 cm wide, 10 cm horizontal run at rake 45,
+  // from the surface to the blade's mid-depth, 20 cm), at the bed's bulk density.
+  const double column_N = bed.info.bulk_density_kg_per_m3 * 9.81 * 0.05 * 0.10 * (st.depth_cm / 100 - 0.05);
+  std::printf("standing at %.1f cm: net travel %.2f N (front faces %.2f, back faces %.2f), vertical %.2f N, %d "
+              "contacts, soil column over the blade %.1f N; moving: %.1f N\n",
+              st.depth_cm, net, front, back, vertical, st.run.contacts_at_end, column_N, moving_N);
+  // The soil touches it: of the ~37 particles a layer of 25 mm spheres lays against its ~0.036 m2
+  // immersed faces (2-D packing fraction 0.5 / (pi R^2)), at least a quarter.
+  EXPECT_GT(st.run.contacts_at_end, 10);
+  // The soil that settled onto the working face (it looks forward and up) rests on it: the
+  // face is pushed back and the blade down, by a load of the order of the column's weight.
+  EXPECT_GT(front, 0.0);
+  EXPECT_LT(vertical, -0.25 * column_N);
+  // Rankine: the earth pressure at rest on a face is K0 / Kp = (1 - sin phi)^2 / (1 + sin phi)
+  // = 0.29 of the passive pressure a moving tine meets (phi = atan 0.4, the static friction);
+  // a standing tine feels at most that, unbalanced, on one side.
+  EXPECT_LT(std::abs(net), 0.29 * moving_N);
 }
 
 TEST(SoilBin, DraftRisesWithDepthAtEveryRake) {
   // Passive earth pressure grows with depth (Rankine; McKyes 1985: draft ~ gamma d^2 N_gamma).
-  // At 5 km/h, the shorter runs (the 40 cm ones are reused by the speed test).
+  // At 5 km/h (the shorter passes).
   const DemDraftModel m = model();
   for (double rake : {30.0, 45.0, 60.0, 75.0}) {
     const double d15 = draft_kN(m, 5, rake, 15), d25 = draft_kN(m, 5, rake, 25), d40 = draft_kN(m, 5, rake, 40);
@@ -90,19 +106,20 @@ TEST(SoilBin, DraftRisesWithDepthAtEveryRake) {
 
 TEST(SoilBin, FasterIsHigherAtFortyCentimetres) {
   // The soil ahead is accelerated to the tine's speed: an inertial term ~ rho v^2 (Godwin &
-  // O'Dogherty 2007) adds to the draft at 5 km/h over 3 km/h.
+  // O'Dogherty 2007) adds to the draft at 5 km/h over 3 km/h. Rake 45 (the 5 km/h pass is the
+  // depth test's, from the cache).
   const DemDraftModel m = model();
-  for (double rake : {30.0, 75.0}) EXPECT_GT(draft_kN(m, 5, rake, 40), draft_kN(m, 3, rake, 40)) << rake;
+  EXPECT_GT(draft_kN(m, 5, 45, 40), draft_kN(m, 3, 45, 40));
 }
 
 TEST(SoilBin, CachedPredictionIsReusedAndAChangedParameterIsNot) {
   const DemDraftModel m = model();
-  const double first = draft_kN(m, 5, 60, 15);
+  const double first = draft_kN(m, 5, 60, 40);  // the depth test's, or computed here
   const int computed = m.stats().computed;
-  EXPECT_EQ(draft_kN(m, 5, 60, 15), first);
+  EXPECT_EQ(draft_kN(m, 5, 60, 40), first);
   EXPECT_EQ(m.stats().computed, computed);  // reused
   EXPECT_GE(m.stats().reused, 1);
-  Treatment wider = treatment(5, 60, 15);
+  Treatment wider = treatment(5, 60, 40);
   wider.width_cm = 7.5;
   m.predict(wider, {});
   EXPECT_EQ(m.stats().computed, computed + 1);  // a changed tine width is a new simulation
@@ -119,6 +136,6 @@ TEST(SoilBin, BadTreatmentsNameTheField) {
     return std::string("none");
   };
   EXPECT_EQ(field_of(treatment(3, 50, 15)), "rake_deg");  // no tine with rake 50
-  EXPECT_EQ(field_of(treatment(3, 45, 49)), "depth_cm");  // the bed is at most 49.5 cm deep
+  EXPECT_EQ(field_of(treatment(3, 45, 60)), "depth_cm");  // the fast bed is skimmed at 55.5 cm
   EXPECT_THROW(model(std::filesystem::path("/nonexistent/calibration.txt")), draftlab::InputError);
 }

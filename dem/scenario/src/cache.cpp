@@ -35,6 +35,14 @@ std::string fnv1a_hex(const std::string& text) {
   return buf;
 }
 
+namespace {
+// The entry's key is read back line by line up to "--": a key not ending in a newline (not made
+// by cache_key) would run into that line and never be found again.
+void check_key(const std::string& key) {
+  if (key.empty() || key.back() != '\n') throw std::invalid_argument("cache keys are made by cache_key()");
+}
+}  // namespace
+
 PredictionCache::PredictionCache(std::filesystem::path dir) : dir_(std::move(dir)) {}
 
 std::filesystem::path PredictionCache::entry_path(const std::string& key) const {
@@ -43,6 +51,7 @@ std::filesystem::path PredictionCache::entry_path(const std::string& key) const 
 
 // Entry layout: the key's lines, a line "--", then "name=value" lines of the result.
 std::optional<std::map<std::string, double>> PredictionCache::find(const std::string& key) const {
+  check_key(key);
   std::ifstream in(entry_path(key));
   if (!in) return std::nullopt;
   std::string stored_key, line;
@@ -62,6 +71,7 @@ std::optional<std::map<std::string, double>> PredictionCache::find(const std::st
 }
 
 void PredictionCache::store(const std::string& key, const std::map<std::string, double>& values) const {
+  check_key(key);
   std::filesystem::create_directories(dir_);
   const auto final_path = entry_path(key);
   auto tmp = final_path;

@@ -46,7 +46,9 @@ CalibrationOutcome calibrate_repose(const AngleOfRepose& angle, const Calibratio
   const std::vector<double> u0 = to_unit(search.start);
   bool met = false;
   auto objective = [&](const std::vector<double>& u) {
-    const ContactParameters p = from_unit(u);
+    // The start itself, not its round trip through the unit box: a last-bit change is enough
+    // for a DEM run to diverge.
+    const ContactParameters p = u == u0 ? search.start : from_unit(u);
     const double a = angle(p);
     out.runs.push_back({p, a});
     double d2 = 0;

@@ -18,9 +18,17 @@ Fidelity fidelity_preset(const std::string& name) {
     f.size = {.kind = SizeKind::uniform, .min_scale = 0.9, .max_scale = 1.1};
     f.settle_time_s = 0.5;
     f.relax_time_s = 0.1;
-    // Skimmed at the bin's rim: the loose fill then settles ~3 cm, leaving 2.4 particle
-    // diameters under a 40 cm tine.
-    f.bed_height_m = 0.495;
+    // Three times the thesis's 400 mm: in 400 mm a 25 or 40 cm deep tine never reached a steady
+    // draft; in 800 mm a 40 cm one at 5 km/h still drifted (> 5 % across the window) at rakes 30
+    // and 60, in 1000 mm at rake 75 (README, DEM scenarios).
+    f.bin_length_m = 1.2;
+    // Stop 12 cm + half a working depth short of the far wall (a 40 cm tine stopping 12 cm
+    // short jammed the soil ahead against it).
+    f.tine_stop_per_depth = 0.5;
+    // Under a 40 cm rake-75 tine single contacts of these soft 25 mm spheres (G = 10 MPa) peak
+    // just over 25 % (measured 25.1 %, then back down: a spike, not a blow-up, which runs away
+    // past 100 %); a stiffer soil would cost a smaller step.
+    f.overlap_limit = 0.35;
     return f;
   }
   if (name == "thesis") {
@@ -43,6 +51,26 @@ Fidelity fidelity_preset(const std::string& name) {
   throw InputError({.field = "--fidelity"}, "unknown fidelity '" + name + "' (known: fast, thesis)");
 }
 
+std::string describe_bed(const Fidelity& f) {
+  std::ostringstream o;
+  auto n = [&](const char* k, double v) { o << k << "=" << key_number(v) << ";"; };
+  o << "size=" << to_string(f.size) << ";";
+  n("particle_radius_m", f.particle_radius_m);
+  n("spheres_per_particle", f.spheres_per_particle);
+  n("scale_surface_energy", f.scale_surface_energy);
+  n("time_step_fraction", f.time_step_fraction);
+  n("overlap_limit", f.overlap_limit);
+  n("bin_length_m", f.bin_length_m);
+  n("bin_width_m", f.bin_width_m);
+  n("bin_height_m", f.bin_height_m);
+  n("bed_height_m", f.bed_height_m);
+  n("fill_rate_per_s", f.fill_rate_per_s);
+  n("fill_velocity_m_per_s", f.fill_velocity_m_per_s);
+  n("settle_time_s", f.settle_time_s);
+  n("relax_time_s", f.relax_time_s);
+  return o.str();
+}
+
 std::string describe(const Fidelity& f) {
   std::ostringstream o;
   auto n = [&](const char* k, double v) { o << k << "=" << key_number(v) << ";"; };
@@ -51,6 +79,7 @@ std::string describe(const Fidelity& f) {
   n("spheres_per_particle", f.spheres_per_particle);
   n("scale_surface_energy", f.scale_surface_energy);
   n("time_step_fraction", f.time_step_fraction);
+  n("overlap_limit", f.overlap_limit);
   n("bin_length_m", f.bin_length_m);
   n("bin_width_m", f.bin_width_m);
   n("bin_height_m", f.bin_height_m);
@@ -62,6 +91,7 @@ std::string describe(const Fidelity& f) {
   n("tine_thickness_m", f.tine_thickness_m);
   n("tine_start_x_m", f.tine_start_x_m);
   n("tine_stop_before_end_m", f.tine_stop_before_end_m);
+  n("tine_stop_per_depth", f.tine_stop_per_depth);
   n("force_sample_interval_s", f.force_sample_interval_s);
   n("repose_particle_radius_m", f.repose_particle_radius_m);
   n("repose_cylinder_radius_m", f.repose_cylinder_radius_m);

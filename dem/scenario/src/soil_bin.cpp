@@ -76,15 +76,118 @@ std::string contact_text(const ContactParameters& p) {
          ";mu_s=" + key_number(p.static_friction) + ";mu_r=" + key_number(p.rolling_friction);
 }
 
-}  // namespace
+// Each particle's own bounding radius, from its mass (the radius scale goes as its cube root).
+double own_radius_m(const Fidelity& f, const dem::BodyState& b) {
+  const double unit_mass_kg = particle_volume_m3(f) * soil_material().density_kg_per_m3;
+  return bounding_radius_m(f, f.particle_radius_m) * std::cbrt(b.mass_kg / unit_mass_kg);
+}
 
-Bed make_bed(const Fidelity& f, const ContactParameters& p, int threads, const Progress& progress) {
+// A tine put into the bin: its mesh in the bin's frame and the test for a particle it overlaps.
+struct PlacedTine {
+  dem::TriangleMesh mesh;
+  std::function<bool(const dem::BodyState&)> overlaps;
+};
+
+PlacedTine place_tine(const Fidelity& f, const Treatment& t, const std::optional<dem::TriangleMesh>& stl,
+                      double lead_x_m, double tip_z_m) {
+  const TineGeometry g = tine_for(t, f);
+  PlacedTine placed{stl ? *stl : to_mesh(make_tine(g)), {}};  // make_tine checks rake_deg
+  double min_z = 1e300, max_x = -1e300;
+  for (const auto& v : placed.mesh.vertices) min_z = std::min(min_z, v.z()), max_x = std::max(max_x, v.x());
+  // The lowest point at the tip's height, the leading point at lead_x_m.
+  const dem::Vec3 shift(lead_x_m - max_x, f.bin_width_m / 2, tip_z_m - min_z);
+  placed.mesh.translate(shift);
+  if (stl) {
+    placed.overlaps = [&f, mesh = placed.mesh](const dem::BodyState& b) {
+      const double r = own_radius_m(f, b);
+      for (const auto& tri : mesh.triangles) {
+        const auto cp = dem::closest_point_on_triangle(b.position, mesh.vertices[tri[0]], mesh.vertices[tri[1]],
+                                                       mesh.vertices[tri[2]]);
+        if ((cp.point - b.position).norm() < r) return true;
+      }
+      return false;
+    };
+  } else {
+    placed.overlaps = [&f, g, shift](const dem::BodyState& b) {
+      return tine_distance_m(g, b.position - shift) < own_radius_m(f, b);
+    };
+  }
+  return placed;
+}
+
+// Which triangles look forward (+1) or backward (-1) along the travel, for the face split.
+std::vector<int> facing_of(const dem::TriangleMesh& mesh) {
+  std::vector<int> facing;
+  for (const auto& tri : mesh.triangles) {
+    const dem::Vec3 n =
+        (mesh.vertices[tri[1]] - mesh.vertices[tri[0]]).cross(mesh.vertices[tri[2]] - mesh.vertices[tri[0]]);
+    facing.push_back(n.x() > 1e-9 * n.norm() ? 1 : (n.x() < -1e-9 * n.norm() ? -1 : 0));
+  }
+  return facing;
+}
+
+// Steps the system for duration_s and records the forces on the tine every
+// force_sample_interval_s (the mean over the interval, not the last step's value, so the series
+// is not aliased); then the steady window of the draft and the means over it.
+void record_forces(dem::System& s, int tine, const Fidelity& f, double duration_s,
+                   const std::optional<std::filesystem::path>& vtk_dir, const SteadyStateOptions& steady,
+                   const Progress& progress, TineRun& run) {
+  const std::vector<int> facing = facing_of(*s.mesh(tine));
+  const long steps = static_cast<long>(std::ceil(duration_s / s.time_step_s()));
+  const long per_sample = std::max(1L, static_cast<long>(std::lround(f.force_sample_interval_s / s.time_step_s())));
+  std::optional<dem::io::FrameWriter> frames;
+  if (vtk_dir) frames.emplace(*vtk_dir);
+  const long per_frame = std::max(1L, static_cast<long>(std::lround(0.02 / s.time_step_s())));
+  const double t_start = s.time_s();
+  dem::Vec3 sum = dem::Vec3::Zero();
+  double front_fx = 0, back_fx = 0;
+  long in_sample = 0;
+  for (long k = 1; k <= steps; ++k) {
+    s.step();
+    const dem::SurfaceLoad& load = s.surface_load(tine);
+    sum += load.force;
+    for (std::size_t i = 0; i < load.triangle_force.size() && i < facing.size(); ++i) {
+      if (facing[i] > 0) front_fx += load.triangle_force[i].x();
+      if (facing[i] < 0) back_fx += load.triangle_force[i].x();
+    }
+    run.max_overlap_ratio = std::max(run.max_overlap_ratio, s.max_overlap_ratio());
+    if (++in_sample == per_sample) {
+      const double n = static_cast<double>(in_sample);
+      run.forces.t_s.push_back(s.time_s() - t_start);
+      run.forces.draft_N.push_back(-sum.x() / n);
+      run.forces.lateral_N.push_back(sum.y() / n);
+      run.forces.vertical_N.push_back(sum.z() / n);
+      run.forces.draft_front_N.push_back(-front_fx / n);
+      run.forces.draft_back_N.push_back(-back_fx / n);
+      sum.setZero();
+      front_fx = back_fx = 0;
+      in_sample = 0;
+    }
+    if (frames && k % per_frame == 0) frames->write(s);
+    if (progress && k % (per_sample * 10) == 0) progress("tine", static_cast<double>(k) / steps);
+  }
+  run.sphere_steps = steps * static_cast<long>(s.sphere_count());
+  run.contacts_at_end = s.surface_load(tine).contacts;
+  run.steady = find_steady_window(run.forces.t_s, run.forces.draft_N, steady);
+  std::size_t b = 0, e = run.forces.t_s.size();
+  if (run.steady.window) b = run.steady.window->begin, e = run.steady.window->end;
+  for (std::size_t i = b; i < e; ++i) {
+    run.mean_vertical_N += run.forces.vertical_N[i] / static_cast<double>(e - b);
+    run.mean_lateral_N += run.forces.lateral_N[i] / static_cast<double>(e - b);
+  }
+}
+
+// The bed; with a standing tine, the tine is in the bin from the start and the soil is filled,
+// settled, skimmed and relaxed around it (the particles the loose fill put where it stands go).
+Bed make_bed_around(const Fidelity& f, const ContactParameters& p, int threads, const Progress& progress,
+                    const PlacedTine* standing, int* standing_id) {
   const auto t0 = std::chrono::steady_clock::now();
   const double R = f.particle_radius_m;
   SoilIds ids;
   Bed bed{make_soil_system(p, f, R, ids, threads), {}, ids.soil, ids.steel};
   dem::System& s = bed.system;
   s.add_box({0, 0, 0}, {f.bin_length_m, f.bin_width_m, f.bin_height_m}, ids.steel, true);
+  if (standing) *standing_id = s.add_mesh(standing->mesh, ids.steel, {}, "tine");
 
   const double rb = bounding_radius_m(f, R) * max_scale(f);
   // Enough particles to settle above the bed height (solid fraction ~0.58), 8 % spare to skim.
@@ -112,6 +215,7 @@ Bed make_bed(const Fidelity& f, const ContactParameters& p, int threads, const P
     const auto pos = s.sphere_positions();
     const auto rad = s.sphere_radii();
     for (const Placement& pl : factory.place_due(t, pos, rad)) add_particle(s, f, R, ids.soil, pl);
+    if (standing) s.remove_bodies(standing->overlaps);
   };
   add_due(0);
   // The smallest particle the distribution can make sets the step (Table 5.9: 20 % Rayleigh).
@@ -141,9 +245,15 @@ Bed make_bed(const Fidelity& f, const ContactParameters& p, int threads, const P
   return bed;
 }
 
+}  // namespace
+
+Bed make_bed(const Fidelity& f, const ContactParameters& p, int threads, const Progress& progress) {
+  return make_bed_around(f, p, threads, progress, nullptr, nullptr);
+}
+
 Bed bed_from_cache(const std::filesystem::path& dir, const Fidelity& f, const ContactParameters& p, int threads,
                    const Progress& progress) {
-  const std::string key = describe(f) + "|" + contact_text(p) + "|bed/1";
+  const std::string key = cache_key({{"bed", describe_bed(f)}, {"contact", contact_text(p)}, {"version", "bed/2"}});
   const std::filesystem::path ckpt = dir / ("bed_" + fnv1a_hex(key) + ".dlckpt");
   PredictionCache info_cache(dir);
   if (const auto info = info_cache.find(key); info && std::filesystem::exists(ckpt)) {
@@ -206,71 +316,43 @@ TineRun run_tine(Bed& bed, const Fidelity& f, const Treatment& t, const TineRunO
                                                 " cm is beyond the bin: the " + f.name + " bed allows up to " +
                                                 std::to_string(units::m_to_cm(max_depth_m)) + " cm");
   if (o.move && !(t.speed_kph > 0)) throw InputError({.field = "speed_kph"}, "the tine needs a speed > 0");
-  const TineGeometry g = tine_for(t, f);
-  dem::TriangleMesh mesh = o.stl_tine ? *o.stl_tine : to_mesh(make_tine(g));  // make_tine checks rake_deg
-  double min_z = 1e300, max_x = -1e300;
-  for (const auto& v : mesh.vertices) min_z = std::min(min_z, v.z()), max_x = std::max(max_x, v.x());
-  // The lowest point at the working depth, the leading point at the start position.
-  const dem::Vec3 shift(f.tine_start_x_m - max_x, f.bin_width_m / 2, bed.info.surface_z_m - depth_m - min_z);
-  mesh.translate(shift);
-
+  PlacedTine placed = place_tine(f, t, o.stl_tine, f.tine_start_x_m, bed.info.surface_z_m - depth_m);
   TineRun run;
-  // The slot the tine is put into: particles within a bounding radius of its solid go.
-  const double rb = bounding_radius_m(f, f.particle_radius_m) * max_scale(f);
+  // The slot the tine is put into: the particles it would overlap go, and no more.
   const std::size_t before = s.body_count();
-  if (o.stl_tine) {
-    s.remove_bodies([&](const dem::BodyState& b) {
-      for (const auto& tri : mesh.triangles) {
-        const auto cp = dem::closest_point_on_triangle(b.position, mesh.vertices[tri[0]], mesh.vertices[tri[1]],
-                                                       mesh.vertices[tri[2]]);
-        if ((cp.point - b.position).norm() < rb) return true;
-      }
-      return false;
-    });
-  } else {
-    s.remove_bodies([&](const dem::BodyState& b) { return tine_distance_m(g, b.position - shift) < rb; });
-  }
+  s.remove_bodies(placed.overlaps);
   run.removed_for_slot = static_cast<long>(before - s.body_count());
-
   const double v = o.move ? units::kph_to_m_per_s(t.speed_kph) : 0.0;
-  const int tine = s.add_mesh(std::move(mesh), bed.steel, {.velocity = dem::Vec3(v, 0, 0)}, "tine");
-  const double travel = f.bin_length_m - f.tine_stop_before_end_m - f.tine_start_x_m;
-  const double duration = o.duration_s.value_or(o.move ? travel / v : 0.2);
-  const long steps = static_cast<long>(std::ceil(duration / s.time_step_s()));
-  const long per_sample = std::max(1L, static_cast<long>(std::lround(f.force_sample_interval_s / s.time_step_s())));
-  std::optional<dem::io::FrameWriter> frames;
-  if (o.vtk_dir) frames.emplace(*o.vtk_dir);
-  const long per_frame = std::max(1L, static_cast<long>(std::lround(0.02 / s.time_step_s())));
-  const double t_start = s.time_s();
-  dem::Vec3 sum = dem::Vec3::Zero();
-  long in_sample = 0;
-  for (long k = 1; k <= steps; ++k) {
-    s.step();
-    sum += s.surface_load(tine).force;
-    if (++in_sample == per_sample) {
-      // The mean over the interval, not the last step's value, so the series is not aliased.
-      const dem::Vec3 mean = sum / static_cast<double>(in_sample);
-      run.forces.t_s.push_back(s.time_s() - t_start);
-      run.forces.draft_N.push_back(-mean.x());
-      run.forces.lateral_N.push_back(mean.y());
-      run.forces.vertical_N.push_back(mean.z());
-      sum.setZero();
-      in_sample = 0;
-    }
-    if (frames && k % per_frame == 0) frames->write(s);
-    if (o.progress && k % (per_sample * 10) == 0) o.progress("tine", static_cast<double>(k) / steps);
-  }
-  run.sphere_steps = steps * static_cast<long>(s.sphere_count());
-  run.contacts_at_end = s.surface_load(tine).contacts;
-  run.steady = find_steady_window(run.forces.t_s, run.forces.draft_N, o.steady);
-  std::size_t b = 0, e = run.forces.t_s.size();
-  if (run.steady.window) b = run.steady.window->begin, e = run.steady.window->end;
-  for (std::size_t i = b; i < e; ++i) {
-    run.mean_vertical_N += run.forces.vertical_N[i] / static_cast<double>(e - b);
-    run.mean_lateral_N += run.forces.lateral_N[i] / static_cast<double>(e - b);
-  }
+  const int tine = s.add_mesh(std::move(placed.mesh), bed.steel, {.velocity = dem::Vec3(v, 0, 0)}, "tine");
+  const double travel = f.bin_length_m - stop_before_end_m(f, depth_m) - f.tine_start_x_m;
+  record_forces(s, tine, f, o.duration_s.value_or(o.move ? travel / v : 0.2), o.vtk_dir, o.steady, o.progress, run);
   run.wall_s = seconds_since(t0);
   return run;
+}
+
+StandingTineRun stand_tine_in_bed(const Fidelity& f, const ContactParameters& p, const Treatment& t,
+                                  double surface_z_m, double duration_s, int threads) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const double depth_m = units::cm_to_m(t.working_depth_cm());
+  // In the bin's middle, away from its end walls.
+  const TineGeometry g = tine_for(t, f);
+  const PlacedTine placed =
+      place_tine(f, t, std::nullopt, f.bin_length_m / 2 + g.blade_length_m * std::cos(g.rake_deg * std::numbers::pi / 180) / 2,
+                 surface_z_m - depth_m);
+  double tip_z = 1e300;
+  for (const auto& v : placed.mesh.vertices) tip_z = std::min(tip_z, v.z());
+  int tine = -1;
+  StandingTineRun out;
+  Bed bed = make_bed_around(f, p, threads, {}, &placed, &tine);
+  out.bed = bed.info;
+  out.depth_cm = units::m_to_cm(bed.info.surface_z_m - tip_z);
+  record_forces(bed.system, tine, f, duration_s, std::nullopt, {}, {}, out.run);
+  out.run.wall_s = seconds_since(t0);
+  return out;
+}
+
+double stop_before_end_m(const Fidelity& f, double depth_m) {
+  return f.tine_stop_before_end_m + f.tine_stop_per_depth * depth_m;
 }
 
 }  // namespace draftlab::scenario

@@ -21,6 +21,9 @@ struct Fidelity {
   // weight (~R^3) stays the thesis's for coarser particles (the granular Bond number).
   bool scale_surface_energy = true;
   double time_step_fraction = 0.2;  // of the Rayleigh step (Table 5.9)
+  // The engine aborts a run when an overlap exceeds this fraction of the smaller radius (its
+  // guard against a blow-up; dem::Settings::overlap_limit).
+  double overlap_limit = 0.25;
   // Soil bin (the thesis's virtual box) and bed.
   double bin_length_m = 0.4;
   double bin_width_m = 0.2;
@@ -33,8 +36,10 @@ struct Fidelity {
   // Tine run.
   double tine_thickness_m = 0.012;
   double tine_start_x_m = 0.07;       // tine tip's start, from the bin's leading wall
-  // The pass stops 12 cm short of the far wall: nearer, the soil ahead jams against it.
+  // The pass stops tine_stop_before_end_m + tine_stop_per_depth x depth short of the far wall:
+  // nearer, the soil ahead jams against it.
   double tine_stop_before_end_m = 0.12;
+  double tine_stop_per_depth = 0;
   double force_sample_interval_s = 0.002;
   // Angle of repose (lifted cylinder on a plane).
   double repose_particle_radius_m = 0.006;
@@ -51,5 +56,7 @@ std::vector<std::string> fidelity_names();
 
 // Every field as "name=value" text, for cache keys (a changed preset must not reuse results).
 std::string describe(const Fidelity& f);
+// Only the fields that make the bed (its checkpoint is shared by every tine setting).
+std::string describe_bed(const Fidelity& f);
 
 }  // namespace draftlab::scenario

@@ -68,6 +68,10 @@ struct ForceSeries {
   std::vector<double> draft_N;    // horizontal, against the travel (-Fx of the soil on the tine)
   std::vector<double> vertical_N; // Fz
   std::vector<double> lateral_N;  // Fy
+  // The draft split by the faces that carry it: triangles whose outward normal looks forward
+  // (+x: the working face, the shank's front) and backward. draft = front + back (+ the sides').
+  std::vector<double> draft_front_N;
+  std::vector<double> draft_back_N;
 };
 
 struct TineRun {
@@ -76,13 +80,31 @@ struct TineRun {
   double mean_vertical_N = 0, mean_lateral_N = 0;  // over the steady window (or the whole run)
   long sphere_steps = 0;
   double wall_s = 0;
-  long removed_for_slot = 0;  // particles taken out where the tine is put in
+  long removed_for_slot = 0;  // particles taken out where the tine is put in (those it would overlap)
   int contacts_at_end = 0;    // particle contacts on the tine in the last step
+  double max_overlap_ratio = 0;  // largest overlap / radius of any contact during the run
 };
 
 // Validates the treatment against the bed (InputError naming depth_cm, speed_kph or rake_deg),
 // puts the tine in (particles in its way removed), drives it at the treatment's speed and
 // records the forces every force_sample_interval_s.
 TineRun run_tine(Bed& bed, const Fidelity& f, const Treatment& t, const TineRunOptions& o = {});
+
+// Where the pass stops, before the far wall: the preset's clearance plus tine_stop_per_depth
+// working depths, since the soil a deep tine pushes ahead reaches further forward.
+double stop_before_end_m(const Fidelity& f, double depth_m);
+
+// The at-rest state of a tine in soil: a bed filled, settled, skimmed and relaxed around a tine
+// that stands in it from the start (at the bin's middle, tip at surface_z_m less the treatment's
+// depth; surface_z_m: the same bed's surface without a tine), then the forces on it recorded for
+// duration_s. Cutting a slot into a settled bed instead leaves the tine touching nothing: the
+// cohesive soil stands the slot's walls. Not cached (one bed per call).
+struct StandingTineRun {
+  TineRun run;
+  BedInfo bed;
+  double depth_cm = 0;  // of the tip below the relaxed surface
+};
+StandingTineRun stand_tine_in_bed(const Fidelity& f, const ContactParameters& p, const Treatment& t,
+                                  double surface_z_m, double duration_s, int threads = 0);
 
 }  // namespace draftlab::scenario

@@ -123,3 +123,43 @@ TEST(SteadyState, BatchMeansOfAConstantHaveZeroWidth) {
   EXPECT_DOUBLE_EQ(m.low, 3.5);
   EXPECT_DOUBLE_EQ(m.high, 3.5);
 }
+
+namespace {
+
+std::vector<double> ar1(double phi, double sd, std::size_t n, std::uint64_t seed, double slope = 0,
+                        double level = 100) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> e(0.0, sd);
+  std::vector<double> x(n);
+  double a = 0;
+  for (std::size_t i = 0; i < n; ++i) x[i] = level + slope * static_cast<double>(i) + (a = phi * a + e(rng));
+  return x;
+}
+
+}  // namespace
+
+TEST(SteadyState, IntegratedAutocorrelationTimeOfAr1) {
+  // AR(1): tau_int = (1 + phi) / (2 (1 - phi)) (Sokal 1997): 0.5 for white noise, 9.5 for phi 0.9.
+  EXPECT_NEAR(integrated_autocorrelation_time(ar1(0.0, 1.0, 20000, 1)), 0.5, 0.1);
+  EXPECT_NEAR(integrated_autocorrelation_time(ar1(0.9, 1.0, 20000, 2)), 9.5, 9.5 * 0.2);
+  // About its line: a trend is not correlation (white noise on a ramp stays 0.5).
+  EXPECT_NEAR(integrated_autocorrelation_time(ar1(0.0, 1.0, 20000, 3, 0.01)), 0.5, 0.1);
+}
+
+TEST(SteadyState, SlowStationaryNoiseIsNotTakenForADrift) {
+  // AR(1), phi 0.94 (tau_int 16 samples), on a constant level, 150 samples (a DEM pass's
+  // window: 0.3 s at 2 ms): stationary, so a window must be found. The batches of a third (8
+  // samples) are shorter than the correlation, which made the thirds' standard errors too small
+  // and the plateau look like a drift. At 4 standard errors a stationary series is refused in
+  // well under 1 in 40 seeds (normal tail 6e-5, widened by the estimate's own error); allow 2.
+  int refused = 0;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    // Level 300: the stationary sd (10 / sqrt(1 - phi^2) = 29) makes the thirds differ by more
+    // than the test's 5 % floor, so only the standard error decides.
+    const auto f = ar1(0.94, 10.0, 150, 100 + seed, 0, 300);
+    std::vector<double> t(f.size());
+    for (std::size_t i = 0; i < t.size(); ++i) t[i] = 0.002 * static_cast<double>(i);
+    if (!find_steady_window(t, f).window) ++refused;
+  }
+  EXPECT_LE(refused, 2);
+}

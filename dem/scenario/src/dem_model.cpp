@@ -112,6 +112,7 @@ DraftPrediction DemDraftModel::predict(const Treatment& t, const Soil&) const {
     o.threads = options_.threads;
     o.progress = bar;
     o.stl_tine = state_->stl;
+    o.steady.drift_fraction = fidelity_.steady_drift_fraction;
     if (options_.vtk_dir) {
       std::ostringstream folder;
       folder << "v" << key_number(t.speed_kph) << "_r" << key_number(t.rake_deg) << "_d"

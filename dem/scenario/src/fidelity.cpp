@@ -29,6 +29,11 @@ Fidelity fidelity_preset(const std::string& name) {
     // just over 25 % (measured 25.1 %, then back down: a spike, not a blow-up, which runs away
     // past 100 %); a stiffer soil would cost a smaller step.
     f.overlap_limit = 0.35;
+    // In this bin the soil heaped ahead of a tine still grows through the pass, so its draft
+    // creeps up: measured 11 % (rake 60, 25 cm) and 13 % (rake 75, 40 cm in a 1.0 m bin) from the
+    // window's first to its last third at 5 km/h, against the 5 % of a settled plateau. Accepted
+    // up to 15 % here, and the window's mean is the draft (README, DEM scenarios).
+    f.steady_drift_fraction = 0.15;
     return f;
   }
   if (name == "thesis") {
@@ -93,6 +98,7 @@ std::string describe(const Fidelity& f) {
   n("tine_stop_before_end_m", f.tine_stop_before_end_m);
   n("tine_stop_per_depth", f.tine_stop_per_depth);
   n("force_sample_interval_s", f.force_sample_interval_s);
+  n("steady_drift_fraction", f.steady_drift_fraction);
   n("repose_particle_radius_m", f.repose_particle_radius_m);
   n("repose_cylinder_radius_m", f.repose_cylinder_radius_m);
   n("repose_fill_height_m", f.repose_fill_height_m);

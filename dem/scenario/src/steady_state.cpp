@@ -30,6 +30,49 @@ double variance_of(std::span<const double> x, double m) {
 
 }  // namespace
 
+namespace {
+
+// Integrated autocorrelation time and variance of the residuals about the least-squares line.
+struct Detrended {
+  double tau = 0.5;
+  double variance = 0;
+};
+
+Detrended detrended_correlation(std::span<const double> values) {
+  const std::size_t n = values.size();
+  if (n < 4) return {};
+  // Residuals from the least-squares line: a trend is what the drift test looks for, so it must
+  // not be counted as correlation (a ramp would otherwise look like slow noise).
+  const double tm = (static_cast<double>(n) - 1) / 2, ym = mean_of(values);
+  double sxy = 0, sxx = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dt = static_cast<double>(i) - tm;
+    sxy += dt * (values[i] - ym);
+    sxx += dt * dt;
+  }
+  const double slope = sxy / sxx;
+  std::vector<double> r(n);
+  for (std::size_t i = 0; i < n; ++i) r[i] = values[i] - ym - slope * (static_cast<double>(i) - tm);
+  auto autocovariance = [&](std::size_t k) {
+    double c = 0;
+    for (std::size_t i = 0; i + k < n; ++i) c += r[i] * r[i + k];
+    return c / static_cast<double>(n);
+  };
+  const double c0 = autocovariance(0);
+  if (!(c0 > 0)) return {};
+  // Sokal's automatic window: the smallest M with M >= 5 tau(M).
+  double tau = 0.5;
+  for (std::size_t m = 1; m < n / 2; ++m) {
+    tau += autocovariance(m) / c0;
+    if (static_cast<double>(m) >= 5 * tau) break;
+  }
+  return {std::max(0.5, tau), c0 * static_cast<double>(n) / static_cast<double>(n - 2)};
+}
+
+}  // namespace
+
+double integrated_autocorrelation_time(std::span<const double> values) { return detrended_correlation(values).tau; }
+
 std::size_t mser_truncation(std::span<const double> values, std::size_t batch) {
   if (batch == 0) throw std::invalid_argument("MSER batch must be positive");
   const std::vector<double> z = batch_means(values, batch);
@@ -106,7 +149,12 @@ SteadyStateResult find_steady_window(std::span<const double> times_s, std::span<
   const std::size_t cb = std::max<std::size_t>(2, std::min(o.ci_batches / 2, third / 2));
   const MeanInterval first = batch_means_interval(w.first(third), cb, o.confidence);
   const MeanInterval last = batch_means_interval(w.last(third), cb, o.confidence);
-  const double se = std::hypot(first.std_error, last.std_error);
+  // Batches of a third are short against a slow granular fluctuation (a heap ahead of a tine
+  // avalanching), which makes their standard errors too small; the error from the window's
+  // integrated autocorrelation time, var x 2 tau / n (Sokal 1997), allows for it. The larger wins.
+  const Detrended d = detrended_correlation(w);
+  const double se_tau = std::sqrt(d.variance * 2 * d.tau / static_cast<double>(third));
+  const double se = std::max(std::hypot(first.std_error, last.std_error), std::sqrt(2.0) * se_tau);
   const double diff = std::abs(last.mean - first.mean);
   const double level = std::abs(mean_of(w));
   if (diff > o.drift_sigmas * se && diff > o.drift_fraction * level) {

@@ -41,6 +41,10 @@ struct Fidelity {
   double tine_stop_before_end_m = 0.12;
   double tine_stop_per_depth = 0;
   double force_sample_interval_s = 0.002;
+  // The steady window's drift allowance (SteadyStateOptions::drift_fraction): a window whose
+  // first and last thirds differ by more than this fraction of its mean (and 4 standard errors)
+  // is refused as still moving.
+  double steady_drift_fraction = 0.05;
   // Angle of repose (lifted cylinder on a plane).
   double repose_particle_radius_m = 0.006;
   double repose_cylinder_radius_m = 0.05;

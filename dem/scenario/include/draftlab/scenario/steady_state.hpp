@@ -48,6 +48,11 @@ struct SteadyStateResult {
 SteadyStateResult find_steady_window(std::span<const double> times_s, std::span<const double> values,
                                      const SteadyStateOptions& options = {});
 
+// Integrated autocorrelation time (in samples, >= 0.5) of a series about its least-squares line,
+// with Sokal's automatic window (the smallest lag M >= 5 tau(M)); A. D. Sokal, "Monte Carlo
+// methods in statistical mechanics", 1997. White noise gives 0.5, AR(1) (1 + phi) / (2 (1 - phi)).
+double integrated_autocorrelation_time(std::span<const double> values);
+
 // MSER truncation index (in samples) of the start of a series.
 std::size_t mser_truncation(std::span<const double> values, std::size_t batch);
 

@@ -59,15 +59,8 @@ TEST(PredictCli, ScoresAgainstAMeasuredColumn) {
   EXPECT_EQ(r.out.rfind("block,speed_kph,rake_deg,depth_cm,predicted_kN_per_cm,predicted_kN", 0), 0u);
 }
 
-TEST(PredictCli, DemIsAnErrorNotANumber) {
-  const auto out = scratch("dem.csv");
-  fs::remove(out);
-  const auto r = run_process(DRAFTLAB_EXE,
-                             {"predict", "--model", "dem", "--treatments", kThesis, "--out", out.string()});
-  EXPECT_EQ(r.exit_status, 1);
-  EXPECT_NE(r.err.find("the DEM model is not available in this build"), std::string::npos);
-  EXPECT_FALSE(fs::exists(out));
-}
+// `--model dem` is the DEM of dem/scenario now (no longer a placeholder that errors): its command
+// line is tested in tests/scenario/cli_dem_test.cpp (bad input) and cli_dem_sim_test.cpp (a run).
 
 TEST(PredictCli, BadInputIsExitTwoAndLeavesTheOutputAlone) {
   const auto out = scratch("kept.csv");

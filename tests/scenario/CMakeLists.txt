@@ -2,11 +2,13 @@ draftlab_test(scenario
   SOURCES steady_state_test.cpp heap_angle_test.cpp tine_test.cpp factory_test.cpp cache_test.cpp
           optimiser_test.cpp calibration_file_test.cpp
   DEPS draftlab::scenario)
-# The simulations at `fast` fidelity. They share one bed checkpoint, so they run one at a time.
+# The simulations at `fast` fidelity. They share one bed checkpoint and use both cores, so they
+# run one at a time and never beside the real-time logging tests (tests/serial), which hold the
+# same lock.
 draftlab_test(scenario_sim
   SOURCES repose_sim_test.cpp soil_bin_sim_test.cpp cli_dem_sim_test.cpp
   DEPS draftlab::scenario draftlab_testing
-  PROPERTIES RESOURCE_LOCK dem_bed ENVIRONMENT OMP_WAIT_POLICY=passive)
+  PROPERTIES RESOURCE_LOCK dem_bed_or_realtime ENVIRONMENT OMP_WAIT_POLICY=passive)
 # The command line: bad input exits 2 before any simulation starts.
 draftlab_test(cli_dem
   SOURCES cli_dem_test.cpp

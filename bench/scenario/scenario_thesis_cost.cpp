@@ -74,19 +74,6 @@ double since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// The 90th percentile of sphere tops away from the walls (as make_bed measures the surface).
-double bed_top_m(const dem::System& s, const Fidelity& f) {
-  std::vector<double> tops;
-  const auto pos = s.sphere_positions();
-  const auto rad = s.sphere_radii();
-  for (std::size_t i = 0; i < pos.size(); ++i)
-    if (pos[i].x() > 0.2 * f.bin_length_m && pos[i].x() < 0.8 * f.bin_length_m && pos[i].y() > 0.2 * f.bin_width_m &&
-        pos[i].y() < 0.8 * f.bin_width_m)
-      tops.push_back(pos[i].z() + rad[i]);
-  std::sort(tops.begin(), tops.end());
-  return tops.empty() ? 0 : tops[static_cast<std::size_t>(0.9 * static_cast<double>(tops.size() - 1))];
-}
-
 // A bed of the preset's particles dropped into the bin at once, settled, skimmed and relaxed.
 Bed small_bed(const Fidelity& f, int threads) {
   const auto t0 = std::chrono::steady_clock::now();

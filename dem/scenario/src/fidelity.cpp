@@ -81,20 +81,8 @@ std::string describe_bed(const Fidelity& f) {
 std::string describe(const Fidelity& f) {
   std::ostringstream o;
   auto n = [&](const char* k, double v) { o << k << "=" << key_number(v) << ";"; };
-  o << "name=" << f.name << ";size=" << to_string(f.size) << ";";
-  n("particle_radius_m", f.particle_radius_m);
-  n("spheres_per_particle", f.spheres_per_particle);
-  n("scale_surface_energy", f.scale_surface_energy);
-  n("time_step_fraction", f.time_step_fraction);
-  n("overlap_limit", f.overlap_limit);
-  n("bin_length_m", f.bin_length_m);
-  n("bin_width_m", f.bin_width_m);
-  n("bin_height_m", f.bin_height_m);
-  n("bed_height_m", f.bed_height_m);
-  n("fill_rate_per_s", f.fill_rate_per_s);
-  n("fill_velocity_m_per_s", f.fill_velocity_m_per_s);
-  n("settle_time_s", f.settle_time_s);
-  n("relax_time_s", f.relax_time_s);
+  // The bed's fields first, in describe_bed's order, so the text (and every cache key) is as before.
+  o << "name=" << f.name << ";" << describe_bed(f);
   n("tine_thickness_m", f.tine_thickness_m);
   n("tine_start_x_m", f.tine_start_x_m);
   n("tine_stop_before_end_m", f.tine_stop_before_end_m);

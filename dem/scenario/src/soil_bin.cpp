@@ -45,21 +45,6 @@ void run_for(dem::System& s, double seconds, long& sphere_steps, const Progress&
   }
 }
 
-// The bed's top: the 90th percentile of sphere tops in the bin's central part (away from the
-// walls, where a heap's edge would bias it).
-double bed_top_m(const dem::System& s, const Fidelity& f) {
-  std::vector<double> tops;
-  const auto pos = s.sphere_positions();
-  const auto rad = s.sphere_radii();
-  for (std::size_t i = 0; i < pos.size(); ++i)
-    if (pos[i].x() > 0.2 * f.bin_length_m && pos[i].x() < 0.8 * f.bin_length_m && pos[i].y() > 0.2 * f.bin_width_m &&
-        pos[i].y() < 0.8 * f.bin_width_m)
-      tops.push_back(pos[i].z() + rad[i]);
-  if (tops.empty()) return 0;
-  std::sort(tops.begin(), tops.end());
-  return tops[static_cast<std::size_t>(0.9 * static_cast<double>(tops.size() - 1))];
-}
-
 double core_bulk_density(const dem::System& s, const Fidelity& f, double surface_z) {
   const double x0 = 0.25 * f.bin_length_m, x1 = 0.75 * f.bin_length_m, y0 = 0.25 * f.bin_width_m,
                y1 = 0.75 * f.bin_width_m, z0 = 0.1 * surface_z, z1 = surface_z - 2 * f.particle_radius_m * max_scale(f);
@@ -246,6 +231,19 @@ Bed make_bed_around(const Fidelity& f, const ContactParameters& p, int threads, 
 }
 
 }  // namespace
+
+double bed_top_m(const dem::System& s, const Fidelity& f) {
+  std::vector<double> tops;
+  const auto pos = s.sphere_positions();
+  const auto rad = s.sphere_radii();
+  for (std::size_t i = 0; i < pos.size(); ++i)
+    if (pos[i].x() > 0.2 * f.bin_length_m && pos[i].x() < 0.8 * f.bin_length_m && pos[i].y() > 0.2 * f.bin_width_m &&
+        pos[i].y() < 0.8 * f.bin_width_m)
+      tops.push_back(pos[i].z() + rad[i]);
+  if (tops.empty()) return 0;
+  std::sort(tops.begin(), tops.end());
+  return tops[static_cast<std::size_t>(0.9 * static_cast<double>(tops.size() - 1))];
+}
 
 Bed make_bed(const Fidelity& f, const ContactParameters& p, int threads, const Progress& progress) {
   return make_bed_around(f, p, threads, progress, nullptr, nullptr);

@@ -37,6 +37,10 @@ struct Bed {
   int soil = -1, steel = -1;
 };
 
+// The bed's surface: the 90th percentile of sphere tops in the bin's central part (away from the
+// walls, where a heap's edge would bias it).
+double bed_top_m(const dem::System& s, const Fidelity& f);
+
 // Fills, settles, skims and relaxes a bed (no cache).
 Bed make_bed(const Fidelity& f, const ContactParameters& p, int threads = 0, const Progress& progress = {});
 

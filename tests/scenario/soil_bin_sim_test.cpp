@@ -15,10 +15,11 @@ namespace {
 
 const std::filesystem::path kCache = std::filesystem::path(DRAFTLAB_BINARY_DIR) / "test_scratch" / "dem_cache";
 
-DemDraftModel model(std::optional<std::filesystem::path> calibration = std::nullopt) {
+DemDraftModel model(std::optional<std::filesystem::path> calibration = std::nullopt,
+                    const std::filesystem::path& cache_dir = kCache) {
   DemModelOptions o;
   o.fidelity = "fast";
-  o.cache_dir = kCache;
+  o.cache_dir = cache_dir;
   o.calibration = calibration;
   o.engine_version = "test";
   return DemDraftModel(o);
@@ -113,8 +114,22 @@ TEST(SoilBin, FasterIsHigherAtFortyCentimetres) {
 }
 
 TEST(SoilBin, CachedPredictionIsReusedAndAChangedParameterIsNot) {
-  const DemDraftModel m = model();
-  const double first = draft_kN(m, 5, 60, 40);  // the depth test's, or computed here
+  // A result cache of its own holding only the shared beds (bed_HASH.dlckpt and its HASH.txt):
+  // in the shared one a rerun of the suite would find the wider tine's result of the last run.
+  namespace fs = std::filesystem;
+  const fs::path own = kCache.parent_path() / "dem_cache_reuse";
+  fs::remove_all(own);
+  fs::create_directories(own);
+  fs::create_directories(kCache);  // run first, it finds no bed and makes its own
+  for (const auto& e : fs::directory_iterator(kCache)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("bed_", 0) != 0 || e.path().extension() != ".dlckpt") continue;
+    fs::copy_file(e.path(), own / name);
+    const std::string info = name.substr(4, name.size() - 4 - 7) + ".txt";
+    if (fs::exists(kCache / info)) fs::copy_file(kCache / info, own / info);
+  }
+  const DemDraftModel m = model(std::nullopt, own);
+  const double first = draft_kN(m, 5, 60, 40);  // computed here, on the shared bed
   const int computed = m.stats().computed;
   EXPECT_EQ(draft_kN(m, 5, 60, 40), first);
   EXPECT_EQ(m.stats().computed, computed);  // reused

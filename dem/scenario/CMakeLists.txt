@@ -15,4 +15,18 @@ set(scenario_sources
   src/soil_bin.cpp
   src/dem_model.cpp)
 set(scenario_deps draftlab::core draftlab::dem Eigen3::Eigen Boost::headers)
-draftlab_library(scenario SOURCES ${scenario_sources} DEPS ${scenario_deps})
+
+# model_source_id(): a hash of the engine's and the scenarios' sources, part of every cache key.
+file(GLOB_RECURSE model_files CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}
+  ${PROJECT_SOURCE_DIR}/dem/engine/src/* ${PROJECT_SOURCE_DIR}/dem/engine/include/*
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/* ${CMAKE_CURRENT_SOURCE_DIR}/include/*)
+list(TRANSFORM model_files PREPEND ${PROJECT_SOURCE_DIR}/ OUTPUT_VARIABLE model_paths)
+string(REPLACE ";" "|" model_files_arg "${model_files}")
+set(model_id_cpp ${CMAKE_CURRENT_BINARY_DIR}/model_source_id.cpp)
+add_custom_command(OUTPUT ${model_id_cpp}
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} "-DFILES=${model_files_arg}" -DOUT=${model_id_cpp}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/model_source_id.cmake
+  DEPENDS ${model_paths} ${CMAKE_CURRENT_SOURCE_DIR}/model_source_id.cmake
+  COMMENT "Hashing the DEM engine and scenario sources"
+  VERBATIM)
+draftlab_library(scenario SOURCES ${scenario_sources} ${model_id_cpp} DEPS ${scenario_deps})

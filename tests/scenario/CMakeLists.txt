@@ -1,7 +1,8 @@
 draftlab_test(scenario
   SOURCES steady_state_test.cpp heap_angle_test.cpp tine_test.cpp factory_test.cpp cache_test.cpp
-          optimiser_test.cpp calibration_file_test.cpp
-  DEPS draftlab::scenario)
+          optimiser_test.cpp calibration_file_test.cpp model_source_id_test.cpp
+  DEPS draftlab::scenario draftlab_testing)
+target_compile_definitions(test_scenario PRIVATE DRAFTLAB_CMAKE="${CMAKE_COMMAND}")
 # The simulations at `fast` fidelity. They share one bed checkpoint and use both cores, so they
 # run one at a time and never beside the real-time logging tests (tests/serial), which hold the
 # same lock.

@@ -56,17 +56,19 @@ TEST(CliDemSim, PredictWritesTheLibrarysDraftAndARerunIsServedFromTheCache) {
   const double cli_kN = column_value(out, "predicted_kN", 0);
   EXPECT_EQ(column_value(out, "predicted_kN", 1), cli_kN);
   // The same simulation in the library, as the soil bin tests ran it (engine version "test", so
-  // never the CLI's entry). The engine is meant to be deterministic, but a pass in another
-  // process on the same bed checkpoint differed by 1 % (measured 1.16519 against 1.15394 kN;
-  // not yet explained, README): the CLI's draft must lie in the library's 95 % interval.
+  // never the CLI's entry): the engine is deterministic (bitwise on any thread count, and a bed
+  // read from its checkpoint runs as the bed that wrote it), so another process on the same bed
+  // checkpoint gives the same draft. (Once this differed by 1 %: the library's
+  // entry had been computed by an older engine in an earlier run of the suite, and the keys did
+  // not name the engine's source; they now hold model_source_id().)
   draftlab::scenario::DemModelOptions o;
   o.cache_dir = kCache;
   o.engine_version = "test";
   draftlab::Treatment t;
   t.speed_kph = 5, t.rake_deg = 45, t.depth_cm = 25;
   const auto library = draftlab::scenario::DemDraftModel(o).predict(t, {});
-  EXPECT_GT(cli_kN, *library.draft_ci_low_kN);
-  EXPECT_LT(cli_kN, *library.draft_ci_high_kN);
+  // Equal to the six significant digits the CSV holds (rounding: at most 5e-6 relative).
+  EXPECT_NEAR(cli_kN, library.draft_kN, 5e-6 * library.draft_kN);
   // Specific draft = draft / 5 cm tine width.
   EXPECT_NEAR(column_value(out, "predicted_kN_per_cm", 0), cli_kN / 5, 1e-5 * cli_kN);
 

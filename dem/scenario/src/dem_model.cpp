@@ -83,7 +83,8 @@ DraftPrediction DemDraftModel::predict(const Treatment& t, const Soil&) const {
                                      {"fidelity", describe(fidelity_)},
                                      {"tine_stl", state_->stl_hash},
                                      {"scenario", kScenarioVersion},
-                                     {"engine", options_.engine_version}});
+                                     {"engine", options_.engine_version},
+                                     {"model_source", model_source_id()}});
   PredictionCache cache(options_.cache_dir);
   if (state_->seen.insert(key).second) ++state_->started;
   // (Built with a stream: GCC 12 -O3 warns falsely on literal + std::string chains, -Wrestrict.)

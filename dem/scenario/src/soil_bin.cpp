@@ -251,7 +251,8 @@ Bed make_bed(const Fidelity& f, const ContactParameters& p, int threads, const P
 
 Bed bed_from_cache(const std::filesystem::path& dir, const Fidelity& f, const ContactParameters& p, int threads,
                    const Progress& progress) {
-  const std::string key = cache_key({{"bed", describe_bed(f)}, {"contact", contact_text(p)}, {"version", "bed/2"}});
+  const std::string key = cache_key({{"bed", describe_bed(f)}, {"contact", contact_text(p)}, {"version", "bed/2"},
+                                     {"model_source", model_source_id()}});
   const std::filesystem::path ckpt = dir / ("bed_" + fnv1a_hex(key) + ".dlckpt");
   PredictionCache info_cache(dir);
   if (const auto info = info_cache.find(key); info && std::filesystem::exists(ckpt)) {

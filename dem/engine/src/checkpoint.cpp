@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <type_traits>
@@ -151,10 +152,22 @@ System System::read_checkpoint(const std::filesystem::path& file) {
   fields(r, *s.impl_);
   // The reactions are scratch that the force pass keeps at zero for inactive pairs; the lists
   // come back as written, so the next step continues exactly.
-  if (s.impl_->pairs.rev_pair.size() != s.impl_->pairs.second.size()) r.fail();
-  for (std::uint32_t p : s.impl_->pairs.rev_pair)
-    if (p >= s.impl_->pairs.second.size()) r.fail();
-  s.impl_->pairs.reset_scratch();
+  const Pairs& q = s.impl_->pairs;
+  if (q.rev_pair.size() != q.second.size()) r.fail();
+  for (std::uint32_t p : q.rev_pair)
+    if (p >= q.second.size()) r.fail();
+  // The blocks are derived by walking the lists (which may predate bodies added since, when a
+  // rebuild is pending): they must be well-formed CSR over the spheres they were built for.
+  auto csr_ok = [](const std::vector<std::uint32_t>& begin, std::size_t items) {
+    if (begin.empty()) return items == 0;
+    return begin.front() == 0 && begin.back() == items && std::is_sorted(begin.begin(), begin.end());
+  };
+  if (!csr_ok(q.begin, q.second.size()) || !csr_ok(q.rev_begin, q.second.size()) || q.rev_begin.size() != q.begin.size() ||
+      !csr_ok(s.impl_->contacts.begin, s.impl_->contacts.surface.size()))
+    r.fail();
+  for (std::uint32_t j : q.second)
+    if (j + 1 >= q.begin.size()) r.fail();
+  s.impl_->pairs.reset_scratch(s.impl_->contacts.begin, s.impl_->settings.parallel_threshold);
   s.impl_->table_dirty = true;
   return s;
 }

@@ -1,10 +1,11 @@
-// The force pass, race-free and independent of the thread count. Each thread owns a range of
-// spheres; for each sphere it evaluates the sphere's forward pairs (second > first) and its
-// surface contacts, in list order, into a running sum, and stores each pair's reaction in the
-// second sphere's reverse-list slot. The per-body phase (stepper.cpp) then subtracts the
-// reactions in reverse-list order. Every sphere's sum thus runs in one fixed order (forward
-// pairs, surfaces, reverse pairs) whatever the number of threads, and no thread writes another
-// thread's sums: results are bitwise equal on 1 and N threads.
+// The force pass, race-free and independent of the thread count. Each thread owns whole blocks
+// of spheres (system_impl.hpp, Pairs); for each sphere it starts from the reactions its in-block
+// reverse pairs have already added, evaluates the sphere's forward pairs (second > first) and
+// its surface contacts, in list order, into that running sum, and adds each in-block pair's
+// reaction to the second sphere's running sum in the block scratch; a pair that crosses blocks
+// stores its reaction with the pair for the per-body phase (stepper.cpp) to subtract. Every
+// sphere's sum thus runs in one fixed order whatever the number of threads, and no thread
+// writes another thread's sums: results are bitwise equal on 1 and N threads.
 #include <algorithm>
 #include <cmath>
 
@@ -13,7 +14,7 @@
 
 namespace draftlab::dem {
 
-void System::Impl::contacts_range(long i0, long i1, PhaseStats& st) {
+DRAFTLAB_DEM_KERNEL void System::Impl::contacts_range(long k0, long k1, Vec3* acc, PhaseStats& st) {
   Spheres& S = spheres;
   Pairs& P = pairs;
   SurfaceContacts& C = contacts;
@@ -22,14 +23,21 @@ void System::Impl::contacts_range(long i0, long i1, PhaseStats& st) {
   const double h = dt;
   double max_ratio = 0;
   long n_active = 0, n_surface = 0;
-  for (long i = i0; i < i1; ++i) {
+  Vec3* const acc_f = acc;
+  Vec3* const acc_t = acc + P.largest_block;
+  for (long blk = k0; blk < k1; ++blk) {
+  const std::uint32_t b0 = P.block_begin[blk], b1 = P.block_begin[blk + 1];
+  std::fill(acc_f, acc_f + (b1 - b0), Vec3::Zero());
+  std::fill(acc_t, acc_t + (b1 - b0), Vec3::Zero());
+  for (std::uint32_t i = b0; i < b1; ++i) {
     const Vec3 xi = S.x[i];
     const Vec3 vi = S.v[i];
     const Vec3 wi = S.w[i];
     const double ri = S.radius[i];
     const double inv_mi = S.inv_mass[i];
     const std::uint16_t mi = S.material[i];
-    Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+    // The reactions of its in-block reverse pairs come first.
+    Vec3 f = acc_f[i - b0], t = acc_t[i - b0];
 
     // Sphere-sphere, forward pairs.
     const std::uint32_t p1 = P.begin[i + 1];
@@ -45,8 +53,7 @@ void System::Impl::contacts_range(long i0, long i1, PhaseStats& st) {
           P.active[p] = 0;
           P.shear[p].setZero();
           P.roll[p].setZero();
-          P.reaction_force[P.rev_slot[p]].setZero();
-          P.reaction_torque[P.rev_slot[p]].setZero();
+          if (j >= b1) P.reaction[p] = {Vec3::Zero(), Vec3::Zero()};
         }
         continue;
       }
@@ -76,8 +83,7 @@ void System::Impl::contacts_range(long i0, long i1, PhaseStats& st) {
       if (!r.active) {
         if (P.active[p]) {
           P.active[p] = 0;
-          P.reaction_force[P.rev_slot[p]].setZero();
-          P.reaction_torque[P.rev_slot[p]].setZero();
+          if (j >= b1) P.reaction[p] = {Vec3::Zero(), Vec3::Zero()};
         }
         continue;
       }
@@ -87,8 +93,13 @@ void System::Impl::contacts_range(long i0, long i1, PhaseStats& st) {
       if (g.overlap > max_ratio * r_min) max_ratio = g.overlap / r_min;  // divides only when it grows
       f += r.force_i;
       t += r.torque_i - g.arm_i * g.n.cross(r.force_i);
-      P.reaction_force[P.rev_slot[p]] = r.force_i;
-      P.reaction_torque[P.rev_slot[p]] = r.torque_j - g.arm_j * g.n.cross(r.force_i);
+      const Vec3 torque_j = r.torque_j - g.arm_j * g.n.cross(r.force_i);
+      if (j < b1) {
+        acc_f[j - b0] -= r.force_i;
+        acc_t[j - b0] += torque_j;
+      } else {
+        P.reaction[p] = {r.force_i, torque_j};
+      }
       P.overlap[p] = g.overlap;
     }
 
@@ -175,6 +186,7 @@ void System::Impl::contacts_range(long i0, long i1, PhaseStats& st) {
     }
     S.force[i] = f;
     S.torque[i] = t;
+  }
   }
   st.max_overlap_ratio = std::max(st.max_overlap_ratio, max_ratio);
   st.active_pairs += n_active;

@@ -3,6 +3,7 @@
 // sphere-surface candidates. Contact history is carried across rebuilds keyed by the stable
 // sphere tags, so reordering never loses it.
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <numeric>
 #include <sstream>
@@ -271,7 +272,6 @@ void System::Impl::rebuild() {
   P.touching.assign(np, 0);
   P.active.assign(np, 0);
   P.overlap.assign(np, 0.0);
-  P.reset_scratch();
   if (!saved_pairs.empty())
     for (std::size_t i = 0; i < n; ++i)
       for (std::uint32_t p = P.begin[i]; p < P.begin[i + 1]; ++p) {
@@ -358,7 +358,52 @@ void System::Impl::rebuild() {
         C.touching[k] = h->touching;
       }
     }
+  P.reset_scratch(C.begin, settings.parallel_threshold);
   lists_dirty = false;
+}
+
+void Pairs::reset_scratch(const std::vector<std::uint32_t>& surface_begin, long parallel_threshold) {
+  const std::size_t n = begin.empty() ? 0 : begin.size() - 1;
+  // About 256 spheres a block, a power of two of them (so that 2, 4, ... threads get equal
+  // shares); one block when the system is too small to run in parallel.
+  std::size_t nb = 1;
+  if (static_cast<long>(n) > parallel_threshold)
+    nb = std::bit_floor(std::clamp<std::size_t>(n / 256, 2, 4096));
+  // Equal work: a sphere costs one unit, a listed pair one more, a surface candidate two.
+  const bool have_surfaces = surface_begin.size() == n + 1;
+  auto cost = [&](std::size_t i) {
+    return static_cast<double>(i) + begin[i] + (have_surfaces ? 2.0 * surface_begin[i] : 0.0);
+  };
+  block_begin.assign(nb + 1, static_cast<std::uint32_t>(n));
+  block_begin[0] = 0;
+  if (n > 0) {
+    const double total = cost(n);
+    std::size_t i = 0;
+    for (std::size_t k = 1; k < nb; ++k) {
+      const double target = total * static_cast<double>(k) / static_cast<double>(nb);
+      while (i < n && cost(i) < target) ++i;
+      block_begin[k] = static_cast<std::uint32_t>(i);
+    }
+  }
+  largest_block = 0;
+  for (std::size_t k = 0; k < nb; ++k) largest_block = std::max(largest_block, block_begin[k + 1] - block_begin[k]);
+  // The crossing pairs in reverse-list order of their second sphere.
+  std::vector<std::uint32_t> block_end_of(n);
+  for (std::size_t k = 0; k < nb; ++k)
+    for (std::uint32_t i = block_begin[k]; i < block_begin[k + 1]; ++i) block_end_of[i] = block_begin[k + 1];
+  std::vector<std::uint32_t> first(second.size());
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t p = begin[i]; p < begin[i + 1]; ++p) first[p] = static_cast<std::uint32_t>(i);
+  cross_rev_begin.assign(n + 1, 0);
+  cross_rev_pair.clear();
+  for (std::size_t j = 0; j < n && rev_begin.size() == n + 1; ++j) {
+    for (std::uint32_t r = rev_begin[j]; r < rev_begin[j + 1]; ++r) {
+      const std::uint32_t p = rev_pair[r];
+      if (second[p] >= block_end_of[first[p]]) cross_rev_pair.push_back(p);
+    }
+    cross_rev_begin[j + 1] = static_cast<std::uint32_t>(cross_rev_pair.size());
+  }
+  reaction.assign(second.size(), Reaction{Vec3::Zero(), Vec3::Zero()});
 }
 
 }  // namespace draftlab::dem

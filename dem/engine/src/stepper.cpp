@@ -45,29 +45,6 @@ std::pair<long, long> part(long n, int k, int parts) {
   return {n * k / parts, n * (k + 1) / parts};
 }
 
-// Sphere ranges for the force pass with about equal work: a sphere costs one unit, a listed pair
-// one more, a surface candidate two (the lists fix the cost; the result does not depend on it).
-std::vector<long> balanced_bounds(const std::vector<std::uint32_t>& pair_begin,
-                                  const std::vector<std::uint32_t>& surface_begin, long n, int parts) {
-  auto cost = [&](long i) {
-    return static_cast<double>(i) + pair_begin[i] + 2.0 * surface_begin[i];
-  };
-  std::vector<long> bounds(parts + 1, n);
-  bounds[0] = 0;
-  if (pair_begin.size() != static_cast<std::size_t>(n + 1) || surface_begin.size() != pair_begin.size()) {
-    for (int k = 1; k < parts; ++k) bounds[k] = part(n, k, parts).first;
-    return bounds;
-  }
-  const double total = cost(n);
-  long i = 0;
-  for (int k = 1; k < parts; ++k) {
-    const double target = total * k / parts;
-    while (i < n && cost(i) < target) ++i;
-    bounds[k] = i;
-  }
-  return bounds;
-}
-
 }  // namespace
 
 // v += h/2 a for a clump (angular: L += h/2 T, omega from L through the current orientation).
@@ -77,7 +54,7 @@ std::vector<long> balanced_bounds(const std::vector<std::uint32_t>& pair_begin,
   B.w[b] = world_inverse_inertia(B.q[b], B.inertia[b]) * L;
 }
 
-void System::Impl::bodies_range(long b0, long b1, BodyPhase what, PhaseStats& st) {
+DRAFTLAB_DEM_KERNEL void System::Impl::bodies_range(long b0, long b1, BodyPhase what, PhaseStats& st) {
   Bodies& B = bodies;
   Spheres& S = spheres;
   const Pairs& P = pairs;
@@ -93,9 +70,10 @@ void System::Impl::bodies_range(long b0, long b1, BodyPhase what, PhaseStats& st
       if (what.gather) {
         f = S.force[s0];
         t = S.torque[s0];
-        for (std::uint32_t r = P.rev_begin[s0]; r < P.rev_begin[s0 + 1]; ++r) {
-          f -= P.reaction_force[r];
-          t += P.reaction_torque[r];
+        for (std::uint32_t r = P.cross_rev_begin[s0]; r < P.cross_rev_begin[s0 + 1]; ++r) {
+          const Reaction& q = P.reaction[P.cross_rev_pair[r]];
+          f -= q.force;
+          t += q.torque;
         }
         B.force[b] = f;
         B.torque[b] = t;
@@ -131,9 +109,10 @@ void System::Impl::bodies_range(long b0, long b1, BodyPhase what, PhaseStats& st
       Vec3 fb = Vec3::Zero(), tb = Vec3::Zero();
       for (std::uint32_t s = s0; s < s1; ++s) {
         Vec3 f = S.force[s], t = S.torque[s];
-        for (std::uint32_t r = P.rev_begin[s]; r < P.rev_begin[s + 1]; ++r) {
-          f -= P.reaction_force[r];
-          t += P.reaction_torque[r];
+        for (std::uint32_t r = P.cross_rev_begin[s]; r < P.cross_rev_begin[s + 1]; ++r) {
+          const Reaction& q = P.reaction[P.cross_rev_pair[r]];
+          f -= q.force;
+          t += q.torque;
         }
         fb += f;
         tb += t + S.lever[s].cross(f);
@@ -186,14 +165,16 @@ System::Impl::RegionEnd System::Impl::run_region(Entry entry, long& steps_left) 
   const long ns = static_cast<long>(spheres.size()), nb = static_cast<long>(bodies.size());
   const int nt = ns > settings.parallel_threshold ? threads() : 1;
   std::vector<PhaseStats> contact_stats(nt), body_stats(nt);
-  const std::vector<long> sphere_bounds = balanced_bounds(pairs.begin, contacts.begin, ns, nt);
+  const long nblocks = static_cast<long>(pairs.blocks());
+  // Each thread's block scratch: the running sums of its current block's spheres.
+  std::vector<std::vector<Vec3>> block_scratch(nt, std::vector<Vec3>(2 * std::size_t{pairs.largest_block}));
   RegionEnd end;
   long left = steps_left;
 #pragma omp parallel num_threads(nt)
   {
     const int tid = omp_get_thread_num(), team = omp_get_num_threads();
-    const long i0 = team == nt ? sphere_bounds[tid] : part(ns, tid, team).first;
-    const long i1 = team == nt ? sphere_bounds[tid + 1] : part(ns, tid, team).second;
+    const auto [k0, k1] = part(nblocks, tid, team);  // blocks are of equal work
+    Vec3* const acc = block_scratch[tid].data();
     const auto [b0, b1] = part(nb, tid, team);
     Entry at = entry;
     long my_left = left;  // every thread counts the same steps
@@ -203,7 +184,7 @@ System::Impl::RegionEnd System::Impl::run_region(Entry entry, long& steps_left) 
         what.begin_step = true;
       } else {
         contact_stats[tid] = {};
-        contacts_range(i0, i1, contact_stats[tid]);
+        contacts_range(k0, k1, acc, contact_stats[tid]);
 #pragma omp barrier
         PhaseStats c;
         for (int k = 0; k < team; ++k) {

@@ -7,6 +7,16 @@
 
 #include "draftlab/dem/system.hpp"
 
+// The per-step kernels are compiled twice on x86-64: for the baseline instruction set and for
+// x86-64-v3 (AVX2, FMA), chosen once at load time by the CPU (GCC function multiversioning), so
+// the portable build runs the wider code where the CPU has it. A build with -march=native
+// (DRAFTLAB_DEM_NATIVE) needs no second copy.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__AVX2__)
+#define DRAFTLAB_DEM_KERNEL __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define DRAFTLAB_DEM_KERNEL
+#endif
+
 namespace draftlab::dem {
 
 enum : std::uint8_t { kBodySphere = 0, kBodyClump = 1 };
@@ -39,30 +49,45 @@ struct Spheres {
   std::size_t size() const { return tag.size(); }
 };
 
-// Half neighbour list (each pair once, first < second) in CSR form by first sphere, plus the
-// reverse index used by the race-free gather, and per-pair history and per-step results.
-// The reaction on the second sphere is stored in reverse-list order (slot), so that the gather
-// streams through it; a slot holds zero whenever its pair is not active, so the gather needs no
-// test (the force pass writes a slot when its pair is active or has just stopped being so).
+// Half neighbour list (each pair once, first < second) in CSR form by first sphere, per-pair
+// history and per-step results, and the blocks that make the force pass race-free and
+// independent of the thread count.
+//
+// Blocks: the spheres (ordered along the Morton curve at each rebuild) are cut into a power of two
+// of consecutive ranges of about equal work, fixed by the lists and the settings alone (never by
+// the thread count); a thread takes whole blocks. A pair whose second sphere lies in the first's
+// block (most pairs) adds its reaction straight into the second sphere's running sum, kept in the
+// thread's block scratch, before that sphere's turn comes. A pair that crosses blocks stores its
+// reaction with the pair, and the per-body phase subtracts those through the crossing reverse list.
+// Every sphere's sum thus runs in one fixed order (its in-block reverse pairs, its forward pairs,
+// its surfaces, its crossing reverse pairs) whatever the number of threads.
+// A crossing pair's stored reaction is zero whenever the pair is not active, so the gather needs
+// no test (the force pass writes it when its pair is active or has just stopped being so).
+struct Reaction {
+  Vec3 force;   // on the second sphere, opposite sign
+  Vec3 torque;  // about the second sphere's centre
+};
+
 struct Pairs {
   std::vector<std::uint32_t> begin;      // size n+1
   std::vector<std::uint32_t> second;
   std::vector<std::uint32_t> rev_begin;  // size n+1
   std::vector<std::uint32_t> rev_pair;   // slot -> pair
-  std::vector<std::uint32_t> rev_slot;   // pair -> slot (derived from rev_pair)
   std::vector<Vec3> shear, roll;
   std::vector<std::uint8_t> touching;
   std::vector<std::uint8_t> active;
   std::vector<double> overlap;           // of the last step, while active (for the elastic energy)
-  std::vector<Vec3> reaction_force, reaction_torque;  // by slot: force on and torque about the second sphere
+  // Derived from the lists (reset_scratch), not saved:
+  std::vector<std::uint32_t> block_begin;       // blocks + 1 sphere bounds
+  std::vector<std::uint32_t> cross_rev_begin;   // size n+1
+  std::vector<std::uint32_t> cross_rev_pair;    // crossing pairs by second sphere, in reverse-list order
+  std::vector<Reaction> reaction;               // by pair (used by crossing pairs only)
+  std::uint32_t largest_block = 0;
   std::size_t size() const { return second.size(); }
-  // Derives rev_slot and clears the reactions; called after the list is built or read back.
-  void reset_scratch() {
-    rev_slot.assign(second.size(), 0);
-    for (std::uint32_t r = 0; r < rev_pair.size(); ++r) rev_slot[rev_pair[r]] = r;
-    reaction_force.assign(second.size(), Vec3::Zero());
-    reaction_torque.assign(second.size(), Vec3::Zero());
-  }
+  std::size_t blocks() const { return block_begin.empty() ? 0 : block_begin.size() - 1; }
+  // Derives the blocks and the crossing reverse list and clears the reactions; called after the
+  // lists are built or read back. surface_begin: the sphere-surface candidates' CSR.
+  void reset_scratch(const std::vector<std::uint32_t>& surface_begin, long parallel_threshold);
 };
 
 // Sphere-surface (plane or triangle) candidates in CSR form by sphere.
@@ -158,7 +183,8 @@ struct System::Impl {
   };
   RegionEnd run_region(Entry entry, long& steps_left);
   // Phase kernels over a range of spheres / bodies, called by each thread for its own range.
-  void contacts_range(long i0, long i1, PhaseStats& st);
+  // Blocks [k0, k1) of the force pass; acc holds 2 x Pairs::largest_block vectors.
+  void contacts_range(long k0, long k1, Vec3* acc, PhaseStats& st);
   void bodies_range(long b0, long b1, BodyPhase what, PhaseStats& st);
   void surface_loads();
   void move_surfaces(double dt);

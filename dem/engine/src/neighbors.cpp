@@ -364,11 +364,13 @@ void System::Impl::rebuild() {
 
 void Pairs::reset_scratch(const std::vector<std::uint32_t>& surface_begin, long parallel_threshold) {
   const std::size_t n = begin.empty() ? 0 : begin.size() - 1;
-  // About 256 spheres a block, a power of two of them (so that 2, 4, ... threads get equal
-  // shares); one block when the system is too small to run in parallel.
+  // About 1024 spheres a block (at least two blocks), a power of two of them so that 2, 4, ...
+  // threads get equal shares; one block when the system is too small to run in parallel. Larger
+  // blocks leave fewer pairs crossing (measured: 1024 against 256 spheres, 2-8 % less CPU time on
+  // the benchmark bed) but cap the threads one pass can use at the number of blocks.
   std::size_t nb = 1;
   if (static_cast<long>(n) > parallel_threshold)
-    nb = std::bit_floor(std::clamp<std::size_t>(n / 256, 2, 4096));
+    nb = std::bit_floor(std::clamp<std::size_t>(n / 1024, 2, 4096));
   // Equal work: a sphere costs one unit, a listed pair one more, a surface candidate two.
   const bool have_surfaces = surface_begin.size() == n + 1;
   auto cost = [&](std::size_t i) {

@@ -54,8 +54,8 @@ struct Spheres {
 // independent of the thread count.
 //
 // Blocks: the spheres (ordered along the Morton curve at each rebuild) are cut into a power of two
-// of consecutive ranges of about equal work, fixed by the lists and the settings alone (never by
-// the thread count); a thread takes whole blocks. A pair whose second sphere lies in the first's
+// of consecutive ranges of about equal work (about 1024 spheres each), fixed by the lists and the
+// settings alone (never by the thread count); a thread takes whole blocks. A pair whose second sphere lies in the first's
 // block (most pairs) adds its reaction straight into the second sphere's running sum, kept in the
 // thread's block scratch, before that sphere's turn comes. A pair that crosses blocks stores its
 // reaction with the pair, and the per-body phase subtracts those through the crossing reverse list.

@@ -20,4 +20,7 @@ option(DRAFTLAB_DEM_NATIVE "Compile the DEM engine with -march=native" OFF)
 if(DRAFTLAB_DEM_NATIVE)
   target_compile_options(draftlab_dem PRIVATE -march=native)
 endif()
-target_compile_options(draftlab_dem PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3>)
+# The engine never reads errno nor traps on floating-point exceptions: without them a square root
+# is one instruction (no test and call for a negative argument) and the compiler may turn small
+# branches into selects. Neither changes a computed value.
+target_compile_options(draftlab_dem PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3> -fno-math-errno -fno-trapping-math)

@@ -231,7 +231,7 @@ void System::Impl::rebuild() {
     }
   };
 
-  // 5. Half pair list: count, prefix sum, fill; each sphere's list is sorted, so the list does not
+  // 5. Half pair list: count, prefix sum, fill; each sphere's list is ordered by its own content, so the list does not
   // depend on the number of threads.
   const long ln = static_cast<long>(n);
   std::vector<std::uint32_t> counts(n + 1, 0);
@@ -256,7 +256,15 @@ void System::Impl::rebuild() {
     for_each_near(i, [&](std::uint32_t j) {
       if (near(i, j)) P.second[at++] = j;
     });
-    std::sort(P.second.begin() + P.begin[i], P.second.begin() + at);
+    // Pairs that touch now first (then by index): between rebuilds few pairs change state, so
+    // the force pass's touching test branches the same way along a run of pairs and the
+    // processor predicts it (in index order, touching and not alternate at random).
+    const auto first = P.second.begin() + P.begin[i], last = P.second.begin() + at;
+    std::sort(first, last);
+    std::stable_partition(first, last, [&](std::uint32_t j) {
+      const double r = S.radius[i] + S.radius[j];
+      return (S.x[i] - S.x[j]).squaredNorm() <= r * r;
+    });
   }
   P.rev_begin.assign(n + 1, 0);
   for (std::size_t p = 0; p < np; ++p) P.rev_begin[P.second[p] + 1]++;

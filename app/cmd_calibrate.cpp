@@ -46,6 +46,9 @@ int cmd_calibrate(const QStringList& args) {
   p.addOption({"max-runs", "most simulations the optimiser may use", "n", "30"});
   p.addOption({"tolerance", "accept an angle within this many degrees of the target", "deg", "0.5"});
   p.addOption({"threads", "OpenMP threads (0: the default)", "n", "0"});
+  p.addOption({"write-best", "when no run comes within the tolerance, still write the run nearest the target "
+                              "(the file says so) and exit 0"});
+  p.addOption({"repeats", "heaps averaged per parameter set (default: the fidelity's; fast 4, thesis 1)", "n"});
   // The test's name comes first (parse_or_exit refuses positional arguments).
   QStringList rest = args;
   const QString test = rest.size() > 1 && !rest[1].startsWith('-') ? rest.takeAt(1) : QString();
@@ -66,7 +69,12 @@ int cmd_calibrate(const QStringList& args) {
     if (!(tolerance > 0)) throw InputError({.field = "--tolerance"}, "must be positive");
     const int max_runs = static_cast<int>(number_value(p, "max-runs"));
     if (max_runs < 1) throw InputError({.field = "--max-runs"}, "must be at least 1");
-    const scenario::Fidelity fidelity = scenario::fidelity_preset(to_std(p.value("fidelity")));
+    scenario::Fidelity fidelity = scenario::fidelity_preset(to_std(p.value("fidelity")));
+    if (p.isSet("repeats")) {
+      const double n = number_value(p, "repeats");
+      if (!(n >= 1 && n <= 1000 && n == std::floor(n))) throw InputError({.field = "--repeats"}, "must be a whole number in [1, 1000]");
+      fidelity.repose_repeats = static_cast<int>(n);
+    }
     const std::string out = to_std(p.value("out"));
     scenario::ReposeOptions ro;
     ro.threads = static_cast<int>(number_value(p, "threads"));
@@ -80,10 +88,19 @@ int cmd_calibrate(const QStringList& args) {
           std::fflush(stderr);
         };
       const scenario::ReposeResult r = scenario::run_repose(fidelity, c, ro);
-      std::fprintf(stderr, "%srun %d: %s -> %.1f deg (spread %.1f over %d azimuths, %ld particles, %.0f s)\n",
-                   tty ? "\r\x1b[K" : "", run_no, describe_parameters(c).c_str(), r.angle.mean_deg,
-                   r.angle.spread_deg, r.angle.fitted_azimuths, r.particles, r.wall_s);
-      return r.angle.mean_deg;
+      std::string heaps;
+      for (const auto& h : r.heaps) {
+        char one[64];
+        if (h.standing)
+          std::snprintf(one, sizeof one, "%sstanding", heaps.empty() ? "" : " ");
+        else
+          std::snprintf(one, sizeof one, "%s%.1f", heaps.empty() ? "" : " ", h.angle_deg);
+        heaps += one;
+      }
+      std::fprintf(stderr, "%srun %d: %s -> %.2f deg (standard error %.2f over %zu heaps: %s; %ld particles each, %.0f s)\n",
+                   tty ? "\r\x1b[K" : "", run_no, describe_parameters(c).c_str(), r.mean_deg, r.standard_error_deg,
+                   r.heaps.size(), heaps.c_str(), r.heaps.front().particles, r.wall_s);
+      return r.mean_deg;
     };
 
     scenario::Calibration cal;
@@ -128,11 +145,17 @@ int cmd_calibrate(const QStringList& args) {
       cal.method = "nelder-mead";
       cal.simulations = static_cast<int>(outcome.runs.size());
       if (!outcome.converged) {
+        const bool write_best = p.isSet("write-best");
         std::fprintf(stderr,
-                     "calibrate: no run within %.2f deg of %.2f deg after %d simulations; best %.2f deg (%s). "
-                     "No calibration file written.\n",
-                     tolerance, target, cal.simulations, outcome.angle_deg, describe_parameters(outcome.best).c_str());
-        return kExitFailure;
+                     "calibrate: no run within %.2f deg of %.2f deg after %d simulations; best %.2f deg (%s). %s\n",
+                     tolerance, target, cal.simulations, outcome.angle_deg, describe_parameters(outcome.best).c_str(),
+                     write_best ? "Writing that run (--write-best): NOT the target angle."
+                                : "No calibration file written (--write-best writes the nearest run).");
+        if (!write_best) return kExitFailure;
+        char note[200];
+        std::snprintf(note, sizeof note, "NOT CONVERGED: no run within %g deg of the target; the run nearest it",
+                      tolerance);
+        cal.note = note;
       }
     }
     scenario::write_calibration(out, cal);

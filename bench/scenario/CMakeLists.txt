@@ -12,3 +12,8 @@ target_link_libraries(scenario_convergence PRIVATE draftlab::scenario draftlab_w
 # to the 24-treatment study (labelled so).
 add_executable(scenario_thesis_cost scenario_thesis_cost.cpp)
 target_link_libraries(scenario_thesis_cost PRIVATE draftlab::scenario draftlab_warnings)
+
+# The angle-of-repose experiment for one contact set over several factory seeds: how repeatable
+# one run's angle is (the calibration's resolution).
+add_executable(repose_repeatability repose_repeatability.cpp)
+target_link_libraries(repose_repeatability PRIVATE draftlab::scenario draftlab_warnings)

@@ -5,6 +5,8 @@
 # column (predicted_kN_per_cm of the same file).
 #
 #   bench/scenario/appendix_b.sh [BUILD_DIR]          # default build/; THREADS=1, FIDELITY=fast
+#   CALIBRATE_ARGS="--max-runs 20 --write-best" bench/scenario/appendix_b.sh    # extra calibrate options
+#   CALIBRATION=bench/scenario/results/appendix_b_calibration.txt bench/scenario/appendix_b.sh  # reuse one
 #
 # Writes bench/scenario/results/appendix_b.csv (model,n,rmse,mae,bias,r_squared,r; kN/cm, per run,
 # bias = predicted - measured), appendix_b_dem_predictions.csv (the predict output),
@@ -24,7 +26,7 @@ data=data/thesis/thesis_appendix_b_specific_draft.csv
 results=bench/scenario/results
 mkdir -p "$results" "$work"
 summary=$results/appendix_b.csv
-calibration=$work/calibration-$fidelity.txt
+calibration=${CALIBRATION:-$work/calibration-$fidelity.txt}
 
 # The thesis's EDEM column, scored with the definitions of `predict --score-against`
 # (models::summarise_errors): RMSE, MAE, bias = mean(predicted - measured), R^2 = 1 - SS_res/SS_tot
@@ -48,14 +50,18 @@ write_summary() {  # $1: the DEM row
 
 if [ ! -f "$calibration" ]; then
   echo "calibrating ($fidelity) on the angle of repose, target 34 deg" >&2
+  # shellcheck disable=SC2086  # CALIBRATE_ARGS is a list of options
   if ! nice -n 10 "$exe" calibrate repose --target 34 --fidelity "$fidelity" --threads "$threads" \
-      --out "$calibration" 2>&1 | tee "$results/appendix_b_calibrate.log"; then
+      ${CALIBRATE_ARGS:-} --out "$calibration" 2>&1 | tee "$results/appendix_b_calibrate.log"; then
     reason=$(grep -m1 'calibrate:' "$results/appendix_b_calibrate.log" | tr ',' ';' || echo "calibrate failed")
-    write_summary "dem ($fidelity; repose 34 deg),,,,,,,not available: $reason"
+    write_summary "dem ($fidelity; repose target 34 deg),,,,,,,not available: $reason"
     exit 1
   fi
 fi
-cp "$calibration" "$results/appendix_b_calibration.txt"
+[ "$calibration" -ef "$results/appendix_b_calibration.txt" ] || cp "$calibration" "$results/appendix_b_calibration.txt"
+# The angle the calibration reached (with --write-best it may miss the 34 deg target; the row says so).
+reached=$(awk -F' *= *' '$1 == "measured_angle_deg" { print $2 }' "$calibration")
+label="dem ($fidelity; repose target 34 deg, reached $reached)"
 
 score=$work/score-$fidelity.txt
 if ! nice -n 10 "$exe" predict --model dem --fidelity "$fidelity" --calibration "$calibration" \
@@ -63,12 +69,12 @@ if ! nice -n 10 "$exe" predict --model dem --fidelity "$fidelity" --calibration 
     --out "$results/appendix_b_dem_predictions.csv" --score-against measured_kN_per_cm > "$score" 2> "$work/predict.log"; then
   reason=$(grep -m1 -i 'error\|steady' "$work/predict.log" | tr ',' ';' || echo "predict failed")
   cp "$work/predict.log" "$results/appendix_b_predict.log"
-  write_summary "dem ($fidelity; repose 34 deg),,,,,,,not available: $reason"
+  write_summary "$label,,,,,,,not available: $reason"
   exit 1
 fi
 cat "$score" >&2
 # model=dem n=96 rmse_kN_per_cm=... mae_kN_per_cm=... bias_kN_per_cm=... r_squared=... r=...
 dem=$(grep -m1 '^model=' "$score" | awk '{ for (i = 1; i <= NF; ++i) { split($i, kv, "="); v[kv[1]] = kv[2] }
-  printf "dem (%s; repose 34 deg),%s,%s,%s,%s,%s,%s,", f, v["n"], v["rmse_kN_per_cm"], v["mae_kN_per_cm"],
-    v["bias_kN_per_cm"], v["r_squared"], v["r"] }' f="$fidelity")
+  printf "%s,%s,%s,%s,%s,%s,%s,", label, v["n"], v["rmse_kN_per_cm"], v["mae_kN_per_cm"],
+    v["bias_kN_per_cm"], v["r_squared"], v["r"] }' label="$label")
 write_summary "$dem"

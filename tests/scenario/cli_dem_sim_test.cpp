@@ -87,8 +87,9 @@ TEST(CliDemSim, CalibrateGridWritesTheFilePredictReads) {
   const auto cal = (kScratch / "grid_calibration.txt").string();
   const auto grid_out = (kScratch / "grid_runs.csv").string();
   fs::remove(cal);
-  const auto r = run_process(DRAFTLAB_EXE, {"calibrate", "repose", "--target", "34", "--grid", "--appendix-c", grid,
-                                            "--grid-out", grid_out, "--out", cal});
+  // One heap per set (--repeats 1) instead of fast's four: the test is of the path, not the angle.
+  const auto r = run_process(DRAFTLAB_EXE, {"calibrate", "repose", "--target", "34", "--repeats", "1", "--grid",
+                                            "--appendix-c", grid, "--grid-out", grid_out, "--out", cal});
   ASSERT_EQ(r.exit_status, 0) << r.err;
   const auto runs = draftlab::csv::read_file(grid_out);
   ASSERT_EQ(runs.rows.size(), 2u);
@@ -117,11 +118,24 @@ TEST(CliDemSim, CalibrateGridWritesTheFilePredictReads) {
   std::snprintf(start, sizeof start, "%.17g,%.17g,%.17g,%.17g", c.contact.surface_energy_J_per_m2,
                 c.contact.restitution, c.contact.static_friction, c.contact.rolling_friction);
   std::snprintf(target, sizeof target, "%.2f", c.measured_angle_deg);
-  const auto o = run_process(DRAFTLAB_EXE, {"calibrate", "repose", "--target", target, "--start", start,
-                                            "--max-runs", "2", "--out", opt});
+  const auto o = run_process(DRAFTLAB_EXE, {"calibrate", "repose", "--target", target, "--repeats", "1", "--start",
+                                            start, "--max-runs", "2", "--out", opt});
   ASSERT_EQ(o.exit_status, 0) << o.err;
   const auto oc = draftlab::scenario::read_calibration(opt);
   EXPECT_EQ(oc.method, "nelder-mead");
   EXPECT_EQ(oc.simulations, 1);
   EXPECT_NEAR(oc.contact.restitution, c.contact.restitution, 1e-12);
+
+  // A target no heap reaches (89 deg: a cohesive column stands and counts as 90, a slumped heap
+  // of these spheres is far below) with one run allowed: --write-best still writes that run,
+  // saying in the file that it missed, and predict can read it.
+  const auto best = (kScratch / "best_calibration.txt").string();
+  fs::remove(best);
+  const auto b = run_process(DRAFTLAB_EXE, {"calibrate", "repose", "--target", "89", "--repeats", "1", "--start", start,
+                                            "--max-runs", "1", "--write-best", "--out", best});
+  ASSERT_EQ(b.exit_status, 0) << b.err;
+  EXPECT_NE(b.err.find("no run within"), std::string::npos) << b.err;
+  EXPECT_NE(read(best).find("# NOT CONVERGED"), std::string::npos);
+  const auto bc = draftlab::scenario::read_calibration(best);
+  EXPECT_NEAR(bc.measured_angle_deg, oc.measured_angle_deg, 0.006);  // the same set, the same heap
 }

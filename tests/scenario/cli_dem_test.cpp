@@ -75,6 +75,7 @@ TEST(CliDem, CalibrateRefusesAnImpossibleTargetAndAMissingTest) {
   refused_naming({"calibrate", "slump", "--target", "34"}, "slump");
   refused_naming({"calibrate", "repose", "--target", "34", "--fidelity", "x"}, "--fidelity");
   refused_naming({"calibrate", "repose", "--target", "34", "--start", "5,0.2"}, "--start");
+  refused_naming({"calibrate", "repose", "--target", "34", "--repeats", "0"}, "--repeats");
 }
 
 TEST(CliDem, CalibrateGridRefusesAMalformedAppendixC) {

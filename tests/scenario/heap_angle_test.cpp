@@ -40,6 +40,26 @@ Heap cone(double angle_deg, double radius, double base_radius, double jitter, st
   return h;
 }
 
+// A flat-topped heap (what a cohesive column slumps into): the cone of cone() cut off at
+// plateau_m, with the columns within pit_radius_m of the axis 40 % as high as the plateau.
+Heap mesa(double angle_deg, double radius, double base_radius, double plateau_m, double pit_radius_m) {
+  Heap h;
+  const double slope = std::tan(angle_deg * std::numbers::pi / 180);
+  const double pitch = 2 * radius;
+  const int n = static_cast<int>(base_radius / pitch) + 1;
+  for (int ix = -n; ix <= n; ++ix)
+    for (int iy = -n; iy <= n; ++iy) {
+      const double x = ix * pitch, y = iy * pitch, rho = std::hypot(x, y);
+      double top = std::min(plateau_m, slope * (base_radius - rho));
+      if (rho < pit_radius_m) top = 0.4 * plateau_m;
+      for (double z = radius; z + radius <= std::max(top, 2 * radius); z += pitch) {
+        h.c.emplace_back(x, y, z);
+        h.r.push_back(radius);
+      }
+    }
+  return h;
+}
+
 }  // namespace
 
 TEST(HeapAngle, RecoversTheAngleOfSyntheticCones) {
@@ -50,6 +70,26 @@ TEST(HeapAngle, RecoversTheAngleOfSyntheticCones) {
     EXPECT_LT(a.spread_deg, 2.0) << angle;
     EXPECT_EQ(a.fitted_azimuths, 8);
   }
+}
+
+TEST(HeapAngle, FromTheToeRecoversConesToo) {
+  for (double angle : {20.0, 30.0, 34.0, 40.0}) {
+    const Heap h = cone(angle, 0.002, 0.1, 0.0003, 42);
+    const HeapAngle a = measure_heap_angle(h.c, h.r, {.flank = Flank::from_toe, .apex_xy = Eigen::Vector2d(0, 0)});
+    EXPECT_NEAR(a.mean_deg, angle, 1.5) << angle;  // staircase resolution (see cone())
+    EXPECT_EQ(a.fitted_azimuths, 8);
+  }
+}
+
+TEST(HeapAngle, FromTheToeReadsAMesasFlankWhereTheHeightBandReadsLow) {
+  // A 35 deg flank 40 mm high around a plateau, with a low central cell as the repose test's heaps
+  // have (README, DEM scenarios): the band takes the pit in and reads the angle low; from the
+  // toe inwards the fit stops at the plateau's edge.
+  const Heap h = mesa(35.0, 0.002, 0.1, 0.04, 0.005);
+  const HeapAngle toe = measure_heap_angle(h.c, h.r, {.flank = Flank::from_toe, .apex_xy = Eigen::Vector2d(0, 0)});
+  const HeapAngle band = measure_heap_angle(h.c, h.r, {.apex_xy = Eigen::Vector2d(0, 0)});
+  EXPECT_NEAR(toe.mean_deg, 35.0, 1.5);  // staircase resolution (see cone())
+  EXPECT_LT(band.mean_deg, toe.mean_deg - 3.0);
 }
 
 TEST(HeapAngle, FindsTheApexWithoutBeingTold) {

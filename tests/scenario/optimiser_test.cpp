@@ -50,6 +50,19 @@ TEST(NelderMead, StaysInsideTheUnitBox) {
   EXPECT_NEAR(r.x[1], 1.0, 1e-3);
 }
 
+// Each evaluation is a DEM run of minutes: the budget holds while the first simplex is still being
+// built (--max-runs 1 once ran the five simulations of a four-parameter simplex).
+TEST(NelderMead, KeepsToTheBudgetWhileBuildingTheSimplex) {
+  int calls = 0;
+  auto f = [&](const std::vector<double>& x) {
+    ++calls;
+    return x[0] + x[1] + x[2] + x[3];
+  };
+  const auto r = nelder_mead(f, {0.5, 0.5, 0.5, 0.5}, {.max_evaluations = 2});
+  EXPECT_EQ(calls, 2);
+  EXPECT_EQ(r.evaluations, 2);
+}
+
 TEST(Calibration, ReachesATargetAngleInFarFewerRunsThanTheGrid) {
   // A smooth stand-in for the DEM: angle rising with static and rolling friction and surface
   // energy, falling with restitution. Its form is arbitrary; what is tested is that the search

@@ -10,16 +10,35 @@ using namespace draftlab::scenario;
 
 namespace {
 
-// Without cohesion, so that friction alone sets the slope (JKR lumps make a small heap ragged).
-HeapAngle angle(double mu_s, double mu_r, double gamma = 0.0) {
+// The `fast` experiment on a smaller heap, one heap per call: the 5 cm tube (555 spheres of 6 mm)
+// instead of the preset's 10 cm one averaged over four heaps (4 x 2,300 spheres), a twentieth of
+// the cost. The trends below are larger than one small heap's scatter.
+Fidelity small_heap() {
+  Fidelity f = fidelity_preset("fast");
+  f.repose_cylinder_radius_m = 0.05;
+  f.repose_repeats = 1;
+  return f;
+}
+
+ReposeHeap heap(double mu_s, double mu_r, double gamma) {
   ContactParameters p;
   p.static_friction = mu_s;
   p.rolling_friction = mu_r;
   p.surface_energy_J_per_m2 = gamma;
-  const ReposeResult r = run_repose(fidelity_preset("fast"), p);
-  std::printf("mu_s %.2f mu_r %.2f gamma %.1f: %.1f deg (spread %.1f, %d azimuths, %ld particles, %.1f s)\n", mu_s,
-              mu_r, gamma, r.angle.mean_deg, r.angle.spread_deg, r.angle.fitted_azimuths, r.particles, r.wall_s);
-  return r.angle;
+  const ReposeResult r = run_repose(small_heap(), p);
+  const ReposeHeap& h = r.heaps.front();
+  std::printf("mu_s %.2f mu_r %.2f gamma %.1f: %.1f deg%s (spread %.1f, %d azimuths, %ld particles, %ld carried, "
+              "%.1f s)\n",
+              mu_s, mu_r, gamma, h.angle_deg, h.standing ? " standing" : "", h.angle.spread_deg,
+              h.angle.fitted_azimuths, h.particles, h.carried, r.wall_s);
+  return h;
+}
+
+// Without cohesion, so that friction alone sets the slope (JKR lumps make a small heap ragged).
+HeapAngle angle(double mu_s, double mu_r, double gamma = 0.0) {
+  const ReposeHeap h = heap(mu_s, mu_r, gamma);
+  EXPECT_FALSE(h.standing);
+  return h.angle;
 }
 
 // The higher angle exceeds the lower by more than twice the standard error of the difference
@@ -43,3 +62,14 @@ TEST(Repose, AngleRisesWithRollingFriction) { expect_rise(angle(0.4, 0.0), angle
 
 // Frictionless, cohesionless spheres cannot hold a slope: the heap spreads into a flat layer.
 TEST(Repose, FrictionlessSpheresSpreadFlat) { EXPECT_LT(angle(0.0, 0.0, 0.0).mean_deg, 3.0); }
+
+// Cohesion steepens a heap (the JKR pull-off holds spheres on a slope friction alone would let
+// slide), and the lifted tube must not take the fill with it: with the soil's own cohesion on the
+// tube wall, 75-92 of 555 spheres rose with the tube and more surface energy gave a lower angle
+// (README, DEM scenarios). Table 5.10's friction, surface energy 0 against 5 J/m2.
+TEST(Repose, CohesionSteepensTheHeapAndTheTubeCarriesNothing) {
+  const ReposeHeap dry = heap(0.4, 0.06, 0.0), cohesive = heap(0.4, 0.06, 5.0);
+  ASSERT_FALSE(cohesive.standing);
+  expect_rise(dry.angle, cohesive.angle);
+  EXPECT_EQ(cohesive.carried, 0);
+}

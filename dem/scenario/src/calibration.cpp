@@ -94,7 +94,9 @@ void write_calibration(const std::filesystem::path& file, const Calibration& c) 
   tmp += ".tmp";
   {
     std::ofstream out(tmp, std::ios::trunc);
-    out << "# draftlab DEM calibration by the angle of repose (draftlab calibrate repose)\n"
+    out << "# draftlab DEM calibration by the angle of repose (draftlab calibrate repose)\n";
+    if (!c.note.empty()) out << "# " << c.note << "\n";
+    out
         << "format = " << kCalibrationFormat << "\n"
         << "surface_energy_J_per_m2 = " << key_number(c.contact.surface_energy_J_per_m2) << "\n"
         << "restitution = " << key_number(c.contact.restitution) << "\n"

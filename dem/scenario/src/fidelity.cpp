@@ -36,6 +36,13 @@ Fidelity fidelity_preset(const std::string& name) {
     // draft), against the 5 % of a settled plateau. Accepted up to 25 % here: the draft is the
     // window's mean, a quasi-steady figure (README, DEM scenarios).
     f.steady_drift_fraction = 0.25;
+    // A 10 cm tube (20 cm across) of 6 mm spheres, about 2,300 of them: in the 5 cm tube's 555
+    // the heap's flank was 4-5 sphere diameters long and one heap's angle scattered by 5-13 deg
+    // over its azimuths. Here one heap's mean angle scatters by about 1.4 deg from seed to seed
+    // (Table 5.10 set, 8 seeds), so four heaps give about 0.7 deg standard error (README, DEM
+    // scenarios).
+    f.repose_cylinder_radius_m = 0.10;
+    f.repose_repeats = 4;
     return f;
   }
   if (name == "thesis") {
@@ -95,6 +102,7 @@ std::string describe(const Fidelity& f) {
   n("repose_lift_speed_m_per_s", f.repose_lift_speed_m_per_s);
   n("repose_settle_time_s", f.repose_settle_time_s);
   n("repose_particles", static_cast<double>(f.repose_particles));
+  n("repose_repeats", f.repose_repeats);
   return o.str();
 }
 

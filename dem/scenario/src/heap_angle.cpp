@@ -31,6 +31,30 @@ std::optional<double> fitted_slope(const std::vector<Sample>& s) {
   return srz / srr;
 }
 
+// The surface samples of one sector that make its flank (HeapAngleOptions::flank).
+std::vector<Sample> flank_of(const std::vector<double>& sector, double bin, const HeapAngleOptions& o,
+                             double heap_height_m) {
+  std::vector<Sample> flank;
+  const int bins = static_cast<int>(sector.size());
+  auto sample = [&](int b) { return Sample{(b + 0.5) * bin, sector[static_cast<std::size_t>(b)]}; };
+  if (o.flank == Flank::height_band) {
+    const double z_lo = o.base_z_m + o.flank_low * heap_height_m;
+    const double z_hi = o.base_z_m + o.flank_high * heap_height_m;
+    for (int b = 0; b < bins; ++b)
+      if (const Sample s = sample(b); s.z >= z_lo && s.z <= z_hi) flank.push_back(s);
+    return flank;
+  }
+  double top = o.base_z_m;
+  for (double t : sector) top = std::max(top, t);
+  const double z_lo = o.base_z_m + o.flank_low * (top - o.base_z_m);
+  const double z_hi = o.base_z_m + o.flank_high * (top - o.base_z_m);
+  int b = bins - 1;
+  while (b >= 0 && sector[static_cast<std::size_t>(b)] < z_lo) --b;  // out to the toe
+  for (; b >= 0 && sector[static_cast<std::size_t>(b)] <= z_hi; --b)
+    if (sector[static_cast<std::size_t>(b)] >= z_lo) flank.push_back(sample(b));  // a gap or dip is skipped
+  return flank;
+}
+
 }  // namespace
 
 HeapAngle measure_heap_angle(std::span<const Eigen::Vector3d> centres, std::span<const double> radii,
@@ -74,16 +98,8 @@ HeapAngle measure_heap_angle(std::span<const Eigen::Vector3d> centres, std::span
   for (const auto& sector : top)
     for (double t : sector) out.height_m = std::max(out.height_m, t - o.base_z_m);
 
-  const double z_lo = o.base_z_m + o.flank_low * out.height_m;
-  const double z_hi = o.base_z_m + o.flank_high * out.height_m;
   for (const auto& sector : top) {
-    std::vector<Sample> flank;
-    for (int b = 0; b < bins; ++b) {
-      const double t = sector[static_cast<std::size_t>(b)];
-      if (t < z_lo || t > z_hi) continue;
-      flank.push_back({(b + 0.5) * bin, t});
-    }
-    const auto slope = fitted_slope(flank);
+    const auto slope = fitted_slope(flank_of(sector, bin, o, out.height_m));
     if (!slope) continue;
     // A flank rising outwards is not a heap's flank; it counts as flat rather than negative.
     out.per_azimuth_deg.push_back(std::atan(std::max(0.0, -*slope)) * 180.0 / std::numbers::pi);

@@ -48,7 +48,7 @@ NelderMeadResult nelder_mead(const std::function<double(const std::vector<double
   };
   std::vector<Vertex> s;
   s.push_back(eval(clamp01(x0)));
-  for (std::size_t i = 0; i < n && !stop; ++i) {
+  for (std::size_t i = 0; i < n && !stop && r.evaluations < o.max_evaluations; ++i) {
     std::vector<double> x = s[0].x;
     // Step away from the nearer wall so the simplex does not collapse onto a face of the box.
     x[i] += (x[i] + o.initial_step <= 1.0) ? o.initial_step : -o.initial_step;

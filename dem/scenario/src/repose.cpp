@@ -1,8 +1,11 @@
 #include "draftlab/scenario/repose.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "draftlab/dem/io/vtk.hpp"
@@ -28,17 +31,41 @@ dem::TriangleMesh tube(double radius, double z0, double z1, int segments) {
   return m;
 }
 
-}  // namespace
+// The tube only holds the fill until it is lifted. With the soil's own cohesion and friction
+// against it, the lifted tube carried the fill up with it (at 6 mm, surface energy 5 J/m2:
+// 75-92 of 555 spheres left stuck on the tube, the rest dragged up and dropped into a ring with
+// a pit at the centre), and more cohesion gave a *lower* "angle" (README, DEM scenarios). A
+// smooth, non-cohesive wall releases the column without shearing it, so the heap is made by the
+// soil-on-soil contacts the calibration is about; it only changes the wall of this test.
+dem::Interaction smooth_wall(const ContactParameters& p, const Fidelity& f, double particle_radius_m) {
+  dem::Interaction in = soil_interaction(p, f, particle_radius_m);
+  in.cohesion = dem::Cohesion::none;
+  in.surface_energy_J_per_m2 = 0;
+  in.static_friction = 0;
+  in.rolling_friction = 0;
+  return in;
+}
 
-ReposeResult run_repose(const Fidelity& f, const ContactParameters& p, const ReposeOptions& o) {
-  const auto t0 = std::chrono::steady_clock::now();
+struct HeapRun {
+  ReposeHeap heap;
+  long sphere_steps = 0;
+  double simulated_s = 0;
+};
+
+HeapRun run_one_heap(const Fidelity& f, const ContactParameters& p, std::uint64_t seed, int threads,
+                     const std::optional<std::filesystem::path>& vtk_dir,
+                     const std::function<void(double)>& progress) {
   const double R = f.repose_particle_radius_m;
   SoilIds ids;
-  dem::System s = make_soil_system(p, f, R, ids, o.threads);
+  dem::System s = make_soil_system(p, f, R, ids, threads);
   s.add_plane({{0, 0, 0}, {0, 0, 1}}, ids.steel, {}, "plate");
+  dem::Material tube_steel = steel_material();
+  tube_steel.name = "tube";
+  const int tube_material = s.add_material(tube_steel);
+  s.set_interaction(ids.soil, tube_material, smooth_wall(p, f, R));
   const double rc = f.repose_cylinder_radius_m, h = f.repose_fill_height_m;
   // Tall enough to hold the loose fill (random placement packs at about half the settled density).
-  const int cyl = s.add_mesh(tube(rc, 0.0, 2.5 * h, 48), ids.steel, {}, "cylinder");
+  const int cyl = s.add_mesh(tube(rc, 0.0, 2.5 * h, 48), tube_material, {}, "cylinder");
 
   FactorySpec fs;
   const double rb = bounding_radius_m(f, R);
@@ -53,26 +80,26 @@ ReposeResult run_repose(const Fidelity& f, const ContactParameters& p, const Rep
   fs.size = f.size;
   fs.bounding_radius_m = rb;
   fs.attempts = 50;
-  fs.seed = o.seed;
+  fs.seed = seed;
   ParticleFactory factory(fs);
   for (const Placement& pl : factory.place_due(0)) add_particle(s, f, R, ids.soil, pl);
   s.set_time_step(f.time_step_fraction * s.rayleigh_time_step());
 
-  ReposeResult r;
-  r.particles = static_cast<long>(s.body_count());
+  HeapRun run;
+  run.heap.seed = seed;
+  run.heap.particles = static_cast<long>(s.body_count());
   const double lift_time = 1.3 * h / f.repose_lift_speed_m_per_s;  // until the tube clears the settled fill
   const double total = 2 * f.repose_settle_time_s + lift_time;
   std::optional<dem::io::FrameWriter> frames;
-  if (o.vtk_dir) frames.emplace(*o.vtk_dir);
+  if (vtk_dir) frames.emplace(*vtk_dir);
   const long frame_every = std::max(1L, static_cast<long>(0.05 / s.time_step_s()));
   auto advance = [&](double seconds) {
     const long steps = static_cast<long>(std::ceil(seconds / s.time_step_s()));
-    const long chunk = frame_every;
-    for (long done = 0; done < steps; done += chunk) {
-      s.run(std::min(chunk, steps - done));
-      r.sphere_steps += static_cast<long>(s.sphere_count()) * std::min(chunk, steps - done);
+    for (long done = 0; done < steps; done += frame_every) {
+      s.run(std::min(frame_every, steps - done));
+      run.sphere_steps += static_cast<long>(s.sphere_count()) * std::min(frame_every, steps - done);
       if (frames) frames->write(s);
-      if (o.progress) o.progress(std::min(1.0, s.time_s() / total));
+      if (progress) progress(std::min(1.0, s.time_s() / total));
     }
   };
   advance(f.repose_settle_time_s);
@@ -83,13 +110,60 @@ ReposeResult run_repose(const Fidelity& f, const ContactParameters& p, const Rep
 
   const auto pos = s.sphere_positions();
   const auto rad = s.sphere_radii();
-  // Particles the lifted tube carried up (cohesion to the steel) are not part of the heap.
+  // Particles the lifted tube carried up are not part of the heap.
   std::vector<Eigen::Vector3d> c;
   std::vector<double> radii;
   for (std::size_t i = 0; i < pos.size(); ++i)
     if (pos[i].z() < 1.2 * h) c.push_back(pos[i]), radii.push_back(rad[i]);
-  r.angle = measure_heap_angle(c, radii, {.base_z_m = 0, .apex_xy = Eigen::Vector2d(0, 0)});
-  r.simulated_s = s.time_s();
+  run.heap.carried = static_cast<long>(pos.size() - c.size());
+  // The flank from the toe: a cohesive fill slumps into a flat-topped heap, and its plateau (and
+  // the small central cells, whose top is a sphere or two below it) read the height band's angle
+  // low: 17-22 deg against 26-30 from the toe on the same eight Table 5.10 heaps (README).
+  const HeapAngleOptions ho{.flank = Flank::from_toe, .base_z_m = 0, .apex_xy = Eigen::Vector2d(0, 0)};
+  try {
+    run.heap.angle = measure_heap_angle(c, radii, ho);
+    // A layer a few spheres deep has no flank to fit either, but it spread rather than stood.
+    double mean_radius = 0;
+    for (double x : radii) mean_radius += x;
+    mean_radius /= static_cast<double>(radii.size());
+    run.heap.standing = 2 * run.heap.angle.fitted_azimuths < ho.azimuths && run.heap.angle.height_m > 4 * mean_radius;
+  } catch (const std::invalid_argument&) {
+    run.heap.standing = true;  // no flank anywhere: nothing slumped
+  }
+  run.heap.angle_deg = run.heap.standing ? 90.0 : run.heap.angle.mean_deg;
+  run.simulated_s = s.time_s();
+  return run;
+}
+
+}  // namespace
+
+ReposeResult run_repose(const Fidelity& f, const ContactParameters& p, const ReposeOptions& o) {
+  if (f.repose_repeats < 1) throw std::invalid_argument("repose_repeats must be at least 1");
+  const auto t0 = std::chrono::steady_clock::now();
+  ReposeResult r;
+  const int n = f.repose_repeats;
+  for (int k = 0; k < n; ++k) {
+    std::optional<std::filesystem::path> dir = o.vtk_dir;
+    if (dir && n > 1) *dir /= "heap_" + std::to_string(k + 1);
+    std::function<void(double)> progress;
+    if (o.progress) progress = [&, k](double done) { o.progress((k + done) / n); };
+    const HeapRun h = run_one_heap(f, p, o.seed + static_cast<std::uint64_t>(k), o.threads, dir, progress);
+    r.heaps.push_back(h.heap);
+    r.sphere_steps += h.sphere_steps;
+    r.simulated_s += h.simulated_s;
+  }
+  for (const ReposeHeap& h : r.heaps) r.mean_deg += h.angle_deg;
+  r.mean_deg /= n;
+  if (std::any_of(r.heaps.begin(), r.heaps.end(), [](const ReposeHeap& h) { return h.standing; })) {
+    // Sticky (Appendix C's word): averaging a standing column's 90 deg with slumped heaps would
+    // give an angle no heap had, which a calibration could then meet.
+    r.standing = true;
+    r.mean_deg = 90;
+  } else if (n > 1) {
+    double ss = 0;
+    for (const ReposeHeap& h : r.heaps) ss += (h.angle_deg - r.mean_deg) * (h.angle_deg - r.mean_deg);
+    r.standard_error_deg = std::sqrt(ss / (n - 1) / n);
+  }
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }

@@ -72,6 +72,8 @@ struct Calibration {
   std::string method;      // "nelder-mead" or "grid"
   int simulations = 0;
   std::string engine_version;
+  // Written as a comment line (e.g. that the search did not meet the target); not read back.
+  std::string note;
 };
 inline constexpr const char* kCalibrationFormat = "draftlab-dem-calibration/1";
 void write_calibration(const std::filesystem::path& file, const Calibration& c);

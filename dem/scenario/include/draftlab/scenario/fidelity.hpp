@@ -52,6 +52,9 @@ struct Fidelity {
   double repose_lift_speed_m_per_s = 0.2;
   double repose_settle_time_s = 0.3;   // before the lift and again after it
   long repose_particles = 0;           // 0: enough for the fill height
+  // Heaps built (factory seeds seed, seed + 1, ...) and averaged for one angle: one heap's angle
+  // scatters with where the particles happened to fall.
+  int repose_repeats = 1;
 };
 
 // Throws InputError (field "--fidelity") for an unknown name.

@@ -10,7 +10,20 @@
 
 namespace draftlab::scenario {
 
+// Which part of each sector's surface is the flank.
+enum class Flank {
+  // Every radial bin whose surface lies between flank_low and flank_high of the heap's height.
+  // On a flat-topped heap (a mesa, what a cohesive column slumps into) this takes in the edge of
+  // the plateau and reads the angle low.
+  height_band,
+  // From the toe (the outermost bin above flank_low of the sector's own height) inwards, up to
+  // the first bin above flank_high of it: the slope a protractor held to the heap's side reads,
+  // on a cone and on a mesa alike.
+  from_toe,
+};
+
 struct HeapAngleOptions {
+  Flank flank = Flank::height_band;
   int azimuths = 8;                 // sectors around the apex
   double radial_bin_m = 0;          // 0: one mean sphere diameter
   double base_z_m = 0;              // height of the plate the heap stands on

@@ -60,7 +60,7 @@ if [ ! -f "$calibration" ]; then
 fi
 [ "$calibration" -ef "$results/appendix_b_calibration.txt" ] || cp "$calibration" "$results/appendix_b_calibration.txt"
 # The angle the calibration reached (with --write-best it may miss the 34 deg target; the row says so).
-reached=$(awk -F' *= *' '$1 == "measured_angle_deg" { print $2 }' "$calibration")
+reached=$(awk -F' *= *' '$1 == "measured_angle_deg" { printf "%.2f deg", $2 }' "$calibration")
 label="dem ($fidelity; repose target 34 deg, reached $reached)"
 
 score=$work/score-$fidelity.txt

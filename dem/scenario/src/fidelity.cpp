@@ -38,8 +38,8 @@ Fidelity fidelity_preset(const std::string& name) {
     f.steady_drift_fraction = 0.25;
     // A 10 cm tube (20 cm across) of 6 mm spheres, about 2,300 of them: in the 5 cm tube's 555
     // the heap's flank was 4-5 sphere diameters long and one heap's angle scattered by 5-13 deg
-    // over its azimuths. Here one heap's mean angle scatters by about 1.4 deg from seed to seed
-    // (Table 5.10 set, 8 seeds), so four heaps give about 0.7 deg standard error (README, DEM
+    // over its azimuths. Here one heap's mean angle scatters by 1.9 deg (sd) from seed to seed
+    // (Table 5.10 set, 12 seeds), so four heaps give about 0.9 deg standard error (README, DEM
     // scenarios).
     f.repose_cylinder_radius_m = 0.10;
     f.repose_repeats = 4;

@@ -18,39 +18,12 @@
 
 #include "draftlab/scenario/fidelity.hpp"
 #include "draftlab/scenario/repose.hpp"
+#include "key_value_args.hpp"
 
 using namespace draftlab::scenario;
-
-namespace {
-
-std::map<std::string, std::string> parse_args(int argc, char** argv) {
-  std::map<std::string, std::string> a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string s = argv[i];
-    const auto eq = s.find('=');
-    if (eq == std::string::npos) throw std::invalid_argument("argument '" + s + "' is not KEY=VALUE");
-    a[s.substr(0, eq)] = s.substr(eq + 1);
-  }
-  return a;
-}
-
-double number(const std::map<std::string, std::string>& a, const std::string& k, double fallback) {
-  const auto it = a.find(k);
-  if (it == a.end()) return fallback;
-  std::size_t used = 0;
-  const double v = std::stod(it->second, &used);
-  if (used != it->second.size()) throw std::invalid_argument(k + "=" + it->second + " is not a number");
-  return v;
-}
-
-std::vector<long> integers(const std::string& text) {
-  std::vector<long> v;
-  std::stringstream ss(text);
-  for (std::string item; std::getline(ss, item, ',');) v.push_back(std::stol(item));
-  return v;
-}
-
-}  // namespace
+using draftlab::bench::list;
+using draftlab::bench::number;
+using draftlab::bench::parse_args;
 
 int main(int argc, char** argv) {
   try {
@@ -68,7 +41,7 @@ int main(int argc, char** argv) {
     p.rolling_friction = number(a, "mur", p.rolling_friction);
     ReposeOptions o;
     o.threads = static_cast<int>(number(a, "threads", 1));
-    const std::vector<long> seeds = integers(a.count("seeds") ? a.at("seeds") : "1");
+    const std::vector<long> seeds = list<long>(a.count("seeds") ? a.at("seeds") : "1");
     std::printf("# %s\n# gamma %g e %g mus %g mur %g\n", describe(f).c_str(), p.surface_energy_J_per_m2,
                 p.restitution, p.static_friction, p.rolling_friction);
     f.repose_repeats = 1;  // one heap per seed, each reported

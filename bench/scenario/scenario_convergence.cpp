@@ -31,38 +31,15 @@
 #include "draftlab/scenario/cache.hpp"
 #include "draftlab/scenario/fidelity.hpp"
 #include "draftlab/scenario/soil_bin.hpp"
+#include "key_value_args.hpp"
 
 using namespace draftlab;
 using namespace draftlab::scenario;
+using draftlab::bench::list;
+using draftlab::bench::number;
+using draftlab::bench::parse_args;
 
 namespace {
-
-std::map<std::string, std::string> parse_args(int argc, char** argv) {
-  std::map<std::string, std::string> a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string s = argv[i];
-    const auto eq = s.find('=');
-    if (eq == std::string::npos) throw std::invalid_argument("argument '" + s + "' is not KEY=VALUE");
-    a[s.substr(0, eq)] = s.substr(eq + 1);
-  }
-  return a;
-}
-
-double number(const std::map<std::string, std::string>& a, const std::string& k, double fallback) {
-  const auto it = a.find(k);
-  if (it == a.end()) return fallback;
-  std::size_t used = 0;
-  const double v = std::stod(it->second, &used);
-  if (used != it->second.size()) throw std::invalid_argument(k + "=" + it->second + " is not a number");
-  return v;
-}
-
-std::vector<double> numbers(const std::string& text) {
-  std::vector<double> v;
-  std::stringstream ss(text);
-  for (std::string item; std::getline(ss, item, ',');) v.push_back(std::stod(item));
-  return v;
-}
 
 double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
@@ -113,7 +90,7 @@ int main(int argc, char** argv) {
     Treatment t;
     t.speed_kph = number(a, "speed_kph", 3);
     t.rake_deg = number(a, "rake_deg", 45);
-    const std::vector<double> depths = numbers(a.count("depths_cm") ? a.at("depths_cm") : "25");
+    const std::vector<double> depths = list<double>(a.count("depths_cm") ? a.at("depths_cm") : "25");
     const std::string label = a.count("label") ? a.at("label") : "";
 
     // The whole variant (every field of the preset), hashed: rows made from a changed `fast`

@@ -11,9 +11,11 @@
 #include "draftlab/core/csv.hpp"
 #include "draftlab/scenario/calibration.hpp"
 #include "draftlab/scenario/dem_model.hpp"
+#include "child.hpp"
 #include "run_process.hpp"
 
 using draftlab::testing::run_process;
+using draftlab::testing::slurp_file;
 namespace fs = std::filesystem;
 
 namespace {
@@ -26,13 +28,6 @@ std::string scratch(const std::string& name, const std::string& content) {
   fs::create_directories(kScratch);
   std::ofstream(kScratch / name, std::ios::trunc) << content;
   return (kScratch / name).string();
-}
-
-std::string read(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 double column_value(const std::string& csv_path, const std::string& column, std::size_t row) {
@@ -50,7 +45,7 @@ TEST(CliDemSim, PredictWritesTheLibrarysDraftAndARerunIsServedFromTheCache) {
                                          "--out", out, "--cache", kCache.string()};
   const auto first = run_process(DRAFTLAB_EXE, args);
   ASSERT_EQ(first.exit_status, 0) << first.err;
-  const std::string written = read(out);
+  const std::string written = slurp_file(out);
   EXPECT_NE(written.find("predicted_low_kN"), std::string::npos) << written;   // the interval
   EXPECT_NE(written.find("window_begin_s"), std::string::npos) << written;     // the steady window
   const double cli_kN = column_value(out, "predicted_kN", 0);
@@ -76,7 +71,7 @@ TEST(CliDemSim, PredictWritesTheLibrarysDraftAndARerunIsServedFromTheCache) {
   fs::remove(out);
   const auto again = run_process(DRAFTLAB_EXE, args);
   ASSERT_EQ(again.exit_status, 0) << again.err;
-  EXPECT_EQ(read(out), written);
+  EXPECT_EQ(slurp_file(out), written);
 }
 
 TEST(CliDemSim, CalibrateGridWritesTheFilePredictReads) {
@@ -135,7 +130,7 @@ TEST(CliDemSim, CalibrateGridWritesTheFilePredictReads) {
                                             "--max-runs", "1", "--write-best", "--out", best});
   ASSERT_EQ(b.exit_status, 0) << b.err;
   EXPECT_NE(b.err.find("no run within"), std::string::npos) << b.err;
-  EXPECT_NE(read(best).find("# NOT CONVERGED"), std::string::npos);
+  EXPECT_NE(slurp_file(best).find("# NOT CONVERGED"), std::string::npos);
   const auto bc = draftlab::scenario::read_calibration(best);
   EXPECT_NEAR(bc.measured_angle_deg, oc.measured_angle_deg, 0.006);  // the same set, the same heap
 }

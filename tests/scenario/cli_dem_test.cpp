@@ -6,9 +6,11 @@
 #include <fstream>
 #include <sstream>
 
+#include "child.hpp"
 #include "run_process.hpp"
 
 using draftlab::testing::run_process;
+using draftlab::testing::slurp_file;
 
 namespace {
 
@@ -17,13 +19,6 @@ std::string scratch(const std::string& name, const std::string& content) {
   std::filesystem::create_directories(d);
   std::ofstream(d / name, std::ios::trunc) << content;
   return (d / name).string();
-}
-
-std::string read(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 }  // namespace
@@ -35,7 +30,7 @@ TEST(CliDem, UnknownRakeIsBadInputAndLeavesTheOutput) {
                                             std::string(DRAFTLAB_BINARY_DIR) + "/test_scratch/cli_dem/cache"});
   EXPECT_EQ(r.exit_status, 2) << r.err;
   EXPECT_NE(r.err.find("rake_deg"), std::string::npos) << r.err;
-  EXPECT_EQ(read(out), "keep me\n");
+  EXPECT_EQ(slurp_file(out), "keep me\n");
 }
 
 TEST(CliDem, DepthBeyondTheBinIsBadInput) {

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "draftlab/scenario/cache.hpp"
+#include "child.hpp"
 #include "run_process.hpp"
 
 namespace fs = std::filesystem;
@@ -28,10 +29,7 @@ std::string id_of(const fs::path& root, const std::string& files = "sub/b.hpp|a.
       DRAFTLAB_CMAKE, {"-DROOT=" + root.string(), "-DFILES=" + files, "-DOUT=" + out.string(), "-P",
                        (fs::path(DRAFTLAB_SOURCE_DIR) / "dem/scenario/model_source_id.cmake").string()});
   EXPECT_EQ(r.exit_status, 0) << r.err;
-  std::ifstream in(out);
-  std::stringstream s;
-  s << in.rdbuf();
-  const std::string text = s.str();
+  const std::string text = draftlab::testing::slurp_file(out.string());
   const auto q = text.find("return \"");
   return q == std::string::npos ? "" : text.substr(q + 8, 16);
 }

@@ -45,6 +45,19 @@ std::pair<long, long> part(long n, int k, int parts) {
   return {n * k / parts, n * (k + 1) / parts};
 }
 
+// A sphere's force and torque: its own sums from the force pass less the reactions of the pairs
+// that cross into its block, in crossing reverse-list order (the order that keeps the result
+// independent of the thread count).
+[[gnu::always_inline]] inline void gather_sphere(const Spheres& S, const Pairs& P, std::uint32_t s, Vec3& f, Vec3& t) {
+  f = S.force[s];
+  t = S.torque[s];
+  for (std::uint32_t r = P.cross_rev_begin[s]; r < P.cross_rev_begin[s + 1]; ++r) {
+    const Reaction& q = P.reaction[P.cross_rev_pair[r]];
+    f -= q.force;
+    t += q.torque;
+  }
+}
+
 }  // namespace
 
 // v += h/2 a for a clump (angular: L += h/2 T, omega from L through the current orientation).
@@ -68,13 +81,7 @@ DRAFTLAB_DEM_KERNEL void System::Impl::bodies_range(long b0, long b1, BodyPhase 
       // A single sphere, the bulk of a bed: body and sphere are one, the state stays in registers.
       Vec3 f, t;
       if (what.gather) {
-        f = S.force[s0];
-        t = S.torque[s0];
-        for (std::uint32_t r = P.cross_rev_begin[s0]; r < P.cross_rev_begin[s0 + 1]; ++r) {
-          const Reaction& q = P.reaction[P.cross_rev_pair[r]];
-          f -= q.force;
-          t += q.torque;
-        }
+        gather_sphere(S, P, s0, f, t);
         B.force[b] = f;
         B.torque[b] = t;
       } else {
@@ -108,12 +115,8 @@ DRAFTLAB_DEM_KERNEL void System::Impl::bodies_range(long b0, long b1, BodyPhase 
       // Reactions in reverse-list order; a clump sums its spheres' forces and moments.
       Vec3 fb = Vec3::Zero(), tb = Vec3::Zero();
       for (std::uint32_t s = s0; s < s1; ++s) {
-        Vec3 f = S.force[s], t = S.torque[s];
-        for (std::uint32_t r = P.cross_rev_begin[s]; r < P.cross_rev_begin[s + 1]; ++r) {
-          const Reaction& q = P.reaction[P.cross_rev_pair[r]];
-          f -= q.force;
-          t += q.torque;
-        }
+        Vec3 f, t;
+        gather_sphere(S, P, s, f, t);
         fb += f;
         tb += t + S.lever[s].cross(f);
       }

@@ -4,16 +4,21 @@
 # at the anchor size (4,787 spheres) and ten times larger. Prints a table and writes
 # bench/dem/results/compare.csv. Both codes run in the same script, one after the other, so a
 # busy machine slows both; run it when the machine is quiet. Each row records the 1-minute load
-# average when it finished. draftlab's OpenMP threads wait passively at barriers (OMP_WAIT_POLICY
-# overrides): on a shared machine a spinning thread takes the core its partner needs.
-#   bench/dem/compare_liggghts.sh                  # both sizes
-#   SIZES=1 STEPS=20000 bench/dem/compare_liggghts.sh
+# average when it finished. The host's speed drifts from minute to minute (two runs of one binary
+# minutes apart differ by up to 30 %), so REPEATS=N runs N rounds, each round both codes at every
+# size and worker count one after the other, and the table gives the medians and the median of
+# the per-round ratios. Both codes wait as they do by default: LIGGGHTS's MPI ranks poll, draftlab's
+# OpenMP threads spin briefly at a barrier and then sleep (libgomp's default; set OMP_WAIT_POLICY
+# to choose; passive is kinder to a machine shared with other jobs).
+#   bench/dem/compare_liggghts.sh                  # both sizes, one round
+#   REPEATS=3 SIZES=1 STEPS=20000 bench/dem/compare_liggghts.sh
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 draftlab=${DRAFTLAB:-$root/build/app/draftlab}
 sizes=${SIZES:-"1 10"}
 steps=${STEPS:-20000}        # timed steps at the anchor size
 steps10=${STEPS10:-2000}     # timed steps at ten times the size
+repeats=${REPEATS:-1}
 out=${OUT:-$root/bench/dem/results}
 mkdir -p "$out"
 if ! command -v liggghts >/dev/null || ! command -v mpirun >/dev/null; then
@@ -31,7 +36,8 @@ rate() { awk '/^Loop time of/ {t=$4; s=$9; a=$12} END {printf "%.4g %d %.4g\n", 
 
 load1() { cut -d" " -f1 /proc/loadavg; }
 echo "(load average at the start: $(cut -d' ' -f1-3 /proc/loadavg))"
-echo "size,code,workers,spheres,steps,seconds,particle_steps_per_s,load1" > "$out/compare.csv"
+echo "round,size,code,workers,spheres,steps,seconds,particle_steps_per_s,load1" > "$out/compare.csv"
+for round in $(seq 1 "$repeats"); do
 for scale in $sizes; do
   n=$(( 4787 * scale )); s=$steps; [ "$scale" = 1 ] || s=$steps10
   ( cd "$work"
@@ -43,26 +49,34 @@ for scale in $sizes; do
     ( cd "$work"; "${mpi[@]}" -np "$w" liggghts -in in.bench.scaled -var scale "$scale" -var nsteps "$s" \
         -log "bench_${scale}_${w}.log" > /dev/null )
     read -r lr la lt < <(rate "$work/bench_${scale}_${w}.log")
-    echo "x$scale,liggghts,$w,$la,$s,$lt,$lr,$(load1)" >> "$out/compare.csv"
-    OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive} "$draftlab" bench bed --spheres "$n" --steps "$s" --threads "$w" \
+    echo "$round,x$scale,liggghts,$w,$la,$s,$lt,$lr,$(load1)" >> "$out/compare.csv"
+    "$draftlab" bench bed --spheres "$n" --steps "$s" --threads "$w" \
       --cache "$out/draftlab_cache" --json "$out/draftlab_${scale}_${w}.json" > /dev/null
-    python3 - "$out/draftlab_${scale}_${w}.json" "$scale" "$w" "$(load1)" >> "$out/compare.csv" <<'PY'
+    python3 - "$out/draftlab_${scale}_${w}.json" "$round" "$scale" "$w" "$(load1)" >> "$out/compare.csv" <<'PY'
 import json, sys
 j = json.load(open(sys.argv[1]))
-print(f"x{sys.argv[2]},draftlab,{sys.argv[3]},{j['spheres']},{j['steps']},{j['seconds']:.4g},{j['particle_steps_per_s']:.4g},{sys.argv[4]}")
+print(f"{sys.argv[2]},x{sys.argv[3]},draftlab,{sys.argv[4]},{j['spheres']},{j['steps']},{j['seconds']:.4g},{j['particle_steps_per_s']:.4g},{sys.argv[5]}")
 PY
   done
 done
+done
 python3 - "$out/compare.csv" <<'PY'
-import csv, sys
+import csv, statistics, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
-print(f"{'bed':>5} {'workers':>7} {'LIGGGHTS p-steps/s':>19} {'draftlab p-steps/s':>19} {'ratio':>6} {'load':>5}")
+print(f"{'bed':>5} {'workers':>7} {'rounds':>6} {'LIGGGHTS p-steps/s':>19} {'draftlab p-steps/s':>19} {'ratio':>6} {'ratio range':>12} {'load':>9}")
 for size in dict.fromkeys(r['size'] for r in rows):
     for w in ('1', '2'):
-        l = [r for r in rows if r['size'] == size and r['workers'] == w and r['code'] == 'liggghts']
-        d = [r for r in rows if r['size'] == size and r['workers'] == w and r['code'] == 'draftlab']
-        if l and d:
-            lr, dr = float(l[0]['particle_steps_per_s']), float(d[0]['particle_steps_per_s'])
-            print(f"{size:>5} {w:>7} {lr:>19.3g} {dr:>19.3g} {dr / lr:>6.2f} {d[0]['load1']:>5}")
+        def rate(code):
+            return {r['round']: float(r['particle_steps_per_s']) for r in rows
+                    if r['size'] == size and r['workers'] == w and r['code'] == code}
+        l, d = rate('liggghts'), rate('draftlab')
+        both = [k for k in l if k in d]
+        if not both:
+            continue
+        ratios = [d[k] / l[k] for k in both]
+        loads = [float(r['load1']) for r in rows if r['size'] == size and r['workers'] == w]
+        print(f"{size:>5} {w:>7} {len(both):>6} {statistics.median(l[k] for k in both):>19.3g} "
+              f"{statistics.median(d[k] for k in both):>19.3g} {statistics.median(ratios):>6.2f} "
+              f"{min(ratios):>5.2f}-{max(ratios):<6.2f} {min(loads):>4.1f}-{max(loads):<4.1f}")
 PY
 echo "(load average at the end: $(cut -d' ' -f1-3 /proc/loadavg))"

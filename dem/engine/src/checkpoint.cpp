@@ -133,6 +133,7 @@ void fields(IO& io, System::Impl& s) {
 
 void System::write_checkpoint(const std::filesystem::path& file) const {
   // Written beside the target and renamed, so that a crash never leaves a half checkpoint.
+  impl_->refresh_surface_loads();
   const std::filesystem::path tmp = file.string() + ".tmp";
   {
     Writer w(tmp);

@@ -43,6 +43,7 @@ DRAFTLAB_DEM_KERNEL void System::Impl::contacts_range(long k0, long k1, Vec3* ac
     const std::uint32_t p1 = P.begin[i + 1];
     for (std::uint32_t p = P.begin[i]; p < p1; ++p) {
       const std::uint32_t j = P.second[p];
+      const bool crossing = j >= b1;
       const Vec3 d = xi - S.x[j];
       const double rj = S.radius[j];
       const double sum = ri + rj;
@@ -53,7 +54,7 @@ DRAFTLAB_DEM_KERNEL void System::Impl::contacts_range(long k0, long k1, Vec3* ac
           P.active[p] = 0;
           P.shear[p].setZero();
           P.roll[p].setZero();
-          if (j >= b1) P.reaction[p] = {Vec3::Zero(), Vec3::Zero()};
+          if (crossing) P.reaction[P.cross_slot[p]] = {Vec3::Zero(), Vec3::Zero()};
         }
         continue;
       }
@@ -83,7 +84,7 @@ DRAFTLAB_DEM_KERNEL void System::Impl::contacts_range(long k0, long k1, Vec3* ac
       if (!r.active) {
         if (P.active[p]) {
           P.active[p] = 0;
-          if (j >= b1) P.reaction[p] = {Vec3::Zero(), Vec3::Zero()};
+          if (crossing) P.reaction[P.cross_slot[p]] = {Vec3::Zero(), Vec3::Zero()};
         }
         continue;
       }
@@ -94,11 +95,11 @@ DRAFTLAB_DEM_KERNEL void System::Impl::contacts_range(long k0, long k1, Vec3* ac
       f += r.force_i;
       t += r.torque_i - g.arm_i * g.n.cross(r.force_i);
       const Vec3 torque_j = r.torque_j - g.arm_j * g.n.cross(r.force_i);
-      if (j < b1) {
+      if (!crossing) {
         acc_f[j - b0] -= r.force_i;
         acc_t[j - b0] += torque_j;
       } else {
-        P.reaction[p] = {r.force_i, torque_j};
+        P.reaction[P.cross_slot[p]] = {r.force_i, torque_j};
       }
       P.overlap[p] = g.overlap;
     }
@@ -193,7 +194,7 @@ DRAFTLAB_DEM_KERNEL void System::Impl::contacts_range(long k0, long k1, Vec3* ac
   st.active_surface += n_surface;
 }
 
-// Loads on walls and meshes, summed by one thread in list order (deterministic).
+// Loads on walls and meshes, summed in list order (deterministic), when asked for.
 void System::Impl::surface_loads() {
   const SurfaceContacts& C = contacts;
   for (auto& s : surfaces) {

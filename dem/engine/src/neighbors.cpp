@@ -25,19 +25,33 @@ struct Grid {
     return (k * ny + j) * nx + i;
   }
   long count() const { return nx * ny * nz; }
-  std::uint64_t morton_of(const Vec3& x) const {
+  // Position along a curve that bisects the box along its longest remaining side, over and over
+  // (a k-d order of the cells): any run of it is a compact lump of the box, and the first cuts,
+  // where the threads' shares meet, go mid-box across the longest side, so few pairs cross
+  // between threads. The Z-order curve it replaces cut at the top bit of the cell index (not
+  // mid-box) and took the axes in turn whatever their lengths; the 4,787-sphere bench bed on 2
+  // threads went from 17.2e6 to 19.4e6 particle-steps/s with this curve (A/B runs, README).
+  std::uint64_t curve_key(const Vec3& x) const {
     const long c = cell_of(x);
-    return spread(c % nx) | spread((c / nx) % ny) << 1 | spread(c / (nx * ny)) << 2;
-  }
-  // The low 21 bits of v, two zero bits after each.
-  static std::uint64_t spread(long v) {
-    std::uint64_t x = static_cast<std::uint64_t>(v) & 0x1fffff;
-    x = (x | x << 32) & 0x1f00000000ffffull;
-    x = (x | x << 16) & 0x1f0000ff0000ffull;
-    x = (x | x << 8) & 0x100f00f00f00f00full;
-    x = (x | x << 4) & 0x10c30c30c30c30c3ull;
-    x = (x | x << 2) & 0x1249249249249249ull;
-    return x;
+    const long index[3] = {c % nx, (c / nx) % ny, c / (nx * ny)};
+    const long n[3] = {nx, ny, nz};
+    int bits[3];
+    std::uint64_t scaled[3];  // the cell index stretched to 2^bits, so the first cut is mid-box
+    for (int a = 0; a < 3; ++a) {
+      bits[a] = std::bit_width(static_cast<std::uint64_t>(n[a] - 1));
+      scaled[a] = (static_cast<std::uint64_t>(index[a]) << bits[a]) / static_cast<std::uint64_t>(n[a]);
+    }
+    double extent[3] = {static_cast<double>(nx), static_cast<double>(ny), static_cast<double>(nz)};
+    std::uint64_t key = 0;
+    for (int left = bits[0] + bits[1] + bits[2]; left > 0; --left) {
+      int a = -1;
+      for (int k = 0; k < 3; ++k)
+        if (bits[k] > 0 && (a < 0 || extent[k] > extent[a])) a = k;
+      --bits[a];
+      extent[a] /= 2;
+      key = key << 1 | ((scaled[a] >> bits[a]) & 1u);
+    }
+    return key;
   }
 };
 
@@ -155,10 +169,10 @@ void System::Impl::rebuild() {
   // 3. Reorder bodies by the cell of their centre, spheres follow their bodies.
   const Grid body_grid = make_grid(B.x, 2 * r_max + reach);
   {
-    // Bodies follow the Morton (Z-order) curve through the cells: neighbours in any direction
+    // Bodies follow a k-d curve through the cells (Grid::curve_key): neighbours in any direction
     // are near in memory, and a thread's range of bodies is a compact block of the bed.
     std::vector<std::uint64_t> cell(B.size());
-    for (std::size_t b = 0; b < B.size(); ++b) cell[b] = body_grid.morton_of(B.x[b]);
+    for (std::size_t b = 0; b < B.size(); ++b) cell[b] = body_grid.curve_key(B.x[b]);
     std::vector<std::uint32_t> order(B.size());
     std::iota(order.begin(), order.end(), 0u);
     std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return cell[a] < cell[b]; });
@@ -397,23 +411,24 @@ void Pairs::reset_scratch(const std::vector<std::uint32_t>& surface_begin, long 
   }
   largest_block = 0;
   for (std::size_t k = 0; k < nb; ++k) largest_block = std::max(largest_block, block_begin[k + 1] - block_begin[k]);
-  // The crossing pairs in reverse-list order of their second sphere.
+  // The crossing pairs' slots: numbered along the reverse list (by second sphere).
   std::vector<std::uint32_t> block_end_of(n);
   for (std::size_t k = 0; k < nb; ++k)
     for (std::uint32_t i = block_begin[k]; i < block_begin[k + 1]; ++i) block_end_of[i] = block_begin[k + 1];
   std::vector<std::uint32_t> first(second.size());
   for (std::size_t i = 0; i < n; ++i)
     for (std::uint32_t p = begin[i]; p < begin[i + 1]; ++p) first[p] = static_cast<std::uint32_t>(i);
+  cross_slot.assign(second.size(), kNotCrossing);
   cross_rev_begin.assign(n + 1, 0);
-  cross_rev_pair.clear();
+  std::uint32_t slots = 0;
   for (std::size_t j = 0; j < n && rev_begin.size() == n + 1; ++j) {
     for (std::uint32_t r = rev_begin[j]; r < rev_begin[j + 1]; ++r) {
       const std::uint32_t p = rev_pair[r];
-      if (second[p] >= block_end_of[first[p]]) cross_rev_pair.push_back(p);
+      if (second[p] >= block_end_of[first[p]]) cross_slot[p] = slots++;
     }
-    cross_rev_begin[j + 1] = static_cast<std::uint32_t>(cross_rev_pair.size());
+    cross_rev_begin[j + 1] = slots;
   }
-  reaction.assign(second.size(), Reaction{Vec3::Zero(), Vec3::Zero()});
+  reaction.assign(slots, Reaction{Vec3::Zero(), Vec3::Zero()});
 }
 
 }  // namespace draftlab::dem

@@ -17,15 +17,11 @@
 namespace draftlab::dem {
 namespace {
 
-Mat3 world_inverse_inertia(const Quat& q, const Vec3& I) {
-  const Mat3 R = q.toRotationMatrix();
-  return R * I.cwiseInverse().asDiagonal() * R.transpose();
-}
-
-Mat3 world_inertia(const Quat& q, const Vec3& I) {
-  const Mat3 R = q.toRotationMatrix();
-  return R * I.asDiagonal() * R.transpose();
-}
+// Angular momentum and angular velocity through the principal frame (R: principal -> world):
+// L = R (I .* R^T w) and w = R (R^T L ./ I), a matrix-vector product each way instead of the
+// world inertia tensor R I R^T built as a 3 x 3 product.
+Vec3 momentum_of(const Mat3& R, const Vec3& I, const Vec3& w) { return R * I.cwiseProduct(R.transpose() * w); }
+Vec3 omega_of(const Mat3& R, const Vec3& I, const Vec3& L) { return R * (R.transpose() * L).cwiseQuotient(I); }
 
 Quat rotation_of(const Vec3& w, double h) {
   const double a = w.norm() * h;
@@ -52,7 +48,7 @@ std::pair<long, long> part(long n, int k, int parts) {
   f = S.force[s];
   t = S.torque[s];
   for (std::uint32_t r = P.cross_rev_begin[s]; r < P.cross_rev_begin[s + 1]; ++r) {
-    const Reaction& q = P.reaction[P.cross_rev_pair[r]];
+    const Reaction& q = P.reaction[r];
     f -= q.force;
     t += q.torque;
   }
@@ -60,11 +56,11 @@ std::pair<long, long> part(long n, int k, int parts) {
 
 }  // namespace
 
-// v += h/2 a for a clump (angular: L += h/2 T, omega from L through the current orientation).
-[[gnu::always_inline]] static inline void kick(Bodies& B, long b, const Vec3& f, const Vec3& t, double h, const Vec3& g) {
+// v += h/2 a for a clump (angular: L += h/2 T, omega from L through the current orientation R).
+[[gnu::always_inline]] static inline void kick(Bodies& B, long b, const Mat3& R, const Vec3& f, const Vec3& t, double h,
+                                               const Vec3& g) {
   B.v[b] += h * (f * B.inv_mass[b] + g);
-  const Vec3 L = world_inertia(B.q[b], B.inertia[b]) * B.w[b] + h * t;
-  B.w[b] = world_inverse_inertia(B.q[b], B.inertia[b]) * L;
+  B.w[b] = omega_of(R, B.inertia[b], momentum_of(R, B.inertia[b], B.w[b]) + h * t);
 }
 
 DRAFTLAB_DEM_KERNEL void System::Impl::bodies_range(long b0, long b1, BodyPhase what, PhaseStats& st) {
@@ -123,24 +119,27 @@ DRAFTLAB_DEM_KERNEL void System::Impl::bodies_range(long b0, long b1, BodyPhase 
       B.force[b] = fb;
       B.torque[b] = tb;
     }
+    if (!what.end_step && !what.begin_step) continue;
+    Mat3 R = B.q[b].toRotationMatrix();
     if (what.end_step) {
-      if (!B.prescribed[b]) kick(B, b, B.force[b], B.torque[b], half, g);
+      if (!B.prescribed[b]) kick(B, b, R, B.force[b], B.torque[b], half, g);
       speed2 = std::max(speed2, B.v[b].squaredNorm());
     }
     if (!what.begin_step) continue;
     // Kick by h/2, then drift by h. A clump's orientation advances with the angular momentum
     // held fixed: a half rotation gives the midpoint orientation, whose omega turns the full step.
-    if (!B.prescribed[b]) kick(B, b, B.force[b], B.torque[b], half, g);
+    if (!B.prescribed[b]) kick(B, b, R, B.force[b], B.torque[b], half, g);
     B.x[b] += dt * B.v[b];
     if (!B.w[b].isZero(0)) {
-      const Vec3 L = world_inertia(B.q[b], B.inertia[b]) * B.w[b];
+      const Vec3 L = momentum_of(R, B.inertia[b], B.w[b]);
       const Quat q_mid = (rotation_of(B.w[b], half) * B.q[b]).normalized();
-      const Vec3 w_mid = world_inverse_inertia(q_mid, B.inertia[b]) * L;
+      const Vec3 w_mid = omega_of(q_mid.toRotationMatrix(), B.inertia[b], L);
       B.q[b] = (rotation_of(w_mid, dt) * B.q[b]).normalized();
-      if (!B.prescribed[b]) B.w[b] = world_inverse_inertia(B.q[b], B.inertia[b]) * L;
+      R = B.q[b].toRotationMatrix();
+      if (!B.prescribed[b]) B.w[b] = omega_of(R, B.inertia[b], L);
     }
     for (std::uint32_t s = s0; s < s1; ++s) {
-      S.lever[s] = B.q[b] * S.offset[s];
+      S.lever[s] = R * S.offset[s];
       S.x[s] = B.x[b] + S.lever[s];
       S.v[s] = B.v[b] + B.w[b].cross(S.lever[s]);
       S.w[s] = B.w[b];
@@ -154,6 +153,26 @@ DRAFTLAB_DEM_KERNEL void System::Impl::bodies_range(long b0, long b1, BodyPhase 
   st.non_finite = st.non_finite || bad;
 }
 
+// The per-body phase is split by its own cost, not by the force pass's blocks: a sphere to move
+// and each crossing reaction to gather (the reactions go to the later blocks, so by blocks the
+// second of two threads gathered five times the first's and took 2.4x as long; 4,787 spheres,
+// measured). A reaction written by another thread costs about two spheres' integration (same bed).
+std::pair<long, long> System::Impl::body_part(int tid, int team) const {
+  const long nb = static_cast<long>(bodies.size());
+  if (pairs.cross_rev_begin.size() != spheres.size() + 1) return part(nb, tid, team);
+  constexpr double kReactionCost = 2.0;
+  auto cost = [&](std::uint32_t sphere) { return sphere + kReactionCost * pairs.cross_rev_begin[sphere]; };
+  const double total = cost(static_cast<std::uint32_t>(spheres.size()));
+  auto body_at = [&](int k) {
+    if (k >= team) return nb;
+    const double target = total * k / team;
+    const auto& first = bodies.sphere_begin;
+    return static_cast<long>(std::partition_point(first.begin(), first.end(), [&](std::uint32_t s) { return cost(s) < target; }) -
+                             first.begin());
+  };
+  return {body_at(tid), body_at(tid + 1)};
+}
+
 bool System::Impl::needs_rebuild(double max2) const {
   if (lists_dirty) return true;
   const double d = std::sqrt(max2);
@@ -165,7 +184,7 @@ bool System::Impl::needs_rebuild(double max2) const {
 // Runs steps until steps_left is 0 (done) or the lists need a rebuild (not done: the first half
 // of the next step has been made, so the caller rebuilds and comes back with Entry::mid_step).
 System::Impl::RegionEnd System::Impl::run_region(Entry entry, long& steps_left) {
-  const long ns = static_cast<long>(spheres.size()), nb = static_cast<long>(bodies.size());
+  const long ns = static_cast<long>(spheres.size());
   const int nt = ns > settings.parallel_threshold ? threads() : 1;
   std::vector<PhaseStats> contact_stats(nt), body_stats(nt);
   const long nblocks = static_cast<long>(pairs.blocks());
@@ -178,7 +197,7 @@ System::Impl::RegionEnd System::Impl::run_region(Entry entry, long& steps_left) 
     const int tid = omp_get_thread_num(), team = omp_get_num_threads();
     const auto [k0, k1] = part(nblocks, tid, team);  // blocks are of equal work
     Vec3* const acc = block_scratch[tid].data();
-    const auto [b0, b1] = part(nb, tid, team);
+    const auto [b0, b1] = body_part(tid, team);
     Entry at = entry;
     long my_left = left;  // every thread counts the same steps
     for (;;) {
@@ -216,7 +235,7 @@ System::Impl::RegionEnd System::Impl::run_region(Entry entry, long& steps_left) 
           active_pairs = static_cast<std::size_t>(c.active_pairs);
           active_surface = static_cast<std::size_t>(c.active_surface);
           forces_valid = true;
-          surface_loads();
+          loads_stale = true;
           if (what.end_step) time += dt, ++steps;
         }
       }

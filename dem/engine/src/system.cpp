@@ -480,7 +480,10 @@ double System::max_overlap_ratio() const { return impl_->max_overlap; }
 std::size_t System::neighbour_rebuilds() const { return impl_->rebuilds; }
 std::size_t System::surface_count() const { return impl_->surfaces.size(); }
 const std::string& System::surface_name(int s) const { return impl_->surfaces.at(s).name; }
-const SurfaceLoad& System::surface_load(int s) const { return impl_->surfaces.at(s).load; }
+const SurfaceLoad& System::surface_load(int s) const {
+  impl_->refresh_surface_loads();
+  return impl_->surfaces.at(s).load;
+}
 const TriangleMesh* System::mesh(int s) const {
   const Surface& f = impl_->surfaces.at(s);
   return f.is_mesh ? &f.mesh : nullptr;

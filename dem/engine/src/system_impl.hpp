@@ -21,6 +21,7 @@ namespace draftlab::dem {
 
 enum : std::uint8_t { kBodySphere = 0, kBodyClump = 1 };
 inline constexpr std::uint32_t kNoBody = 0xffffffffu;
+inline constexpr std::uint32_t kNotCrossing = 0xffffffffu;
 
 struct Bodies {
   std::vector<BodyId> tag;
@@ -53,12 +54,12 @@ struct Spheres {
 // history and per-step results, and the blocks that make the force pass race-free and
 // independent of the thread count.
 //
-// Blocks: the spheres (ordered along the Morton curve at each rebuild) are cut into a power of two
+// Blocks: the spheres (ordered along the k-d curve of the cells at each rebuild) are cut into a power of two
 // of consecutive ranges of about equal work (about 1024 spheres each), fixed by the lists and the
 // settings alone (never by the thread count); a thread takes whole blocks. A pair whose second sphere lies in the first's
 // block (most pairs) adds its reaction straight into the second sphere's running sum, kept in the
 // thread's block scratch, before that sphere's turn comes. A pair that crosses blocks stores its
-// reaction with the pair, and the per-body phase subtracts those through the crossing reverse list.
+// reaction in its slot, and the per-body phase subtracts those through the crossing reverse list.
 // Every sphere's sum thus runs in one fixed order (its in-block reverse pairs, its forward pairs,
 // its surfaces, its crossing reverse pairs) whatever the number of threads.
 // A crossing pair's stored reaction is zero whenever the pair is not active, so the gather needs
@@ -79,9 +80,13 @@ struct Pairs {
   std::vector<double> overlap;           // of the last step, while active (for the elastic energy)
   // Derived from the lists (reset_scratch), not saved:
   std::vector<std::uint32_t> block_begin;       // blocks + 1 sphere bounds
-  std::vector<std::uint32_t> cross_rev_begin;   // size n+1
-  std::vector<std::uint32_t> cross_rev_pair;    // crossing pairs by second sphere, in reverse-list order
-  std::vector<Reaction> reaction;               // by pair (used by crossing pairs only)
+  std::vector<std::uint32_t> cross_rev_begin;   // size n+1: sphere j's crossing reverse pairs' slots
+  std::vector<std::uint32_t> cross_slot;        // by pair: its slot if it crosses, else kNotCrossing
+  // By slot: the crossing pairs in the gather's order (by second sphere, in reverse-list order),
+  // so the per-body phase reads them front to back, which the prefetcher can follow even when
+  // another core wrote them. Indexed by pair and read through the reverse list, the gather
+  // was ~5x a sphere's integration per reaction (4,787 spheres, 2 threads, measured).
+  std::vector<Reaction> reaction;
   std::uint32_t largest_block = 0;
   std::size_t size() const { return second.size(); }
   std::size_t blocks() const { return block_begin.empty() ? 0 : block_begin.size() - 1; }
@@ -158,6 +163,10 @@ struct System::Impl {
   std::size_t rebuilds = 0;
   bool lists_dirty = true;    // a body was added or removed
   bool forces_valid = false;  // forces belong to the current positions
+  // The loads on walls and meshes are summed from the surface contacts when asked for, not after
+  // every force pass: a serial pass over every candidate in one thread that pulled the other
+  // threads' contact data into its cache each step.
+  bool loads_stale = false;
   bool step_checked = false;  // dt checked against the spheres present
   double max_overlap = 0;
   std::size_t active_pairs = 0, active_surface = 0;
@@ -172,6 +181,7 @@ struct System::Impl {
   void update_spheres();
   bool needs_rebuild() const;
   bool needs_rebuild(double max_displacement2) const;
+  std::pair<long, long> body_part(int tid, int team) const;
   void rebuild();
   // The steps themselves (stepper.cpp): one OpenMP parallel region per run of steps between
   // neighbour-list rebuilds, two barriers per step.
@@ -187,6 +197,9 @@ struct System::Impl {
   void contacts_range(long k0, long k1, Vec3* acc, PhaseStats& st);
   void bodies_range(long b0, long b1, BodyPhase what, PhaseStats& st);
   void surface_loads();
+  void refresh_surface_loads() {
+    if (loads_stale) surface_loads(), loads_stale = false;
+  }
   void move_surfaces(double dt);
   std::size_t index_of(BodyId id) const;
   void append_body_spheres(std::size_t b, const std::vector<ClumpSphere>& s, int material);

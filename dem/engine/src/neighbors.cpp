@@ -90,7 +90,9 @@ struct SavedContact {
   std::uint64_t key_hi, key_lo;
   Vec3 shear, roll;
   std::uint8_t touching;
-  bool operator<(const SavedContact& o) const { return key_hi != o.key_hi ? key_hi < o.key_hi : key_lo < o.key_lo; }
+  bool operator<(const SavedContact& o) const {
+    return key_hi != o.key_hi ? key_hi < o.key_hi : key_lo < o.key_lo;
+  }
 };
 
 std::uint64_t pair_key(std::uint32_t a, std::uint32_t b) {
@@ -115,7 +117,9 @@ bool System::Impl::needs_rebuild() const {
   const Spheres& S = spheres;
   const long n = static_cast<long>(S.size());
   double max2 = 0;
-#pragma omp parallel for schedule(static) reduction(max : max2) num_threads(threads()) if (static_cast<long>(n) > settings.parallel_threshold)
+#pragma omp parallel for schedule(static) reduction(max     \
+                                                    : max2) \
+    num_threads(threads()) if (static_cast <long>(n) > settings.parallel_threshold)
   for (long i = 0; i < n; ++i) max2 = std::max(max2, (S.x[i] - S.x_at_build[i]).squaredNorm());
   if (!(max2 >= 0) || !std::isfinite(max2)) {
     std::ostringstream m;
@@ -147,8 +151,8 @@ void System::Impl::rebuild() {
   for (std::size_t i = 0; i + 1 < C.begin.size(); ++i)
     for (std::uint32_t k = C.begin[i]; k < C.begin[i + 1]; ++k)
       if (has_history(C.shear[k], C.roll[k], C.touching[k]))
-        saved_surf.push_back({S.tag[i], (static_cast<std::uint64_t>(C.surface[k]) << 32) | C.element[k], C.shear[k],
-                              C.roll[k], C.touching[k]});
+        saved_surf.push_back({S.tag[i], (static_cast<std::uint64_t>(C.surface[k]) << 32) | C.element[k],
+                              C.shear[k], C.roll[k], C.touching[k]});
   std::sort(saved_pairs.begin(), saved_pairs.end());
   std::sort(saved_surf.begin(), saved_surf.end());
 
@@ -175,7 +179,8 @@ void System::Impl::rebuild() {
     for (std::size_t b = 0; b < B.size(); ++b) cell[b] = body_grid.curve_key(B.x[b]);
     std::vector<std::uint32_t> order(B.size());
     std::iota(order.begin(), order.end(), 0u);
-    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return cell[a] < cell[b]; });
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::uint32_t a, std::uint32_t b) { return cell[a] < cell[b]; });
     std::vector<std::uint32_t> sphere_order;
     sphere_order.reserve(S.size());
     for (std::uint32_t b : order)
@@ -211,7 +216,8 @@ void System::Impl::rebuild() {
     permute(S.force, sphere_order);
     permute(S.torque, sphere_order);
     for (std::size_t b = 0; b < B.size(); ++b)
-      for (std::uint32_t k = B.sphere_begin[b]; k < B.sphere_begin[b] + B.sphere_count[b]; ++k) S.body[k] = static_cast<std::uint32_t>(b);
+      for (std::uint32_t k = B.sphere_begin[b]; k < B.sphere_begin[b] + B.sphere_count[b]; ++k)
+        S.body[k] = static_cast<std::uint32_t>(b);
     S.x_at_build = S.x;
   }
 
@@ -245,8 +251,8 @@ void System::Impl::rebuild() {
     }
   };
 
-  // 5. Half pair list: count, prefix sum, fill; each sphere's list is ordered by its own content, so the list does not
-  // depend on the number of threads.
+  // 5. Half pair list: count, prefix sum, fill; each sphere's list is ordered by its own content, so the list
+  // does not depend on the number of threads.
   const long ln = static_cast<long>(n);
   std::vector<std::uint32_t> counts(n + 1, 0);
   auto near = [&](std::size_t i, std::uint32_t j) {
@@ -254,7 +260,8 @@ void System::Impl::rebuild() {
     const double r = S.radius[i] + S.radius[j] + reach;
     return (S.x[i] - S.x[j]).squaredNorm() < r * r;
   };
-#pragma omp parallel for schedule(static) num_threads(threads()) if (static_cast<long>(n) > settings.parallel_threshold)
+#pragma omp parallel for schedule(static) \
+    num_threads(threads()) if (static_cast <long>(n) > settings.parallel_threshold)
   for (long i = 0; i < ln; ++i) {
     std::uint32_t c = 0;
     for_each_near(i, [&](std::uint32_t j) { c += near(i, j); });
@@ -264,7 +271,8 @@ void System::Impl::rebuild() {
   for (std::size_t i = 0; i < n; ++i) P.begin[i + 1] = P.begin[i] + counts[i + 1];
   const std::size_t np = P.begin[n];
   P.second.assign(np, 0);
-#pragma omp parallel for schedule(static) num_threads(threads()) if (static_cast<long>(n) > settings.parallel_threshold)
+#pragma omp parallel for schedule(static) \
+    num_threads(threads()) if (static_cast <long>(n) > settings.parallel_threshold)
   for (long i = 0; i < ln; ++i) {
     std::uint32_t at = P.begin[i];
     for_each_near(i, [&](std::uint32_t j) {
@@ -330,9 +338,12 @@ void System::Impl::rebuild() {
       const Vec3 &a = s.mesh.vertices[tri[0]], &b = s.mesh.vertices[tri[1]], &c = s.mesh.vertices[tri[2]];
       const Vec3 lo = a.cwiseMin(b).cwiseMin(c) - Vec3::Constant(r_max + reach);
       const Vec3 hi = a.cwiseMax(b).cwiseMax(c) + Vec3::Constant(r_max + reach);
-      auto idx = [&](double v, double o, long nmax) { return std::clamp(static_cast<long>(std::floor((v - o) / grid.cell)), 0L, nmax - 1); };
+      auto idx = [&](double v, double o, long nmax) {
+        return std::clamp(static_cast<long>(std::floor((v - o) / grid.cell)), 0L, nmax - 1);
+      };
       const Vec3 gmax = grid.lo + Vec3(grid.nx, grid.ny, grid.nz) * grid.cell;
-      if ((hi.array() < grid.lo.array() - grid.cell).any() || (lo.array() > gmax.array() + grid.cell).any()) continue;
+      if ((hi.array() < grid.lo.array() - grid.cell).any() || (lo.array() > gmax.array() + grid.cell).any())
+        continue;
       const long i0 = idx(lo.x(), grid.lo.x(), grid.nx), i1 = idx(hi.x(), grid.lo.x(), grid.nx);
       const long j0 = idx(lo.y(), grid.lo.y(), grid.ny), j1 = idx(hi.y(), grid.lo.y(), grid.ny);
       const long k0 = idx(lo.z(), grid.lo.z(), grid.nz), k1 = idx(hi.z(), grid.lo.z(), grid.nz);
@@ -410,7 +421,8 @@ void Pairs::reset_scratch(const std::vector<std::uint32_t>& surface_begin, long 
     }
   }
   largest_block = 0;
-  for (std::size_t k = 0; k < nb; ++k) largest_block = std::max(largest_block, block_begin[k + 1] - block_begin[k]);
+  for (std::size_t k = 0; k < nb; ++k)
+    largest_block = std::max(largest_block, block_begin[k + 1] - block_begin[k]);
   // The crossing pairs' slots: numbered along the reverse list (by second sphere).
   std::vector<std::uint32_t> block_end_of(n);
   for (std::size_t k = 0; k < nb; ++k)

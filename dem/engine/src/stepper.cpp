@@ -20,8 +20,12 @@ namespace {
 // Angular momentum and angular velocity through the principal frame (R: principal -> world):
 // L = R (I .* R^T w) and w = R (R^T L ./ I), a matrix-vector product each way instead of the
 // world inertia tensor R I R^T built as a 3 x 3 product.
-Vec3 momentum_of(const Mat3& R, const Vec3& I, const Vec3& w) { return R * I.cwiseProduct(R.transpose() * w); }
-Vec3 omega_of(const Mat3& R, const Vec3& I, const Vec3& L) { return R * (R.transpose() * L).cwiseQuotient(I); }
+Vec3 momentum_of(const Mat3& R, const Vec3& I, const Vec3& w) {
+  return R * I.cwiseProduct(R.transpose() * w);
+}
+Vec3 omega_of(const Mat3& R, const Vec3& I, const Vec3& L) {
+  return R * (R.transpose() * L).cwiseQuotient(I);
+}
 
 Quat rotation_of(const Vec3& w, double h) {
   const double a = w.norm() * h;
@@ -37,14 +41,13 @@ std::string unstable(long step, double time, const std::string& what) {
 }
 
 // [begin, end) of item range k of `parts` equal parts.
-std::pair<long, long> part(long n, int k, int parts) {
-  return {n * k / parts, n * (k + 1) / parts};
-}
+std::pair<long, long> part(long n, int k, int parts) { return {n * k / parts, n * (k + 1) / parts}; }
 
 // A sphere's force and torque: its own sums from the force pass less the reactions of the pairs
 // that cross into its block, in crossing reverse-list order (the order that keeps the result
 // independent of the thread count).
-[[gnu::always_inline]] inline void gather_sphere(const Spheres& S, const Pairs& P, std::uint32_t s, Vec3& f, Vec3& t) {
+[[gnu::always_inline]] inline void gather_sphere(const Spheres& S, const Pairs& P, std::uint32_t s, Vec3& f,
+                                                 Vec3& t) {
   f = S.force[s];
   t = S.torque[s];
   for (std::uint32_t r = P.cross_rev_begin[s]; r < P.cross_rev_begin[s + 1]; ++r) {
@@ -57,8 +60,8 @@ std::pair<long, long> part(long n, int k, int parts) {
 }  // namespace
 
 // v += h/2 a for a clump (angular: L += h/2 T, omega from L through the current orientation R).
-[[gnu::always_inline]] static inline void kick(Bodies& B, long b, const Mat3& R, const Vec3& f, const Vec3& t, double h,
-                                               const Vec3& g) {
+[[gnu::always_inline]] static inline void kick(Bodies& B, long b, const Mat3& R, const Vec3& f, const Vec3& t,
+                                               double h, const Vec3& g) {
   B.v[b] += h * (f * B.inv_mass[b] + g);
   B.w[b] = omega_of(R, B.inertia[b], momentum_of(R, B.inertia[b], B.w[b]) + h * t);
 }
@@ -167,8 +170,9 @@ std::pair<long, long> System::Impl::body_part(int tid, int team) const {
     if (k >= team) return nb;
     const double target = total * k / team;
     const auto& first = bodies.sphere_begin;
-    return static_cast<long>(std::partition_point(first.begin(), first.end(), [&](std::uint32_t s) { return cost(s) < target; }) -
-                             first.begin());
+    return static_cast<long>(
+        std::partition_point(first.begin(), first.end(), [&](std::uint32_t s) { return cost(s) < target; }) -
+        first.begin());
   };
   return {body_at(tid), body_at(tid + 1)};
 }

@@ -117,9 +117,9 @@ bool System::Impl::needs_rebuild() const {
   const Spheres& S = spheres;
   const long n = static_cast<long>(S.size());
   double max2 = 0;
-#pragma omp parallel for schedule(static) reduction(max     \
-                                                    : max2) \
-    num_threads(threads()) if (static_cast <long>(n) > settings.parallel_threshold)
+  // clang-format off
+#pragma omp parallel for schedule(static) reduction(max : max2) num_threads(threads()) if (static_cast<long>(n) > settings.parallel_threshold)
+  // clang-format on
   for (long i = 0; i < n; ++i) max2 = std::max(max2, (S.x[i] - S.x_at_build[i]).squaredNorm());
   if (!(max2 >= 0) || !std::isfinite(max2)) {
     std::ostringstream m;
@@ -260,8 +260,9 @@ void System::Impl::rebuild() {
     const double r = S.radius[i] + S.radius[j] + reach;
     return (S.x[i] - S.x[j]).squaredNorm() < r * r;
   };
-#pragma omp parallel for schedule(static) \
-    num_threads(threads()) if (static_cast <long>(n) > settings.parallel_threshold)
+  // clang-format off
+#pragma omp parallel for schedule(static) num_threads(threads()) if (static_cast<long>(n) > settings.parallel_threshold)
+  // clang-format on
   for (long i = 0; i < ln; ++i) {
     std::uint32_t c = 0;
     for_each_near(i, [&](std::uint32_t j) { c += near(i, j); });
@@ -271,8 +272,9 @@ void System::Impl::rebuild() {
   for (std::size_t i = 0; i < n; ++i) P.begin[i + 1] = P.begin[i] + counts[i + 1];
   const std::size_t np = P.begin[n];
   P.second.assign(np, 0);
-#pragma omp parallel for schedule(static) \
-    num_threads(threads()) if (static_cast <long>(n) > settings.parallel_threshold)
+  // clang-format off
+#pragma omp parallel for schedule(static) num_threads(threads()) if (static_cast<long>(n) > settings.parallel_threshold)
+  // clang-format on
   for (long i = 0; i < ln; ++i) {
     std::uint32_t at = P.begin[i];
     for_each_near(i, [&](std::uint32_t j) {

@@ -17,3 +17,8 @@ target_link_libraries(scenario_thesis_cost PRIVATE draftlab::scenario draftlab_w
 # one run's angle is (the calibration's resolution).
 add_executable(repose_repeatability repose_repeatability.cpp)
 target_link_libraries(repose_repeatability PRIVATE draftlab::scenario draftlab_warnings)
+
+# Reads a repose run's ParaView frames back: the heap's surface against radius, the particles left
+# in the tube's footprint, the fill's top over time (is the heap a heap or a standing column).
+add_executable(repose_profile repose_profile.cpp)
+target_link_libraries(repose_profile PRIVATE draftlab::scenario draftlab_warnings)

@@ -93,6 +93,8 @@ int cmd_calibrate(const QStringList& args) {
         char one[64];
         if (h.standing)
           std::snprintf(one, sizeof one, "%sstanding", heaps.empty() ? "" : " ");
+        else if (h.moving)  // the fitted figure is of a moment of the collapse, so it is not the angle
+          std::snprintf(one, sizeof one, "%smoving (%.1f mm/s)", heaps.empty() ? "" : " ", h.sink_m_per_s * 1000);
         else
           std::snprintf(one, sizeof one, "%s%.1f", heaps.empty() ? "" : " ", h.angle_deg);
         heaps += one;

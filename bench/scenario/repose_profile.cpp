@@ -114,13 +114,16 @@ int main(int argc, char** argv) {
     std::sort(files.begin(), files.end());
     if (files.empty()) throw std::invalid_argument("no particles_*.vtk in " + dir.string());
 
-    std::printf("# frame: t s, top of any sphere mm, particles with centroid inside the tube radius and above "
+    std::printf("# frame: t s, top of any sphere mm, mean sphere centre height mm, particles with centroid inside the tube radius and above "
                 "2 cm, particles' radius (plan) median / 95 %% mm, spheres' speed median / max m/s\n");
     Frame last;
     for (const auto& file : files) {
       Frame f = read_frame(file);
-      double top = 0;
-      for (std::size_t i = 0; i < f.centre.size(); ++i) top = std::max(top, f.centre[i].z() + f.radius[i]);
+      double top = 0, mean_z = 0;
+      for (std::size_t i = 0; i < f.centre.size(); ++i) {
+        top = std::max(top, f.centre[i].z() + f.radius[i]);
+        mean_z += f.centre[i].z() / static_cast<double>(f.centre.size());
+      }
       long inside_high = 0;
       std::vector<double> plan_r;
       for (const auto& [b, c] : bodies(f)) {
@@ -128,8 +131,8 @@ int main(int argc, char** argv) {
         plan_r.push_back(r);
         if (r < tube_m && c.z() > 0.02) ++inside_high;
       }
-      std::printf("t %.3f  top %6.1f  in-tube>2cm %5ld of %5zu  r50 %5.1f r95 %5.1f  speed %.3f / %.3f\n", f.time_s,
-                  top * 1000, inside_high, plan_r.size(), quantile(plan_r, 0.5) * 1000, quantile(plan_r, 0.95) * 1000,
+      std::printf("t %.3f  top %6.1f  mean z %6.2f  in-tube>2cm %5ld of %5zu  r50 %5.1f r95 %5.1f  speed %.3f / %.3f\n", f.time_s,
+                  top * 1000, mean_z * 1000, inside_high, plan_r.size(), quantile(plan_r, 0.5) * 1000, quantile(plan_r, 0.95) * 1000,
                   quantile(f.speed_m_per_s, 0.5), quantile(f.speed_m_per_s, 1.0));
       last = std::move(f);
     }
@@ -190,9 +193,15 @@ int main(int argc, char** argv) {
       o.flank = flank;
       o.apex_xy = Eigen::Vector2d(0, 0);
       o.radial_bin_m = bin_m;
-      const HeapAngle h = measure_heap_angle(c, r, o);
-      std::printf("%s: %.2f deg (spread %.2f, %d of %d azimuths), height %.1f mm:", flank == Flank::from_toe ? "from_toe" : "height_band",
-                  h.mean_deg, h.spread_deg, h.fitted_azimuths, o.azimuths, h.height_m * 1000);
+      const char* name = flank == Flank::from_toe ? "from_toe" : "height_band";
+      HeapAngle h;
+      try {
+        h = measure_heap_angle(c, r, o);
+      } catch (const std::invalid_argument& e) {
+        std::printf("%s: %s\n", name, e.what());
+        continue;
+      }
+      std::printf("%s: %.2f deg (spread %.2f, %d of %d azimuths), height %.1f mm:", name, h.mean_deg, h.spread_deg, h.fitted_azimuths, o.azimuths, h.height_m * 1000);
       for (double x : h.per_azimuth_deg) std::printf(" %.1f", x);
       std::printf("\n");
     }

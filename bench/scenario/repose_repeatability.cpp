@@ -7,6 +7,7 @@
 //
 //   repose_repeatability seeds=1,2,3,4 gamma=5 e=0.2 mus=0.4 mur=0.06 threads=1
 //       [radius_mm=..] [tube_mm=..] [fill_mm=..] [lift_mps=..] [settle_s=..] [vtk=DIR]
+//       [rest_mm_per_s=.. max_settle_s=..]   (Fidelity::repose_rest_sink_m_per_s, repose_max_settle_time_s)
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -34,6 +35,8 @@ int main(int argc, char** argv) {
     f.repose_fill_height_m = number(a, "fill_mm", f.repose_fill_height_m * 1000) / 1000;
     f.repose_lift_speed_m_per_s = number(a, "lift_mps", f.repose_lift_speed_m_per_s);
     f.repose_settle_time_s = number(a, "settle_s", f.repose_settle_time_s);
+    f.repose_rest_sink_m_per_s = number(a, "rest_mm_per_s", f.repose_rest_sink_m_per_s * 1000) / 1000;
+    f.repose_max_settle_time_s = number(a, "max_settle_s", f.repose_max_settle_time_s);
     ContactParameters p;
     p.surface_energy_J_per_m2 = number(a, "gamma", p.surface_energy_J_per_m2);
     p.restitution = number(a, "e", p.restitution);
@@ -54,10 +57,11 @@ int main(int argc, char** argv) {
       const double cpu = static_cast<double>(std::clock()) / CLOCKS_PER_SEC - c0;
       const ReposeHeap& h = r.heaps.front();
       angles.push_back(h.angle_deg);
-      std::printf("seed %ld: %.2f deg%s (azimuth spread %.2f over %d), height %.1f mm, %ld particles, %ld carried, "
-                  "%.1f s CPU\n",
-                  seed, h.angle_deg, h.standing ? " standing" : "", h.angle.spread_deg, h.angle.fitted_azimuths,
-                  h.angle.height_m * 1000, h.particles, h.carried, cpu);
+      std::printf("seed %ld: %.2f deg%s%s (fitted %.2f, azimuth spread %.2f over %d), height %.1f mm, %ld particles, "
+                  "%ld carried, settled %.1f s after the lift (mean height sinking %.2f mm/s at the end), %.1f s CPU\n",
+                  seed, h.angle_deg, h.standing ? " standing" : "", h.moving ? " moving" : "", h.angle.mean_deg,
+                  h.angle.spread_deg, h.angle.fitted_azimuths, h.angle.height_m * 1000, h.particles, h.carried,
+                  h.settle_after_lift_s, h.sink_m_per_s * 1000, cpu);
       std::fflush(stdout);
     }
     double m = 0, ss = 0;

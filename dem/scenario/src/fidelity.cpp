@@ -60,6 +60,14 @@ Fidelity fidelity_preset(const std::string& name) {
     f.repose_particle_radius_m = 0.004;
     f.repose_cylinder_radius_m = 0.05;
     f.repose_fill_height_m = 0.15;
+    // Measured at rest, not 0.3 s after the lift: there the Table 5.10 heap's spheres' mean height
+    // still fell 1.6 mm/s (at mu_s 0.2 11 mm/s and rising: a column still collapsing, read as 59
+    // deg), and settling 1.15 s longer took its fitted angle from 45.4 to 40.9 deg. 0.5 mm/s is
+    // about three times the rate of the `fast` heap that had come to rest (0.17 mm/s, seed 1,
+    // README). The cap bounds a heap's cost (about 1.4 times the fixed settle's); a heap still
+    // sinking then counts as sticky rather than giving the angle of one moment of its slump.
+    f.repose_rest_sink_m_per_s = 0.0005;
+    f.repose_max_settle_time_s = 1.0;
     return f;
   }
   throw InputError({.field = "--fidelity"}, "unknown fidelity '" + name + "' (known: fast, thesis)");
@@ -103,6 +111,11 @@ std::string describe(const Fidelity& f) {
   n("repose_settle_time_s", f.repose_settle_time_s);
   n("repose_particles", static_cast<double>(f.repose_particles));
   n("repose_repeats", f.repose_repeats);
+  // Only when set, so the keys of the presets without a rest rule (fast) are as before.
+  if (f.repose_rest_sink_m_per_s > 0) {
+    n("repose_rest_sink_m_per_s", f.repose_rest_sink_m_per_s);
+    n("repose_max_settle_time_s", f.repose_max_settle_time_s);
+  }
   return o.str();
 }
 

@@ -107,6 +107,28 @@ HeapRun run_one_heap(const Fidelity& f, const ContactParameters& p, std::uint64_
   advance(lift_time);
   s.set_motion(cyl, {});
   advance(f.repose_settle_time_s);
+  run.heap.settle_after_lift_s = f.repose_settle_time_s;
+  // A cohesive column slumps slowly: the thesis-fidelity fill was still sinking 0.3 s after the
+  // lift (its mean height falling 2 mm/s at Table 5.10's set, 11 mm/s at mu_s 0.2; README), so
+  // its "angle" was a moment of the collapse. Settle on until the heap is at rest.
+  auto mean_height_m = [&] {
+    double z = 0;
+    for (const auto& x : s.sphere_positions()) z += x.z();
+    return z / static_cast<double>(s.sphere_count());
+  };
+  if (f.repose_rest_sink_m_per_s > 0) {
+    constexpr double kWindow_s = 0.1;
+    bool at_rest = false;
+    for (double z0 = mean_height_m(); !at_rest && run.heap.settle_after_lift_s + kWindow_s <= f.repose_max_settle_time_s + 1e-9;) {
+      advance(kWindow_s);
+      run.heap.settle_after_lift_s += kWindow_s;
+      const double z1 = mean_height_m();
+      run.heap.sink_m_per_s = (z0 - z1) / kWindow_s;
+      z0 = z1;
+      at_rest = run.heap.sink_m_per_s < f.repose_rest_sink_m_per_s;
+    }
+    run.heap.moving = !at_rest;
+  }
 
   const auto pos = s.sphere_positions();
   const auto rad = s.sphere_radii();
@@ -130,7 +152,7 @@ HeapRun run_one_heap(const Fidelity& f, const ContactParameters& p, std::uint64_
   } catch (const std::invalid_argument&) {
     run.heap.standing = true;  // no flank anywhere: nothing slumped
   }
-  run.heap.angle_deg = run.heap.standing ? 90.0 : run.heap.angle.mean_deg;
+  run.heap.angle_deg = run.heap.standing || run.heap.moving ? 90.0 : run.heap.angle.mean_deg;
   run.simulated_s = s.time_s();
   return run;
 }
@@ -139,6 +161,8 @@ HeapRun run_one_heap(const Fidelity& f, const ContactParameters& p, std::uint64_
 
 ReposeResult run_repose(const Fidelity& f, const ContactParameters& p, const ReposeOptions& o) {
   if (f.repose_repeats < 1) throw std::invalid_argument("repose_repeats must be at least 1");
+  if (f.repose_rest_sink_m_per_s > 0 && f.repose_max_settle_time_s < f.repose_settle_time_s + 0.1)
+    throw std::invalid_argument("repose_max_settle_time_s must leave at least one 0.1 s window past repose_settle_time_s");
   const auto t0 = std::chrono::steady_clock::now();
   ReposeResult r;
   const int n = f.repose_repeats;
@@ -154,7 +178,7 @@ ReposeResult run_repose(const Fidelity& f, const ContactParameters& p, const Rep
   }
   for (const ReposeHeap& h : r.heaps) r.mean_deg += h.angle_deg;
   r.mean_deg /= n;
-  if (std::any_of(r.heaps.begin(), r.heaps.end(), [](const ReposeHeap& h) { return h.standing; })) {
+  if (std::any_of(r.heaps.begin(), r.heaps.end(), [](const ReposeHeap& h) { return h.standing || h.moving; })) {
     // Sticky (Appendix C's word): averaging a standing column's 90 deg with slumped heaps would
     // give an angle no heap had, which a calibration could then meet.
     r.standing = true;

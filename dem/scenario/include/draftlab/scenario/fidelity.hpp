@@ -51,6 +51,13 @@ struct Fidelity {
   double repose_fill_height_m = 0.12;
   double repose_lift_speed_m_per_s = 0.2;
   double repose_settle_time_s = 0.3;   // before the lift and again after it
+  // Settling to rest after the lift: with a sink rate above 0, the heap settles on past
+  // repose_settle_time_s, 0.1 s at a time, until its spheres' mean height sinks slower than this;
+  // a heap still sinking after repose_max_settle_time_s is measured as `moving` (a column still
+  // collapsing) and counts with the standing ones. 0: measure after repose_settle_time_s, at rest
+  // or not.
+  double repose_rest_sink_m_per_s = 0;
+  double repose_max_settle_time_s = 0;
   long repose_particles = 0;           // 0: enough for the fill height
   // Heaps built (factory seeds seed, seed + 1, ...) and averaged for one angle: one heap's angle
   // scatters with where the particles happened to fall.

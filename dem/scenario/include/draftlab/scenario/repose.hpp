@@ -30,7 +30,12 @@ struct ReposeHeap {
   // The fill stood as a column after the tube left (the flank could be fitted in fewer than half
   // the azimuths): a material that holds a vertical wall, counted as 90 deg.
   bool standing = false;
-  double angle_deg = 0;  // angle.mean_deg, or 90 when standing
+  // Still sinking when the rest rule's time ran out (Fidelity::repose_rest_sink_m_per_s): the
+  // measured surface is a moment of a collapse, not a heap; counted as standing.
+  bool moving = false;
+  double settle_after_lift_s = 0;  // how long it settled after the lift
+  double sink_m_per_s = 0;         // the spheres' mean height's fall over the last 0.1 s of settling
+  double angle_deg = 0;  // angle.mean_deg, or 90 when standing or moving
   long particles = 0;
   long carried = 0;      // left above 1.2 fill heights (on or in the lifted tube): not in the heap
 };
@@ -38,7 +43,7 @@ struct ReposeHeap {
 struct ReposeResult {
   double mean_deg = 0;            // over the heaps; 90 when any heap stood
   double standard_error_deg = 0;  // sample sd over the heaps / sqrt(heaps); 0 for one heap or standing
-  bool standing = false;          // some heap stood as a column: the set is sticky
+  bool standing = false;          // some heap stood as a column (or was still collapsing): the set is sticky
   std::vector<ReposeHeap> heaps;
   long sphere_steps = 0;  // spheres x steps over all heaps: the cost measure
   double simulated_s = 0;

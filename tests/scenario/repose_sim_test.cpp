@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <stdexcept>
 
 #include "draftlab/scenario/repose.hpp"
 
@@ -72,4 +74,33 @@ TEST(Repose, CohesionSteepensTheHeapAndTheTubeCarriesNothing) {
   ASSERT_FALSE(cohesive.standing);
   expect_rise(dry.angle, cohesive.angle);
   EXPECT_EQ(cohesive.carried, 0);
+}
+
+// The rest rule (Fidelity::repose_rest_sink_m_per_s) settles on after the lift until the heap
+// stops sinking. A heap without cohesion is a dissipative pile whose motion only dies away (no
+// energy enters once the tube is gone), so within the cap it must be found at rest: at least one
+// window past the fixed settle, its last window's sink below the rule's rate, the angle its own.
+TEST(Repose, RestRuleWaitsUntilTheHeapStopsSinking) {
+  Fidelity f = small_heap();
+  f.repose_rest_sink_m_per_s = 0.0005;
+  f.repose_max_settle_time_s = 1.0;
+  ContactParameters p;
+  p.surface_energy_J_per_m2 = 0;
+  const ReposeHeap h = run_repose(f, p).heaps.front();
+  std::printf("at rest after %.1f s, sinking %.3f mm/s, %.1f deg\n", h.settle_after_lift_s, h.sink_m_per_s * 1000,
+              h.angle_deg);
+  EXPECT_FALSE(h.moving);
+  EXPECT_FALSE(h.standing);
+  EXPECT_LT(h.sink_m_per_s, f.repose_rest_sink_m_per_s);
+  EXPECT_GE(h.settle_after_lift_s, f.repose_settle_time_s + 0.1 - 1e-9);
+  EXPECT_DOUBLE_EQ(h.angle_deg, h.angle.mean_deg);
+}
+
+// The rule measures sinking over 0.1 s windows past the fixed settle: a cap that leaves no window
+// could never find a heap at rest, so it is refused before any simulation.
+TEST(Repose, RestRuleNeedsRoomForOneWindow) {
+  Fidelity f = small_heap();
+  f.repose_rest_sink_m_per_s = 0.0005;
+  f.repose_max_settle_time_s = f.repose_settle_time_s;
+  EXPECT_THROW(run_repose(f, ContactParameters{}), std::invalid_argument);
 }

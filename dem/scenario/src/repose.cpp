@@ -89,7 +89,9 @@ HeapRun run_one_heap(const Fidelity& f, const ContactParameters& p, std::uint64_
   run.heap.seed = seed;
   run.heap.particles = static_cast<long>(s.body_count());
   const double lift_time = 1.3 * h / f.repose_lift_speed_m_per_s;  // until the tube clears the settled fill
-  const double total = 2 * f.repose_settle_time_s + lift_time;
+  // With the rest rule the settle may run to its cap: progress counts to that.
+  const double total = f.repose_settle_time_s + lift_time +
+                       (f.repose_rest_sink_m_per_s > 0 ? f.repose_max_settle_time_s : f.repose_settle_time_s);
   std::optional<dem::io::FrameWriter> frames;
   if (vtk_dir) frames.emplace(*vtk_dir);
   const long frame_every = std::max(1L, static_cast<long>(0.05 / s.time_step_s()));
@@ -109,7 +111,7 @@ HeapRun run_one_heap(const Fidelity& f, const ContactParameters& p, std::uint64_
   advance(f.repose_settle_time_s);
   run.heap.settle_after_lift_s = f.repose_settle_time_s;
   // A cohesive column slumps slowly: the thesis-fidelity fill was still sinking 0.3 s after the
-  // lift (its mean height falling 2 mm/s at Table 5.10's set, 11 mm/s at mu_s 0.2; README), so
+  // lift (its mean height falling 1.6 mm/s at Table 5.10's set, 11 mm/s at mu_s 0.2; README), so
   // its "angle" was a moment of the collapse. Settle on until the heap is at rest.
   auto mean_height_m = [&] {
     double z = 0;

@@ -64,7 +64,7 @@ Fidelity fidelity_preset(const std::string& name) {
     // still fell 1.6 mm/s (at mu_s 0.2 11 mm/s and rising: a column still collapsing, read as 59
     // deg), and settling 1.15 s longer took its fitted angle from 45.4 to 40.9 deg. 0.5 mm/s is
     // about three times the rate of the `fast` heap that had come to rest (0.17 mm/s, seed 1,
-    // README). The cap bounds a heap's cost (about 1.4 times the fixed settle's); a heap still
+    // README). The cap bounds a heap's cost (about 1.5 times the fixed settle's); a heap still
     // sinking then counts as sticky rather than giving the angle of one moment of its slump.
     f.repose_rest_sink_m_per_s = 0.0005;
     f.repose_max_settle_time_s = 1.0;

@@ -92,11 +92,12 @@ int cmd_calibrate(const QStringList& args) {
       for (const auto& h : r.heaps) {
         char one[64];
         if (h.standing)
-          std::snprintf(one, sizeof one, "%sstanding", heaps.empty() ? "" : " ");
+          std::snprintf(one, sizeof one, "standing");
         else if (h.moving)  // the fitted figure is of a moment of the collapse, so it is not the angle
-          std::snprintf(one, sizeof one, "%smoving (%.1f mm/s)", heaps.empty() ? "" : " ", h.sink_m_per_s * 1000);
+          std::snprintf(one, sizeof one, "moving (%.1f mm/s)", h.sink_m_per_s * 1000);
         else
-          std::snprintf(one, sizeof one, "%s%.1f", heaps.empty() ? "" : " ", h.angle_deg);
+          std::snprintf(one, sizeof one, "%.1f", h.angle_deg);
+        if (!heaps.empty()) heaps += ' ';
         heaps += one;
       }
       std::fprintf(stderr, "%srun %d: %s -> %.2f deg (standard error %.2f over %zu heaps: %s; %ld particles each, %.0f s)\n",

@@ -3,6 +3,7 @@
 // sphere-surface candidates. Contact history is carried across rebuilds keyed by the stable
 // sphere tags, so reordering never loses it.
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <numeric>
@@ -31,26 +32,37 @@ struct Grid {
   // between threads. The Z-order curve it replaces cut at the top bit of the cell index (not
   // mid-box) and took the axes in turn whatever their lengths; the 4,787-sphere bench bed on 2
   // threads went from 17.2e6 to 19.4e6 particle-steps/s with this curve (A/B runs, README).
-  std::uint64_t curve_key(const Vec3& x) const {
-    const long c = cell_of(x);
-    const long index[3] = {c % nx, (c / nx) % ny, c / (nx * ny)};
-    const long n[3] = {nx, ny, nz};
-    int bits[3];
-    std::uint64_t scaled[3];  // the cell index stretched to 2^bits, so the first cut is mid-box
-    for (int a = 0; a < 3; ++a) {
-      bits[a] = std::bit_width(static_cast<std::uint64_t>(n[a] - 1));
-      scaled[a] = (static_cast<std::uint64_t>(index[a]) << bits[a]) / static_cast<std::uint64_t>(n[a]);
-    }
+  // How many bits each axis's cell index needs.
+  std::array<int, 3> index_bits() const {
+    auto width = [](long n) { return static_cast<int>(std::bit_width(static_cast<std::uint64_t>(n - 1))); };
+    return {width(nx), width(ny), width(nz)};
+  }
+  // The axis each bit of the key cuts, top bit first: the longest remaining side (the same for
+  // every body, so made once per grid).
+  std::vector<int> curve_axes() const {
+    std::array<int, 3> bits = index_bits();
     double extent[3] = {static_cast<double>(nx), static_cast<double>(ny), static_cast<double>(nz)};
-    std::uint64_t key = 0;
+    std::vector<int> axes;
     for (int left = bits[0] + bits[1] + bits[2]; left > 0; --left) {
       int a = -1;
       for (int k = 0; k < 3; ++k)
         if (bits[k] > 0 && (a < 0 || extent[k] > extent[a])) a = k;
       --bits[a];
       extent[a] /= 2;
-      key = key << 1 | ((scaled[a] >> bits[a]) & 1u);
+      axes.push_back(a);
     }
+    return axes;
+  }
+  std::uint64_t curve_key(const Vec3& x, const std::vector<int>& axes) const {
+    const long c = cell_of(x);
+    const long index[3] = {c % nx, (c / nx) % ny, c / (nx * ny)};
+    const long n[3] = {nx, ny, nz};
+    std::array<int, 3> bits = index_bits();
+    std::uint64_t scaled[3];  // the cell index stretched to 2^bits, so the first cut is mid-box
+    for (int a = 0; a < 3; ++a)
+      scaled[a] = (static_cast<std::uint64_t>(index[a]) << bits[a]) / static_cast<std::uint64_t>(n[a]);
+    std::uint64_t key = 0;
+    for (const int a : axes) key = key << 1 | ((scaled[a] >> --bits[a]) & 1u);
     return key;
   }
 };
@@ -176,7 +188,8 @@ void System::Impl::rebuild() {
     // Bodies follow a k-d curve through the cells (Grid::curve_key): neighbours in any direction
     // are near in memory, and a thread's range of bodies is a compact block of the bed.
     std::vector<std::uint64_t> cell(B.size());
-    for (std::size_t b = 0; b < B.size(); ++b) cell[b] = body_grid.curve_key(B.x[b]);
+    const std::vector<int> axes = body_grid.curve_axes();
+    for (std::size_t b = 0; b < B.size(); ++b) cell[b] = body_grid.curve_key(B.x[b], axes);
     std::vector<std::uint32_t> order(B.size());
     std::iota(order.begin(), order.end(), 0u);
     std::stable_sort(order.begin(), order.end(),

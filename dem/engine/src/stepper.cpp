@@ -159,7 +159,8 @@ DRAFTLAB_DEM_KERNEL void System::Impl::bodies_range(long b0, long b1, BodyPhase 
 // The per-body phase is split by its own cost, not by the force pass's blocks: a sphere to move
 // and each crossing reaction to gather (the reactions go to the later blocks, so by blocks the
 // second of two threads gathered five times the first's and took 2.4x as long; 4,787 spheres,
-// measured). A reaction written by another thread costs about two spheres' integration (same bed).
+// measured). A reaction gathered costs 2.9 spheres' integration when another thread wrote it
+// and 0.8 when the same one did (same bed, fitted to the two threads' phase times); 2 is between.
 std::pair<long, long> System::Impl::body_part(int tid, int team) const {
   const long nb = static_cast<long>(bodies.size());
   if (pairs.cross_rev_begin.size() != spheres.size() + 1) return part(nb, tid, team);

@@ -2,8 +2,10 @@
 // bit, refusal of unstable steps, blow-up detection, input errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <fstream>
+#include <numbers>
 #include <random>
 
 #include "draftlab/core/error.hpp"
@@ -57,7 +59,10 @@ bool same_bits(const System& a, const System& b) {
 TEST(Determinism, PileSettlesBitwiseEqualOnOneAndTwoThreads) {
   System one = make_pile(1), two = make_pile(2);
   std::size_t surface_contacts = 0, contacts = 0;
+  // Halfway the pile's top is skimmed, as a soil bin's is (a removal renumbers the spheres).
+  auto high = [](const BodyState& b) { return b.position.z() > 0.05; };
   for (int k = 0; k < 20; ++k) {
+    if (k == 10) one.remove_bodies(high), two.remove_bodies(high);
     one.run(100);
     two.run(100);
     surface_contacts = std::max(surface_contacts, one.surface_contact_count());
@@ -66,21 +71,37 @@ TEST(Determinism, PileSettlesBitwiseEqualOnOneAndTwoThreads) {
   EXPECT_GT(contacts, 20u);
   EXPECT_GT(surface_contacts, 2u);
   EXPECT_GT(one.neighbour_rebuilds(), 2u);
+  EXPECT_LT(one.body_count(), 300u);  // the skim took some
   EXPECT_TRUE(same_bits(one, two));
   EXPECT_EQ(one.kinetic_energy_J(), two.kinetic_energy_J());
   EXPECT_EQ(one.surface_load(5).force, two.surface_load(5).force);
 }
 
 TEST(Checkpoint, RestartContinuesBitForBit) {
+  // One checkpoint is written just after a removal (the lists it holds must fit the spheres left),
+  // and a system read back from the other removes bodies before its first step (from lists read
+  // back, with no step run since the read).
+  auto high = [](const BodyState& b) { return b.position.z() > 0.05; };
+  auto higher = [](const BodyState& b) { return b.position.z() > 0.03; };
   System straight = make_pile(2);
-  straight.run(1200);
+  straight.run(600);
+  straight.remove_bodies(high);
+  straight.run(300);
+  straight.remove_bodies(higher);
+  straight.run(300);
   System first = make_pile(2);
   first.run(600);
+  first.remove_bodies(high);
   const auto file = std::filesystem::path(DRAFTLAB_BINARY_DIR) / "tests" / "dem" / "pile.dlckpt";
   first.write_checkpoint(file);
+  System second = System::read_checkpoint(file);
+  second.run(300);
+  second.write_checkpoint(file);
   System restarted = System::read_checkpoint(file);
-  restarted.run(600);
+  restarted.remove_bodies(higher);
+  restarted.run(300);
   EXPECT_EQ(restarted.step_count(), 1200);
+  EXPECT_LT(restarted.body_count(), second.body_count());
   EXPECT_TRUE(same_bits(straight, restarted));
   EXPECT_EQ(straight.surface_load(5).force, restarted.surface_load(5).force);
 }
@@ -154,6 +175,40 @@ TEST(Setup, RemovedBodiesLeaveTheOthersAndTheirIds) {
   // Free fall: z = -g t^2 / 2 (velocity Verlet is exact for constant acceleration).
   const double T = t.system.time_s();
   EXPECT_NEAR(t.system.position(a).z(), -0.5 * 9.81 * T * T, 1e-12);
+}
+
+// Spheres rolling on a floor under gravity tilted 20 deg (friction loads each contact's shear
+// spring) never touch one another, so each one's motion depends on its own floor contact and
+// its history alone: removing every other one must leave the others' motion exactly as in a
+// system that never had them. (The removal once
+// shifted the spheres under lists indexed by position, so the next rebuild carried the
+// history under the wrong tags, or read past the end.)
+TEST(Setup, RemovingBodiesKeepsTheOthersContactHistory) {
+  const double g = 9.81, tilt = 20 * std::numbers::pi / 180;
+  const Vec3 gravity(g * std::sin(tilt), 0, -g * std::cos(tilt));
+  auto roll = [&](bool with_others) {
+    auto t = testing::make_system({.restitution = 0.2, .static_friction = 0.5, .rolling_friction = 0}, gravity);
+    t.system.add_plane({{0, 0, 0}, {0, 0, 1}}, t.steel);
+    std::vector<BodyId> kept, others;
+    for (int k = 0; k < 8; ++k) {
+      // Sizes differ, so do the springs' loads, and a history carried to another sphere shows.
+      const double y = 4 * kR * k, v = 0.01 * k, r = kR * (1 + 0.05 * k);
+      if (k % 2 == 1 && !with_others) continue;
+      const BodyId b = t.system.add_sphere({0, y, r}, r, t.soil, {v, 0, 0}, {0, v / r, 0});
+      (k % 2 == 0 ? kept : others).push_back(b);
+    }
+    t.system.set_time_step(0.2 * t.system.rayleigh_time_step());
+    t.system.run(3000);
+    t.system.remove_bodies(
+        [&](const BodyState& b) { return std::find(others.begin(), others.end(), b.id) != others.end(); });
+    t.system.run(3000);
+    std::vector<Vec3> x;
+    for (BodyId b : kept) x.push_back(t.system.position(b));
+    return x;
+  };
+  const auto with = roll(true), without = roll(false);
+  ASSERT_EQ(with.size(), without.size());
+  for (std::size_t i = 0; i < with.size(); ++i) EXPECT_LT((with[i] - without[i]).norm(), 1e-15) << "sphere " << i;
 }
 
 }  // namespace

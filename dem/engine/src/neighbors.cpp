@@ -97,19 +97,11 @@ void permute(std::vector<T>& v, const std::vector<std::uint32_t>& order) {
   v = std::move(out);
 }
 
-// Saved history of one contact: pair (tag_a < tag_b) or sphere-surface (tag, surface, element).
-struct SavedContact {
-  std::uint64_t key_hi, key_lo;
-  Vec3 shear, roll;
-  std::uint8_t touching;
-  bool operator<(const SavedContact& o) const {
-    return key_hi != o.key_hi ? key_hi < o.key_hi : key_lo < o.key_lo;
-  }
-};
-
 std::uint64_t pair_key(std::uint32_t a, std::uint32_t b) {
   return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
 }
+
+using SavedContact = System::Impl::SavedContact;
 
 const SavedContact* find(const std::vector<SavedContact>& v, std::uint64_t hi, std::uint64_t lo) {
   SavedContact probe{hi, lo, {}, {}, 0};
@@ -144,15 +136,15 @@ bool System::Impl::needs_rebuild() const {
   return 2 * d > skin || d + surface > skin;
 }
 
-void System::Impl::rebuild() {
-  ++rebuilds;
-  Spheres& S = spheres;
-  Bodies& B = bodies;
-  Pairs& P = pairs;
-  SurfaceContacts& C = contacts;
-
-  // 1. Keep the history of every contact that has one, keyed by tags.
-  std::vector<SavedContact> saved_pairs, saved_surf;
+// Keyed by tags, so it outlives a reordering or a removal of spheres; read from the lists as they
+// were built, so it must be taken while the spheres are those the lists were built over.
+System::Impl::ContactHistory System::Impl::saved_history() const {
+  const Spheres& S = spheres;
+  const Pairs& P = pairs;
+  const SurfaceContacts& C = contacts;
+  ContactHistory h;
+  auto& saved_pairs = h.pairs;
+  auto& saved_surf = h.surfaces;
   for (std::size_t i = 0; i + 1 < P.begin.size(); ++i)
     for (std::uint32_t p = P.begin[i]; p < P.begin[i + 1]; ++p) {
       if (!has_history(P.shear[p], P.roll[p], P.touching[p])) continue;
@@ -167,6 +159,19 @@ void System::Impl::rebuild() {
                               C.shear[k], C.roll[k], C.touching[k]});
   std::sort(saved_pairs.begin(), saved_pairs.end());
   std::sort(saved_surf.begin(), saved_surf.end());
+  return h;
+}
+
+void System::Impl::rebuild() { rebuild(saved_history()); }
+
+void System::Impl::rebuild(ContactHistory history) {
+  ++rebuilds;
+  Spheres& S = spheres;
+  Bodies& B = bodies;
+  Pairs& P = pairs;
+  SurfaceContacts& C = contacts;
+  const std::vector<SavedContact>& saved_pairs = history.pairs;
+  const std::vector<SavedContact>& saved_surf = history.surfaces;
 
   // 2. Contact range: the largest sphere pair, the skin and the JKR gap.
   double r_max = 0;

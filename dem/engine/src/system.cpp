@@ -168,6 +168,11 @@ void System::remove_bodies(const std::function<bool(const BodyState&)>& predicat
     if (predicate(all[i])) keep[i] = 0, any = true;
   if (!any) return;
   Impl& s = *impl_;
+  // The lists index the spheres by position, which the removal shifts: the loads of the last
+  // step and the contacts' history are taken from them first, and the lists are built anew
+  // over the spheres that stay (a checkpoint written next holds lists that fit them).
+  s.refresh_surface_loads();
+  Impl::ContactHistory history = s.saved_history();
   Bodies nb;
   Spheres ns;
   auto copy_body = [&](std::size_t b) {
@@ -207,8 +212,16 @@ void System::remove_bodies(const std::function<bool(const BodyState&)>& predicat
   s.bodies = std::move(nb);
   s.spheres = std::move(ns);
   for (std::size_t b = 0; b < s.bodies.size(); ++b) s.body_index[s.bodies.tag[b]] = static_cast<std::uint32_t>(b);
-  s.lists_dirty = true;
   s.forces_valid = false;
+  if (s.bodies.size() == 0) {
+    s.pairs = {};
+    s.contacts = {};
+    s.lists_dirty = true;
+    return;
+  }
+  s.refresh_table();  // the lists' reach depends on the pairs' coefficients
+  s.update_spheres();
+  s.rebuild(std::move(history));
 }
 
 // --- surfaces ---------------------------------------------------------------------------------

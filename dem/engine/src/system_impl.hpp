@@ -182,7 +182,22 @@ struct System::Impl {
   bool needs_rebuild() const;
   bool needs_rebuild(double max_displacement2) const;
   std::pair<long, long> body_part(int tid, int team) const;
+  // History of one contact: pair (key_hi = both tags, smaller first) or sphere-surface
+  // (key_hi = the sphere's tag, key_lo = surface and element).
+  struct SavedContact {
+    std::uint64_t key_hi, key_lo;
+    Vec3 shear, roll;
+    std::uint8_t touching;
+    bool operator<(const SavedContact& o) const {
+      return key_hi != o.key_hi ? key_hi < o.key_hi : key_lo < o.key_lo;
+    }
+  };
+  struct ContactHistory {
+    std::vector<SavedContact> pairs, surfaces;  // each sorted
+  };
+  ContactHistory saved_history() const;
   void rebuild();
+  void rebuild(ContactHistory history);
   // The steps themselves (stepper.cpp): one OpenMP parallel region per run of steps between
   // neighbour-list rebuilds, two barriers per step.
   void run_steps(long n);

@@ -22,3 +22,8 @@ target_link_libraries(repose_repeatability PRIVATE draftlab::scenario draftlab_w
 # in the tube's footprint, the fill's top over time (is the heap a heap or a standing column).
 add_executable(repose_profile repose_profile.cpp)
 target_link_libraries(repose_profile PRIVATE draftlab::scenario draftlab_warnings)
+
+# Whether a bed of the thesis preset's particles comes to rest at a given time step (the preset's
+# step: README, DEM scenarios).
+add_executable(settle_jitter settle_jitter.cpp)
+target_link_libraries(settle_jitter PRIVATE draftlab::scenario draftlab_warnings)

@@ -8,6 +8,7 @@
 //   repose_repeatability seeds=1,2,3,4 gamma=5 e=0.2 mus=0.4 mur=0.06 threads=1
 //       [radius_mm=..] [tube_mm=..] [fill_mm=..] [lift_mps=..] [settle_s=..] [vtk=DIR]
 //       [rest_mm_per_s=.. max_settle_s=..]   (Fidelity::repose_rest_sink_m_per_s, repose_max_settle_time_s)
+//       [step_fraction=..]                    (Fidelity::time_step_fraction, of the smallest sphere's Rayleigh step)
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -37,6 +38,7 @@ int main(int argc, char** argv) {
     f.repose_settle_time_s = number(a, "settle_s", f.repose_settle_time_s);
     f.repose_rest_sink_m_per_s = number(a, "rest_mm_per_s", f.repose_rest_sink_m_per_s * 1000) / 1000;
     f.repose_max_settle_time_s = number(a, "max_settle_s", f.repose_max_settle_time_s);
+    f.time_step_fraction = number(a, "step_fraction", f.time_step_fraction);
     ContactParameters p;
     p.surface_energy_J_per_m2 = number(a, "gamma", p.surface_energy_J_per_m2);
     p.restitution = number(a, "e", p.restitution);

@@ -180,9 +180,8 @@ TEST(Setup, RemovedBodiesLeaveTheOthersAndTheirIds) {
 // Spheres rolling on a floor under gravity tilted 20 deg (friction loads each contact's shear
 // spring) never touch one another, so each one's motion depends on its own floor contact and
 // its history alone: removing every other one must leave the others' motion exactly as in a
-// system that never had them. (The removal once
-// shifted the spheres under lists indexed by position, so the next rebuild carried the
-// history under the wrong tags, or read past the end.)
+// system that never had them. (The removal once shifted the spheres under lists indexed by
+// position, so the next rebuild carried the history under the wrong tags, or read past the end.)
 TEST(Setup, RemovingBodiesKeepsTheOthersContactHistory) {
   const double g = 9.81, tilt = 20 * std::numbers::pi / 180;
   const Vec3 gravity(g * std::sin(tilt), 0, -g * std::cos(tilt));

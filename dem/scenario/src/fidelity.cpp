@@ -52,13 +52,14 @@ Fidelity fidelity_preset(const std::string& name) {
     // (an assumption: unbounded, it puts 15 % of particles below 0.2, whose Rayleigh step would
     // set the whole run's time step).
     f.size = {.kind = SizeKind::log_normal, .min_scale = 0.5, .max_scale = 1.5, .mean = 0.7769, .sd = 1.82261};
-    // A third of the thesis's 20 % of the smallest sphere's Rayleigh step (Table 5.9). Its three
-    // spheres nearly coincide (their union is 1.06 sphere volumes, Table 5.6), so two clumps touch
+    // A third of the thesis's 20 % of the smallest sphere's Rayleigh step (Table 5.9). A clump's
+    // three spheres nearly coincide (their union is 1.06 sphere volumes, Table 5.6), so two clumps touch
     // through up to 3 x 3 sphere pairs: up to 9 times a sphere pair's stiffness on 1.06 times a
     // sphere's mass, a contact frequency up to 2.9 times a sphere's. At 20 % a settled bed of
     // 1,471 clumps never came to rest (median speed 7-10 mm/s, mean |omega| 8 rad/s, 0.6 s after
     // the drop; also with mu_r 0 or epsd2 rolling), at 10 % still 0.2-0.4 mm/s, at 6.67 % and 5 %
-    // 0.06 and 0.03 mm/s, as single spheres of the same size at 20 % (0.02 mm/s). README, DEM scenarios.
+    // 0.04 and 0.03 mm/s, as single spheres of the same size at 20 % (0.02 mm/s); measured by
+    // bench/scenario/settle_jitter (README, DEM scenarios).
     f.time_step_fraction = 0.2 / 3;
     f.fill_rate_per_s = 4000;        // Table 5.7
     f.fill_velocity_m_per_s = 20;    // Table 5.8

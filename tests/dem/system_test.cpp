@@ -177,6 +177,24 @@ TEST(Setup, RemovedBodiesLeaveTheOthersAndTheirIds) {
   EXPECT_NEAR(t.system.position(a).z(), -0.5 * 9.81 * T * T, 1e-12);
 }
 
+// A rate-filled bin is empty until its first particles are due: stepping it must not build lists
+// over no spheres (a zero contact range once sized the grid's cells at 0 m). The sphere added
+// after 100 empty steps then falls freely: z - z0 = -g t^2 / 2 from its own start (velocity
+// Verlet is exact for constant acceleration).
+TEST(Setup, AnEmptySystemStepsAndTakesParticlesLater) {
+  auto t = testing::make_system({.cohesion = Cohesion::jkr, .surface_energy_J_per_m2 = 5.0}, {0, 0, -9.81});
+  t.system.add_box({-0.1, -0.1, -1}, {0.1, 0.1, 0.1}, t.steel);
+  t.system.set_time_step(1e-5);
+  t.system.run(100);
+  EXPECT_EQ(t.system.body_count(), 0u);
+  const double t0 = t.system.time_s();
+  const BodyId a = t.system.add_sphere({0, 0, 0}, kR, t.soil);
+  t.system.run(100);
+  const double T = t.system.time_s() - t0;
+  EXPECT_NEAR(t0, 100 * 1e-5, 1e-15);
+  EXPECT_NEAR(t.system.position(a).z(), -0.5 * 9.81 * T * T, 1e-12);
+}
+
 // Spheres rolling on a floor under gravity tilted 20 deg (friction loads each contact's shear
 // spring) never touch one another, so each one's motion depends on its own floor contact and
 // its history alone: removing every other one must leave the others' motion exactly as in a

@@ -76,7 +76,9 @@ Grid make_grid(const std::vector<Vec3>& x, double cell) {
   }
   if (x.empty()) lo = hi = Vec3::Zero();
   g.lo = lo;
-  g.cell = cell;
+  // No spheres, no contact range (an empty bin before its first particles): any cell will do,
+  // where a zero one would divide by zero.
+  g.cell = cell > 0 ? cell : 1.0;
   // A few particles flung far away must not blow up the grid: coarsen until it is at most ~4 cells
   // per particle (a coarse grid is slower, never wrong).
   const double limit = 4.0 * static_cast<double>(std::max<std::size_t>(x.size(), 64));
@@ -168,6 +170,14 @@ void System::Impl::rebuild(ContactHistory history) {
   ++rebuilds;
   Spheres& S = spheres;
   Bodies& B = bodies;
+  // A non-finite centre would size the grid from NaN (a vector of absurd length): name it instead.
+  for (std::size_t b = 0; b < B.size(); ++b)
+    if (!B.x[b].allFinite()) {
+      std::ostringstream m;
+      m << "step " << steps << " (t = " << time << " s): body " << B.tag[b]
+        << "'s position is no longer a finite number";
+      throw InstabilityError(m.str());
+    }
   Pairs& P = pairs;
   SurfaceContacts& C = contacts;
   const std::vector<SavedContact>& saved_pairs = history.pairs;

@@ -9,8 +9,10 @@
 //   scenario_convergence out=results/convergence.csv radius_mm=12.5 length_m=0.4 width_m=0.2
 //     speed_kph=3 rake_deg=45 depths_cm=25,40 threads=1 [series=FILE] [label=TEXT]
 //
-// Keys (defaults: the fast preset and the treatment above): radius_mm, length_m, width_m,
-// height_m (bin), bed_height_m, speed_kph, rake_deg, depths_cm, threads, settle_s, relax_s.
+// Keys (defaults: the fast preset and the treatment above): preset (fast or thesis), radius_mm,
+// length_m, width_m, height_m (bin), bed_height_m, speed_kph, rake_deg, depths_cm, threads,
+// settle_s, relax_s, and the fill's fill_rate_per_s (0: all at once), fill_velocity_m_per_s,
+// fill_solid_fraction, with the engine's overlap_limit.
 // The pass starts 7 cm from the leading wall and stops 12 cm short of the far one (the preset's
 // rule), so a longer bin gives a longer pass.
 #include <chrono>
@@ -77,7 +79,7 @@ int main(int argc, char** argv) {
   try {
     const auto a = parse_args(argc, argv);
     if (!a.count("out")) throw std::invalid_argument("out=FILE is required");
-    Fidelity f = fidelity_preset("fast");
+    Fidelity f = fidelity_preset(a.count("preset") ? a.at("preset") : "fast");
     f.particle_radius_m = number(a, "radius_mm", f.particle_radius_m * 1000) / 1000;
     f.bin_length_m = number(a, "length_m", f.bin_length_m);
     f.bin_width_m = number(a, "width_m", f.bin_width_m);
@@ -85,7 +87,12 @@ int main(int argc, char** argv) {
     f.bed_height_m = number(a, "bed_height_m", f.bed_height_m);
     f.settle_time_s = number(a, "settle_s", f.settle_time_s);
     f.relax_time_s = number(a, "relax_s", f.relax_time_s);
-    f.name = "fast-variant";
+    // The thesis's fill (Tables 5.7, 5.8) at this preset's particles: a plate at a rate, shot down.
+    f.fill_rate_per_s = number(a, "fill_rate_per_s", f.fill_rate_per_s);
+    f.fill_velocity_m_per_s = number(a, "fill_velocity_m_per_s", f.fill_velocity_m_per_s);
+    f.fill_solid_fraction = number(a, "fill_solid_fraction", f.fill_solid_fraction);
+    f.overlap_limit = number(a, "overlap_limit", f.overlap_limit);
+    f.name = f.name + "-variant";
     const int threads = static_cast<int>(number(a, "threads", 1));
     Treatment t;
     t.speed_kph = number(a, "speed_kph", 3);

@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
   const double vp = (f.spheres_per_particle == 1 ? 4.0 / 3.0 * std::numbers::pi * R * R * R
                                                  : thesis_clump(R, 1, 1818).volume_m3) * s3;
   const double plan = f.bin_length_m * f.bin_width_m;
-  const long count = static_cast<long>(plan * f.bed_height_m * 0.58 * 1.08 / vp);
+  const long count = static_cast<long>(plan * f.bed_height_m * f.fill_solid_fraction * 1.08 / vp);
   FactorySpec fs;
   fs.count = count;
   fs.size = f.size;

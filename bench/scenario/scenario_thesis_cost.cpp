@@ -46,9 +46,9 @@ double mean_particle_volume_m3(const Fidelity& f) {
   return thesis_clump(f.particle_radius_m, 1, 1818).volume_m3 * s3 / 20000;
 }
 
-// Particle count of a preset's bed, as make_bed computes it (solid fraction 0.58, 8 % to skim).
+// Particle count of a preset's bed, as make_bed computes it (its planned solid fraction, 8 % to skim).
 double bed_particles(const Fidelity& f) {
-  return f.bin_length_m * f.bin_width_m * f.bed_height_m * 0.58 * 1.08 / mean_particle_volume_m3(f);
+  return f.bin_length_m * f.bin_width_m * f.bed_height_m * f.fill_solid_fraction * 1.08 / mean_particle_volume_m3(f);
 }
 
 // All of a count-only factory's particles. The factory's call is being renamed emit -> place_due

@@ -16,6 +16,17 @@ Fidelity fidelity_preset(const std::string& name) {
     f.particle_radius_m = 0.0125;
     f.spheres_per_particle = 1;
     f.size = {.kind = SizeKind::uniform, .min_scale = 0.9, .max_scale = 1.1};
+    // The thesis's fill (Tables 5.7, 5.8): a plate at the bin's top making particles at a rate,
+    // shot down at 20 m/s, at Table 5.7's 4000 per s per 400 x 200 mm of plate (here three times
+    // the plate). Let fall at once instead, the bed settled at 988 kg/m3; shot in, at 1177, nearer
+    // the field's 1322.5 (Table 5.1), with 8,594 particles against 7,214 and 34-52 % more draft
+    // (3 km/h, rake 45, 25 and 40 cm; README, DEM scenarios).
+    f.fill_rate_per_s = 12000;
+    f.fill_velocity_m_per_s = 20;
+    f.fill_solid_fraction = 0.68;
+    // The plate 10 cm above the skim height: at the bin's 0.5 m the shot-in fill piles up to the
+    // plate (its placements fail there) before it reaches 0.495 m.
+    f.bin_height_m = 0.6;
     f.settle_time_s = 0.5;
     f.relax_time_s = 0.1;
     // Three times the thesis's 400 mm: in 400 mm a 25 or 40 cm deep tine never reached a steady
@@ -25,10 +36,13 @@ Fidelity fidelity_preset(const std::string& name) {
     // Stop 12 cm + half a working depth short of the far wall (a 40 cm tine stopping 12 cm
     // short jammed the soil ahead against it).
     f.tine_stop_per_depth = 0.5;
-    // Under a 40 cm rake-75 tine single contacts of these soft 25 mm spheres (G = 10 MPa) peak
-    // just over 25 % (measured 25.1 %, then back down: a spike, not a blow-up, which runs away
-    // past 100 %); a stiffer soil would cost a smaller step.
-    f.overlap_limit = 0.35;
+    // A sphere shot in at 20 m/s onto one at rest overlaps it by up to 47 % of its radius (Hertz:
+    // delta = (15 m* v^2 / (16 E* sqrt(R*)))^(2/5), m* = m / 2, R* = R / 2, E* = E / (2 (1 - nu^2)),
+    // G = 10 MPa; the ratio is the same for any radius), less the damping; a 35 % guard stopped
+    // the fill at 35.2 %. The thesis's EDEM has no such guard. (Under a 40 cm rake-75 tine single
+    // contacts peak at 25-28 %, then come back down: a spike, not a blow-up, which runs away past
+    // 100 %.)
+    f.overlap_limit = 0.6;
     // In this narrow bin the soil a tine heaps ahead and beside it (side walls 7.5 cm away) still
     // grows through the pass, so its draft creeps up: measured from the window's first to its last
     // third at 5 km/h 11 % (rake 60, 25 cm), 13 % (rake 75, 40 cm, 1.0 m bin) and, after the
@@ -63,6 +77,14 @@ Fidelity fidelity_preset(const std::string& name) {
     f.time_step_fraction = 0.2 / 3;
     f.fill_rate_per_s = 4000;        // Table 5.7
     f.fill_velocity_m_per_s = 20;    // Table 5.8
+    // Shot in at 20 m/s a clump overlaps another by up to 47 % of its radius, as `fast`'s spheres
+    // (the Hertz ratio is the same for any radius); a 25 % guard stopped a small thesis bed's
+    // fill 9 ms in. The thesis's EDEM has no such guard.
+    f.overlap_limit = 0.6;
+    // Skimmed 5 cm below the bin's top, where the plate is: a fill that piles up to the plate
+    // fails its placements there and never settles above 0.495 m. 5 cm over the deepest tine.
+    f.bed_height_m = 0.45;
+    f.fill_solid_fraction = 0.68;  // shot in, as `fast`'s bed (1177 kg/m3 of 1818)
     f.settle_time_s = 1.0;
     f.relax_time_s = 0.2;
     f.force_sample_interval_s = 0.001;
@@ -97,6 +119,8 @@ std::string describe_bed(const Fidelity& f) {
   n("bed_height_m", f.bed_height_m);
   n("fill_rate_per_s", f.fill_rate_per_s);
   n("fill_velocity_m_per_s", f.fill_velocity_m_per_s);
+  // Only when changed, so the keys of beds planned at 0.58 are as before.
+  if (f.fill_solid_fraction != 0.58) n("fill_solid_fraction", f.fill_solid_fraction);
   n("settle_time_s", f.settle_time_s);
   n("relax_time_s", f.relax_time_s);
   return o.str();

@@ -175,9 +175,10 @@ Bed make_bed_around(const Fidelity& f, const ContactParameters& p, int threads, 
   if (standing) *standing_id = s.add_mesh(standing->mesh, ids.steel, {}, "tine");
 
   const double rb = bounding_radius_m(f, R) * max_scale(f);
-  // Enough particles to settle above the bed height (solid fraction ~0.58), 8 % spare to skim.
+  // Enough particles to settle above the bed height, 8 % spare to skim.
   const double plan = f.bin_length_m * f.bin_width_m;
-  const long count = static_cast<long>(plan * f.bed_height_m * 0.58 * 1.08 / (particle_volume_m3(f) * mean_scale_cubed(f)));
+  const long count = static_cast<long>(plan * f.bed_height_m * f.fill_solid_fraction * 1.08 /
+                                       (particle_volume_m3(f) * mean_scale_cubed(f)));
   FactorySpec fs;
   fs.count = count;
   fs.size = f.size;
@@ -207,7 +208,11 @@ Bed make_bed_around(const Fidelity& f, const ContactParameters& p, int threads, 
   const double r_min = R * (f.size.kind == SizeKind::fixed ? f.size.scale : f.size.min_scale);
   s.set_time_step(f.time_step_fraction * dem::rayleigh_time_step(r_min, soil_material()));
   if (f.fill_rate_per_s > 0) {
-    const double interval = 0.01;
+    // EDEM makes a factory's particles step by step; here they come in batches, each made once
+    // the last one has cleared the plate (a particle diameter at the fill velocity), so a batch
+    // never finds the plate taken by the one before and fails its placements for that reason.
+    const double clear_s = f.fill_velocity_m_per_s > 0 ? 2 * rb / f.fill_velocity_m_per_s : 0.01;
+    const double interval = std::clamp(clear_s, s.time_step_s(), 0.01);
     while (!factory.finished()) {
       run_for(s, interval, bed.info.sphere_steps, {}, "fill");
       add_due(s.time_s());
@@ -218,7 +223,8 @@ Bed make_bed_around(const Fidelity& f, const ContactParameters& p, int threads, 
   const double top = bed_top_m(s, f);
   if (top < f.bed_height_m)
     throw std::runtime_error("the bed settled to " + std::to_string(top) + " m, below the preset's bed height " +
-                             std::to_string(f.bed_height_m) + " m");
+                             std::to_string(f.bed_height_m) + " m (" + std::to_string(s.body_count()) + " particles in the bin, " +
+                             std::to_string(count) + " planned, " + std::to_string(factory.failed()) + " not placed)");
   s.remove_bodies([&](const dem::BodyState& b) { return b.position.z() > f.bed_height_m; });
   run_for(s, f.relax_time_s, bed.info.sphere_steps, progress, "relax");
   bed.info.surface_z_m = bed_top_m(s, f);

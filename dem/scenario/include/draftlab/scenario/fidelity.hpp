@@ -31,6 +31,9 @@ struct Fidelity {
   double bed_height_m = 0.495;       // the bed is skimmed flat at this height after settling
   double fill_rate_per_s = 0;        // 0: the whole fill placed at once in the bin and let fall
   double fill_velocity_m_per_s = 0;  // downwards, for a rate fill (Table 5.8: 20)
+  // The solid fraction the fill is planned to settle at (with 8 % spare to skim): it sets how
+  // many particles are made. A fill shot in fast packs denser than one let fall.
+  double fill_solid_fraction = 0.58;
   double settle_time_s = 0.5;        // after the fill, before skimming
   double relax_time_s = 0.1;         // after skimming
   // Tine run.

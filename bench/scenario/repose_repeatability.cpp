@@ -39,6 +39,8 @@ int main(int argc, char** argv) {
     f.repose_rest_sink_m_per_s = number(a, "rest_mm_per_s", f.repose_rest_sink_m_per_s * 1000) / 1000;
     f.repose_max_settle_time_s = number(a, "max_settle_s", f.repose_max_settle_time_s);
     f.time_step_fraction = number(a, "step_fraction", f.time_step_fraction);
+    // A step asked for is run even where the engine would refuse it for clumps (the thesis's 20 %).
+    if (a.count("step_fraction")) f.max_rayleigh_fraction = 2;
     ContactParameters p;
     p.surface_energy_J_per_m2 = number(a, "gamma", p.surface_energy_J_per_m2);
     p.restitution = number(a, "e", p.restitution);

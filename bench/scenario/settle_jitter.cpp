@@ -30,6 +30,9 @@ int main(int argc, char** argv) {
     const auto a = parse_args(argc, argv);
     Fidelity f = fidelity_preset("thesis");
     f.time_step_fraction = number(a, "step_fraction", f.time_step_fraction);
+    // This study runs the steps the engine refuses for clumps (the thesis's 20 %: 58 % of the
+    // clumps' own stable step), to show what they do.
+    f.max_rayleigh_fraction = 2;
     f.spheres_per_particle = static_cast<int>(number(a, "spheres", f.spheres_per_particle));
     const std::string rolling = a.count("rolling") ? a.at("rolling") : "cdt";
     if (rolling != "cdt" && rolling != "epsd2") throw std::invalid_argument("rolling=cdt or rolling=epsd2");

@@ -131,6 +131,34 @@ TEST(TimeStep, StepsAboveHalfTheRayleighStepAreRefused) {
   EXPECT_EQ(t.system.time_step_s(), 0.2 * tr);  // the refused step left the old one in place
 }
 
+// Two clumps of n nearly coincident spheres touch through n x n pairs: n^2 times a pair's
+// stiffness on the clump's mass M, a contact frequency sqrt(n^2 m / M) times a sphere pair's
+// (the engine's refusal, System::Impl::check_time_step). Three spheres 0.04 R apart counted
+// whole (M = 3 m): sqrt(3), so the 50 % refusal falls at 0.5 / sqrt(3) = 28.9 % of the sphere's
+// Rayleigh step. Spheres 2 R apart (touching, as in a triangle) do not coincide: factor 1.
+TEST(Stability, StepRefusalCountsAClumpsCoincidentSpheres) {
+  auto t = testing::make_system({});
+  const ClumpTemplate close = make_clump({{{-0.04 * kR, 0, 0}, kR}, {{0, 0, 0}, kR}, {{0.04 * kR, 0, 0}, kR}}, 1818,
+                                         ClumpMass::sum_of_spheres);
+  t.system.add_clump(close, {0, 0, 0}, Quat::Identity(), t.soil);
+  const double tr = t.system.rayleigh_time_step();  // of the sphere
+  EXPECT_NO_THROW(t.system.set_time_step(0.28 * tr));
+  try {
+    t.system.set_time_step(0.30 * tr);
+    FAIL() << "a step past 0.5 / sqrt(3) of the Rayleigh step was taken for a clump of coincident spheres";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().field, "time_step_s");
+    EXPECT_NE(std::string(e.what()).find("clump"), std::string::npos) << e.what();
+  }
+  auto u = testing::make_system({});
+  const double d = 2 * kR / std::sqrt(3.0);
+  const ClumpTemplate apart = make_clump({{{d, 0, 0}, kR}, {{-d / 2, d * std::sqrt(3.0) / 2, 0}, kR},
+                                          {{-d / 2, -d * std::sqrt(3.0) / 2, 0}, kR}},
+                                         1818, ClumpMass::sum_of_spheres);
+  u.system.add_clump(apart, {0, 0, 0}, Quat::Identity(), u.soil);
+  EXPECT_NO_THROW(u.system.set_time_step(0.45 * u.system.rayleigh_time_step()));
+}
+
 TEST(Stability, OverlapBlowUpAbortsWithAClearMessage) {
   Settings st;
   st.max_rayleigh_fraction = 100;  // let a far too large step through, to see the guard fire

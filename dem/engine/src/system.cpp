@@ -309,15 +309,56 @@ double System::rayleigh_time_step() const {
   return t;
 }
 
+namespace {
+
+// How much faster than a lone sphere a clump's contact can ring. Spheres of a clump whose centres
+// lie within the smaller radius of each other nearly coincide, so a sphere touching one touches
+// them all: two clumps with n such spheres each touch through up to n x n pairs, n^2 times a
+// pair's stiffness on the clump's mass M instead of a sphere's m, a frequency sqrt(n^2 m / M)
+// times a sphere pair's (the thesis's clumps: 3 spheres, M = 1.06 m, 2.9 times). Spheres further
+// apart touch others one or two at a time, and the factor is 1.
+double clump_frequency_factor(const System::Impl& s, std::size_t b) {
+  const std::uint32_t first = s.bodies.sphere_begin[b], n = s.bodies.sphere_count[b];
+  double factor = 1;
+  for (std::uint32_t i = first; i < first + n; ++i) {
+    int together = 0;
+    for (std::uint32_t j = first; j < first + n; ++j)
+      if ((s.spheres.offset[i] - s.spheres.offset[j]).norm() <= std::min(s.spheres.radius[i], s.spheres.radius[j]))
+        ++together;
+    const double r = s.spheres.radius[i];
+    const double sphere_mass = s.materials[s.spheres.material[i]].density_kg_per_m3 * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    factor = std::max(factor, std::sqrt(together * together * sphere_mass / s.bodies.mass[b]));
+  }
+  return factor;
+}
+
+}  // namespace
+
 void System::Impl::check_time_step() const {
   if (!(dt > 0)) throw InputError({.field = "time_step_s"}, "set a time step > 0 before stepping");
-  double tr = 1e300;
+  double tr = 1e300, tr_clumps = 1e300, factor_at = 1;
   for (std::size_t i = 0; i < spheres.size(); ++i)
     tr = std::min(tr, dem::rayleigh_time_step(spheres.radius[i], materials[spheres.material[i]]));
-  if (dt > settings.max_rayleigh_fraction * tr) {
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    if (bodies.sphere_count[b] < 2) continue;
+    const double factor = clump_frequency_factor(*this, b);
+    if (factor <= 1) continue;
+    double t = 1e300;
+    for (std::uint32_t i = bodies.sphere_begin[b]; i < bodies.sphere_begin[b] + bodies.sphere_count[b]; ++i)
+      t = std::min(t, dem::rayleigh_time_step(spheres.radius[i], materials[spheres.material[i]]));
+    if (t / factor < tr_clumps) tr_clumps = t / factor, factor_at = factor;
+  }
+  const double limit = settings.max_rayleigh_fraction * std::min(tr, tr_clumps);
+  if (dt > limit) {
     std::ostringstream m;
-    m << "time step " << dt << " s exceeds " << settings.max_rayleigh_fraction * 100 << " % of the Rayleigh step "
-      << tr << " s of the smallest sphere; the explicit integration would be unstable";
+    m << "time step " << dt << " s exceeds " << settings.max_rayleigh_fraction * 100 << " % of ";
+    if (tr_clumps < tr)
+      m << "the Rayleigh step of a clump's spheres, " << tr_clumps * factor_at << " s, divided by " << factor_at
+        << " (its spheres nearly coincide, so its contacts are that much stiffer for its mass: "
+        << tr_clumps << " s)";
+    else
+      m << "the Rayleigh step " << tr << " s of the smallest sphere";
+    m << "; the explicit integration would be unstable";
     throw InputError({.field = "time_step_s"}, m.str());
   }
 }

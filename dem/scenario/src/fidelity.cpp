@@ -73,7 +73,8 @@ Fidelity fidelity_preset(const std::string& name) {
     // 1,471 clumps never came to rest (median speed 7-10 mm/s, mean |omega| 8 rad/s, 0.6 s after
     // the drop; also with mu_r 0 or epsd2 rolling), at 10 % still 0.2-0.4 mm/s, at 6.67 % and 5 %
     // 0.04 and 0.03 mm/s, as single spheres of the same size at 20 % (0.02 mm/s); measured by
-    // bench/scenario/settle_jitter (README, DEM scenarios).
+    // bench/scenario/settle_jitter (README, DEM scenarios). The engine now refuses 20 % for these
+    // clumps (58 % of their own step); 6.67 % is 19 % of it.
     f.time_step_fraction = 0.2 / 3;
     f.fill_rate_per_s = 4000;        // Table 5.7
     f.fill_velocity_m_per_s = 20;    // Table 5.8
@@ -113,6 +114,7 @@ std::string describe_bed(const Fidelity& f) {
   n("scale_surface_energy", f.scale_surface_energy);
   n("time_step_fraction", f.time_step_fraction);
   n("overlap_limit", f.overlap_limit);
+  if (f.max_rayleigh_fraction != 0.5) n("max_rayleigh_fraction", f.max_rayleigh_fraction);  // keys as before
   n("bin_length_m", f.bin_length_m);
   n("bin_width_m", f.bin_width_m);
   n("bin_height_m", f.bin_height_m);

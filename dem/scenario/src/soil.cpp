@@ -41,6 +41,7 @@ dem::System make_soil_system(const ContactParameters& p, const Fidelity& f, doub
   st.gravity = dem::Vec3(0, 0, -9.81);
   st.threads = threads;
   st.overlap_limit = f.overlap_limit;
+  st.max_rayleigh_fraction = f.max_rayleigh_fraction;
   dem::System s(st);
   ids.soil = s.add_material(soil_material());
   ids.steel = s.add_material(steel_material());

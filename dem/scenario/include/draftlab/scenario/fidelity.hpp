@@ -24,6 +24,9 @@ struct Fidelity {
   // The engine aborts a run when an overlap exceeds this fraction of the smaller radius (its
   // guard against a blow-up; dem::Settings::overlap_limit).
   double overlap_limit = 0.25;
+  // The engine refuses steps above this fraction of the Rayleigh step (for clumps of nearly
+  // coincident spheres, of theirs divided by their contact frequency factor; dem::Settings).
+  double max_rayleigh_fraction = 0.5;
   // Soil bin (the thesis's virtual box) and bed.
   double bin_length_m = 0.4;
   double bin_width_m = 0.2;

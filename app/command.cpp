@@ -10,18 +10,30 @@ namespace draftlab::app {
 
 std::string to_std(const QString& s) { return s.toStdString(); }
 
+namespace {
+
+// Qt's help names the program from a QCoreApplication object, which draftlab does not make
+// ("<executable_name>" without one): name it and the command.
+QString help_text(const QCommandLineParser& parser, const QString& command) {
+  QString text = parser.helpText();
+  text.replace("<executable_name>", "draftlab " + command);
+  return text;
+}
+
+}  // namespace
+
 bool parse_or_exit(QCommandLineParser& parser, const QStringList& args, const QString& description,
                    int& exit_status) {
   parser.setApplicationDescription(description);
   parser.addHelpOption();
   if (!parser.parse(args)) {
     std::fprintf(stderr, "draftlab %s: %s\n\n%s", qPrintable(args.value(0)), qPrintable(parser.errorText()),
-                 qPrintable(parser.helpText()));
+                 qPrintable(help_text(parser, args.value(0))));
     exit_status = kExitBadInput;
     return false;
   }
   if (parser.isSet("help")) {
-    std::fputs(qPrintable(parser.helpText()), stdout);
+    std::fputs(qPrintable(help_text(parser, args.value(0))), stdout);
     exit_status = kExitOk;
     return false;
   }

@@ -27,6 +27,8 @@ TEST(Cli, HelpListsEverySubcommandAndEachHasHelp) {
     auto h = run_process(DRAFTLAB_EXE, {name, "--help"});
     EXPECT_EQ(h.exit_status, 0) << name;
     EXPECT_NE(h.out.find("--help"), std::string::npos) << name;
+    // Qt names the program "<executable_name>" when there is no QCoreApplication object.
+    EXPECT_EQ(h.out.rfind("Usage: draftlab " + name + " ", 0), 0u) << h.out.substr(0, 80);
     ++listed;
   }
   EXPECT_GT(listed, 0u);

@@ -59,15 +59,6 @@ double second_half_mean(const ForceSeries& f) {
   return s / static_cast<double>(n - n / 2);
 }
 
-// The tine's travel: from its start to where the pass stops short of the far wall. The scenario
-// library is adding a stop that grows with depth (tine_stop_per_depth); this builds with or without it.
-template <class F>
-double pass_length_m(const F& f, double depth_m) {
-  double stop = f.tine_stop_before_end_m;
-  if constexpr (requires { f.tine_stop_per_depth; }) stop += f.tine_stop_per_depth * depth_m;
-  return f.bin_length_m - stop - f.tine_start_x_m;
-}
-
 void write_header_if_new(const std::filesystem::path& p, const char* header) {
   if (std::filesystem::exists(p) && std::filesystem::file_size(p) > 0) return;
   std::ofstream(p) << header << "\n";

@@ -9,11 +9,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <numbers>
 #include <string>
 
 #include "draftlab/core/units.hpp"
 #include "draftlab/scenario/soil.hpp"
+#include "draftlab/scenario/soil_bin.hpp"
 
 using namespace draftlab;
 using namespace draftlab::scenario;
@@ -32,14 +32,9 @@ int main(int argc, char** argv) {
   s.add_box({0, 0, 0}, {f.bin_length_m, f.bin_width_m, f.bin_height_m}, ids.steel, true);
   const double max_scale = f.size.kind == SizeKind::fixed ? f.size.scale : f.size.max_scale;
   const double rb = bounding_radius_m(f, R) * max_scale;
-  std::mt19937_64 rng(7);
-  double s3 = 0;
-  for (int i = 0; i < 20000; ++i) s3 += std::pow(draw_scale(f.size, rng), 3);
-  s3 /= 20000;
-  const double vp = (f.spheres_per_particle == 1 ? 4.0 / 3.0 * std::numbers::pi * R * R * R
-                                                 : thesis_clump(R, 1, 1818).volume_m3) * s3;
+  const double vp = mean_particle_volume_m3(f);
   const double plan = f.bin_length_m * f.bin_width_m;
-  const long count = static_cast<long>(plan * f.bed_height_m * f.fill_solid_fraction * 1.08 / vp);
+  const long count = planned_bed_particles(f);
   FactorySpec fs;
   fs.count = count;
   fs.size = f.size;
@@ -50,8 +45,7 @@ int main(int argc, char** argv) {
   const auto t_place = std::chrono::steady_clock::now();
   for (const Placement& p : factory.place_due(0)) add_particle(s, f, R, ids.soil, p);
   const double place_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_place).count();
-  const double r_min = R * (f.size.kind == SizeKind::fixed ? f.size.scale : f.size.min_scale);
-  s.set_time_step(f.time_step_fraction * dem::rayleigh_time_step(r_min, soil_material()));
+  s.set_time_step(bed_time_step_s(f));
   s.run(20);  // neighbour lists built outside the timing
   const auto t0 = std::chrono::steady_clock::now();
   const std::clock_t c0 = std::clock();

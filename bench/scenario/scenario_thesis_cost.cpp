@@ -18,8 +18,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
-#include <numbers>
-#include <random>
 #include <stdexcept>
 #include <vector>
 #include <algorithm>
@@ -36,39 +34,6 @@ using namespace draftlab::scenario;
 namespace {
 
 double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
-
-// Mean volume of one of the preset's clumps (the radius scale's mean cube, by sampling: the
-// log-normal is truncated).
-double mean_particle_volume_m3(const Fidelity& f) {
-  std::mt19937_64 rng(7);
-  double s3 = 0;
-  for (int i = 0; i < 20000; ++i) s3 += std::pow(draw_scale(f.size, rng), 3);
-  return thesis_clump(f.particle_radius_m, 1, 1818).volume_m3 * s3 / 20000;
-}
-
-// Particle count of a preset's bed, as make_bed computes it (its planned solid fraction, 8 % to skim).
-double bed_particles(const Fidelity& f) {
-  return f.bin_length_m * f.bin_width_m * f.bed_height_m * f.fill_solid_fraction * 1.08 / mean_particle_volume_m3(f);
-}
-
-// All of a count-only factory's particles. The factory's call is being renamed emit -> place_due
-// (emit is a Qt macro); this builds against either.
-template <class Factory>
-std::vector<Placement> place_all(Factory& factory) {
-  if constexpr (requires { factory.place_due(0.0); })
-    return factory.place_due(0.0);
-  else
-    return factory.emit(0.0);
-}
-
-// The tine's travel at a depth (the scenario library is adding a stop that grows with depth,
-// tine_stop_per_depth; this builds with or without it).
-template <class F>
-double pass_length_m(const F& f, double depth_m) {
-  double stop = f.tine_stop_before_end_m;
-  if constexpr (requires { f.tine_stop_per_depth; }) stop += f.tine_stop_per_depth * depth_m;
-  return f.bin_length_m - stop - f.tine_start_x_m;
-}
 
 double since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -94,8 +59,8 @@ Bed small_bed(const Fidelity& f, int threads) {
   fs.region = {{rb, rb, rb}, {f.bin_length_m - rb, f.bin_width_m - rb, std::max(count * vp / (plan * 0.25), f.bin_height_m)}};
   fs.attempts = 100;
   ParticleFactory factory(fs);
-  for (const Placement& p : place_all(factory)) add_particle(s, f, R, ids.soil, p);
-  s.set_time_step(f.time_step_fraction * dem::rayleigh_time_step(R * f.size.min_scale, soil_material()));
+  for (const Placement& p : factory.place_due(0.0)) add_particle(s, f, R, ids.soil, p);
+  s.set_time_step(bed_time_step_s(f));
   auto run_for = [&](double seconds) {
     const long steps = static_cast<long>(std::ceil(seconds / s.time_step_s()));
     s.run(steps);
@@ -166,7 +131,7 @@ int main(int argc, char** argv) {
   // fill_rate_per_s, so the spheres present grow linearly and the fill costs half the full
   // bed's sphere-steps over its duration; settle and relax run the full bed; each of the 24
   // passes runs the full bed over the preset's travel at its speed.
-  const double clumps = bed_particles(full);
+  const double clumps = static_cast<double>(planned_bed_particles(full));
   const double spheres = 3 * clumps;
   const double fill_s = clumps / full.fill_rate_per_s;
   // 4 rakes at each of 3 depths and 2 speeds.

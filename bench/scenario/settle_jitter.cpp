@@ -18,6 +18,7 @@
 #include "draftlab/scenario/factory.hpp"
 #include "draftlab/scenario/fidelity.hpp"
 #include "draftlab/scenario/soil.hpp"
+#include "draftlab/scenario/soil_bin.hpp"
 #include "key_value_args.hpp"
 
 using namespace draftlab;
@@ -59,7 +60,7 @@ int main(int argc, char** argv) {
     ParticleFactory factory(fs);
     for (const Placement& pl : factory.place_due(0, s.sphere_positions(), s.sphere_radii()))
       add_particle(s, f, R, ids.soil, pl);
-    s.set_time_step(f.time_step_fraction * dem::rayleigh_time_step(R * f.size.min_scale, soil_material()));
+    s.set_time_step(bed_time_step_s(f));
     std::printf("# %d sphere(s) per particle, rolling %s, gamma %g J/m2, mu_r %g: %zu particles, dt %.4g s (%.4g of the "
                 "smallest sphere's Rayleigh step)\n",
                 f.spheres_per_particle, rolling.c_str(), p.surface_energy_J_per_m2, p.rolling_friction, s.body_count(),

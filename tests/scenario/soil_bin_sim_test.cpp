@@ -66,7 +66,8 @@ TEST(SoilBin, RateFilledBedIsMade) {
   f.bin_width_m = 0.1;
   f.bin_height_m = 0.2;
   f.bed_height_m = 0.1;
-  // 15 particles per 0.01 s batch, each batch off the plate (a diameter, 27.5 mm) in 5.5 ms.
+  // At 5 m/s a batch clears the plate (a diameter, 27.5 mm) in 5.5 ms, the interval between
+  // batches: about 8 particles each.
   f.fill_rate_per_s = 1500;
   f.fill_velocity_m_per_s = 5;
   const Bed bed = make_bed(f, {});

@@ -170,14 +170,6 @@ void System::Impl::rebuild(ContactHistory history) {
   ++rebuilds;
   Spheres& S = spheres;
   Bodies& B = bodies;
-  // A non-finite centre would size the grid from NaN (a vector of absurd length): name it instead.
-  for (std::size_t b = 0; b < B.size(); ++b)
-    if (!B.x[b].allFinite()) {
-      std::ostringstream m;
-      m << "step " << steps << " (t = " << time << " s): body " << B.tag[b]
-        << "'s position is no longer a finite number";
-      throw InstabilityError(m.str());
-    }
   Pairs& P = pairs;
   SurfaceContacts& C = contacts;
   const std::vector<SavedContact>& saved_pairs = history.pairs;

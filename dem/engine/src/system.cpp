@@ -336,17 +336,16 @@ double clump_frequency_factor(const System::Impl& s, std::size_t b) {
 
 void System::Impl::check_time_step() const {
   if (!(dt > 0)) throw InputError({.field = "time_step_s"}, "set a time step > 0 before stepping");
+  // tr: the smallest sphere's Rayleigh step; tr_clumps: the smallest of a clump's own, divided by
+  // its frequency factor, over the clumps whose factor is above 1.
   double tr = 1e300, tr_clumps = 1e300, factor_at = 1;
-  for (std::size_t i = 0; i < spheres.size(); ++i)
-    tr = std::min(tr, dem::rayleigh_time_step(spheres.radius[i], materials[spheres.material[i]]));
   for (std::size_t b = 0; b < bodies.size(); ++b) {
-    if (bodies.sphere_count[b] < 2) continue;
-    const double factor = clump_frequency_factor(*this, b);
-    if (factor <= 1) continue;
     double t = 1e300;
     for (std::uint32_t i = bodies.sphere_begin[b]; i < bodies.sphere_begin[b] + bodies.sphere_count[b]; ++i)
       t = std::min(t, dem::rayleigh_time_step(spheres.radius[i], materials[spheres.material[i]]));
-    if (t / factor < tr_clumps) tr_clumps = t / factor, factor_at = factor;
+    tr = std::min(tr, t);
+    const double factor = bodies.sphere_count[b] > 1 ? clump_frequency_factor(*this, b) : 1.0;
+    if (factor > 1 && t / factor < tr_clumps) tr_clumps = t / factor, factor_at = factor;
   }
   const double limit = settings.max_rayleigh_fraction * std::min(tr, tr_clumps);
   if (dt > limit) {

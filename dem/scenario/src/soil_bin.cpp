@@ -175,10 +175,8 @@ Bed make_bed_around(const Fidelity& f, const ContactParameters& p, int threads, 
   if (standing) *standing_id = s.add_mesh(standing->mesh, ids.steel, {}, "tine");
 
   const double rb = bounding_radius_m(f, R) * max_scale(f);
-  // Enough particles to settle above the bed height, 8 % spare to skim.
   const double plan = f.bin_length_m * f.bin_width_m;
-  const long count = static_cast<long>(plan * f.bed_height_m * f.fill_solid_fraction * 1.08 /
-                                       (particle_volume_m3(f) * mean_scale_cubed(f)));
+  const long count = planned_bed_particles(f);
   FactorySpec fs;
   fs.count = count;
   fs.size = f.size;
@@ -192,7 +190,7 @@ Bed make_bed_around(const Fidelity& f, const ContactParameters& p, int threads, 
   } else {
     // All at once in a column over the bin (its walls are planes, so they hold the column),
     // loose enough for random placement to find room (solid fraction ~0.25).
-    const double top = count * particle_volume_m3(f) * mean_scale_cubed(f) / (plan * 0.25);
+    const double top = count * mean_particle_volume_m3(f) / (plan * 0.25);
     fs.region = {{rb, rb, rb}, {f.bin_length_m - rb, f.bin_width_m - rb, std::max(top, f.bin_height_m)}};
     fs.attempts = 100;
   }
@@ -204,9 +202,7 @@ Bed make_bed_around(const Fidelity& f, const ContactParameters& p, int threads, 
     if (standing) s.remove_bodies(standing->overlaps);
   };
   add_due(0);
-  // The smallest particle the distribution can make sets the step (Table 5.9: 20 % Rayleigh).
-  const double r_min = R * (f.size.kind == SizeKind::fixed ? f.size.scale : f.size.min_scale);
-  s.set_time_step(f.time_step_fraction * dem::rayleigh_time_step(r_min, soil_material()));
+  s.set_time_step(bed_time_step_s(f));
   if (f.fill_rate_per_s > 0) {
     // EDEM makes a factory's particles step by step; here they come in batches, each made once
     // the last one has cleared the plate (a particle diameter at the fill velocity), so a batch
@@ -329,7 +325,7 @@ TineRun run_tine(Bed& bed, const Fidelity& f, const Treatment& t, const TineRunO
   run.removed_for_slot = static_cast<long>(before - s.body_count());
   const double v = o.move ? units::kph_to_m_per_s(t.speed_kph) : 0.0;
   const int tine = s.add_mesh(std::move(placed.mesh), bed.steel, {.velocity = dem::Vec3(v, 0, 0)}, "tine");
-  const double travel = f.bin_length_m - stop_before_end_m(f, depth_m) - f.tine_start_x_m;
+  const double travel = pass_length_m(f, depth_m);
   record_forces(s, tine, f, o.duration_s.value_or(o.move ? travel / v : 0.2), o.vtk_dir, o.steady, o.progress, run);
   run.wall_s = seconds_since(t0);
   return run;
@@ -358,6 +354,22 @@ StandingTineRun stand_tine_in_bed(const Fidelity& f, const ContactParameters& p,
 
 double stop_before_end_m(const Fidelity& f, double depth_m) {
   return f.tine_stop_before_end_m + f.tine_stop_per_depth * depth_m;
+}
+
+double pass_length_m(const Fidelity& f, double depth_m) {
+  return f.bin_length_m - stop_before_end_m(f, depth_m) - f.tine_start_x_m;
+}
+
+double mean_particle_volume_m3(const Fidelity& f) { return particle_volume_m3(f) * mean_scale_cubed(f); }
+
+long planned_bed_particles(const Fidelity& f) {
+  return static_cast<long>(f.bin_length_m * f.bin_width_m * f.bed_height_m * f.fill_solid_fraction * 1.08 /
+                           mean_particle_volume_m3(f));
+}
+
+double bed_time_step_s(const Fidelity& f) {
+  const double r_min = f.particle_radius_m * (f.size.kind == SizeKind::fixed ? f.size.scale : f.size.min_scale);
+  return f.time_step_fraction * dem::rayleigh_time_step(r_min, soil_material());
 }
 
 }  // namespace draftlab::scenario

@@ -41,6 +41,17 @@ struct Bed {
 // walls, where a heap's edge would bias it).
 double bed_top_m(const dem::System& s, const Fidelity& f);
 
+// Mean volume of one of the preset's particles: the unscaled particle's times the radius scale's
+// mean cube (by sampling: the log-normal is truncated).
+double mean_particle_volume_m3(const Fidelity& f);
+
+// The particles make_bed plans for the preset's bed: enough to settle above the bed height at
+// Fidelity::fill_solid_fraction, with 8 % spare to skim.
+long planned_bed_particles(const Fidelity& f);
+
+// The bed's time step: the preset's fraction of the smallest particle's Rayleigh step (Table 5.9).
+double bed_time_step_s(const Fidelity& f);
+
 // Fills, settles, skims and relaxes a bed (no cache).
 Bed make_bed(const Fidelity& f, const ContactParameters& p, int threads = 0, const Progress& progress = {});
 
@@ -97,6 +108,9 @@ TineRun run_tine(Bed& bed, const Fidelity& f, const Treatment& t, const TineRunO
 // Where the pass stops, before the far wall: the preset's clearance plus tine_stop_per_depth
 // working depths, since the soil a deep tine pushes ahead reaches further forward.
 double stop_before_end_m(const Fidelity& f, double depth_m);
+
+// The tine's travel at a depth: from Fidelity::tine_start_x_m to where the pass stops.
+double pass_length_m(const Fidelity& f, double depth_m);
 
 // The at-rest state of a tine in soil: a bed filled, settled, skimmed and relaxed around a tine
 // that stands in it from the start (at the bin's middle, tip at surface_z_m less the treatment's

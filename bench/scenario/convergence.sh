@@ -8,7 +8,8 @@
 #
 # Writes bench/scenario/results/convergence.csv (one row per pass) and convergence_series.csv (the
 # draft series of every pass). A point already in convergence.csv is skipped, so an interrupted
-# study resumes; delete the CSVs to start again. One thread per run, niced (shared 2-core machine):
+# study resumes; delete the CSVs to start again. OUT=FILE, SERIES=FILE and GRID=TEXT (rows as
+# below) run another study into other files. One thread per run, niced (shared 2-core machine):
 # wall times include waiting for a core, the *_cpu_s columns do not.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -17,8 +18,8 @@ exe=$build/bench/scenario/scenario_convergence
 [ -x "$exe" ] || { echo "build $exe first (cmake -DDRAFTLAB_SCENARIO_SIM=ON -DDRAFTLAB_BENCH=ON)" >&2; exit 2; }
 results=bench/scenario/results
 mkdir -p "$results"
-out=$results/convergence.csv
-series=$results/convergence_series.csv
+out=${OUT:-$results/convergence.csv}
+series=${SERIES:-$results/convergence_series.csv}
 
 # label radius_mm length_m width_m rake_deg depths_cm [KEY=VALUE...], in order of importance (an interrupted run
 # has the first ones). Each family changes one thing from the fast point (12.5 mm, 0.4 x 0.2 m bin,

@@ -12,7 +12,8 @@
 // Keys (defaults: the fast preset and the treatment above): preset (fast or thesis), radius_mm,
 // length_m, width_m, height_m (bin), bed_height_m, speed_kph, rake_deg, depths_cm, threads,
 // settle_s, relax_s, and the fill's fill_rate_per_s (0: all at once), fill_velocity_m_per_s,
-// fill_solid_fraction, with the engine's overlap_limit.
+// fill_solid_fraction, with the engine's overlap_limit, and the contact parameters
+// surface_energy_J_per_m2, restitution, static_friction, rolling_friction (default thesis Table 5.10).
 // The pass starts 7 cm from the leading wall and stops 12 cm short of the far one (the preset's
 // rule), so a longer bin gives a longer pass.
 #include <chrono>
@@ -93,9 +94,19 @@ int main(int argc, char** argv) {
 
     // The whole variant (every field of the preset), hashed: rows made from a changed `fast`
     // preset are told apart from older ones.
-    const std::string preset_hash = fnv1a_hex(describe(f));
-    std::fprintf(stderr, "variant %s: %s\n", preset_hash.c_str(), describe(f).c_str());
-    const ContactParameters contact;  // thesis Table 5.10 (the library's default)
+    ContactParameters contact;  // thesis Table 5.10 (the library's default)
+    contact.surface_energy_J_per_m2 = number(a, "surface_energy_J_per_m2", contact.surface_energy_J_per_m2);
+    contact.restitution = number(a, "restitution", contact.restitution);
+    contact.static_friction = number(a, "static_friction", contact.static_friction);
+    contact.rolling_friction = number(a, "rolling_friction", contact.rolling_friction);
+    // The contact set joins the hash only when changed, so the rows of Table 5.10 keep their hashes.
+    std::string variant = describe(f);
+    if (a.count("surface_energy_J_per_m2") || a.count("restitution") || a.count("static_friction") ||
+        a.count("rolling_friction"))
+      variant += "gamma=" + key_number(contact.surface_energy_J_per_m2) + ";e=" + key_number(contact.restitution) +
+                 ";mu_s=" + key_number(contact.static_friction) + ";mu_r=" + key_number(contact.rolling_friction) + ";";
+    const std::string preset_hash = fnv1a_hex(variant);
+    std::fprintf(stderr, "variant %s: %s\n", preset_hash.c_str(), variant.c_str());
     const double cpu0 = cpu_seconds();
     const auto w0 = std::chrono::steady_clock::now();
     Bed bed = make_bed(f, contact, threads);

@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Draft against each contact parameter of the Appendix C box (and surface energy past it), one at a
+# time from thesis Table 5.10, on the `fast` bed as the preset makes it but 0.8 m long (3 km/h,
+# rake 45, 25 and 40 cm): which of them sets the draft, which the angle of repose is calibrated on.
+#
+#   bench/scenario/contact_sensitivity.sh [BUILD_DIR]
+#
+# Writes bench/scenario/results/contact_sensitivity.csv and contact_sensitivity_series.csv; resumes
+# as convergence.sh does. The Table 5.10 point itself is convergence_shot_in.sh's L0.8 row.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+results=bench/scenario/results
+# label radius_mm length_m width_m rake_deg depths_cm [KEY=VALUE...]
+GRID="
+gamma10     12.5 0.8 0.2 45 25,40 fill_rate_per_s=8000 surface_energy_J_per_m2=10
+gamma20     12.5 0.8 0.2 45 25,40 fill_rate_per_s=8000 surface_energy_J_per_m2=20
+mus0.6      12.5 0.8 0.2 45 25,40 fill_rate_per_s=8000 static_friction=0.6
+mur0.12     12.5 0.8 0.2 45 25,40 fill_rate_per_s=8000 rolling_friction=0.12
+e0.4        12.5 0.8 0.2 45 25,40 fill_rate_per_s=8000 restitution=0.4
+gamma40     12.5 0.8 0.2 45 25,40 fill_rate_per_s=8000 surface_energy_J_per_m2=40
+mus0.2      12.5 0.8 0.2 45 25,40 fill_rate_per_s=8000 static_friction=0.2
+" OUT=$results/contact_sensitivity.csv SERIES=$results/contact_sensitivity_series.csv \
+  exec bench/scenario/convergence.sh "$@"

@@ -56,6 +56,9 @@ TEST(PredictCli, ScoresAgainstAMeasuredColumn) {
                                             "-", "--score-against", "measured_kN_per_cm"});
   ASSERT_EQ(r.exit_status, 0) << r.err;
   EXPECT_NE(r.err.find("model=asabe n=96 rmse_kN_per_cm="), std::string::npos) << r.err;
+  // The runs about their treatment means, 0.0960 kN/cm (R: tests/stats/reference/replicate_noise/),
+  // and ASABE D497 predicts once per treatment, so its miss is split off too.
+  EXPECT_NE(r.err.find(" replicate_floor_rmse=0.0960 lack_of_fit_rms="), std::string::npos) << r.err;
   EXPECT_EQ(r.out.rfind("block,speed_kph,rake_deg,depth_cm,predicted_kN_per_cm,predicted_kN", 0), 0u);
 }
 

@@ -6,4 +6,5 @@
 #include "draftlab/stats/normality.hpp"
 #include "draftlab/stats/paired_t.hpp"
 #include "draftlab/stats/regression.hpp"
+#include "draftlab/stats/replicate_noise.hpp"
 #include "draftlab/stats/tables.hpp"

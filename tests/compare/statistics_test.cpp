@@ -94,3 +94,27 @@ TEST(Trends, DegreeFollowsTheLevelsAvailable) {
   EXPECT_FALSE(trends[0].fit);
   EXPECT_FALSE(trends[0].problem.empty());
 }
+
+// The replicate table of the thesis's own comparison: floor 0.0960, lack 0.0262, P(F <= f) 6.24e-05
+// (R: tests/stats/reference/replicate_noise/replicate_noise.csv, row thesis_edem).
+TEST(Replicates, TheThesisEdemColumnSplit) {
+  const report::Table t = replicate_table(thesis());
+  ASSERT_EQ(t.rows.size(), 1u) << t.note;
+  EXPECT_EQ(t.rows[0][0], "96");
+  EXPECT_EQ(t.rows[0][1], "24");
+  EXPECT_EQ(t.rows[0][3], "0.0960");
+  EXPECT_EQ(t.rows[0][4], "0.0262");
+  EXPECT_EQ(t.rows[0][5], "0.0995");
+  EXPECT_EQ(t.rows[0][9], "6.24e-05");
+}
+
+// A prediction per block leaves only the floor, and says why.
+TEST(Replicates, PerBlockPredictionsGiveOnlyTheFloor) {
+  Comparison c = thesis();
+  for (auto& p : c.pairs) p.prediction.predicted_kN_per_cm += 0.001 * p.run.treatment.block;
+  const report::Table t = replicate_table(c);
+  ASSERT_EQ(t.rows.size(), 1u);
+  EXPECT_EQ(t.rows[0][3], "0.0960");
+  EXPECT_EQ(t.rows[0][4], "");
+  EXPECT_NE(t.note.find("differs within treatment"), std::string::npos) << t.note;
+}

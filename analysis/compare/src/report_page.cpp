@@ -34,6 +34,7 @@ report::Page build_report(const Comparison& comparison, const std::vector<ForceT
     for (const auto& t : analysis_tables(*analysis.result)) page.table(t);
   else
     page.paragraph("Not available: " + analysis.not_available);
+  page.table(replicate_table(comparison));
 
   page.heading("Specific draft against rake angle");
   add_figures(page, against_rake(cells));

@@ -23,6 +23,12 @@ struct Analysis {
 // have more than one level), paired t and regression of measured on predicted.
 Analysis analyse(const Comparison& comparison);
 
+// The measured runs' scatter about their treatment means (blocks as replicates), which no
+// prediction made once per treatment gets under, and the prediction's miss split from it
+// (stats::against_replicates); only the floor when the prediction differs between blocks, and a
+// note instead of numbers without replicated treatments.
+report::Table replicate_table(const Comparison& comparison);
+
 // HTML tables of an analysis: K-S, one ANOVA per variable, paired t, regression.
 std::vector<report::Table> analysis_tables(const stats::MeasuredAnalysis& analysis);
 

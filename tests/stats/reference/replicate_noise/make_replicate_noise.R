@@ -35,3 +35,12 @@ u_pred <- ave(u$predicted_kN_per_cm, interaction(u$speed_kph, u$rake_deg, u$dept
 out <- rbind(one("thesis_edem", b, b$predicted_kN_per_cm), one("unbalanced_shifted_means", u, u_pred))
 for (n in names(out)) if (is.numeric(out[[n]])) out[[n]] <- sprintf("%.17g", out[[n]])
 write.csv(out, file.path(here, "replicate_noise.csv"), row.names = FALSE, quote = TRUE)
+
+## Printed only (the README quotes it): the same distance of the EDEM column about the additive
+## treatment + block model's residual sd, which leaves the blocks' own differences out of s.
+key <- interaction(b$speed_kph, b$rake_deg, b$depth_cm, drop = TRUE)
+fit <- lm(b$measured_kN_per_cm ~ key + factor(b$block))
+gap <- tapply(b$predicted_kN_per_cm, key, mean) - tapply(b$measured_kN_per_cm, key, mean)
+z2 <- sum((gap / (summary(fit)$sigma / 2))^2)
+cat(sprintf("additive model: residual sd %.4f on %d df; EDEM sum of squared standard distances %.2f (chi-square, 24 df: P(<=) = %.2g)\n",
+            summary(fit)$sigma, fit$df.residual, z2, pchisq(z2, 24)))

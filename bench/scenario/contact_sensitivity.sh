@@ -6,7 +6,8 @@
 #   bench/scenario/contact_sensitivity.sh [BUILD_DIR]
 #
 # Writes bench/scenario/results/contact_sensitivity.csv and contact_sensitivity_series.csv; resumes
-# as convergence.sh does. The Table 5.10 point itself is convergence_shot_in.sh's L0.8 row.
+# as convergence.sh does. The Table 5.10 point itself is convergence_shot_in.sh's L0.8 row. The
+# pass-/bed- rows change a parameter for the tine's pass only, or for the bed only.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 results=bench/scenario/results
@@ -19,5 +20,10 @@ mur0.12     12.5 0.8 0.2 45 25,40 fill_rate_per_s=8000 rolling_friction=0.12
 e0.4        12.5 0.8 0.2 45 25,40 fill_rate_per_s=8000 restitution=0.4
 gamma40     12.5 0.8 0.2 45 25,40 fill_rate_per_s=8000 surface_energy_J_per_m2=40
 mus0.2      12.5 0.8 0.2 45 25,40 fill_rate_per_s=8000 static_friction=0.2
+e0.1        12.5 0.8 0.2 45 25,40 fill_rate_per_s=8000 restitution=0.1
+e0.3        12.5 0.8 0.2 45 25,40 fill_rate_per_s=8000 restitution=0.3
+e0.4-rep1   12.5 0.8 0.2 45 25,40 fill_rate_per_s=8000 restitution=0.4 settle_s=0.52
+pass-e0.4   12.5 0.8 0.2 45 25,40 fill_rate_per_s=8000 pass_restitution=0.4
+bed-e0.4    12.5 0.8 0.2 45 25,40 fill_rate_per_s=8000 restitution=0.4 pass_restitution=0.2
 " OUT=$results/contact_sensitivity.csv SERIES=$results/contact_sensitivity_series.csv \
   exec bench/scenario/convergence.sh "$@"

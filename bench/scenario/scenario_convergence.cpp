@@ -13,7 +13,9 @@
 // length_m, width_m, height_m (bin), bed_height_m, speed_kph, rake_deg, depths_cm, threads,
 // settle_s, relax_s, and the fill's fill_rate_per_s (0: all at once), fill_velocity_m_per_s,
 // fill_solid_fraction, with the engine's overlap_limit, and the contact parameters
-// surface_energy_J_per_m2, restitution, static_friction, rolling_friction (default thesis Table 5.10).
+// surface_energy_J_per_m2, restitution, static_friction, rolling_friction (default thesis Table 5.10),
+// and the same four with a pass_ prefix to change them for the tine's pass only (the bed is made
+// with the others), to tell the bed's part from the pass's.
 // The pass starts 7 cm from the leading wall and stops 12 cm short of the far one (the preset's
 // rule), so a longer bin gives a longer pass.
 #include <chrono>
@@ -33,6 +35,7 @@
 #include "draftlab/core/units.hpp"
 #include "draftlab/scenario/cache.hpp"
 #include "draftlab/scenario/fidelity.hpp"
+#include "draftlab/scenario/soil.hpp"
 #include "draftlab/scenario/soil_bin.hpp"
 #include "key_value_args.hpp"
 
@@ -99,12 +102,24 @@ int main(int argc, char** argv) {
     contact.restitution = number(a, "restitution", contact.restitution);
     contact.static_friction = number(a, "static_friction", contact.static_friction);
     contact.rolling_friction = number(a, "rolling_friction", contact.rolling_friction);
-    // The contact set joins the hash only when changed, so the rows of Table 5.10 keep their hashes.
+    ContactParameters pass_contact = contact;
+    pass_contact.surface_energy_J_per_m2 =
+        number(a, "pass_surface_energy_J_per_m2", contact.surface_energy_J_per_m2);
+    pass_contact.restitution = number(a, "pass_restitution", contact.restitution);
+    pass_contact.static_friction = number(a, "pass_static_friction", contact.static_friction);
+    pass_contact.rolling_friction = number(a, "pass_rolling_friction", contact.rolling_friction);
+    const bool pass_differs = a.count("pass_surface_energy_J_per_m2") || a.count("pass_restitution") ||
+                              a.count("pass_static_friction") || a.count("pass_rolling_friction");
+    auto contact_text = [](const ContactParameters& c) {
+      return "gamma=" + key_number(c.surface_energy_J_per_m2) + ";e=" + key_number(c.restitution) +
+             ";mu_s=" + key_number(c.static_friction) + ";mu_r=" + key_number(c.rolling_friction) + ";";
+    };
+    // The contact sets join the hash only when changed, so the rows of Table 5.10 keep their hashes.
     std::string variant = describe(f);
     if (a.count("surface_energy_J_per_m2") || a.count("restitution") || a.count("static_friction") ||
         a.count("rolling_friction"))
-      variant += "gamma=" + key_number(contact.surface_energy_J_per_m2) + ";e=" + key_number(contact.restitution) +
-                 ";mu_s=" + key_number(contact.static_friction) + ";mu_r=" + key_number(contact.rolling_friction) + ";";
+      variant += contact_text(contact);
+    if (pass_differs) variant += "pass:" + contact_text(pass_contact);
     const std::string preset_hash = fnv1a_hex(variant);
     std::fprintf(stderr, "variant %s: %s\n", preset_hash.c_str(), variant.c_str());
     const double cpu0 = cpu_seconds();
@@ -134,6 +149,12 @@ int main(int argc, char** argv) {
       t.depth_cm = d;
       Bed run_bed{dem::System::read_checkpoint(ckpt), info, bed.soil, bed.steel};
       run_bed.system.set_threads(threads);
+      if (pass_differs) {
+        // As make_soil_system pairs them: soil on soil and soil on steel alike.
+        const dem::Interaction in = soil_interaction(pass_contact, f, f.particle_radius_m);
+        run_bed.system.set_interaction(run_bed.soil, run_bed.soil, in);
+        run_bed.system.set_interaction(run_bed.soil, run_bed.steel, in);
+      }
       const double c0 = cpu_seconds();
       std::string reason;
       TineRun run;

@@ -25,5 +25,6 @@ e0.3        12.5 0.8 0.2 45 25,40 fill_rate_per_s=8000 restitution=0.3
 e0.4-rep1   12.5 0.8 0.2 45 25,40 fill_rate_per_s=8000 restitution=0.4 settle_s=0.52
 pass-e0.4   12.5 0.8 0.2 45 25,40 fill_rate_per_s=8000 pass_restitution=0.4
 bed-e0.4    12.5 0.8 0.2 45 25,40 fill_rate_per_s=8000 restitution=0.4 pass_restitution=0.2
+pass-dashpot-overlap 12.5 0.8 0.2 45 25,40 fill_rate_per_s=8000 pass_jkr_dashpot=overlap
 " OUT=$results/contact_sensitivity.csv SERIES=$results/contact_sensitivity_series.csv \
   exec bench/scenario/convergence.sh "$@"

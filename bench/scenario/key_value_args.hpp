@@ -22,6 +22,20 @@ inline std::map<std::string, std::string> parse_args(int argc, char** argv) {
   return a;
 }
 
+// Refuses a key the driver does not read: a misspelt key would otherwise leave its default in
+// place and the row would be labelled as something it is not.
+inline void require_known(const std::map<std::string, std::string>& a, const std::vector<std::string>& known) {
+  for (const auto& [k, v] : a) {
+    bool ok = false;
+    for (const auto& n : known) ok = ok || n == k;
+    if (!ok) {
+      std::string list;
+      for (const auto& n : known) list += (list.empty() ? "" : ", ") + n;
+      throw std::invalid_argument("unknown key '" + k + "' (known: " + list + ")");
+    }
+  }
+}
+
 // "1,2,3" as numbers of type T (double or long).
 template <typename T>
 std::vector<T> list(const std::string& text) {

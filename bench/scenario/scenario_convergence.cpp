@@ -15,7 +15,8 @@
 // fill_solid_fraction, with the engine's overlap_limit, and the contact parameters
 // surface_energy_J_per_m2, restitution, static_friction, rolling_friction (default thesis Table 5.10),
 // and the same four with a pass_ prefix to change them for the tine's pass only (the bed is made
-// with the others), to tell the bed's part from the pass's.
+// with the others), to tell the bed's part from the pass's; pass_jkr_dashpot=overlap takes the
+// pass's JKR dashpots from the overlap (dem::Interaction::jkr_dashpot_from_overlap).
 // The pass starts 7 cm from the leading wall and stops 12 cm short of the far one (the preset's
 // rule), so a longer bin gives a longer pass.
 #include <chrono>
@@ -73,6 +74,12 @@ void write_header_if_new(const std::filesystem::path& p, const char* header) {
 int main(int argc, char** argv) {
   try {
     const auto a = parse_args(argc, argv);
+    draftlab::bench::require_known(
+        a, {"out", "series", "label", "preset", "radius_mm", "length_m", "width_m", "height_m", "bed_height_m",
+            "speed_kph", "rake_deg", "depths_cm", "threads", "settle_s", "relax_s", "fill_rate_per_s",
+            "fill_velocity_m_per_s", "fill_solid_fraction", "overlap_limit", "surface_energy_J_per_m2",
+            "restitution", "static_friction", "rolling_friction", "pass_surface_energy_J_per_m2",
+            "pass_restitution", "pass_static_friction", "pass_rolling_friction", "pass_jkr_dashpot"});
     if (!a.count("out")) throw std::invalid_argument("out=FILE is required");
     Fidelity f = fidelity_preset(a.count("preset") ? a.at("preset") : "fast");
     f.particle_radius_m = number(a, "radius_mm", f.particle_radius_m * 1000) / 1000;
@@ -108,8 +115,12 @@ int main(int argc, char** argv) {
     pass_contact.restitution = number(a, "pass_restitution", contact.restitution);
     pass_contact.static_friction = number(a, "pass_static_friction", contact.static_friction);
     pass_contact.rolling_friction = number(a, "pass_rolling_friction", contact.rolling_friction);
+    const bool dashpot_from_overlap = a.count("pass_jkr_dashpot") && a.at("pass_jkr_dashpot") == "overlap";
+    if (a.count("pass_jkr_dashpot") && !dashpot_from_overlap)
+      throw std::invalid_argument("pass_jkr_dashpot: only 'overlap' is known");
     const bool pass_differs = a.count("pass_surface_energy_J_per_m2") || a.count("pass_restitution") ||
-                              a.count("pass_static_friction") || a.count("pass_rolling_friction");
+                              a.count("pass_static_friction") || a.count("pass_rolling_friction") ||
+                              dashpot_from_overlap;
     auto contact_text = [](const ContactParameters& c) {
       return "gamma=" + key_number(c.surface_energy_J_per_m2) + ";e=" + key_number(c.restitution) +
              ";mu_s=" + key_number(c.static_friction) + ";mu_r=" + key_number(c.rolling_friction) + ";";
@@ -119,7 +130,8 @@ int main(int argc, char** argv) {
     if (a.count("surface_energy_J_per_m2") || a.count("restitution") || a.count("static_friction") ||
         a.count("rolling_friction"))
       variant += contact_text(contact);
-    if (pass_differs) variant += "pass:" + contact_text(pass_contact);
+    if (pass_differs)
+      variant += "pass:" + contact_text(pass_contact) + (dashpot_from_overlap ? "jkr_dashpot=overlap;" : "");
     const std::string preset_hash = fnv1a_hex(variant);
     std::fprintf(stderr, "variant %s: %s\n", preset_hash.c_str(), variant.c_str());
     const double cpu0 = cpu_seconds();
@@ -151,7 +163,8 @@ int main(int argc, char** argv) {
       run_bed.system.set_threads(threads);
       if (pass_differs) {
         // As make_soil_system pairs them: soil on soil and soil on steel alike.
-        const dem::Interaction in = soil_interaction(pass_contact, f, f.particle_radius_m);
+        dem::Interaction in = soil_interaction(pass_contact, f, f.particle_radius_m);
+        in.jkr_dashpot_from_overlap = dashpot_from_overlap;
         run_bed.system.set_interaction(run_bed.soil, run_bed.soil, in);
         run_bed.system.set_interaction(run_bed.soil, run_bed.steel, in);
       }

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "draftlab/dem/contact/jkr.hpp"
+#include "draftlab/dem/contact/model.hpp"
 #include "draftlab/dem/contact/sjkr.hpp"
 #include "support.hpp"
 
@@ -117,4 +118,42 @@ TEST(Sjkr, ForceIsHertzMinusEnergyDensityTimesArea) {
 }
 
 }  // namespace
+}  // namespace draftlab::dem
+
+namespace draftlab::dem {
+
+// The JKR dashpot's stiffness: from the JKR contact radius a by default, from the overlap with
+// jkr_dashpot_from_overlap (Hertz-Mindlin's S_n = 2 E* sqrt(R* delta)). A pair approaching at
+// 0.1 m/s at the zero-force contact radius of the fast soil: the normal force less its elastic
+// part is the dashpot, 2 sqrt(5/6) |beta| sqrt(S_n m*) v (EDEM's Hertz-Mindlin damping).
+TEST(Jkr, DashpotStiffnessFromTheContactRadiusOrTheOverlap) {
+  const Material soil{"soil", 1e7, 0.25, 1818};
+  Interaction in{.restitution = 0.2, .static_friction = 0.4, .cohesion = Cohesion::jkr,
+                 .surface_energy_J_per_m2 = 48.8};
+  const double r_eff = 0.00625, m_eff = 0.0075, v = 0.1;
+  for (bool from_overlap : {false, true}) {
+    in.jkr_dashpot_from_overlap = from_overlap;
+    const PairCoefficients c = pair_coefficients(soil, soil, in);
+    const double a0 = contact::jkr_equilibrium_contact_radius(c.E_eff, r_eff, c.gamma);
+    const double delta0 = contact::jkr_overlap(c.E_eff, r_eff, c.gamma, a0);
+    ASSERT_GT(delta0, 0.0);
+    Vec3 shear = Vec3::Zero(), roll = Vec3::Zero();
+    std::uint8_t touching = 1;
+    const contact::Geometry g{.n = Vec3::UnitZ(), .overlap = delta0, .r_eff = r_eff, .m_eff = m_eff,
+                              .arm_i = 0.0125, .arm_j = 0.0125, .v_rel = Vec3(0, 0, -v),
+                              .omega_i = Vec3::Zero(), .omega_j = Vec3::Zero(), .sjkr_area = 0};
+    const contact::Result r = contact::evaluate(c, g, {&shear, &roll, &touching}, 1e-6);
+    const double radius = from_overlap ? std::sqrt(r_eff * delta0) : a0;
+    const double dashpot = 2 * std::sqrt(5.0 / 6.0) * std::abs(restitution_beta(0.2)) *
+                           std::sqrt(2 * c.E_eff * radius * m_eff) * v;
+    // The elastic part is zero at a0 (to rounding), so the whole normal force is the dashpot's.
+    EXPECT_NEAR(r.normal_force, dashpot, 1e-6 * dashpot) << "from overlap " << from_overlap;
+    if (!from_overlap) {
+      // At the zero-force contact delta0 = a0^2 / (3 R*) (JKR), so a0 = sqrt(3 R* delta0): the
+      // default damps 3^(1/4) times as hard as the overlap's stiffness would (material.hpp).
+      EXPECT_NEAR(a0 / std::sqrt(r_eff * delta0), std::sqrt(3.0), 1e-9);
+    }
+  }
+}
+
 }  // namespace draftlab::dem

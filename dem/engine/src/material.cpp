@@ -48,6 +48,7 @@ PairCoefficients pair_coefficients(const Material& a, const Material& b, const I
   c.gamma = in.surface_energy_J_per_m2;
   c.k_cohesion = in.cohesion_energy_density_J_per_m3;
   c.rolling = in.rolling_friction > 0 ? in.rolling : Rolling::none;
+  c.jkr_dashpot_from_overlap = in.jkr_dashpot_from_overlap;
   if (c.cohesion == Cohesion::jkr && c.gamma == 0) c.cohesion = Cohesion::none;
   if (c.cohesion == Cohesion::sjkr && c.k_cohesion == 0) c.cohesion = Cohesion::none;
   return c;

@@ -33,6 +33,12 @@ struct Interaction {
   double surface_energy_J_per_m2 = 0.0;            // JKR gamma
   double cohesion_energy_density_J_per_m3 = 0.0;   // SJKR k
   Rolling rolling = Rolling::constant_torque;
+  // JKR only: the dashpots' stiffness from the overlap, S_n = 2 E* sqrt(R* max(delta, 0)), as in
+  // Hertz-Mindlin (EDEM's page: "both dissipation terms are as in Hertz-Mindlin"), instead of
+  // from the JKR contact radius a (the default), which at JKR's zero-force contact is sqrt(3)
+  // times sqrt(R* delta) (there delta = a^2 / (3 R*)) and so damps 3^(1/4) = 1.32 times as hard.
+  // EDEM's code is not public.
+  bool jkr_dashpot_from_overlap = false;
 };
 
 // Pair constants derived once from two materials and their interaction.
@@ -47,6 +53,7 @@ struct PairCoefficients {
   double gamma = 0;        // surface energy (JKR)
   double k_cohesion = 0;   // cohesion energy density (SJKR)
   Rolling rolling = Rolling::none;
+  bool jkr_dashpot_from_overlap = false;
 };
 
 // Throws InputError (field named) on a property out of range.

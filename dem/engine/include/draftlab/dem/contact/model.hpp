@@ -80,7 +80,10 @@ inline void forget(History& h) {
   const Vec3 vt = g.v_rel - vn * g.n;
   const double Sn = hertz_normal_stiffness(c.E_eff, a);
   const double St = mindlin_tangential_stiffness(c.G_eff, a);
-  const double cn = viscous_coefficient(c.damping, Sn, g.m_eff);
+  const double Sn_dashpot = c.jkr_dashpot_from_overlap
+                                ? hertz_normal_stiffness(c.E_eff, std::sqrt(g.r_eff * std::max(g.overlap, 0.0)))
+                                : Sn;
+  const double cn = viscous_coefficient(c.damping, Sn_dashpot, g.m_eff);
   double fn = fn_elastic - cn * vn;
   if (c.cohesion == Cohesion::sjkr) fn -= c.k_cohesion * g.sjkr_area;
   if (c.cohesion != Cohesion::jkr) fn_friction = fn;  // LIGGGHTS: the total normal force

@@ -37,28 +37,6 @@ scenario::DemModelOptions dem_options(const QCommandLineParser& p) {
   return o;
 }
 
-// " replicate_floor_rmse=... lack_of_fit_rms=... ..." (stats/replicate_noise.hpp): the scatter of
-// the measured runs about their treatment means, which no prediction made once per treatment gets
-// under, and the prediction's own miss. Only the floor where the prediction differs within a
-// treatment (attained depths per run); nothing without replicated treatments.
-std::string replicate_fields(const std::vector<double>& measured, const std::vector<double>& predicted,
-                             const std::vector<std::string>& treatment) {
-  try {
-    std::string fields(1, ' ');  // not " " + text: GCC 12's -Wrestrict false positive at -O3
-    fields += stats::replicate_noise_text(stats::against_replicates(measured, predicted, treatment));
-    return fields;
-  } catch (const InputError&) {
-  }
-  try {
-    std::ostringstream floor;
-    floor.precision(4);
-    floor << std::fixed << " replicate_floor_rmse=" << stats::replicate_floor(measured, treatment).floor_rmse;
-    return floor.str();
-  } catch (const InputError&) {
-    return "";
-  }
-}
-
 void print_score(std::FILE* to, const std::string& model, const csv::Table& table, const std::string& column,
                  const std::vector<models::PredictedRow>& rows) {
   const auto col = table.require_column(column);
@@ -70,16 +48,18 @@ void print_score(std::FILE* to, const std::string& model, const csv::Table& tabl
     measured.push_back(table.number(r, col));
     predicted.push_back(
         units::specific_draft_kN_per_cm(rows[r].prediction.draft_kN, rows[r].treatment.width_cm));
-    const Treatment& t = rows[r].treatment;
-    treatment.push_back(csv::number_field(t.speed_kph) + "|" + csv::number_field(t.rake_deg) + "|" +
-                        csv::number_field(t.depth_cm) + "|" + csv::number_field(t.width_cm));
+    treatment.push_back(stats::replicate_key(rows[r].treatment));
   }
   if (measured.empty()) throw InputError({table.file, std::nullopt, column}, "no values to score against");
   const auto s = models::summarise_errors(measured, predicted);
+  // The scatter of the runs about their treatment means, which no prediction made once per
+  // treatment gets under, and the prediction's own miss (stats/replicate_noise.hpp).
+  const std::string replicates =
+      stats::replicate_report_text(stats::replicate_report(measured, predicted, treatment));
   std::fprintf(
-      to, "model=%s n=%zu rmse_kN_per_cm=%.4f mae_kN_per_cm=%.4f bias_kN_per_cm=%.4f r_squared=%.4f r=%.4f%s\n",
-      model.c_str(), s.n, s.rmse, s.mae, s.bias, s.r_squared, s.correlation,
-      replicate_fields(measured, predicted, treatment).c_str());
+      to, "model=%s n=%zu rmse_kN_per_cm=%.4f mae_kN_per_cm=%.4f bias_kN_per_cm=%.4f r_squared=%.4f r=%.4f%s%s\n",
+      model.c_str(), s.n, s.rmse, s.mae, s.bias, s.r_squared, s.correlation, replicates.empty() ? "" : " ",
+      replicates.c_str());
 }
 
 }  // namespace

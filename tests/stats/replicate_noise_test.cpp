@@ -109,3 +109,23 @@ TEST(ReplicateNoise, RefusesWhatItCannotSplit) {
   EXPECT_THROW(against_replicates({1, NAN, 3, 4}, {1, 1, 3, 3}, two), InputError);
   EXPECT_THROW(replicate_floor({1, 2}, {"a", "b"}), InputError);
 }
+
+// The report falls back to the floor alone when the prediction differs within a treatment, and
+// to nothing without replicates, saying why.
+TEST(ReplicateNoise, ReportFallsBackToTheFloorThenToNothing) {
+  const Runs runs = read_runs(std::string(DRAFTLAB_SOURCE_DIR) + "/data/thesis/thesis_appendix_b_specific_draft.csv");
+  std::vector<double> per_run = runs.predicted;
+  per_run[0] += 0.01;
+  const ReplicateReport r = replicate_report(runs.measured, per_run, runs.treatment);
+  ASSERT_TRUE(r.floor);
+  EXPECT_FALSE(r.split);
+  EXPECT_NE(r.why.find("differs within treatment"), std::string::npos) << r.why;
+  EXPECT_EQ(replicate_report_text(r), "replicate_floor_rmse=0.0960");
+  const ReplicateReport none = replicate_report({1, 2}, {1, 2}, {"a", "b"});
+  EXPECT_FALSE(none.floor);
+  EXPECT_EQ(replicate_report_text(none), "");
+  EXPECT_NE(none.why.find("no treatment has two runs"), std::string::npos) << none.why;
+  const ReplicateReport both = replicate_report(runs.measured, runs.predicted, runs.treatment);
+  ASSERT_TRUE(both.split);
+  EXPECT_TRUE(both.why.empty());
+}

@@ -6,8 +6,6 @@
 #include <map>
 #include <set>
 
-#include "draftlab/core/csv.hpp"
-#include "draftlab/core/error.hpp"
 #include "draftlab/stats/replicate_noise.hpp"
 
 namespace draftlab::compare {
@@ -127,45 +125,40 @@ report::Table replicate_table(const Comparison& comparison) {
   std::vector<double> measured, predicted;
   std::vector<std::string> treatment;
   for (const auto& p : comparison.pairs) {
-    const Treatment& t = p.run.treatment;
     measured.push_back(p.run.measured_kN_per_cm);
     predicted.push_back(p.prediction.predicted_kN_per_cm);
-    treatment.push_back(csv::number_field(t.speed_kph) + "|" + csv::number_field(t.rake_deg) + "|" +
-                        csv::number_field(t.depth_cm) + "|" + csv::number_field(t.width_cm));
+    treatment.push_back(stats::replicate_key(p.run.treatment));
   }
+  const stats::ReplicateReport r = stats::replicate_report(measured, predicted, treatment);
   report::Table t;
   t.id = "replicates";
   t.caption = "Replicate scatter and the prediction's miss (kN/cm; the blocks of a treatment as replicates)";
   t.header = {"Runs", "Treatments", "Within-treatment SD", "Floor RMSE", "Lack-of-fit RMS", "RMSE",
               "F (lack of fit)", "df", "P(F >= f)", "P(F <= f)"};
   t.numeric.assign(t.header.size(), true);
-  std::string why_no_split;
-  try {
-    const stats::ReplicateNoise r = stats::against_replicates(measured, predicted, treatment);
-    t.rows.push_back({std::to_string(r.floor.runs), std::to_string(r.floor.treatments), fixed(r.floor.within_sd, 4),
-                      fixed(r.floor.floor_rmse, 4), fixed(r.lack_rms, 4), fixed(r.rmse, 4), fixed(r.f, 4),
-                      std::to_string(r.floor.treatments) + ", " + std::to_string(r.floor.df_within),
-                      scientific(r.p_farther), scientific(r.p_closer)});
-  } catch (const InputError& e) {
-    why_no_split = e.what();
-  }
-  if (!why_no_split.empty()) {
-    try {
-      const stats::ReplicateFloor f = stats::replicate_floor(measured, treatment);
-      t.rows.push_back({std::to_string(f.runs), std::to_string(f.treatments), fixed(f.within_sd, 4),
-                        fixed(f.floor_rmse, 4), "", "", "", "", "", ""});
-      t.note = "Only the floor: " + why_no_split + ".";
-    } catch (const InputError& e) {
-      t.note = std::string("Not available: ") + e.what() + ".";
-    }
+  if (!r.floor) {
+    t.note = "Not available: " + r.why + ".";
     return t;
   }
-  t.note =
-      "Floor RMSE: the runs about their own treatment means, which no prediction made once per treatment "
-      "gets under; RMSE^2 = floor^2 + lack^2. F = [sum n_t (mean_t - predicted_t)^2 / T] / s^2 on (T, N - T) "
-      "df, normal errors: a small P(F >= f) is a miss larger than the scatter explains; a small P(F <= f) a "
-      "prediction nearer the measured means than even the true means would be (one fitted to, or taken "
-      "from, these measurements).";
+  const stats::ReplicateFloor& f = *r.floor;
+  std::vector<std::string> row = {std::to_string(f.runs), std::to_string(f.treatments), fixed(f.within_sd, 4),
+                                  fixed(f.floor_rmse, 4)};
+  if (r.split) {
+    const stats::ReplicateNoise& n = *r.split;
+    row.insert(row.end(), {fixed(n.lack_rms, 4), fixed(n.rmse, 4), fixed(n.f, 4),
+                           std::to_string(f.treatments) + ", " + std::to_string(f.df_within),
+                           scientific(n.p_farther), scientific(n.p_closer)});
+    t.note =
+        "Floor RMSE: the runs about their own treatment means, which no prediction made once per treatment "
+        "gets under; RMSE^2 = floor^2 + lack^2. F = [sum n_t (mean_t - predicted_t)^2 / T] / s^2 on (T, N - T) "
+        "df, normal errors: a small P(F >= f) is a miss larger than the scatter explains; a small P(F <= f) a "
+        "prediction nearer the measured means than even the true means would be (one fitted to, or taken "
+        "from, these measurements).";
+  } else {
+    row.resize(t.header.size());
+    t.note = "Only the floor: " + r.why + ".";
+  }
+  t.rows.push_back(row);
   return t;
 }
 

@@ -6,6 +6,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "draftlab/core/csv.hpp"
 #include "draftlab/core/error.hpp"
 
 namespace draftlab::stats {
@@ -108,6 +109,38 @@ std::string replicate_noise_text(const ReplicateNoise& r) {
   o << std::fixed << "replicate_floor_rmse=" << r.floor.floor_rmse << " lack_of_fit_rms=" << r.lack_rms;
   o << std::defaultfloat << std::setprecision(4) << " lack_of_fit_F=" << r.f << " df=" << r.floor.treatments << ","
     << r.floor.df_within << std::setprecision(3) << " p_farther=" << r.p_farther << " p_closer=" << r.p_closer;
+  return o.str();
+}
+
+std::string replicate_key(const Treatment& t) {
+  return csv::number_field(t.speed_kph) + "|" + csv::number_field(t.rake_deg) + "|" + csv::number_field(t.depth_cm) +
+         "|" + csv::number_field(t.width_cm);
+}
+
+ReplicateReport replicate_report(const std::vector<double>& measured, const std::vector<double>& predicted,
+                                 const std::vector<std::string>& treatment) {
+  ReplicateReport r;
+  try {
+    r.split = against_replicates(measured, predicted, treatment);
+    r.floor = r.split->floor;
+    return r;
+  } catch (const InputError& e) {
+    r.why = e.what();
+  }
+  try {
+    r.floor = replicate_floor(measured, treatment);
+  } catch (const InputError& e) {
+    r.why = e.what();
+  }
+  return r;
+}
+
+std::string replicate_report_text(const ReplicateReport& r) {
+  if (r.split) return replicate_noise_text(*r.split);
+  if (!r.floor) return "";
+  std::ostringstream o;
+  o.precision(4);
+  o << std::fixed << "replicate_floor_rmse=" << r.floor->floor_rmse;
   return o.str();
 }
 

@@ -12,8 +12,11 @@
 // P(F <= f): it sits nearer the measured means than even the true means would, as a prediction
 // fitted to (or taken from) the same measurements does.
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "draftlab/core/treatment.hpp"
 
 namespace draftlab::stats {
 
@@ -48,5 +51,20 @@ ReplicateNoise against_replicates(const std::vector<double>& measured, const std
 
 // "replicate_floor_rmse=0.0960 lack_of_fit_rms=0.0262 lack_of_fit_F=0.2226 df=24,72 p_farther=1 p_closer=6.24e-05"
 std::string replicate_noise_text(const ReplicateNoise& r);
+
+// The treatment a run replicates: speed, rake, depth and width, not the block.
+std::string replicate_key(const Treatment& t);
+
+// What a report can say: the split when the prediction is one per treatment, else the floor alone,
+// else nothing; `why` names what is missing (empty with the split).
+struct ReplicateReport {
+  std::optional<ReplicateFloor> floor;
+  std::optional<ReplicateNoise> split;
+  std::string why;
+};
+ReplicateReport replicate_report(const std::vector<double>& measured, const std::vector<double>& predicted,
+                                 const std::vector<std::string>& treatment);
+// replicate_noise_text of the split, "replicate_floor_rmse=0.0960" of the floor alone, or "".
+std::string replicate_report_text(const ReplicateReport& r);
 
 }  // namespace draftlab::stats

@@ -6,12 +6,14 @@
 # transient; the 0.4 m bin's pass is 0.21 m), 0.30-0.40 m and 0.50-0.60 m where the pass is that
 # long. A stretch mean is a plain mean of the 2 ms samples, not a steady-state estimate.
 #
-#   bench/scenario/convergence_table.sh     # writes results/convergence_table.csv, prints Markdown
+#   bench/scenario/convergence_table.sh [STEM]   # default convergence: reads results/STEM.csv and
+#                                                # STEM_series.csv, writes STEM_table.csv, prints Markdown
 set -euo pipefail
 cd "$(dirname "$0")"
+stem=${1:-convergence}
 awk -F, -v OFS=, '
   FNR == 1 { next }
-  FILENAME ~ /convergence.csv$/ {
+  FILENAME == ARGV[1] {
     k = $1 "|" $8; speed[k] = $6 / 3.6; order[++n] = k; row[k] = $0; next }
   { k = $1 "|" $5; if (!(k in speed)) next; x = $6 * speed[k]
     for (s = 0; s < 3; ++s) { lo = 0.1 + 0.2 * s; if (x >= lo && x < lo + 0.1) { sum[k, s] += $7; cnt[k, s]++ } } }
@@ -27,10 +29,10 @@ awk -F, -v OFS=, '
       # CPU: the bed (made once for all depths of a label) plus this pass.
       print line, sprintf("%.1f", f[26] + f[28]), f[31]
     }
-  }' results/convergence.csv results/convergence_series.csv > results/convergence_table.csv
+  }' "results/$stem.csv" "results/${stem}_series.csv" > "results/${stem}_table.csv"
 awk -F, 'NR == 1 { next }
   { d = ($9 == "yes") ? sprintf("%.3f [%.3f, %.3f], %.2f-%.2f s", $10, $11, $12, $13, $14) : "none"
     if ($9 != "yes" && $19 ~ /aborted/) d = "aborted (overlap limit)"
     else if ($9 != "yes" && $19 ~ /drifts/) d = "none (drifts)"
     printf "| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", $1, $2, $3, $4, $5, $6, $7, d, \
-      ($15 == "" ? "-" : $15), ($16 == "" ? "-" : $16), ($17 == "" ? "-" : $17), $18 }' results/convergence_table.csv
+      ($15 == "" ? "-" : $15), ($16 == "" ? "-" : $16), ($17 == "" ? "-" : $17), $18 }' "results/${stem}_table.csv"

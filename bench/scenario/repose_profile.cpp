@@ -103,6 +103,8 @@ double quantile(std::vector<double> v, double q) {
 int main(int argc, char** argv) {
   try {
     const auto a = parse_args(argc, argv);
+    draftlab::bench::require_known(
+        a, {"bin_mm", "fill_mm", "frames", "tube_mm"});
     if (!a.count("frames")) throw std::invalid_argument("frames=DIR is required");
     const std::filesystem::path dir = a.at("frames");
     const double tube_m = number(a, "tube_mm", 50) / 1000;

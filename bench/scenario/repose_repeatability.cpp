@@ -30,6 +30,9 @@ using draftlab::bench::parse_args;
 int main(int argc, char** argv) {
   try {
     const auto a = parse_args(argc, argv);
+    draftlab::bench::require_known(
+        a, {"e", "fidelity", "fill_mm", "gamma", "lift_mps", "max_settle_s", "mur", "mus", "radius_mm", "rest_mm_per_s", "seeds",
+            "settle_s", "step_fraction", "threads", "tube_mm", "vtk"});
     Fidelity f = fidelity_preset(a.count("fidelity") ? a.at("fidelity") : "fast");
     f.repose_particle_radius_m = number(a, "radius_mm", f.repose_particle_radius_m * 1000) / 1000;
     f.repose_cylinder_radius_m = number(a, "tube_mm", f.repose_cylinder_radius_m * 1000) / 1000;

@@ -29,6 +29,8 @@ using draftlab::bench::parse_args;
 int main(int argc, char** argv) {
   try {
     const auto a = parse_args(argc, argv);
+    draftlab::bench::require_known(
+        a, {"gamma", "mur", "rolling", "spheres", "step_fraction"});
     Fidelity f = fidelity_preset("thesis");
     f.time_step_fraction = number(a, "step_fraction", f.time_step_fraction);
     // This study runs the steps the engine refuses for clumps (the thesis's 20 %: 58 % of the

@@ -63,6 +63,38 @@ TEST(NelderMead, KeepsToTheBudgetWhileBuildingTheSimplex) {
   EXPECT_EQ(r.evaluations, 2);
 }
 
+// And past it: a reflection that used the last run is not followed by an expansion or a
+// contraction (`calibrate --max-runs 6` once ran seven DEM simulations). Every budget from 1 to 40
+// on a quadratic (many expansions from a far start) and on Rosenbrock (many contractions).
+TEST(NelderMead, KeepsToTheBudgetAfterTheSimplexIsBuilt) {
+  auto quadratic = [](const std::vector<double>& x) {
+    double s = 0;
+    for (double v : x) s += (v - 0.9) * (v - 0.9);
+    return s;
+  };
+  auto rosenbrock = [](const std::vector<double>& u) {
+    const double x = 5 * u[0] - 2, y = 5 * u[1] - 2;
+    return (1 - x) * (1 - x) + 100 * (y - x * x) * (y - x * x);
+  };
+  for (int budget = 1; budget <= 40; ++budget) {
+    int calls = 0;
+    auto counted = [&](auto& g) {
+      return [&](const std::vector<double>& x) {
+        ++calls;
+        return g(x);
+      };
+    };
+    NelderMeadOptions o{.max_evaluations = budget, .f_tolerance = 0, .x_tolerance = 0};
+    const auto q = nelder_mead(counted(quadratic), {0.05, 0.05, 0.05, 0.05}, o);
+    EXPECT_EQ(calls, budget) << "quadratic, budget " << budget;
+    EXPECT_EQ(q.evaluations, budget);
+    calls = 0;
+    const auto r = nelder_mead(counted(rosenbrock), {0.2, 0.5}, o);
+    EXPECT_EQ(calls, budget) << "rosenbrock, budget " << budget;
+    EXPECT_EQ(r.history.size(), static_cast<std::size_t>(budget));
+  }
+}
+
 TEST(Calibration, ReachesATargetAngleInFarFewerRunsThanTheGrid) {
   // A smooth stand-in for the DEM: angle rising with static and rolling friction and surface
   // energy, falling with restitution. Its form is arbitrary; what is tested is that the search

@@ -1,6 +1,7 @@
 #pragma once
 // The bench drivers' command line: KEY=VALUE words, numbers read whole (a typo is refused, not
 // read as its leading digits), and comma-separated lists.
+#include <algorithm>
 #include <cstddef>
 #include <map>
 #include <sstream>
@@ -26,9 +27,7 @@ inline std::map<std::string, std::string> parse_args(int argc, char** argv) {
 // place and the row would be labelled as something it is not.
 inline void require_known(const std::map<std::string, std::string>& a, const std::vector<std::string>& known) {
   for (const auto& [k, v] : a) {
-    bool ok = false;
-    for (const auto& n : known) ok = ok || n == k;
-    if (!ok) {
+    if (std::find(known.begin(), known.end(), k) == known.end()) {
       std::string list;
       for (const auto& n : known) list += (list.empty() ? "" : ", ") + n;
       throw std::invalid_argument("unknown key '" + k + "' (known: " + list + ")");

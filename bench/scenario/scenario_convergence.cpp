@@ -121,17 +121,13 @@ int main(int argc, char** argv) {
     const bool pass_differs = a.count("pass_surface_energy_J_per_m2") || a.count("pass_restitution") ||
                               a.count("pass_static_friction") || a.count("pass_rolling_friction") ||
                               dashpot_from_overlap;
-    auto contact_text = [](const ContactParameters& c) {
-      return "gamma=" + key_number(c.surface_energy_J_per_m2) + ";e=" + key_number(c.restitution) +
-             ";mu_s=" + key_number(c.static_friction) + ";mu_r=" + key_number(c.rolling_friction) + ";";
-    };
     // The contact sets join the hash only when changed, so the rows of Table 5.10 keep their hashes.
     std::string variant = describe(f);
     if (a.count("surface_energy_J_per_m2") || a.count("restitution") || a.count("static_friction") ||
         a.count("rolling_friction"))
-      variant += contact_text(contact);
+      variant += contact_text(contact) + ";";
     if (pass_differs)
-      variant += "pass:" + contact_text(pass_contact) + (dashpot_from_overlap ? "jkr_dashpot=overlap;" : "");
+      variant += "pass:" + contact_text(pass_contact) + ";" + (dashpot_from_overlap ? "jkr_dashpot=overlap;" : "");
     const std::string preset_hash = fnv1a_hex(variant);
     std::fprintf(stderr, "variant %s: %s\n", preset_hash.c_str(), variant.c_str());
     const double cpu0 = cpu_seconds();

@@ -92,10 +92,8 @@ ReplicateNoise against_replicates(const std::vector<double>& measured, const std
     const double d = c.mean() - prediction.at(key);
     ss_lack += static_cast<double>(c.n) * d * d;
   }
-  const double n = static_cast<double>(r.floor.runs);
-  const double ss_within = r.floor.floor_rmse * r.floor.floor_rmse * n;
-  r.lack_rms = std::sqrt(ss_lack / n);
-  r.rmse = std::sqrt((ss_within + ss_lack) / n);
+  r.lack_rms = std::sqrt(ss_lack / static_cast<double>(r.floor.runs));
+  r.rmse = std::hypot(r.floor.floor_rmse, r.lack_rms);
   r.f = (ss_lack / static_cast<double>(r.floor.treatments)) / (r.floor.within_sd * r.floor.within_sd);
   const boost::math::fisher_f_distribution<double> dist(static_cast<double>(r.floor.treatments), r.floor.df_within);
   r.p_closer = boost::math::cdf(dist, r.f);

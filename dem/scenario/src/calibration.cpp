@@ -27,6 +27,11 @@ std::string trim(const std::string& s) {
 
 }  // namespace
 
+std::string contact_text(const ContactParameters& p) {
+  return "gamma=" + key_number(p.surface_energy_J_per_m2) + ";e=" + key_number(p.restitution) +
+         ";mu_s=" + key_number(p.static_friction) + ";mu_r=" + key_number(p.rolling_friction);
+}
+
 std::vector<double> to_unit(const ContactParameters& p, const ParameterBox& box) {
   const auto v = as_vector(p), lo = as_vector(box.lo), hi = as_vector(box.hi);
   std::vector<double> u(4);

@@ -71,21 +71,16 @@ NelderMeadResult nelder_mead(const std::function<double(const std::vector<double
       break;
     }
     // The budget may end with the reflection: keep it if it helps, and evaluate nothing more.
-    const bool budget_left = r.evaluations < o.max_evaluations;
+    if (r.evaluations >= o.max_evaluations) {
+      if (refl.f < s[n].f) s[n] = refl;
+      break;
+    }
     if (refl.f < s[0].f) {
-      if (!budget_left) {
-        s[n] = refl;
-        break;
-      }
       const Vertex exp = eval(affine(c, s[n].x, -alpha * beta));
       s[n] = exp.f < refl.f ? exp : refl;
     } else if (refl.f < s[n - 1].f) {
       s[n] = refl;
     } else {
-      if (!budget_left) {
-        if (refl.f < s[n].f) s[n] = refl;
-        break;
-      }
       const bool outside = refl.f < s[n].f;
       const Vertex con = eval(outside ? affine(c, refl.x, gamma) : affine(c, s[n].x, gamma));
       if (con.f < std::min(refl.f, s[n].f)) {

@@ -56,11 +56,6 @@ double core_bulk_density(const dem::System& s, const Fidelity& f, double surface
   return mass / ((x1 - x0) * (y1 - y0) * (z1 - z0));
 }
 
-std::string contact_text(const ContactParameters& p) {
-  return "gamma=" + key_number(p.surface_energy_J_per_m2) + ";e=" + key_number(p.restitution) +
-         ";mu_s=" + key_number(p.static_friction) + ";mu_r=" + key_number(p.rolling_friction);
-}
-
 // Each particle's own bounding radius, from its mass (the radius scale goes as its cube root).
 double own_radius_m(const Fidelity& f, const dem::BodyState& b) {
   const double unit_mass_kg = particle_volume_m3(f) * soil_material().density_kg_per_m3;

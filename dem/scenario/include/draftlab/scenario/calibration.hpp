@@ -24,6 +24,8 @@ struct ParameterBox {
   ContactParameters hi{20.0, 0.4, 0.6, 0.12};
 };
 std::vector<double> to_unit(const ContactParameters& p, const ParameterBox& box = {});
+// "gamma=5;e=0.2;mu_s=0.4;mu_r=0.06", every digit kept (cache keys: a changed set is a new entry).
+std::string contact_text(const ContactParameters& p);
 ContactParameters from_unit(const std::vector<double>& u, const ParameterBox& box = {});
 
 // One simulated angle of repose for a parameter set (a DEM run, or a model of one in tests).

@@ -55,6 +55,7 @@ inline void forget(History& h) {
 [[gnu::always_inline]] inline Result evaluate(const PairCoefficients& c, const Geometry& g, History h, double dt) {
   Result out;
   double a = 0;           // contact radius
+  double a_dashpot = 0;   // the radius the dashpots' stiffness is taken at
   double fn_elastic = 0;  // conservative normal force (Hertz or JKR)
   double fn_friction = 0; // the normal force the Coulomb and rolling limits see
   if (c.cohesion == Cohesion::jkr) {
@@ -67,23 +68,21 @@ inline void forget(History& h) {
     a = jkr_contact_radius(c.E_eff, g.r_eff, c.gamma, g.overlap);
     fn_elastic = jkr_force(c.E_eff, g.r_eff, c.gamma, a);
     fn_friction = hertz_elastic_force(c.E_eff, g.r_eff, a);  // EDEM: friction sees the repulsive part only
+    a_dashpot = c.jkr_dashpot_from_overlap ? std::sqrt(g.r_eff * std::max(g.overlap, 0.0)) : a;
   } else {
     if (g.overlap <= 0) {
       forget(h);
       return out;
     }
     a = std::sqrt(g.r_eff * g.overlap);
+    a_dashpot = a;
     fn_elastic = hertz_elastic_force_at_overlap(c.E_eff, a, g.overlap);
   }
   out.active = true;
   const double vn = g.v_rel.dot(g.n);  // < 0 while approaching
   const Vec3 vt = g.v_rel - vn * g.n;
-  const double Sn = hertz_normal_stiffness(c.E_eff, a);
   const double St = mindlin_tangential_stiffness(c.G_eff, a);
-  const double Sn_dashpot = c.jkr_dashpot_from_overlap
-                                ? hertz_normal_stiffness(c.E_eff, std::sqrt(g.r_eff * std::max(g.overlap, 0.0)))
-                                : Sn;
-  const double cn = viscous_coefficient(c.damping, Sn_dashpot, g.m_eff);
+  const double cn = viscous_coefficient(c.damping, hertz_normal_stiffness(c.E_eff, a_dashpot), g.m_eff);
   double fn = fn_elastic - cn * vn;
   if (c.cohesion == Cohesion::sjkr) fn -= c.k_cohesion * g.sjkr_area;
   if (c.cohesion != Cohesion::jkr) fn_friction = fn;  // LIGGGHTS: the total normal force

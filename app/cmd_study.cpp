@@ -19,6 +19,7 @@
 #include "draftlab/models/registry.hpp"
 #include "draftlab/report/gui.hpp"
 #include "draftlab/stats/measured.hpp"
+#include "draftlab/stats/replicate_noise.hpp"
 
 namespace draftlab::app {
 
@@ -43,12 +44,19 @@ std::vector<double> column_values(const csv::Table& table, const std::string& co
 struct ScoredModel {
   std::string name;
   models::ErrorSummary errors;
+  stats::ReplicateReport replicates;  // the runs' floor, and the model's lack of fit above it
 };
 
 // Each available analytical model predicts every run; predictions go to predicted_NAME.csv.
 std::vector<ScoredModel> predict_with_each_model(const csv::Table& measured, const fs::path& out_dir) {
   const auto treatments = csv::read_treatments(measured);
   const auto observed = column_values(measured, stats::kMeasuredColumn);
+  std::vector<std::string> treatment_keys;  // the blocks of one treatment are its replicates
+  for (const auto& t : treatments) treatment_keys.push_back(stats::replicate_key(t));
+  auto score = [&](const std::string& name, const std::vector<double>& predicted) {
+    return ScoredModel{name, models::summarise_errors(observed, predicted),
+                       stats::replicate_report(observed, predicted, treatment_keys)};
+  };
   std::vector<ScoredModel> scored;
   const auto registry = models::analytical_models();
   for (const auto& entry : registry.entries()) {
@@ -61,11 +69,10 @@ std::vector<ScoredModel> predict_with_each_model(const csv::Table& measured, con
     std::vector<double> predicted;
     for (const auto& row : rows)
       predicted.push_back(units::specific_draft_kN_per_cm(row.prediction.draft_kN, row.treatment.width_cm));
-    scored.push_back({entry.name, models::summarise_errors(observed, predicted)});
+    scored.push_back(score(entry.name, predicted));
   }
   if (measured.column(stats::kPredictedColumn))
-    scored.push_back({"file's predicted_kN_per_cm (thesis: EDEM)",
-                      models::summarise_errors(observed, column_values(measured, stats::kPredictedColumn))});
+    scored.push_back(score("file's predicted_kN_per_cm (thesis: EDEM)", column_values(measured, stats::kPredictedColumn)));
   return scored;
 }
 
@@ -88,13 +95,29 @@ void write_loop(const loop::Dataset& data, const loop::Baseline& baseline, const
   std::printf("\n");
 }
 
+// The replicate columns stay empty where the data have no replicated treatment (no floor) or the
+// model's prediction varies within a treatment (no split); never a number that does not hold.
 std::string errors_table(const std::vector<ScoredModel>& scored) {
-  std::string text = "model,n,rmse_kN_per_cm,mae_kN_per_cm,bias_kN_per_cm,r_squared,r\n";
-  char line[256];
+  std::string text =
+      "model,n,rmse_kN_per_cm,mae_kN_per_cm,bias_kN_per_cm,r_squared,r,replicate_floor_rmse_kN_per_cm,"
+      "lack_of_fit_rms_kN_per_cm,lack_of_fit_F,lack_of_fit_df,p_farther,p_closer\n";
+  char line[512];
   for (const auto& s : scored) {
-    std::snprintf(line, sizeof line, "%s,%zu,%.4f,%.4f,%.4f,%.4f,%.4f\n", csv::escape(s.name).c_str(), s.errors.n,
+    std::snprintf(line, sizeof line, "%s,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,", csv::escape(s.name).c_str(), s.errors.n,
                   s.errors.rmse, s.errors.mae, s.errors.bias, s.errors.r_squared, s.errors.correlation);
     text += line;
+    const auto& r = s.replicates;
+    if (r.floor) {
+      std::snprintf(line, sizeof line, "%.4f", r.floor->floor_rmse);
+      text += line;
+    }
+    if (r.split) {
+      std::snprintf(line, sizeof line, ",%.4f,%.4g,%zu:%d,%.3g,%.3g\n", r.split->lack_rms, r.split->f,
+                    r.split->floor.treatments, r.split->floor.df_within, r.split->p_farther, r.split->p_closer);
+      text += line;
+    } else {
+      text += ",,,,,\n";
+    }
   }
   return text;
 }

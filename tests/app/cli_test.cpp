@@ -62,6 +62,11 @@ TEST(Cli, StudyRunsTheThesisEndToEnd) {
   EXPECT_NE(r.out.find("96 runs"), std::string::npos);
   EXPECT_NE(r.out.find("(thesis: EDEM),96,0.0995,"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(".986"), std::string::npos);
+  // Its floor and lack of fit: R, tests/stats/reference/replicate_noise/make_replicate_noise.R
+  // (floor_rmse 0.09601, lack_rms 0.02615, F 0.22255 on 24 and 72 df, p_closer 6.2446e-05).
+  EXPECT_NE(r.out.find("(thesis: EDEM),96,0.0995,0.0583,-0.0062,0.9860,0.9931,0.0960,0.0262,0.2226,24:72,1,6.24e-05"),
+            std::string::npos)
+      << r.out;
   for (const char* f : {"/stats.txt", "/stats.json", "/model_errors.csv", "/predicted_mckyes.csv",
                         "/report_analytical/index.html", "/report_file_predicted/index.html",
                         "/loop_analytical.json", "/loop_file_predicted.json", "/loop_analytical/index.html"})

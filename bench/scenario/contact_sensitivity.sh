@@ -7,7 +7,9 @@
 #
 # Writes bench/scenario/results/contact_sensitivity.csv and contact_sensitivity_series.csv; resumes
 # as convergence.sh does. The Table 5.10 point itself is convergence_shot_in.sh's L0.8 row. The
-# pass-/bed- rows change a parameter for the tine's pass only, or for the bed only.
+# pass-/bed- rows change a parameter for the tine's pass only, or for the bed only; the r10-/r8-
+# rows ask the restitution question at finer particles (their Table 5.10 points are
+# convergence_shot_in.sh's L0.8-r10 and L0.8-r8 rows, the same beds).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 results=bench/scenario/results
@@ -26,5 +28,7 @@ e0.4-rep1   12.5 0.8 0.2 45 25,40 fill_rate_per_s=8000 restitution=0.4 settle_s=
 pass-e0.4   12.5 0.8 0.2 45 25,40 fill_rate_per_s=8000 pass_restitution=0.4
 bed-e0.4    12.5 0.8 0.2 45 25,40 fill_rate_per_s=8000 restitution=0.4 pass_restitution=0.2
 pass-dashpot-overlap 12.5 0.8 0.2 45 25,40 fill_rate_per_s=8000 pass_jkr_dashpot=overlap
+r10-pass-e0.4 10 0.8 0.2 45 25,40 fill_rate_per_s=15625 pass_restitution=0.4
+r8-pass-e0.4  8  0.8 0.2 45 25,40 fill_rate_per_s=30518 pass_restitution=0.4
 " OUT=$results/contact_sensitivity.csv SERIES=$results/contact_sensitivity_series.csv \
   exec bench/scenario/convergence.sh "$@"

@@ -157,3 +157,33 @@ TEST(Factory, CylinderRegionStaysInTheInscribedCylinder) {
   EXPECT_LE(far, 0.05);
   EXPECT_GT(far, 0.045);  // and fills it out to its wall (300 uniform draws)
 }
+
+// A factory restored from another's state (same spec) places what the other places next: the
+// random stream and the counts are all a restart needs (the bed's saves rest on it).
+TEST(Factory, RestoredStatePlacesWhatTheOriginalPlacesNext) {
+  FactorySpec s;
+  s.region = {{0, 0, 0.5}, {0.4, 0.2, 0.5}};
+  s.rate_per_s = 4000;
+  s.count = 150;
+  s.size = {.kind = SizeKind::log_normal, .min_scale = 0.5, .max_scale = 1.5, .mean = 0.7769, .sd = 1.82261};
+  s.seed = 42;
+  ParticleFactory original(s);
+  original.place_due(0.02);
+  ParticleFactory restored(s);
+  restored.restore(original.state());
+  EXPECT_EQ(restored.created(), original.created());
+  const auto a = original.place_due(0.05), b = restored.place_due(0.05);
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_FALSE(a.empty());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].centre, b[i].centre);
+    EXPECT_EQ(a[i].scale, b[i].scale);
+    EXPECT_EQ(a[i].orientation.coeffs(), b[i].orientation.coeffs());
+  }
+  EXPECT_EQ(restored.finished(), original.finished());
+  // A fresh factory of the same seed would place differently from here: the state matters.
+  ParticleFactory fresh(s);
+  EXPECT_NE(fresh.place_due(0.03).front().centre, a.front().centre);
+  EXPECT_THROW(restored.restore({"not a random stream", 0, 0}), std::invalid_argument);
+  EXPECT_THROW(restored.restore({original.state().rng, -1, 0}), std::invalid_argument);
+}

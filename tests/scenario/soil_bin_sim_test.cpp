@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 
 #include "draftlab/core/error.hpp"
 #include "draftlab/scenario/dem_model.hpp"
@@ -78,6 +79,65 @@ TEST(SoilBin, RateFilledBedIsMade) {
   // surface of sphere tops lies within a particle diameter of it.
   EXPECT_LE(bed.info.surface_z_m, f.bed_height_m + 2 * f.particle_radius_m * 1.1);
   EXPECT_GT(bed.info.surface_z_m, f.bed_height_m - 2 * f.particle_radius_m * 1.1);
+}
+
+// A killed bed resumes from its last save and comes out as the bed made in one go: the engine
+// restarts bitwise and the factory's random stream is carried, so nothing of the run is lost
+// but the steps after the save. Killed twice: during the fill and during the relax (after the
+// "settled" save); then a damaged save is ignored and the bed made anew.
+TEST(SoilBin, KilledBedResumesFromItsSaveAsTheBedMadeInOneGo) {
+  Fidelity f = fidelity_preset("fast");
+  f.bin_length_m = 0.2;
+  f.bin_width_m = 0.1;
+  f.bin_height_m = 0.2;
+  f.bed_height_m = 0.1;
+  f.fill_rate_per_s = 1500;
+  f.fill_velocity_m_per_s = 5;
+  const Bed once = make_bed(f, {}, 1);
+
+  const auto dir = std::filesystem::path(DRAFTLAB_BINARY_DIR) / "test_scratch" / "bed_saves";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const BedSaves saves{dir / "bed.partial", 0};  // a save at every fill batch
+  struct Killed {};
+  auto kill_at = [](std::string stage, int calls) {
+    return [stage, calls, seen = 0](const std::string& s, double) mutable {
+      if (s == stage && ++seen == calls) throw Killed{};
+    };
+  };
+  EXPECT_THROW(make_bed(f, {}, 1, kill_at("fill", 5), saves), Killed);
+  std::ifstream state(dir / "bed.partial.state");
+  std::string first_line, stage_line;
+  std::getline(state, first_line);
+  std::getline(state, stage_line);
+  EXPECT_EQ(stage_line, "stage=fill");
+  EXPECT_THROW(make_bed(f, {}, 1, kill_at("relax", 2), saves), Killed);
+  state = std::ifstream(dir / "bed.partial.state");
+  std::getline(state, first_line);
+  std::getline(state, stage_line);
+  EXPECT_EQ(stage_line, "stage=settled");
+  const Bed resumed = make_bed(f, {}, 1, {}, saves);
+
+  auto same_bed = [](const Bed& a, const Bed& b) {
+    EXPECT_EQ(a.info.particles, b.info.particles);
+    EXPECT_EQ(a.info.sphere_steps, b.info.sphere_steps);
+    EXPECT_EQ(a.info.surface_z_m, b.info.surface_z_m);
+    EXPECT_EQ(a.info.bulk_density_kg_per_m3, b.info.bulk_density_kg_per_m3);
+    const auto pa = a.system.sphere_positions(), pb = b.system.sphere_positions();
+    ASSERT_EQ(pa.size(), pb.size());
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < pa.size(); ++i) differ += pa[i] != pb[i];
+    EXPECT_EQ(differ, 0u);
+  };
+  same_bed(once, resumed);
+
+  // A save cut short (its state file truncated): not trusted, the bed is made from the start.
+  remove_saved_bed(saves.stem);
+  EXPECT_THROW(make_bed(f, {}, 1, kill_at("fill", 3), saves), Killed);
+  std::filesystem::resize_file(dir / "bed.partial.state", 40);
+  same_bed(once, make_bed(f, {}, 1, {}, saves));
+  remove_saved_bed(saves.stem);
+  EXPECT_FALSE(std::filesystem::exists(dir / "bed.partial.state"));
 }
 
 TEST(SoilBin, TineStandingStillFeelsNoNetTravelForce) {

@@ -131,6 +131,23 @@ ParticleFactory::ParticleFactory(FactorySpec spec) : spec_(std::move(spec)), rng
   cell_m_ = 2 * spec_.bounding_radius_m * max_scale;
 }
 
+FactoryState ParticleFactory::state() const {
+  std::ostringstream rng;
+  rng << rng_;
+  return {rng.str(), created_, failed_};
+}
+
+void ParticleFactory::restore(const FactoryState& state) {
+  std::istringstream in(state.rng);
+  std::mt19937_64 rng;
+  in >> rng;
+  if (in.fail()) throw std::invalid_argument("factory state: the random stream does not parse");
+  if (state.created < 0 || state.failed < 0) throw std::invalid_argument("factory state: negative counts");
+  rng_ = rng;
+  created_ = state.created;
+  failed_ = state.failed;
+}
+
 long ParticleFactory::due(double t_s) const {
   long n = 0;
   if (spec_.rate_per_s) {

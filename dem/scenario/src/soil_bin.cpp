@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <numbers>
 
 #include "draftlab/core/error.hpp"
@@ -159,8 +160,74 @@ void record_forces(dem::System& s, int tine, const Fidelity& f, double duration_
 
 // The bed; with a standing tine, the tine is in the bin from the start and the soil is filled,
 // settled, skimmed and relaxed around it (the particles the loose fill put where it stands go).
+// A bed being made, saved in two alternating checkpoints (STEM.0.dlckpt, STEM.1.dlckpt) and a state
+// file written after its checkpoint (STEM.state, naming it), so a kill at any moment leaves the
+// last complete pair; the checkpoint's time and body count are checked against the state.
+struct SavedBed {
+  std::string stage;  // "fill" (at a batch boundary) or "settled" (before the skim)
+  int generation = 0;
+  double time_s = 0;
+  long bodies = 0;
+  long sphere_steps = 0;
+  double wall_s = 0;
+  FactoryState factory;
+};
+
+std::filesystem::path saved_checkpoint(const std::filesystem::path& stem, int generation) {
+  return stem.string() + "." + std::to_string(generation) + ".dlckpt";
+}
+
+std::filesystem::path saved_state(const std::filesystem::path& stem) { return stem.string() + ".state"; }
+
+void write_saved_bed(const std::filesystem::path& stem, const dem::System& s, const SavedBed& b) {
+  s.write_checkpoint(saved_checkpoint(stem, b.generation));
+  const auto path = saved_state(stem);
+  auto tmp = path;
+  tmp += ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    out.precision(17);
+    out << "draftlab-bed-progress/1\nstage=" << b.stage << "\ngeneration=" << b.generation << "\ntime_s=" << b.time_s
+        << "\nbodies=" << b.bodies << "\nsphere_steps=" << b.sphere_steps << "\nwall_s=" << b.wall_s
+        << "\nfactory_created=" << b.factory.created << "\nfactory_failed=" << b.factory.failed
+        << "\nfactory_rng=" << b.factory.rng << "\n";
+    if (!out.flush()) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+// The saved bed when a complete, consistent one is there; otherwise none (the bed is made anew: a
+// save is a cache of work, never the only copy of anything).
+std::optional<std::pair<SavedBed, dem::System>> read_saved_bed(const std::filesystem::path& stem) {
+  std::ifstream in(saved_state(stem));
+  std::string line;
+  if (!in || !std::getline(in, line) || line != "draftlab-bed-progress/1") return std::nullopt;
+  std::map<std::string, std::string> v;
+  while (std::getline(in, line)) {
+    const auto eq = line.find('=');
+    if (eq == std::string::npos) return std::nullopt;
+    v[line.substr(0, eq)] = line.substr(eq + 1);
+  }
+  try {
+    SavedBed b;
+    b.stage = v.at("stage");
+    b.generation = std::stoi(v.at("generation"));
+    b.time_s = std::stod(v.at("time_s"));
+    b.bodies = std::stol(v.at("bodies"));
+    b.sphere_steps = std::stol(v.at("sphere_steps"));
+    b.wall_s = std::stod(v.at("wall_s"));
+    b.factory = {v.at("factory_rng"), std::stol(v.at("factory_created")), std::stol(v.at("factory_failed"))};
+    if ((b.stage != "fill" && b.stage != "settled") || (b.generation != 0 && b.generation != 1)) return std::nullopt;
+    dem::System s = dem::System::read_checkpoint(saved_checkpoint(stem, b.generation));
+    if (s.time_s() != b.time_s || static_cast<long>(s.body_count()) != b.bodies) return std::nullopt;
+    return std::make_pair(std::move(b), std::move(s));
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
 Bed make_bed_around(const Fidelity& f, const ContactParameters& p, int threads, const Progress& progress,
-                    const PlacedTine* standing, int* standing_id) {
+                    const PlacedTine* standing, int* standing_id, const std::optional<BedSaves>& saves = {}) {
   const auto t0 = std::chrono::steady_clock::now();
   const double R = f.particle_radius_m;
   SoilIds ids;
@@ -196,9 +263,31 @@ Bed make_bed_around(const Fidelity& f, const ContactParameters& p, int threads, 
     for (const Placement& pl : factory.place_due(t, pos, rad)) add_particle(s, f, R, ids.soil, pl);
     if (standing) s.remove_bodies(standing->overlaps);
   };
-  add_due(0);
-  s.set_time_step(bed_time_step_s(f));
-  if (f.fill_rate_per_s > 0) {
+  // What a save holds besides the system; `wall_before` is the making's wall time before a resume.
+  SavedBed saved;
+  double wall_before = 0;
+  auto last_save = std::chrono::steady_clock::now();
+  auto save = [&](const std::string& stage) {
+    saved = {stage, 1 - saved.generation, s.time_s(), static_cast<long>(s.body_count()), bed.info.sphere_steps,
+             wall_before + seconds_since(t0), factory.state()};
+    write_saved_bed(saves->stem, s, saved);
+    last_save = std::chrono::steady_clock::now();
+  };
+  std::optional<std::pair<SavedBed, dem::System>> resumed;
+  if (saves) resumed = read_saved_bed(saves->stem);
+  if (resumed) {
+    saved = resumed->first;
+    s = std::move(resumed->second);
+    s.set_threads(threads);
+    factory.restore(saved.factory);
+    bed.info.sphere_steps = saved.sphere_steps;
+    wall_before = saved.wall_s;
+    if (progress) progress("resume", static_cast<double>(factory.created() + factory.failed()) / count);
+  } else {
+    add_due(0);
+    s.set_time_step(bed_time_step_s(f));
+  }
+  if (f.fill_rate_per_s > 0 && !(resumed && saved.stage == "settled")) {
     // EDEM makes a factory's particles step by step; here they come in batches, each made once
     // the last one has cleared the plate (a particle diameter at the fill velocity), so a batch
     // never finds the plate taken by the one before and fails its placements for that reason.
@@ -207,10 +296,14 @@ Bed make_bed_around(const Fidelity& f, const ContactParameters& p, int threads, 
     while (!factory.finished()) {
       run_for(s, interval, bed.info.sphere_steps, {}, "fill");
       add_due(s.time_s());
+      if (saves && seconds_since(last_save) >= saves->every_s) save("fill");
       if (progress) progress("fill", static_cast<double>(factory.created() + factory.failed()) / count);
     }
   }
-  run_for(s, f.settle_time_s, bed.info.sphere_steps, progress, "settle");
+  if (!(resumed && saved.stage == "settled")) {
+    run_for(s, f.settle_time_s, bed.info.sphere_steps, progress, "settle");
+    if (saves) save("settled");
+  }
   const double top = bed_top_m(s, f);
   if (top < f.bed_height_m)
     throw std::runtime_error("the bed settled to " + std::to_string(top) + " m, below the preset's bed height " +
@@ -223,7 +316,7 @@ Bed make_bed_around(const Fidelity& f, const ContactParameters& p, int threads, 
   bed.info.particles = static_cast<long>(s.body_count());
   bed.info.spheres = static_cast<long>(s.sphere_count());
   bed.info.factory_failed = factory.failed();
-  bed.info.wall_s = seconds_since(t0);
+  bed.info.wall_s = wall_before + seconds_since(t0);
   return bed;
 }
 
@@ -242,12 +335,19 @@ double bed_top_m(const dem::System& s, const Fidelity& f) {
   return tops[static_cast<std::size_t>(0.9 * static_cast<double>(tops.size() - 1))];
 }
 
-Bed make_bed(const Fidelity& f, const ContactParameters& p, int threads, const Progress& progress) {
-  return make_bed_around(f, p, threads, progress, nullptr, nullptr);
+Bed make_bed(const Fidelity& f, const ContactParameters& p, int threads, const Progress& progress,
+             const std::optional<BedSaves>& saves) {
+  return make_bed_around(f, p, threads, progress, nullptr, nullptr, saves);
+}
+
+void remove_saved_bed(const std::filesystem::path& stem) {
+  std::error_code ignored;
+  std::filesystem::remove(saved_state(stem), ignored);
+  for (int g : {0, 1}) std::filesystem::remove(saved_checkpoint(stem, g), ignored);
 }
 
 Bed bed_from_cache(const std::filesystem::path& dir, const Fidelity& f, const ContactParameters& p, int threads,
-                   const Progress& progress) {
+                   const Progress& progress, double save_every_s) {
   const std::string key = cache_key({{"bed", describe_bed(f)}, {"contact", contact_text(p)}, {"version", "bed/2"},
                                      {"model_source", model_source_id()}});
   const std::filesystem::path ckpt = dir / ("bed_" + fnv1a_hex(key) + ".dlckpt");
@@ -263,8 +363,10 @@ Bed bed_from_cache(const std::filesystem::path& dir, const Fidelity& f, const Co
     bed.info.factory_failed = static_cast<long>(info->at("factory_failed"));
     return bed;
   }
-  Bed bed = make_bed(f, p, threads, progress);
   std::filesystem::create_directories(dir);
+  // A bed of the `thesis` preset fills for tens of hours: saved as it goes, a killed run resumes.
+  const std::filesystem::path stem = dir / ("bed_" + fnv1a_hex(key) + ".partial");
+  Bed bed = make_bed(f, p, threads, progress, BedSaves{stem, save_every_s});
   auto tmp = ckpt;
   tmp += ".tmp";
   bed.system.write_checkpoint(tmp);
@@ -278,6 +380,7 @@ Bed bed_from_cache(const std::filesystem::path& dir, const Fidelity& f, const Co
                          {"factory_failed", static_cast<double>(bed.info.factory_failed)},
                          {"wall_s", bed.info.wall_s},
                          {"sphere_steps", static_cast<double>(bed.info.sphere_steps)}});
+  remove_saved_bed(stem);
   return bed;
 }
 

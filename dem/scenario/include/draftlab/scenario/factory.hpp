@@ -65,6 +65,14 @@ struct Placement {
   Eigen::Vector3d velocity;
 };
 
+// What a factory has done, to carry it across a restart: its random stream and its counts. With
+// the same spec, a factory restored from it places exactly what the original would have next.
+struct FactoryState {
+  std::string rng;  // std::mt19937_64's text form
+  long created = 0;
+  long failed = 0;
+};
+
 class ParticleFactory {
  public:
   // Throws InputError naming the field for an empty or inverted region, no count and no rate,
@@ -80,6 +88,9 @@ class ParticleFactory {
   long failed() const { return failed_; }  // particles given up after all attempts
   bool finished() const { return spec_.count && created_ + failed_ >= *spec_.count; }
   const FactorySpec& spec() const { return spec_; }
+  FactoryState state() const;
+  // std::invalid_argument for a random stream that does not parse or negative counts.
+  void restore(const FactoryState& state);
 
  private:
   struct Ball {

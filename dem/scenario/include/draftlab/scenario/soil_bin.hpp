@@ -52,13 +52,27 @@ long planned_bed_particles(const Fidelity& f);
 // The bed's time step: the preset's fraction of the smallest particle's Rayleigh step (Table 5.9).
 double bed_time_step_s(const Fidelity& f);
 
-// Fills, settles, skims and relaxes a bed (no cache).
-Bed make_bed(const Fidelity& f, const ContactParameters& p, int threads = 0, const Progress& progress = {});
+// Where a bed being made is saved, so that a killed run resumes: STEM.state and two alternating
+// checkpoints STEM.0.dlckpt / STEM.1.dlckpt, written at the first fill batch after every `every_s`
+// seconds of wall time and once the bed has settled (before the skim). A save that is missing,
+// incomplete or inconsistent is ignored and the bed made anew. A resumed bed is the bed the
+// uninterrupted run makes (the engine restarts bitwise; the factory's random stream is saved).
+struct BedSaves {
+  std::filesystem::path stem;
+  double every_s = 600;
+};
+
+// Fills, settles, skims and relaxes a bed (no cache); with `saves`, resumes from a save there.
+Bed make_bed(const Fidelity& f, const ContactParameters& p, int threads = 0, const Progress& progress = {},
+             const std::optional<BedSaves>& saves = {});
+// Removes a bed's saves (once the finished bed is stored).
+void remove_saved_bed(const std::filesystem::path& stem);
 
 // The bed from `dir` when its checkpoint is there (same fidelity and parameters: the name is a
-// hash of both), otherwise made and written there.
+// hash of both), otherwise made and written there; while it is made it is saved every
+// `save_every_s` of wall time (BedSaves, stem dir/bed_HASH.partial) and resumed from there.
 Bed bed_from_cache(const std::filesystem::path& dir, const Fidelity& f, const ContactParameters& p, int threads = 0,
-                   const Progress& progress = {});
+                   const Progress& progress = {}, double save_every_s = 600);
 
 // The tine: from the parametric geometry, or any STL in the tine's frame (tip at the origin,
 // travel +x, z up).

@@ -158,8 +158,6 @@ void record_forces(dem::System& s, int tine, const Fidelity& f, double duration_
   }
 }
 
-// The bed; with a standing tine, the tine is in the bin from the start and the soil is filled,
-// settled, skimmed and relaxed around it (the particles the loose fill put where it stands go).
 // A bed being made, saved in two alternating checkpoints (STEM.0.dlckpt, STEM.1.dlckpt) and a state
 // file written after its checkpoint (STEM.state, naming it), so a kill at any moment leaves the
 // last complete pair; the checkpoint's time and body count are checked against the state.
@@ -226,6 +224,8 @@ std::optional<std::pair<SavedBed, dem::System>> read_saved_bed(const std::filesy
   }
 }
 
+// The bed; with a standing tine, the tine is in the bin from the start and the soil is filled,
+// settled, skimmed and relaxed around it (the particles the loose fill put where it stands go).
 Bed make_bed_around(const Fidelity& f, const ContactParameters& p, int threads, const Progress& progress,
                     const PlacedTine* standing, int* standing_id, const std::optional<BedSaves>& saves = {}) {
   const auto t0 = std::chrono::steady_clock::now();

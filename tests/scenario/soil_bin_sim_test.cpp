@@ -41,6 +41,19 @@ double draft_kN(const DemDraftModel& m, double speed, double rake, double depth)
   return p.draft_kN;
 }
 
+// A small bin of the `fast` preset's particles filled the thesis's way. At 5 m/s a batch clears
+// the plate (a diameter, 27.5 mm) in 5.5 ms, the interval between batches: about 8 particles each.
+Fidelity small_rate_filled_bin() {
+  Fidelity f = fidelity_preset("fast");
+  f.bin_length_m = 0.2;
+  f.bin_width_m = 0.1;
+  f.bin_height_m = 0.2;
+  f.bed_height_m = 0.1;
+  f.fill_rate_per_s = 1500;
+  f.fill_velocity_m_per_s = 5;
+  return f;
+}
+
 }  // namespace
 
 TEST(SoilBin, BedIsSettledFlatAndDenserThanLoosePlacement) {
@@ -62,15 +75,7 @@ TEST(SoilBin, BedIsSettledFlatAndDenserThanLoosePlacement) {
 // rate, shot downwards), in a small bin of the `fast` preset's particles. The bin is empty until
 // the first ones are due, which once crashed the engine's first step.
 TEST(SoilBin, RateFilledBedIsMade) {
-  Fidelity f = fidelity_preset("fast");
-  f.bin_length_m = 0.2;
-  f.bin_width_m = 0.1;
-  f.bin_height_m = 0.2;
-  f.bed_height_m = 0.1;
-  // At 5 m/s a batch clears the plate (a diameter, 27.5 mm) in 5.5 ms, the interval between
-  // batches: about 8 particles each.
-  f.fill_rate_per_s = 1500;
-  f.fill_velocity_m_per_s = 5;
+  const Fidelity f = small_rate_filled_bin();
   const Bed bed = make_bed(f, {});
   std::printf("rate-filled bed: %ld particles (%ld not placed), surface %.3f m, bulk density %.0f kg/m3\n",
               bed.info.particles, bed.info.factory_failed, bed.info.surface_z_m, bed.info.bulk_density_kg_per_m3);
@@ -86,13 +91,7 @@ TEST(SoilBin, RateFilledBedIsMade) {
 // but the steps after the save. Killed twice: during the fill and during the relax (after the
 // "settled" save); then a damaged save is ignored and the bed made anew.
 TEST(SoilBin, KilledBedResumesFromItsSaveAsTheBedMadeInOneGo) {
-  Fidelity f = fidelity_preset("fast");
-  f.bin_length_m = 0.2;
-  f.bin_width_m = 0.1;
-  f.bin_height_m = 0.2;
-  f.bed_height_m = 0.1;
-  f.fill_rate_per_s = 1500;
-  f.fill_velocity_m_per_s = 5;
+  const Fidelity f = small_rate_filled_bin();
   const Bed once = make_bed(f, {}, 1);
 
   const auto dir = std::filesystem::path(DRAFTLAB_BINARY_DIR) / "test_scratch" / "bed_saves";

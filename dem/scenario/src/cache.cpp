@@ -73,16 +73,20 @@ std::optional<std::map<std::string, double>> PredictionCache::find(const std::st
 void PredictionCache::store(const std::string& key, const std::map<std::string, double>& values) const {
   check_key(key);
   std::filesystem::create_directories(dir_);
-  const auto final_path = entry_path(key);
-  auto tmp = final_path;
+  std::string text = key + "--\n";
+  for (const auto& [name, v] : values) text += name + "=" + key_number(v) + "\n";
+  write_file_replacing(entry_path(key), text);
+}
+
+void write_file_replacing(const std::filesystem::path& file, const std::string& text) {
+  auto tmp = file;
   tmp += ".tmp";
   {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << key << "--\n";
-    for (const auto& [name, v] : values) out << name << "=" << key_number(v) << "\n";
-    if (!out.flush()) throw std::runtime_error("cannot write cache entry " + tmp.string());
+    std::ofstream out(tmp, std::ios::trunc | std::ios::binary);
+    out << text;
+    if (!out.flush()) throw std::runtime_error("cannot write " + tmp.string());
   }
-  std::filesystem::rename(tmp, final_path);
+  std::filesystem::rename(tmp, file);
 }
 
 }  // namespace draftlab::scenario

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
 
 #include "draftlab/core/csv.hpp"
 #include "draftlab/core/error.hpp"
@@ -95,27 +96,22 @@ std::vector<GridRow> read_appendix_c(const std::string& csv_path) {
 
 void write_calibration(const std::filesystem::path& file, const Calibration& c) {
   if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
-  auto tmp = file;
-  tmp += ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << "# draftlab DEM calibration by the angle of repose (draftlab calibrate repose)\n";
-    if (!c.note.empty()) out << "# " << c.note << "\n";
-    out
-        << "format = " << kCalibrationFormat << "\n"
-        << "surface_energy_J_per_m2 = " << key_number(c.contact.surface_energy_J_per_m2) << "\n"
-        << "restitution = " << key_number(c.contact.restitution) << "\n"
-        << "static_friction = " << key_number(c.contact.static_friction) << "\n"
-        << "rolling_friction = " << key_number(c.contact.rolling_friction) << "\n"
-        << "target_angle_deg = " << key_number(c.target_angle_deg) << "\n"
-        << "measured_angle_deg = " << key_number(c.measured_angle_deg) << "\n"
-        << "fidelity = " << c.fidelity << "\n"
-        << "method = " << c.method << "\n"
-        << "simulations = " << c.simulations << "\n"
-        << "engine_version = " << c.engine_version << "\n";
-    if (!out.flush()) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  std::filesystem::rename(tmp, file);
+  std::ostringstream out;
+  out << "# draftlab DEM calibration by the angle of repose (draftlab calibrate repose)\n";
+  if (!c.note.empty()) out << "# " << c.note << "\n";
+  out
+      << "format = " << kCalibrationFormat << "\n"
+      << "surface_energy_J_per_m2 = " << key_number(c.contact.surface_energy_J_per_m2) << "\n"
+      << "restitution = " << key_number(c.contact.restitution) << "\n"
+      << "static_friction = " << key_number(c.contact.static_friction) << "\n"
+      << "rolling_friction = " << key_number(c.contact.rolling_friction) << "\n"
+      << "target_angle_deg = " << key_number(c.target_angle_deg) << "\n"
+      << "measured_angle_deg = " << key_number(c.measured_angle_deg) << "\n"
+      << "fidelity = " << c.fidelity << "\n"
+      << "method = " << c.method << "\n"
+      << "simulations = " << c.simulations << "\n"
+      << "engine_version = " << c.engine_version << "\n";
+  write_file_replacing(file, out.str());
 }
 
 Calibration read_calibration(const std::filesystem::path& file) {

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <map>
 #include <numbers>
+#include <sstream>
 
 #include "draftlab/core/error.hpp"
 #include "draftlab/core/units.hpp"
@@ -179,19 +180,13 @@ std::filesystem::path saved_state(const std::filesystem::path& stem) { return st
 
 void write_saved_bed(const std::filesystem::path& stem, const dem::System& s, const SavedBed& b) {
   s.write_checkpoint(saved_checkpoint(stem, b.generation));
-  const auto path = saved_state(stem);
-  auto tmp = path;
-  tmp += ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out.precision(17);
-    out << "draftlab-bed-progress/1\nstage=" << b.stage << "\ngeneration=" << b.generation << "\ntime_s=" << b.time_s
-        << "\nbodies=" << b.bodies << "\nsphere_steps=" << b.sphere_steps << "\nwall_s=" << b.wall_s
-        << "\nfactory_created=" << b.factory.created << "\nfactory_failed=" << b.factory.failed
-        << "\nfactory_rng=" << b.factory.rng << "\n";
-    if (!out.flush()) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  std::filesystem::rename(tmp, path);
+  std::ostringstream out;
+  out.precision(17);
+  out << "draftlab-bed-progress/1\nstage=" << b.stage << "\ngeneration=" << b.generation << "\ntime_s=" << b.time_s
+      << "\nbodies=" << b.bodies << "\nsphere_steps=" << b.sphere_steps << "\nwall_s=" << b.wall_s
+      << "\nfactory_created=" << b.factory.created << "\nfactory_failed=" << b.factory.failed
+      << "\nfactory_rng=" << b.factory.rng << "\n";
+  write_file_replacing(saved_state(stem), out.str());
 }
 
 // The saved bed when a complete, consistent one is there; otherwise none (the bed is made anew: a
@@ -287,7 +282,8 @@ Bed make_bed_around(const Fidelity& f, const ContactParameters& p, int threads, 
     add_due(0);
     s.set_time_step(bed_time_step_s(f));
   }
-  if (f.fill_rate_per_s > 0 && !(resumed && saved.stage == "settled")) {
+  const bool settled = resumed && saved.stage == "settled";
+  if (f.fill_rate_per_s > 0 && !settled) {
     // EDEM makes a factory's particles step by step; here they come in batches, each made once
     // the last one has cleared the plate (a particle diameter at the fill velocity), so a batch
     // never finds the plate taken by the one before and fails its placements for that reason.
@@ -300,7 +296,7 @@ Bed make_bed_around(const Fidelity& f, const ContactParameters& p, int threads, 
       if (progress) progress("fill", static_cast<double>(factory.created() + factory.failed()) / count);
     }
   }
-  if (!(resumed && saved.stage == "settled")) {
+  if (!settled) {
     run_for(s, f.settle_time_s, bed.info.sphere_steps, progress, "settle");
     if (saves) save("settled");
   }

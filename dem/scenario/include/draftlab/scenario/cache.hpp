@@ -24,6 +24,10 @@ std::string model_source_id();
 // FNV-1a 64-bit hash as 16 hex digits (Fowler, Noll, Vo; used only to name files).
 std::string fnv1a_hex(const std::string& text);
 
+// Writes `text` beside `file` and renames it over the file, so a run killed mid-write leaves the
+// old file (or none), never half of the new one. std::runtime_error when it cannot be written.
+void write_file_replacing(const std::filesystem::path& file, const std::string& text);
+
 class PredictionCache {
  public:
   explicit PredictionCache(std::filesystem::path dir);

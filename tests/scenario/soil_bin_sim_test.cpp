@@ -135,6 +135,16 @@ TEST(SoilBin, KilledBedResumesFromItsSaveAsTheBedMadeInOneGo) {
   EXPECT_THROW(make_bed(f, {}, 1, kill_at("fill", 3), saves), Killed);
   std::filesystem::resize_file(dir / "bed.partial.state", 40);
   same_bed(once, make_bed(f, {}, 1, {}, saves));
+  // A save whose factory stream does not parse: ignored too, not an error.
+  remove_saved_bed(saves.stem);
+  EXPECT_THROW(make_bed(f, {}, 1, kill_at("fill", 3), saves), Killed);
+  {
+    std::ifstream in(dir / "bed.partial.state");
+    std::string text, l;
+    while (std::getline(in, l)) text += (l.rfind("factory_rng=", 0) == 0 ? "factory_rng=damaged" : l) + "\n";
+    std::ofstream(dir / "bed.partial.state") << text;
+  }
+  same_bed(once, make_bed(f, {}, 1, {}, saves));
   remove_saved_bed(saves.stem);
   EXPECT_FALSE(std::filesystem::exists(dir / "bed.partial.state"));
 }

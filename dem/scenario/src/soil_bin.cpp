@@ -271,10 +271,16 @@ Bed make_bed_around(const Fidelity& f, const ContactParameters& p, int threads, 
   std::optional<std::pair<SavedBed, dem::System>> resumed;
   if (saves) resumed = read_saved_bed(saves->stem);
   if (resumed) {
+    try {
+      factory.restore(resumed->first.factory);
+    } catch (const std::invalid_argument&) {
+      resumed.reset();  // a random stream that does not parse: a damaged save, ignored like any other
+    }
+  }
+  if (resumed) {
     saved = resumed->first;
     s = std::move(resumed->second);
     s.set_threads(threads);
-    factory.restore(saved.factory);
     bed.info.sphere_steps = saved.sphere_steps;
     wall_before = saved.wall_s;
     if (progress) progress("resume", static_cast<double>(factory.created() + factory.failed()) / count);

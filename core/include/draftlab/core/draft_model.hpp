@@ -13,7 +13,7 @@ namespace draftlab {
 // Soil and soil-tool parameters. Defaults are the thesis's site (Table 5.1): wet bulk
 // density 1322.5 kg/m3, in-situ cohesion 3 kPa, internal friction angle 10 deg, sandy clay
 // (a fine texture for ASABE D497). The soil-steel friction angle and adhesion were not
-// measured in the thesis; their defaults are documented assumptions (README, "Analytical
+// measured in the thesis; their defaults are documented assumptions (docs/reference/analysis.md, "Analytical
 // models"): delta follows 2/3 of phi unless set (so a refit of phi carries it along), and
 // adhesion is 0 (the closed loop adds it as an effect).
 struct Soil {

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <numbers>
 
-#include "draftlab/dem/contact/jkr.hpp"
+#include "draftlab/dem/contact/normal/jkr.hpp"
 #include "draftlab/dem/contact/model.hpp"
-#include "draftlab/dem/contact/sjkr.hpp"
+#include "draftlab/dem/contact/cohesion/sjkr.hpp"
 #include "support.hpp"
 
 namespace draftlab::dem {
@@ -141,8 +141,10 @@ TEST(Jkr, DashpotStiffnessFromTheContactRadiusOrTheOverlap) {
     std::uint8_t touching = 1;
     const contact::Geometry g{.n = Vec3::UnitZ(), .overlap = delta0, .r_eff = r_eff, .m_eff = m_eff,
                               .arm_i = 0.0125, .arm_j = 0.0125, .v_rel = Vec3(0, 0, -v),
-                              .omega_i = Vec3::Zero(), .omega_j = Vec3::Zero(), .sjkr_area = 0};
-    const contact::Result r = contact::evaluate(c, g, {&shear, &roll, &touching}, 1e-6);
+                              .omega_i = Vec3::Zero(), .omega_j = Vec3::Zero(), .wall = false,
+                              .radius_i = 0.0125, .radius_j = 0.0125, .dist = 0.025, .inv_dist = 40};
+    double plastic = 0;
+    const contact::Result r = contact::evaluate(c, g, {&shear, &roll, &touching, &plastic}, 1e-6);
     const double radius = from_overlap ? std::sqrt(r_eff * delta0) : a0;
     const double dashpot = 2 * std::sqrt(5.0 / 6.0) * std::abs(restitution_beta(0.2)) *
                            std::sqrt(2 * c.E_eff * radius * m_eff) * v;

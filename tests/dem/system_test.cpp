@@ -110,7 +110,7 @@ TEST(Checkpoint, CorruptFileIsAnInputError) {
   const auto file = std::filesystem::path(DRAFTLAB_BINARY_DIR) / "tests" / "dem" / "corrupt.dlckpt";
   {
     std::ofstream out(file, std::ios::binary);
-    out << "DLDEMCK2 and then nothing useful";
+    out << "DLDEMCK3 and then nothing useful";
   }
   EXPECT_THROW(System::read_checkpoint(file), InputError);
 }

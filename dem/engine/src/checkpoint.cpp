@@ -9,7 +9,7 @@
 namespace draftlab::dem {
 namespace {
 
-constexpr char kMagic[8] = {'D', 'L', 'D', 'E', 'M', 'C', 'K', '2'};
+constexpr char kMagic[8] = {'D', 'L', 'D', 'E', 'M', 'C', 'K', '3'};
 
 class Writer {
  public:
@@ -110,9 +110,10 @@ void fields(IO& io, System::Impl& s) {
   io.vec(p.w), io.vec(p.lever), io.vec(p.inv_mass), io.vec(p.force), io.vec(p.torque), io.vec(p.x_at_build);
   Pairs& q = s.pairs;
   io.vec(q.begin), io.vec(q.second), io.vec(q.rev_begin), io.vec(q.rev_pair), io.vec(q.shear), io.vec(q.roll);
-  io.vec(q.touching), io.vec(q.active), io.vec(q.overlap);
+  io.vec(q.touching), io.vec(q.plastic), io.vec(q.active), io.vec(q.overlap);
   SurfaceContacts& c = s.contacts;
   io.vec(c.begin), io.vec(c.surface), io.vec(c.element), io.vec(c.shear), io.vec(c.roll), io.vec(c.touching);
+  io.vec(c.plastic);
   io.vec(c.active), io.vec(c.force), io.vec(c.torque), io.vec(c.point), io.vec(c.closest), io.vec(c.feature), io.vec(c.overlap);
   std::uint64_t ns = s.surfaces.size();
   io.pod(ns);

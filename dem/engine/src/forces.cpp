@@ -54,6 +54,7 @@ DRAFTLAB_DEM_KERNEL void System::Impl::contacts_range(long k0, long k1, Vec3* ac
             P.active[p] = 0;
             P.shear[p].setZero();
             P.roll[p].setZero();
+            P.plastic[p] = 0;
             if (crossing) P.reaction[P.cross_slot[p]] = {Vec3::Zero(), Vec3::Zero()};
           }
           continue;
@@ -79,10 +80,13 @@ DRAFTLAB_DEM_KERNEL void System::Impl::contacts_range(long k0, long k1, Vec3* ac
         g.omega_i = wi;
         g.omega_j = S.w[j];
         g.v_rel = (vi - g.arm_i * wi.cross(g.n)) - (S.v[j] + g.arm_j * g.omega_j.cross(g.n));
-        g.sjkr_area = c.cohesion == Cohesion::sjkr && g.overlap > 0
-                          ? contact::sjkr_area_spheres(dist, inv_dist, ri, rj)
-                          : 0.0;
-        const contact::Result r = contact::evaluate(c, g, {&P.shear[p], &P.roll[p], &P.touching[p]}, h);
+        g.wall = false;
+        g.radius_i = ri;
+        g.radius_j = rj;
+        g.dist = dist;
+        g.inv_dist = inv_dist;
+        const contact::Result r =
+            contact::evaluate(c, g, {&P.shear[p], &P.roll[p], &P.touching[p], &P.plastic[p]}, h);
         if (!r.active) {
           if (P.active[p]) {
             P.active[p] = 0;
@@ -118,8 +122,7 @@ DRAFTLAB_DEM_KERNEL void System::Impl::contacts_range(long k0, long k1, Vec3* ac
         while (kend < k1 && C.surface[kend] == fs) ++kend;
         const Surface& s = surfaces[fs];
         const PairCoefficients& c = tab[mi * nm + s.material];
-        const double gap =
-            c.cohesion == Cohesion::jkr ? -contact::jkr_critical_overlap(c.E_eff, ri, c.gamma) : 0.0;
+        const double gap = contact::reach(c, ri);
         bool face_contact = false;
         for (std::uint32_t q = k; q < kend; ++q) {
           if (s.is_mesh) {
@@ -136,7 +139,7 @@ DRAFTLAB_DEM_KERNEL void System::Impl::contacts_range(long k0, long k1, Vec3* ac
           }
         }
         for (std::uint32_t q = k; q < kend; ++q) {
-          contact::History hist{&C.shear[q], &C.roll[q], &C.touching[q]};
+          contact::History hist{&C.shear[q], &C.roll[q], &C.touching[q], &C.plastic[q]};
           bool keep = true;
           if (s.is_mesh) {
             if (C.feature[q] != 0 && face_contact) {
@@ -175,8 +178,11 @@ DRAFTLAB_DEM_KERNEL void System::Impl::contacts_range(long k0, long k1, Vec3* ac
           const Vec3 wall_v =
               s.motion.velocity + s.motion.angular_velocity.cross(C.closest[q] - s.motion.pivot);
           g.v_rel = vi - g.arm_i * wi.cross(g.n) - wall_v;
-          g.sjkr_area =
-              c.cohesion == Cohesion::sjkr && overlap > 0 ? contact::sjkr_area_wall(ri, overlap) : 0.0;
+          g.wall = true;
+          g.radius_i = ri;
+          g.radius_j = 0;
+          g.dist = dist;
+          g.inv_dist = 0;
           const contact::Result r = contact::evaluate(c, g, hist, h);
           C.active[q] = r.active;
           if (!r.active) continue;

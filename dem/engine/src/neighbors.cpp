@@ -9,7 +9,7 @@
 #include <numeric>
 #include <sstream>
 
-#include "draftlab/dem/contact/jkr.hpp"
+#include "draftlab/dem/contact/model.hpp"
 #include "system_impl.hpp"
 
 namespace draftlab::dem {
@@ -106,14 +106,14 @@ std::uint64_t pair_key(std::uint32_t a, std::uint32_t b) {
 using SavedContact = System::Impl::SavedContact;
 
 const SavedContact* find(const std::vector<SavedContact>& v, std::uint64_t hi, std::uint64_t lo) {
-  SavedContact probe{hi, lo, {}, {}, 0};
+  SavedContact probe{hi, lo, {}, {}, 0, 0};
   auto it = std::lower_bound(v.begin(), v.end(), probe);
   if (it == v.end() || it->key_hi != hi || it->key_lo != lo) return nullptr;
   return &*it;
 }
 
-bool has_history(const Vec3& shear, const Vec3& roll, std::uint8_t touching) {
-  return touching || !shear.isZero(0) || !roll.isZero(0);
+bool has_history(const Vec3& shear, const Vec3& roll, std::uint8_t touching, double plastic) {
+  return touching || !shear.isZero(0) || !roll.isZero(0) || plastic != 0;
 }
 
 }  // namespace
@@ -149,16 +149,17 @@ System::Impl::ContactHistory System::Impl::saved_history() const {
   auto& saved_surf = h.surfaces;
   for (std::size_t i = 0; i + 1 < P.begin.size(); ++i)
     for (std::uint32_t p = P.begin[i]; p < P.begin[i + 1]; ++p) {
-      if (!has_history(P.shear[p], P.roll[p], P.touching[p])) continue;
+      if (!has_history(P.shear[p], P.roll[p], P.touching[p], P.plastic[p])) continue;
       const std::uint32_t ta = S.tag[i], tb = S.tag[P.second[p]];
       const double sign = ta < tb ? 1.0 : -1.0;  // stored as seen from the smaller tag
-      saved_pairs.push_back({pair_key(ta, tb), 0, sign * P.shear[p], sign * P.roll[p], P.touching[p]});
+      saved_pairs.push_back(
+          {pair_key(ta, tb), 0, sign * P.shear[p], sign * P.roll[p], P.touching[p], P.plastic[p]});
     }
   for (std::size_t i = 0; i + 1 < C.begin.size(); ++i)
     for (std::uint32_t k = C.begin[i]; k < C.begin[i + 1]; ++k)
-      if (has_history(C.shear[k], C.roll[k], C.touching[k]))
+      if (has_history(C.shear[k], C.roll[k], C.touching[k], C.plastic[k]))
         saved_surf.push_back({S.tag[i], (static_cast<std::uint64_t>(C.surface[k]) << 32) | C.element[k],
-                              C.shear[k], C.roll[k], C.touching[k]});
+                              C.shear[k], C.roll[k], C.touching[k], C.plastic[k]});
   std::sort(saved_pairs.begin(), saved_pairs.end());
   std::sort(saved_surf.begin(), saved_surf.end());
   return h;
@@ -175,18 +176,15 @@ void System::Impl::rebuild(ContactHistory history) {
   const std::vector<SavedContact>& saved_pairs = history.pairs;
   const std::vector<SavedContact>& saved_surf = history.surfaces;
 
-  // 2. Contact range: the largest sphere pair, the skin and the JKR gap.
+  // 2. Contact range: the largest sphere pair, the skin and the laws' reach beyond touching.
   double r_max = 0;
   for (double r : S.radius) r_max = std::max(r_max, r);
   skin = settings.skin_m > 0 ? settings.skin_m : 0.5 * r_max;
   range = 0;
   const std::size_t nm = materials.size();
   for (std::size_t a = 0; a < nm; ++a)
-    for (std::size_t b = 0; b < nm; ++b) {
-      const PairCoefficients& c = table[a * nm + b];
-      if (c.cohesion == Cohesion::jkr)
-        range = std::max(range, -contact::jkr_critical_overlap(c.E_eff, r_max, c.gamma));  // grows with R*
-    }
+    for (std::size_t b = 0; b < nm; ++b)
+      range = std::max(range, contact::reach(table[a * nm + b], r_max));  // the reach grows with R*
   const double reach = skin + range;
 
   // 3. Reorder bodies by the cell of their centre, spheres follow their bodies.
@@ -322,6 +320,7 @@ void System::Impl::rebuild(ContactHistory history) {
   P.shear.assign(np, Vec3::Zero());
   P.roll.assign(np, Vec3::Zero());
   P.touching.assign(np, 0);
+  P.plastic.assign(np, 0.0);
   P.active.assign(np, 0);
   P.overlap.assign(np, 0.0);
   if (!saved_pairs.empty())
@@ -333,6 +332,7 @@ void System::Impl::rebuild(ContactHistory history) {
           P.shear[p] = sign * h->shear;
           P.roll[p] = sign * h->roll;
           P.touching[p] = h->touching;
+          P.plastic[p] = h->plastic;
         }
       }
 
@@ -397,6 +397,7 @@ void System::Impl::rebuild(ContactHistory history) {
   C.shear.assign(nc, Vec3::Zero());
   C.roll.assign(nc, Vec3::Zero());
   C.touching.assign(nc, 0);
+  C.plastic.assign(nc, 0.0);
   C.active.assign(nc, 0);
   C.force.assign(nc, Vec3::Zero());
   C.torque.assign(nc, Vec3::Zero());
@@ -411,6 +412,7 @@ void System::Impl::rebuild(ContactHistory history) {
         C.shear[k] = h->shear;
         C.roll[k] = h->roll;
         C.touching[k] = h->touching;
+        C.plastic[k] = h->plastic;
       }
     }
   P.reset_scratch(C.begin, settings.parallel_threshold);

@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "draftlab/core/error.hpp"
-#include "draftlab/dem/contact/hertz_mindlin.hpp"
+#include "draftlab/dem/contact/normal/hertz.hpp"
 #include "system_impl.hpp"
 
 namespace draftlab::dem {

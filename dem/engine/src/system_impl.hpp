@@ -76,6 +76,7 @@ struct Pairs {
   std::vector<std::uint32_t> rev_pair;   // slot -> pair
   std::vector<Vec3> shear, roll;
   std::vector<std::uint8_t> touching;
+  std::vector<double> plastic;           // EEPA: plastic overlap^n
   std::vector<std::uint8_t> active;
   std::vector<double> overlap;           // of the last step, while active (for the elastic energy)
   // Derived from the lists (reset_scratch), not saved:
@@ -102,6 +103,7 @@ struct SurfaceContacts {
   std::vector<std::uint32_t> element;  // triangle (0 for planes)
   std::vector<Vec3> shear, roll;
   std::vector<std::uint8_t> touching;
+  std::vector<double> plastic;         // EEPA: plastic overlap^n
   std::vector<std::uint8_t> active;
   std::vector<Vec3> force;             // on the sphere
   std::vector<Vec3> torque;            // rolling torque on the sphere
@@ -188,6 +190,7 @@ struct System::Impl {
     std::uint64_t key_hi, key_lo;
     Vec3 shear, roll;
     std::uint8_t touching;
+    double plastic;
     bool operator<(const SavedContact& o) const {
       return key_hi != o.key_hi ? key_hi < o.key_hi : key_lo < o.key_lo;
     }

@@ -1,17 +1,30 @@
 #pragma once
-// Composition of the sub-models for one contact, chosen per material pair: Hertz-Mindlin normal
-// and tangential, optional cohesion (JKR or SJKR) and optional rolling friction (constant torque or
-// epsd2). The same function serves sphere-sphere, sphere-wall and sphere-triangle contacts: the
-// caller supplies the geometry, this returns the force on i and the extra (rolling) torques.
+// Composition of the sub-models for one contact, chosen per material pair (PairCoefficients):
+//   normal      contact/normal/      hertz.hpp, jkr.hpp, eepa.hpp   (one per pair, NormalLaw)
+//   tangential  contact/tangential/  mindlin.hpp                    (Coulomb cap on |Fn| or, for
+//                                                                    JKR, on its Hertz part)
+//   cohesion    contact/cohesion/    sjkr.hpp                       (optional, added to a Hertz normal)
+//   rolling     contact/rolling/     constant_torque.hpp, epsd2.hpp (optional, Rolling)
+// The same function serves sphere-sphere, sphere-wall and sphere-triangle contacts: the caller
+// supplies the geometry, this returns the force on i and the extra (rolling) torques.
+//
+// A new law touches: its header under contact/<kind>/ (formulas, its reach if it holds beyond
+// contact, its history if any) and its test under tests/dem/; then here, one case in evaluate()
+// and in reach(); in material.hpp/.cpp, its enum value, its Interaction parameters, their check
+// and their PairCoefficients. A law with per-contact memory beyond History's (shear, roll,
+// touching, plastic) also adds a column in system_impl.hpp's contact columns (one line: every
+// copy, permutation, saved history and checkpoint visits that list).
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 
-#include "draftlab/dem/contact/hertz_mindlin.hpp"
-#include "draftlab/dem/contact/jkr.hpp"
-#include "draftlab/dem/contact/rolling_constant_torque.hpp"
-#include "draftlab/dem/contact/rolling_epsd2.hpp"
-#include "draftlab/dem/contact/sjkr.hpp"
+#include "draftlab/dem/contact/cohesion/sjkr.hpp"
+#include "draftlab/dem/contact/normal/eepa.hpp"
+#include "draftlab/dem/contact/normal/hertz.hpp"
+#include "draftlab/dem/contact/normal/jkr.hpp"
+#include "draftlab/dem/contact/rolling/constant_torque.hpp"
+#include "draftlab/dem/contact/rolling/epsd2.hpp"
+#include "draftlab/dem/contact/tangential/mindlin.hpp"
 #include "draftlab/dem/material.hpp"
 
 namespace draftlab::dem::contact {
@@ -26,7 +39,12 @@ struct Geometry {
   Vec3 v_rel;       // velocity of i's material point at the contact minus j's
   Vec3 omega_i;
   Vec3 omega_j;
-  double sjkr_area; // contact area for SJKR, computed by the caller (sphere or wall formula)
+  // The shapes, for the laws that need more than the overlap (SJKR's intersection area).
+  bool wall;        // j is a plane or a triangle
+  double radius_i;
+  double radius_j;  // 0 for a wall
+  double dist;      // centre distance (sphere-sphere only)
+  double inv_dist;  // 1 / dist (sphere-sphere only)
 };
 
 // Per-contact memory carried from step to step.
@@ -34,6 +52,7 @@ struct History {
   Vec3* shear;
   Vec3* roll;
   std::uint8_t* touching;  // JKR: contact formed and not yet broken
+  double* plastic;         // EEPA: the plastic overlap to the power n (m^n)
 };
 
 struct Result {
@@ -48,6 +67,19 @@ inline void forget(History& h) {
   h.shear->setZero();
   h.roll->setZero();
   *h.touching = 0;
+  *h.plastic = 0;
+}
+
+// The largest gap (negative overlap) at which a contact of this pair still acts, for a sphere
+// pair of effective radius r_eff (the sphere's radius for a wall): what the neighbour lists must
+// reach beyond touching. Only JKR holds beyond touching.
+inline double reach(const PairCoefficients& c, double r_eff) {
+  return c.normal == NormalLaw::jkr ? jkr_reach(c.E_eff, r_eff, c.gamma) : 0.0;
+}
+
+// The SJKR intersection area of the contact (sphere-sphere or sphere-wall formula), overlap > 0.
+inline double sjkr_area(const Geometry& g) {
+  return g.wall ? sjkr_area_wall(g.radius_i, g.overlap) : sjkr_area_spheres(g.dist, g.inv_dist, g.radius_i, g.radius_j);
 }
 
 // Always inlined: it is the body of the force loop, and a call would pass the geometry and the
@@ -56,9 +88,10 @@ inline void forget(History& h) {
   Result out;
   double a = 0;           // contact radius
   double a_dashpot = 0;   // the radius the dashpots' stiffness is taken at
-  double fn_elastic = 0;  // conservative normal force (Hertz or JKR)
+  double fn_elastic = 0;  // conservative normal force (Hertz or JKR; EEPA's hysteretic force)
   double fn_friction = 0; // the normal force the Coulomb and rolling limits see
-  if (c.cohesion == Cohesion::jkr) {
+  double sn_dashpot = -1; // the normal dashpot's stiffness when the law gives it (EEPA)
+  if (c.normal == NormalLaw::jkr) {
     const double delta_c = jkr_critical_overlap(c.E_eff, g.r_eff, c.gamma);
     if (g.overlap >= 0) *h.touching = 1;
     if (!*h.touching || g.overlap < delta_c) {
@@ -76,17 +109,29 @@ inline void forget(History& h) {
     }
     a = std::sqrt(g.r_eff * g.overlap);
     a_dashpot = a;
-    fn_elastic = hertz_elastic_force_at_overlap(c.E_eff, a, g.overlap);
+    if (c.normal == NormalLaw::eepa) {
+      const double k1 =
+          c.eepa_k1 > 0 ? c.eepa_k1 : eepa_loading_stiffness_from_modulus(c.E_eff, g.r_eff, c.eepa_n_linear);
+      const EepaForce e = eepa_force(k1, k1 * c.eepa_k2_over_k1, c.eepa_lambda_p, c.eepa_k_adh, c.eepa_f0,
+                                     c.eepa_n_linear, c.eepa_chi_linear, g.overlap, *h.plastic);
+      *h.plastic = e.delta_p_n;
+      fn_elastic = e.force;
+      sn_dashpot = eepa_loading_slope(k1, g.overlap, c.eepa_n_linear);
+    } else {
+      fn_elastic = hertz_elastic_force_at_overlap(c.E_eff, a, g.overlap);
+    }
   }
   out.active = true;
   const double vn = g.v_rel.dot(g.n);  // < 0 while approaching
   const Vec3 vt = g.v_rel - vn * g.n;
   const double St = mindlin_tangential_stiffness(c.G_eff, a);
-  const double cn = viscous_coefficient(c.damping, hertz_normal_stiffness(c.E_eff, a_dashpot), g.m_eff);
+  const double cn = viscous_coefficient(
+      c.damping, sn_dashpot >= 0 ? sn_dashpot : hertz_normal_stiffness(c.E_eff, a_dashpot), g.m_eff);
   double fn = fn_elastic - cn * vn;
-  if (c.cohesion == Cohesion::sjkr) fn -= c.k_cohesion * g.sjkr_area;
-  if (c.cohesion != Cohesion::jkr) fn_friction = fn;  // LIGGGHTS: the total normal force
+  if (c.cohesion == Cohesion::sjkr) fn -= c.k_cohesion * sjkr_area(g);
+  if (c.normal != NormalLaw::jkr) fn_friction = fn;  // LIGGGHTS: the total normal force
   out.normal_force = fn;
+  // The tangential dashpot keeps Hertz-Mindlin's ratio to the normal one, sqrt(St / Sn).
   const Vec3 ft = mindlin_tangential_force(*h.shear, g.n, vt, St, cn * c.tangential_ratio,
                                            c.mu_s * std::abs(fn_friction), dt);
   out.force_i = fn * g.n + ft;

@@ -1,8 +1,9 @@
 #pragma once
-// LIGGGHTS's simplified JKR ("cohesion sjkr"): an attraction F = k A while the surfaces overlap,
-// k the cohesion energy density (J/m3), A the area of the intersection circle of the two spheres:
+// Cohesion law: LIGGGHTS's simplified JKR ("cohesion sjkr"): an attraction F = k A while the
+// surfaces overlap, k the cohesion energy density (J/m3), A the area of the intersection circle of the two spheres:
 //   sphere-sphere A = pi/4 (d-Ri-Rj)(d+Ri-Rj)(d-Ri+Rj)(d+Ri+Rj) / d^2 (taken positive)
 //   sphere-wall   A = pi (R^2 - (R-delta)^2)
+// added to the normal law's force while the surfaces overlap (its reach is 0).
 #include <numbers>
 
 namespace draftlab::dem::contact {

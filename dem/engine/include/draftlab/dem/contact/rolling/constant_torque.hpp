@@ -1,6 +1,6 @@
 #pragma once
-// EDEM's standard rolling friction (Sakaguchi et al. 1993): a constant torque against each body's
-// own rotation, tau_i = -mu_r Fn R_i omega_i/|omega_i|, R_i the distance from the sphere centre to
+// Rolling law: EDEM's standard rolling friction (Sakaguchi et al. 1993): a constant torque
+// against each body's own rotation, tau_i = -mu_r Fn R_i omega_i/|omega_i|, R_i the distance from the sphere centre to
 // the contact point. Below a tiny rate the direction is undefined and no torque is applied.
 #include "draftlab/dem/types.hpp"
 

@@ -1,6 +1,6 @@
 #pragma once
-// LIGGGHTS's rolling_friction epsd2 (Iwashita & Oda 1998): an elastic-plastic rolling spring
-// without dashpot. The spring torque accumulates k_r (omega_rel minus its twist part) dt with
+// Rolling law: LIGGGHTS's rolling_friction epsd2 (Iwashita & Oda 1998): an elastic-plastic
+// rolling spring without dashpot. The spring torque accumulates k_r (omega_rel minus its twist part) dt with
 // k_r = k_t R*^2 (k_t the Mindlin tangential stiffness) and is capped at mu_r |Fn| R*.
 // Returns the torque on i (j receives the opposite); roll is the stored torque (in/out).
 #include <cmath>

@@ -1,6 +1,7 @@
 #pragma once
-// JKR cohesion as EDEM's "Hertz-Mindlin with JKR" describes it, with the surface energy gamma
-// normalised so that the pull-off force is EDEM's stated F_pullout = -3/2 pi gamma R*:
+// Normal law: JKR, which replaces Hertz (it is not a cohesion force added to it), as EDEM's
+// "Hertz-Mindlin with JKR" describes it, with the surface energy gamma normalised so that the
+// pull-off force is EDEM's stated F_pullout = -3/2 pi gamma R*:
 //   F(a)     = 4 E* a^3 / (3 R*) - sqrt(8 pi gamma E*) a^3/2         (positive = repulsive)
 //   delta(a) = a^2 / R* - sqrt(2 pi gamma a / E*)
 // (EDEM's page prints the attraction as 4 sqrt(pi gamma E*) a^3/2 and delta with 4 pi gamma; that
@@ -40,6 +41,10 @@ inline double jkr_critical_overlap(double E_eff, double r_eff, double gamma) {
 inline double jkr_equilibrium_contact_radius(double E_eff, double r_eff, double gamma) {
   return std::cbrt(9.0 * std::numbers::pi * gamma * r_eff * r_eff / (2.0 * E_eff));
 }
+
+// The law's reach: the largest gap (negative overlap) a formed contact holds at, -delta_c. It grows
+// with R*, so the neighbour lists take it at the largest sphere.
+inline double jkr_reach(double E_eff, double r_eff, double gamma) { return -jkr_critical_overlap(E_eff, r_eff, gamma); }
 
 inline double jkr_pull_off_force(double r_eff, double gamma) { return 1.5 * std::numbers::pi * gamma * r_eff; }
 

@@ -3,6 +3,7 @@ draftlab_test(dem
     support.cpp
     contact_test.cpp
     cohesion_test.cpp
+    eepa_test.cpp
     friction_test.cpp
     clump_test.cpp
     geometry_test.cpp

@@ -3,6 +3,7 @@
 draftlab_library(dem
   SOURCES
     src/material.cpp
+    src/scaling.cpp
     src/clump.cpp
     src/mesh.cpp
     src/stl.cpp

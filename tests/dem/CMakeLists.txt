@@ -4,6 +4,8 @@ draftlab_test(dem
     contact_test.cpp
     cohesion_test.cpp
     eepa_test.cpp
+    scaling_test.cpp
+    wall_interaction_test.cpp
     friction_test.cpp
     clump_test.cpp
     geometry_test.cpp

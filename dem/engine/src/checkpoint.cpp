@@ -101,20 +101,11 @@ void fields(IO& io, System::Impl& s) {
       }
     }
   }
-  Bodies& b = s.bodies;
-  io.vec(b.tag), io.vec(b.kind), io.vec(b.prescribed), io.vec(b.x), io.vec(b.v), io.vec(b.w), io.vec(b.q);
-  io.vec(b.mass), io.vec(b.inv_mass), io.vec(b.inertia), io.vec(b.force), io.vec(b.torque);
-  io.vec(b.sphere_begin), io.vec(b.sphere_count);
-  Spheres& p = s.spheres;
-  io.vec(p.body), io.vec(p.tag), io.vec(p.offset), io.vec(p.radius), io.vec(p.material), io.vec(p.x), io.vec(p.v);
-  io.vec(p.w), io.vec(p.lever), io.vec(p.inv_mass), io.vec(p.force), io.vec(p.torque), io.vec(p.x_at_build);
-  Pairs& q = s.pairs;
-  io.vec(q.begin), io.vec(q.second), io.vec(q.rev_begin), io.vec(q.rev_pair), io.vec(q.shear), io.vec(q.roll);
-  io.vec(q.touching), io.vec(q.plastic), io.vec(q.active), io.vec(q.overlap);
-  SurfaceContacts& c = s.contacts;
-  io.vec(c.begin), io.vec(c.surface), io.vec(c.element), io.vec(c.shear), io.vec(c.roll), io.vec(c.touching);
-  io.vec(c.plastic);
-  io.vec(c.active), io.vec(c.force), io.vec(c.torque), io.vec(c.point), io.vec(c.closest), io.vec(c.feature), io.vec(c.overlap);
+  auto column = [&](auto& v) { io.vec(v); };
+  s.bodies.for_each_column(column);
+  s.spheres.for_each_column(column);
+  s.pairs.for_each_column(column);
+  s.contacts.for_each_column(column);
   std::uint64_t ns = s.surfaces.size();
   io.pod(ns);
   s.surfaces.resize(ns);
@@ -169,6 +160,21 @@ System System::read_checkpoint(const std::filesystem::path& file) {
     r.fail();
   for (std::uint32_t j : q.second)
     if (j + 1 >= q.begin.size()) r.fail();
+  // Every column of a table as long as its table (the CSR offsets aside).
+  const System::Impl& m = *s.impl_;
+  bool same = true;
+  auto rows = [&same](std::size_t n, const void* skip1 = nullptr, const void* skip2 = nullptr) {
+    return [&same, n, skip1, skip2](const auto& v) {
+      if (&v != skip1 && &v != skip2) same = same && v.size() == n;
+    };
+  };
+  m.bodies.for_each_column(rows(m.bodies.size()));
+  m.spheres.for_each_column(rows(m.spheres.size()));
+  auto pair_rows = rows(q.second.size(), &q.begin, &q.rev_begin);
+  Pairs::columns(q, pair_rows);
+  auto contact_rows = rows(m.contacts.surface.size(), &m.contacts.begin);
+  SurfaceContacts::columns(m.contacts, contact_rows);
+  if (!same) r.fail();
   s.impl_->pairs.reset_scratch(s.impl_->contacts.begin, s.impl_->settings.parallel_threshold);
   s.impl_->table_dirty = true;
   return s;

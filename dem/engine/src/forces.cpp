@@ -52,9 +52,8 @@ DRAFTLAB_DEM_KERNEL void System::Impl::contacts_range(long k0, long k1, Vec3* ac
           // Not touching: the common case, kept cheap.
           if (P.active[p]) {
             P.active[p] = 0;
-            P.shear[p].setZero();
-            P.roll[p].setZero();
-            P.plastic[p] = 0;
+            contact::History hist = P.at(p);
+            contact::forget(hist);
             if (crossing) P.reaction[P.cross_slot[p]] = {Vec3::Zero(), Vec3::Zero()};
           }
           continue;
@@ -85,8 +84,7 @@ DRAFTLAB_DEM_KERNEL void System::Impl::contacts_range(long k0, long k1, Vec3* ac
         g.radius_j = rj;
         g.dist = dist;
         g.inv_dist = inv_dist;
-        const contact::Result r =
-            contact::evaluate(c, g, {&P.shear[p], &P.roll[p], &P.touching[p], &P.plastic[p]}, h);
+        const contact::Result r = contact::evaluate(c, g, P.at(p), h);
         if (!r.active) {
           if (P.active[p]) {
             P.active[p] = 0;
@@ -139,7 +137,7 @@ DRAFTLAB_DEM_KERNEL void System::Impl::contacts_range(long k0, long k1, Vec3* ac
           }
         }
         for (std::uint32_t q = k; q < kend; ++q) {
-          contact::History hist{&C.shear[q], &C.roll[q], &C.touching[q], &C.plastic[q]};
+          contact::History hist = C.at(q);
           bool keep = true;
           if (s.is_mesh) {
             if (C.feature[q] != 0 && face_contact) {

@@ -92,13 +92,6 @@ Grid make_grid(const std::vector<Vec3>& x, double cell) {
   return g;
 }
 
-template <class T>
-void permute(std::vector<T>& v, const std::vector<std::uint32_t>& order) {
-  std::vector<T> out(order.size());
-  for (std::size_t i = 0; i < order.size(); ++i) out[i] = v[order[i]];
-  v = std::move(out);
-}
-
 std::uint64_t pair_key(std::uint32_t a, std::uint32_t b) {
   return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
 }
@@ -106,15 +99,44 @@ std::uint64_t pair_key(std::uint32_t a, std::uint32_t b) {
 using SavedContact = System::Impl::SavedContact;
 
 const SavedContact* find(const std::vector<SavedContact>& v, std::uint64_t hi, std::uint64_t lo) {
-  SavedContact probe{hi, lo, {}, {}, 0, 0};
+  SavedContact probe{hi, lo, {}};
   auto it = std::lower_bound(v.begin(), v.end(), probe);
   if (it == v.end() || it->key_hi != hi || it->key_lo != lo) return nullptr;
   return &*it;
 }
 
-bool has_history(const Vec3& shear, const Vec3& roll, std::uint8_t touching, double plastic) {
-  return touching || !shear.isZero(0) || !roll.isZero(0) || plastic != 0;
-}
+// The spheres binned by cell (counting sort), and the walk over a sphere's 27 neighbour cells.
+struct Bins {
+  const Grid& grid;
+  std::vector<long> cell_of;
+  std::vector<std::uint32_t> cell_start, cell_items;
+  Bins(const Grid& g, const std::vector<Vec3>& x) : grid(g), cell_of(x.size()), cell_start(g.count() + 1, 0), cell_items(x.size()) {
+    const std::size_t n = x.size();
+    for (std::size_t i = 0; i < n; ++i) cell_start[(cell_of[i] = grid.cell_of(x[i])) + 1]++;
+    for (long c = 0; c < grid.count(); ++c) cell_start[c + 1] += cell_start[c];
+    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) cell_items[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+  }
+  template <class Visit>
+  void for_each_near(std::size_t i, Visit&& visit) const {
+    const long c = cell_of[i];
+    const long ci = c % grid.nx, cj = (c / grid.nx) % grid.ny, ck = c / (grid.nx * grid.ny);
+    for (long dk = -1; dk <= 1; ++dk) {
+      const long k = ck + dk;
+      if (k < 0 || k >= grid.nz) continue;
+      for (long dj = -1; dj <= 1; ++dj) {
+        const long j = cj + dj;
+        if (j < 0 || j >= grid.ny) continue;
+        for (long di = -1; di <= 1; ++di) {
+          const long ii = ci + di;
+          if (ii < 0 || ii >= grid.nx) continue;
+          const long cc = (k * grid.ny + j) * grid.nx + ii;
+          for (std::uint32_t q = cell_start[cc]; q < cell_start[cc + 1]; ++q) visit(cell_items[q]);
+        }
+      }
+    }
+  }
+};
 
 }  // namespace
 
@@ -145,132 +167,66 @@ System::Impl::ContactHistory System::Impl::saved_history() const {
   const Pairs& P = pairs;
   const SurfaceContacts& C = contacts;
   ContactHistory h;
-  auto& saved_pairs = h.pairs;
-  auto& saved_surf = h.surfaces;
   for (std::size_t i = 0; i + 1 < P.begin.size(); ++i)
     for (std::uint32_t p = P.begin[i]; p < P.begin[i + 1]; ++p) {
-      if (!has_history(P.shear[p], P.roll[p], P.touching[p], P.plastic[p])) continue;
+      const HistoryRow row = P.row(p);
+      if (!row.any()) continue;
       const std::uint32_t ta = S.tag[i], tb = S.tag[P.second[p]];
       const double sign = ta < tb ? 1.0 : -1.0;  // stored as seen from the smaller tag
-      saved_pairs.push_back(
-          {pair_key(ta, tb), 0, sign * P.shear[p], sign * P.roll[p], P.touching[p], P.plastic[p]});
+      h.pairs.push_back({pair_key(ta, tb), 0, row.seen_with_sign(sign)});
     }
   for (std::size_t i = 0; i + 1 < C.begin.size(); ++i)
     for (std::uint32_t k = C.begin[i]; k < C.begin[i + 1]; ++k)
-      if (has_history(C.shear[k], C.roll[k], C.touching[k], C.plastic[k]))
-        saved_surf.push_back({S.tag[i], (static_cast<std::uint64_t>(C.surface[k]) << 32) | C.element[k],
-                              C.shear[k], C.roll[k], C.touching[k], C.plastic[k]});
-  std::sort(saved_pairs.begin(), saved_pairs.end());
-  std::sort(saved_surf.begin(), saved_surf.end());
+      if (const HistoryRow row = C.row(k); row.any())
+        h.surfaces.push_back({S.tag[i], (static_cast<std::uint64_t>(C.surface[k]) << 32) | C.element[k], row});
+  std::sort(h.pairs.begin(), h.pairs.end());
+  std::sort(h.surfaces.begin(), h.surfaces.end());
   return h;
 }
 
 void System::Impl::rebuild() { rebuild(saved_history()); }
 
-void System::Impl::rebuild(ContactHistory history) {
-  ++rebuilds;
-  Spheres& S = spheres;
-  Bodies& B = bodies;
-  Pairs& P = pairs;
-  SurfaceContacts& C = contacts;
-  const std::vector<SavedContact>& saved_pairs = history.pairs;
-  const std::vector<SavedContact>& saved_surf = history.surfaces;
-
-  // 2. Contact range: the largest sphere pair, the skin and the laws' reach beyond touching.
-  double r_max = 0;
-  for (double r : S.radius) r_max = std::max(r_max, r);
-  skin = settings.skin_m > 0 ? settings.skin_m : 0.5 * r_max;
-  range = 0;
+// The contact range beyond touching: the largest reach of any pair's laws at the largest sphere.
+double System::Impl::contact_range(double r_max) const {
+  double out = 0;
   const std::size_t nm = materials.size();
   for (std::size_t a = 0; a < nm; ++a)
-    for (std::size_t b = 0; b < nm; ++b)
-      range = std::max(range, contact::reach(table[a * nm + b], r_max));  // the reach grows with R*
-  const double reach = skin + range;
+    for (std::size_t b = 0; b < nm; ++b) out = std::max(out, contact::reach(table[a * nm + b], r_max));  // grows with R*
+  return out;
+}
 
-  // 3. Reorder bodies by the cell of their centre, spheres follow their bodies.
-  const Grid body_grid = make_grid(B.x, 2 * r_max + reach);
-  {
-    // Bodies follow a k-d curve through the cells (Grid::curve_key): neighbours in any direction
-    // are near in memory, and a thread's range of bodies is a compact block of the bed.
-    std::vector<std::uint64_t> cell(B.size());
-    const std::vector<int> axes = body_grid.curve_axes();
-    for (std::size_t b = 0; b < B.size(); ++b) cell[b] = body_grid.curve_key(B.x[b], axes);
-    std::vector<std::uint32_t> order(B.size());
-    std::iota(order.begin(), order.end(), 0u);
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::uint32_t a, std::uint32_t b) { return cell[a] < cell[b]; });
-    std::vector<std::uint32_t> sphere_order;
-    sphere_order.reserve(S.size());
-    for (std::uint32_t b : order)
-      for (std::uint32_t k = 0; k < B.sphere_count[b]; ++k) sphere_order.push_back(B.sphere_begin[b] + k);
-    permute(B.tag, order);
-    permute(B.kind, order);
-    permute(B.prescribed, order);
-    permute(B.x, order);
-    permute(B.v, order);
-    permute(B.w, order);
-    permute(B.q, order);
-    permute(B.mass, order);
-    permute(B.inv_mass, order);
-    permute(B.inertia, order);
-    permute(B.force, order);
-    permute(B.torque, order);
-    permute(B.sphere_count, order);
-    std::uint32_t next = 0;
-    for (std::size_t b = 0; b < B.size(); ++b) {
-      B.sphere_begin[b] = next;
-      next += B.sphere_count[b];
-      body_index[B.tag[b]] = static_cast<std::uint32_t>(b);
-    }
-    permute(S.tag, sphere_order);
-    permute(S.offset, sphere_order);
-    permute(S.radius, sphere_order);
-    permute(S.material, sphere_order);
-    permute(S.x, sphere_order);
-    permute(S.v, sphere_order);
-    permute(S.w, sphere_order);
-    permute(S.lever, sphere_order);
-    permute(S.inv_mass, sphere_order);
-    permute(S.force, sphere_order);
-    permute(S.torque, sphere_order);
-    for (std::size_t b = 0; b < B.size(); ++b)
-      for (std::uint32_t k = B.sphere_begin[b]; k < B.sphere_begin[b] + B.sphere_count[b]; ++k)
-        S.body[k] = static_cast<std::uint32_t>(b);
-    S.x_at_build = S.x;
-  }
+namespace {
 
-  // 4. Bin spheres (counting sort by cell).
+// Bodies follow a k-d curve through the cells (Grid::curve_key): neighbours in any direction are
+// near in memory, and a thread's range of bodies is a compact block of the bed. Spheres follow
+// their bodies.
+void reorder_bodies(System::Impl& s, const Grid& grid) {
+  Bodies& B = s.bodies;
+  Spheres& S = s.spheres;
+  std::vector<std::uint64_t> cell(B.size());
+  const std::vector<int> axes = grid.curve_axes();
+  for (std::size_t b = 0; b < B.size(); ++b) cell[b] = grid.curve_key(B.x[b], axes);
+  std::vector<std::uint32_t> order(B.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return cell[a] < cell[b]; });
+  std::vector<std::uint32_t> sphere_order;
+  sphere_order.reserve(S.size());
+  for (std::uint32_t b : order)
+    for (std::uint32_t k = 0; k < B.sphere_count[b]; ++k) sphere_order.push_back(B.sphere_begin[b] + k);
+  B.for_each_column([&](auto& v) { select_rows(v, order); });
+  S.for_each_column([&](auto& v) { select_rows(v, sphere_order); });
+  renumber_spheres(B, S);
+  for (std::size_t b = 0; b < B.size(); ++b) s.body_index[B.tag[b]] = static_cast<std::uint32_t>(b);
+  S.x_at_build = S.x;
+}
+
+// Half pair list: count, prefix sum, fill; each sphere's list is ordered by its own content, so
+// the list does not depend on the number of threads. Then its reverse list, and the history of
+// the pairs that had one.
+void build_pairs(System::Impl& s, const Bins& bins, double reach, const std::vector<SavedContact>& saved) {
+  const Spheres& S = s.spheres;
+  Pairs& P = s.pairs;
   const std::size_t n = S.size();
-  const Grid grid = make_grid(S.x, 2 * r_max + reach);
-  std::vector<long> cell_of(n);
-  std::vector<std::uint32_t> cell_start(grid.count() + 1, 0), cell_items(n);
-  for (std::size_t i = 0; i < n; ++i) cell_start[(cell_of[i] = grid.cell_of(S.x[i])) + 1]++;
-  for (long c = 0; c < grid.count(); ++c) cell_start[c + 1] += cell_start[c];
-  {
-    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) cell_items[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
-  }
-  auto for_each_near = [&](std::size_t i, auto&& visit) {
-    const long c = cell_of[i];
-    const long ci = c % grid.nx, cj = (c / grid.nx) % grid.ny, ck = c / (grid.nx * grid.ny);
-    for (long dk = -1; dk <= 1; ++dk) {
-      const long k = ck + dk;
-      if (k < 0 || k >= grid.nz) continue;
-      for (long dj = -1; dj <= 1; ++dj) {
-        const long j = cj + dj;
-        if (j < 0 || j >= grid.ny) continue;
-        for (long di = -1; di <= 1; ++di) {
-          const long ii = ci + di;
-          if (ii < 0 || ii >= grid.nx) continue;
-          const long cc = (k * grid.ny + j) * grid.nx + ii;
-          for (std::uint32_t q = cell_start[cc]; q < cell_start[cc + 1]; ++q) visit(cell_items[q]);
-        }
-      }
-    }
-  };
-
-  // 5. Half pair list: count, prefix sum, fill; each sphere's list is ordered by its own content, so the list
-  // does not depend on the number of threads.
   const long ln = static_cast<long>(n);
   std::vector<std::uint32_t> counts(n + 1, 0);
   auto near = [&](std::size_t i, std::uint32_t j) {
@@ -279,11 +235,11 @@ void System::Impl::rebuild(ContactHistory history) {
     return (S.x[i] - S.x[j]).squaredNorm() < r * r;
   };
   // clang-format off
-#pragma omp parallel for schedule(static) num_threads(threads()) if (static_cast<long>(n) > settings.parallel_threshold)
+#pragma omp parallel for schedule(static) num_threads(s.threads()) if (static_cast<long>(n) > s.settings.parallel_threshold)
   // clang-format on
   for (long i = 0; i < ln; ++i) {
     std::uint32_t c = 0;
-    for_each_near(i, [&](std::uint32_t j) { c += near(i, j); });
+    bins.for_each_near(i, [&](std::uint32_t j) { c += near(i, j); });
     counts[i + 1] = c;
   }
   P.begin.assign(n + 1, 0);
@@ -291,11 +247,11 @@ void System::Impl::rebuild(ContactHistory history) {
   const std::size_t np = P.begin[n];
   P.second.assign(np, 0);
   // clang-format off
-#pragma omp parallel for schedule(static) num_threads(threads()) if (static_cast<long>(n) > settings.parallel_threshold)
+#pragma omp parallel for schedule(static) num_threads(s.threads()) if (static_cast<long>(n) > s.settings.parallel_threshold)
   // clang-format on
   for (long i = 0; i < ln; ++i) {
     std::uint32_t at = P.begin[i];
-    for_each_near(i, [&](std::uint32_t j) {
+    bins.for_each_near(i, [&](std::uint32_t j) {
       if (near(i, j)) P.second[at++] = j;
     });
     // Pairs that touch now first (then by index): between rebuilds few pairs change state, so
@@ -317,26 +273,26 @@ void System::Impl::rebuild(ContactHistory history) {
     for (std::size_t i = 0; i < n; ++i)
       for (std::uint32_t p = P.begin[i]; p < P.begin[i + 1]; ++p) P.rev_pair[fill[P.second[p]]++] = p;
   }
-  P.shear.assign(np, Vec3::Zero());
-  P.roll.assign(np, Vec3::Zero());
-  P.touching.assign(np, 0);
-  P.plastic.assign(np, 0.0);
+  P.clear_history(np);
   P.active.assign(np, 0);
   P.overlap.assign(np, 0.0);
-  if (!saved_pairs.empty())
+  if (!saved.empty())
     for (std::size_t i = 0; i < n; ++i)
       for (std::uint32_t p = P.begin[i]; p < P.begin[i + 1]; ++p) {
         const std::uint32_t ta = S.tag[i], tb = S.tag[P.second[p]];
-        if (const SavedContact* h = find(saved_pairs, pair_key(ta, tb), 0)) {
-          const double sign = ta < tb ? 1.0 : -1.0;
-          P.shear[p] = sign * h->shear;
-          P.roll[p] = sign * h->roll;
-          P.touching[p] = h->touching;
-          P.plastic[p] = h->plastic;
-        }
+        if (const SavedContact* h = find(saved, pair_key(ta, tb), 0))
+          P.set_row(p, h->history.seen_with_sign(ta < tb ? 1.0 : -1.0));
       }
+}
 
-  // 6. Sphere-surface candidates, sorted by (sphere, surface, element).
+// Sphere-surface candidates within reach, sorted by (sphere, surface, element), and the history of
+// those that had one.
+void build_surface_contacts(System::Impl& s, const Bins& bins, double r_max, double reach,
+                            const std::vector<SavedContact>& saved) {
+  const Spheres& S = s.spheres;
+  SurfaceContacts& C = s.contacts;
+  const Grid& grid = bins.grid;
+  const std::size_t n = S.size();
   struct Candidate {
     std::uint32_t sphere, surface, element;
     bool operator<(const Candidate& o) const {
@@ -346,18 +302,18 @@ void System::Impl::rebuild(ContactHistory history) {
     }
   };
   std::vector<Candidate> cand;
-  for (std::size_t f = 0; f < surfaces.size(); ++f) {
-    Surface& s = surfaces[f];
-    s.moved_since_build = 0;
-    if (!s.is_mesh) {
+  for (std::size_t f = 0; f < s.surfaces.size(); ++f) {
+    Surface& sf = s.surfaces[f];
+    sf.moved_since_build = 0;
+    if (!sf.is_mesh) {
       for (std::size_t i = 0; i < n; ++i)
-        if ((S.x[i] - s.plane.point).dot(s.plane.normal) < S.radius[i] + reach)
+        if ((S.x[i] - sf.plane.point).dot(sf.plane.normal) < S.radius[i] + reach)
           cand.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(f), 0});
       continue;
     }
-    for (std::size_t t = 0; t < s.mesh.triangles.size(); ++t) {
-      const auto& tri = s.mesh.triangles[t];
-      const Vec3 &a = s.mesh.vertices[tri[0]], &b = s.mesh.vertices[tri[1]], &c = s.mesh.vertices[tri[2]];
+    for (std::size_t t = 0; t < sf.mesh.triangles.size(); ++t) {
+      const auto& tri = sf.mesh.triangles[t];
+      const Vec3 &a = sf.mesh.vertices[tri[0]], &b = sf.mesh.vertices[tri[1]], &c = sf.mesh.vertices[tri[2]];
       const Vec3 lo = a.cwiseMin(b).cwiseMin(c) - Vec3::Constant(r_max + reach);
       const Vec3 hi = a.cwiseMax(b).cwiseMax(c) + Vec3::Constant(r_max + reach);
       auto idx = [&](double v, double o, long nmax) {
@@ -373,8 +329,8 @@ void System::Impl::rebuild(ContactHistory history) {
         for (long j = j0; j <= j1; ++j)
           for (long i = i0; i <= i1; ++i) {
             const long cc = (k * grid.ny + j) * grid.nx + i;
-            for (std::uint32_t q = cell_start[cc]; q < cell_start[cc + 1]; ++q) {
-              const std::uint32_t sp = cell_items[q];
+            for (std::uint32_t q = bins.cell_start[cc]; q < bins.cell_start[cc + 1]; ++q) {
+              const std::uint32_t sp = bins.cell_items[q];
               const Vec3 cp = closest_point_on_triangle(S.x[sp], a, b, c).point;
               const double r = S.radius[sp] + reach;
               if ((S.x[sp] - cp).squaredNorm() < r * r)
@@ -394,10 +350,7 @@ void System::Impl::rebuild(ContactHistory history) {
     C.element[k] = cand[k].element;
   }
   for (std::size_t i = 0; i < n; ++i) C.begin[i + 1] += C.begin[i];
-  C.shear.assign(nc, Vec3::Zero());
-  C.roll.assign(nc, Vec3::Zero());
-  C.touching.assign(nc, 0);
-  C.plastic.assign(nc, 0.0);
+  C.clear_history(nc);
   C.active.assign(nc, 0);
   C.force.assign(nc, Vec3::Zero());
   C.torque.assign(nc, Vec3::Zero());
@@ -405,17 +358,30 @@ void System::Impl::rebuild(ContactHistory history) {
   C.closest.assign(nc, Vec3::Zero());
   C.feature.assign(nc, 0);
   C.overlap.assign(nc, 0.0);
-  if (!saved_surf.empty())
+  if (!saved.empty())
     for (std::size_t k = 0; k < nc; ++k) {
       const std::uint64_t lo = (static_cast<std::uint64_t>(C.surface[k]) << 32) | C.element[k];
-      if (const SavedContact* h = find(saved_surf, S.tag[cand[k].sphere], lo)) {
-        C.shear[k] = h->shear;
-        C.roll[k] = h->roll;
-        C.touching[k] = h->touching;
-        C.plastic[k] = h->plastic;
-      }
+      if (const SavedContact* h = find(saved, S.tag[cand[k].sphere], lo)) C.set_row(k, h->history);
     }
-  P.reset_scratch(C.begin, settings.parallel_threshold);
+}
+
+}  // namespace
+
+// The steps of a list build: the range, the bodies reordered along the cells, the spheres binned,
+// the pair list and the surface candidates (each carrying over the history it had), the blocks.
+void System::Impl::rebuild(ContactHistory history) {
+  ++rebuilds;
+  double r_max = 0;
+  for (double r : spheres.radius) r_max = std::max(r_max, r);
+  skin = settings.skin_m > 0 ? settings.skin_m : 0.5 * r_max;
+  range = contact_range(r_max);
+  const double reach = skin + range;
+  reorder_bodies(*this, make_grid(bodies.x, 2 * r_max + reach));
+  const Grid grid = make_grid(spheres.x, 2 * r_max + reach);
+  const Bins bins(grid, spheres.x);
+  build_pairs(*this, bins, reach, history.pairs);
+  build_surface_contacts(*this, bins, r_max, reach, history.surfaces);
+  pairs.reset_scratch(contacts.begin, settings.parallel_threshold);
   lists_dirty = false;
 }
 

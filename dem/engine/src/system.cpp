@@ -61,25 +61,39 @@ const PairCoefficients& System::coefficients(int a, int b) const {
 
 // --- bodies -----------------------------------------------------------------------------------
 
+namespace {
+
+// Appends one zero row to every column of a table (Bodies, Spheres): the caller then sets the
+// row, and a column it forgets is zero rather than missing.
+template <class Table>
+std::size_t append_row(Table& t) {
+  const std::size_t k = t.size();
+  t.for_each_column([](auto& v) { v.emplace_back(); });
+  return k;
+}
+
+}  // namespace
+
 void System::Impl::append_body_spheres(std::size_t b, const std::vector<ClumpSphere>& s, int material) {
-  bodies.sphere_begin.push_back(static_cast<std::uint32_t>(spheres.size()));
-  bodies.sphere_count.push_back(static_cast<std::uint32_t>(s.size()));
+  bodies.sphere_begin[b] = static_cast<std::uint32_t>(spheres.size());
+  bodies.sphere_count[b] = static_cast<std::uint32_t>(s.size());
   const Mat3 r = bodies.q[b].toRotationMatrix();
   for (const auto& sp : s) {
-    spheres.body.push_back(static_cast<std::uint32_t>(b));
-    spheres.tag.push_back(next_sphere_tag++);
-    spheres.offset.push_back(sp.position);
-    spheres.radius.push_back(sp.radius);
-    spheres.material.push_back(static_cast<std::uint16_t>(material));
-    const Vec3 lever = r * sp.position;
-    spheres.lever.push_back(lever);
-    spheres.x.push_back(bodies.x[b] + lever);
-    spheres.v.push_back(bodies.v[b] + bodies.w[b].cross(lever));
-    spheres.w.push_back(bodies.w[b]);
-    spheres.inv_mass.push_back(bodies.inv_mass[b]);
-    spheres.force.push_back(Vec3::Zero());
-    spheres.torque.push_back(Vec3::Zero());
-    spheres.x_at_build.push_back(spheres.x.back());
+    const std::size_t k = append_row(spheres);
+    Spheres& S = spheres;
+    S.body[k] = static_cast<std::uint32_t>(b);
+    S.tag[k] = next_sphere_tag++;
+    S.offset[k] = sp.position;
+    S.radius[k] = sp.radius;
+    S.material[k] = static_cast<std::uint16_t>(material);
+    S.lever[k] = r * sp.position;
+    S.x[k] = bodies.x[b] + S.lever[k];
+    S.v[k] = bodies.v[b] + bodies.w[b].cross(S.lever[k]);
+    S.w[k] = bodies.w[b];
+    S.inv_mass[k] = bodies.inv_mass[b];
+    S.force[k] = Vec3::Zero();
+    S.torque[k] = Vec3::Zero();
+    S.x_at_build[k] = S.x[k];
   }
 }
 
@@ -100,19 +114,22 @@ static BodyId push_body(System::Impl& s, std::uint8_t kind, const Vec3& x, const
                         const Quat& q, double mass, const Vec3& inertia) {
   Bodies& b = s.bodies;
   const BodyId id = s.next_body_tag++;
-  b.tag.push_back(id);
-  b.kind.push_back(kind);
-  b.prescribed.push_back(0);
-  b.x.push_back(x);
-  b.v.push_back(v);
-  b.w.push_back(w);
-  b.q.push_back(q.normalized());
-  b.mass.push_back(mass);
-  b.inv_mass.push_back(1.0 / mass);
-  b.inertia.push_back(inertia);
-  b.force.push_back(Vec3::Zero());
-  b.torque.push_back(Vec3::Zero());
-  s.body_index.push_back(static_cast<std::uint32_t>(b.size() - 1));
+  const std::size_t k = append_row(b);
+  b.tag[k] = id;
+  b.kind[k] = kind;
+  b.prescribed[k] = 0;
+  b.x[k] = x;
+  b.v[k] = v;
+  b.w[k] = w;
+  b.q[k] = q.normalized();
+  b.mass[k] = mass;
+  b.inv_mass[k] = 1.0 / mass;
+  b.inertia[k] = inertia;
+  b.force[k] = Vec3::Zero();
+  b.torque[k] = Vec3::Zero();
+  b.sphere_begin[k] = 0;  // set by append_body_spheres
+  b.sphere_count[k] = 0;
+  s.body_index.push_back(static_cast<std::uint32_t>(k));
   s.lists_dirty = true;
   s.forces_valid = false;
   return id;
@@ -173,44 +190,18 @@ void System::remove_bodies(const std::function<bool(const BodyState&)>& predicat
   // over the spheres that stay (a checkpoint written next holds lists that fit them).
   s.refresh_surface_loads();
   Impl::ContactHistory history = s.saved_history();
-  Bodies nb;
-  Spheres ns;
-  auto copy_body = [&](std::size_t b) {
-    nb.tag.push_back(s.bodies.tag[b]);
-    nb.kind.push_back(s.bodies.kind[b]);
-    nb.prescribed.push_back(s.bodies.prescribed[b]);
-    nb.x.push_back(s.bodies.x[b]);
-    nb.v.push_back(s.bodies.v[b]);
-    nb.w.push_back(s.bodies.w[b]);
-    nb.q.push_back(s.bodies.q[b]);
-    nb.mass.push_back(s.bodies.mass[b]);
-    nb.inv_mass.push_back(s.bodies.inv_mass[b]);
-    nb.inertia.push_back(s.bodies.inertia[b]);
-    nb.force.push_back(s.bodies.force[b]);
-    nb.torque.push_back(s.bodies.torque[b]);
-    nb.sphere_begin.push_back(static_cast<std::uint32_t>(ns.size()));
-    nb.sphere_count.push_back(s.bodies.sphere_count[b]);
-    for (std::uint32_t k = s.bodies.sphere_begin[b]; k < s.bodies.sphere_begin[b] + s.bodies.sphere_count[b]; ++k) {
-      ns.body.push_back(static_cast<std::uint32_t>(nb.size() - 1));
-      ns.tag.push_back(s.spheres.tag[k]);
-      ns.offset.push_back(s.spheres.offset[k]);
-      ns.radius.push_back(s.spheres.radius[k]);
-      ns.material.push_back(s.spheres.material[k]);
-      ns.x.push_back(s.spheres.x[k]);
-      ns.v.push_back(s.spheres.v[k]);
-      ns.w.push_back(s.spheres.w[k]);
-      ns.lever.push_back(s.spheres.lever[k]);
-      ns.inv_mass.push_back(s.spheres.inv_mass[k]);
-      ns.force.push_back(s.spheres.force[k]);
-      ns.torque.push_back(s.spheres.torque[k]);
-      ns.x_at_build.push_back(s.spheres.x_at_build[k]);
+  std::vector<std::uint32_t> kept_bodies, kept_spheres;
+  for (std::size_t b = 0; b < all.size(); ++b) {
+    if (!keep[b]) {
+      s.body_index[s.bodies.tag[b]] = kNoBody;
+      continue;
     }
-  };
-  for (std::size_t b = 0; b < all.size(); ++b)
-    if (keep[b]) copy_body(b);
-    else s.body_index[s.bodies.tag[b]] = kNoBody;
-  s.bodies = std::move(nb);
-  s.spheres = std::move(ns);
+    kept_bodies.push_back(static_cast<std::uint32_t>(b));
+    for (std::uint32_t k = 0; k < s.bodies.sphere_count[b]; ++k) kept_spheres.push_back(s.bodies.sphere_begin[b] + k);
+  }
+  s.bodies.for_each_column([&](auto& v) { select_rows(v, kept_bodies); });
+  s.spheres.for_each_column([&](auto& v) { select_rows(v, kept_spheres); });
+  renumber_spheres(s.bodies, s.spheres);
   for (std::size_t b = 0; b < s.bodies.size(); ++b) s.body_index[s.bodies.tag[b]] = static_cast<std::uint32_t>(b);
   s.forces_valid = false;
   if (s.bodies.size() == 0) {

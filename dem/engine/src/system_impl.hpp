@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "draftlab/dem/contact/model.hpp"
 #include "draftlab/dem/system.hpp"
 
 // The per-step kernels are compiled twice on x86-64: for the baseline instruction set and for
@@ -34,6 +35,18 @@ struct Bodies {
   std::vector<Vec3> force, torque;       // last contact force and torque (without gravity)
   std::vector<std::uint32_t> sphere_begin, sphere_count;
   std::size_t size() const { return tag.size(); }
+  // Every column, once: reordering, copying, appending and the checkpoint visit this list, so a
+  // new column is one line here.
+  template <class F>
+  void for_each_column(F&& f) { columns(*this, f); }
+  template <class F>
+  void for_each_column(F&& f) const { columns(*this, f); }
+
+  template <class Self, class F>
+  static void columns(Self& s, F& f) {
+    f(s.tag), f(s.kind), f(s.prescribed), f(s.x), f(s.v), f(s.w), f(s.q), f(s.mass), f(s.inv_mass), f(s.inertia);
+    f(s.force), f(s.torque), f(s.sphere_begin), f(s.sphere_count);
+  }
 };
 
 struct Spheres {
@@ -48,6 +61,65 @@ struct Spheres {
   std::vector<Vec3> force, torque;       // forward pairs and surfaces of the last force pass (about the centre)
   std::vector<Vec3> x_at_build;
   std::size_t size() const { return tag.size(); }
+  // Every column, once (see Bodies).
+  template <class F>
+  void for_each_column(F&& f) { columns(*this, f); }
+  template <class F>
+  void for_each_column(F&& f) const { columns(*this, f); }
+
+  template <class Self, class F>
+  static void columns(Self& s, F& f) {
+    f(s.body), f(s.tag), f(s.offset), f(s.radius), f(s.material), f(s.x), f(s.v), f(s.w), f(s.lever);
+    f(s.inv_mass), f(s.force), f(s.torque), f(s.x_at_build);
+  }
+};
+
+// v[k] = old v[rows[k]]: a table's column reordered or filtered to the given rows.
+template <class T>
+void select_rows(std::vector<T>& v, const std::vector<std::uint32_t>& rows) {
+  std::vector<T> out(rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) out[i] = v[rows[i]];
+  v = std::move(out);
+}
+
+// After the bodies' rows were reordered or filtered (spheres following their bodies, in order):
+// each body's first sphere and each sphere's body, from the sphere counts.
+inline void renumber_spheres(Bodies& B, Spheres& S) {
+  std::uint32_t next = 0;
+  for (std::size_t b = 0; b < B.size(); ++b) {
+    B.sphere_begin[b] = next;
+    next += B.sphere_count[b];
+    for (std::uint32_t k = B.sphere_begin[b]; k < next; ++k) S.body[k] = static_cast<std::uint32_t>(b);
+  }
+}
+
+// The memory one contact carries from step to step (contact::History points into it), kept in
+// the same columns for sphere pairs and sphere-surface contacts.
+struct HistoryRow {
+  Vec3 shear = Vec3::Zero(), roll = Vec3::Zero();
+  std::uint8_t touching = 0;
+  double plastic = 0;
+  bool any() const { return touching || !shear.isZero(0) || !roll.isZero(0) || plastic != 0; }
+  // The vectors as seen from the other body of a pair (sign -1).
+  HistoryRow seen_with_sign(double sign) const { return {sign * shear, sign * roll, touching, plastic}; }
+};
+
+struct HistoryColumns {
+  std::vector<Vec3> shear, roll;
+  std::vector<std::uint8_t> touching;
+  std::vector<double> plastic;  // EEPA: plastic overlap^n
+  contact::History at(std::size_t k) { return {&shear[k], &roll[k], &touching[k], &plastic[k]}; }
+  HistoryRow row(std::size_t k) const { return {shear[k], roll[k], touching[k], plastic[k]}; }
+  void set_row(std::size_t k, const HistoryRow& h) {
+    shear[k] = h.shear, roll[k] = h.roll, touching[k] = h.touching, plastic[k] = h.plastic;
+  }
+  void clear_history(std::size_t n) {
+    shear.assign(n, Vec3::Zero()), roll.assign(n, Vec3::Zero()), touching.assign(n, 0), plastic.assign(n, 0.0);
+  }
+  template <class Self, class F>
+  static void history_columns(Self& s, F& f) {
+    f(s.shear), f(s.roll), f(s.touching), f(s.plastic);
+  }
 };
 
 // Half neighbour list (each pair once, first < second) in CSR form by first sphere, per-pair
@@ -69,16 +141,22 @@ struct Reaction {
   Vec3 torque;  // about the second sphere's centre
 };
 
-struct Pairs {
+struct Pairs : HistoryColumns {
   std::vector<std::uint32_t> begin;      // size n+1
   std::vector<std::uint32_t> second;
   std::vector<std::uint32_t> rev_begin;  // size n+1
   std::vector<std::uint32_t> rev_pair;   // slot -> pair
-  std::vector<Vec3> shear, roll;
-  std::vector<std::uint8_t> touching;
-  std::vector<double> plastic;           // EEPA: plastic overlap^n
   std::vector<std::uint8_t> active;
   std::vector<double> overlap;           // of the last step, while active (for the elastic energy)
+  // The saved columns (the checkpoint's), once; the scratch below is derived.
+  template <class F>
+  void for_each_column(F&& f) { columns(*this, f); }
+  template <class Self, class F>
+  static void columns(Self& s, F& f) {
+    f(s.begin), f(s.second), f(s.rev_begin), f(s.rev_pair);
+    history_columns(s, f);
+    f(s.active), f(s.overlap);
+  }
   // Derived from the lists (reset_scratch), not saved:
   std::vector<std::uint32_t> block_begin;       // blocks + 1 sphere bounds
   std::vector<std::uint32_t> cross_rev_begin;   // size n+1: sphere j's crossing reverse pairs' slots
@@ -97,13 +175,10 @@ struct Pairs {
 };
 
 // Sphere-surface (plane or triangle) candidates in CSR form by sphere.
-struct SurfaceContacts {
+struct SurfaceContacts : HistoryColumns {
   std::vector<std::uint32_t> begin;  // size n+1
   std::vector<std::uint32_t> surface;
   std::vector<std::uint32_t> element;  // triangle (0 for planes)
-  std::vector<Vec3> shear, roll;
-  std::vector<std::uint8_t> touching;
-  std::vector<double> plastic;         // EEPA: plastic overlap^n
   std::vector<std::uint8_t> active;
   std::vector<Vec3> force;             // on the sphere
   std::vector<Vec3> torque;            // rolling torque on the sphere
@@ -112,6 +187,15 @@ struct SurfaceContacts {
   std::vector<std::uint8_t> feature;   // triangle feature of the closest point (scratch)
   std::vector<double> overlap;         // of the last step, while active
   std::size_t size() const { return surface.size(); }
+  // Every column, once (the checkpoint's and the rebuild's).
+  template <class F>
+  void for_each_column(F&& f) { columns(*this, f); }
+  template <class Self, class F>
+  static void columns(Self& s, F& f) {
+    f(s.begin), f(s.surface), f(s.element);
+    history_columns(s, f);
+    f(s.active), f(s.force), f(s.torque), f(s.point), f(s.closest), f(s.feature), f(s.overlap);
+  }
 };
 
 struct Surface {
@@ -188,9 +272,7 @@ struct System::Impl {
   // (key_hi = the sphere's tag, key_lo = surface and element).
   struct SavedContact {
     std::uint64_t key_hi, key_lo;
-    Vec3 shear, roll;
-    std::uint8_t touching;
-    double plastic;
+    HistoryRow history;
     bool operator<(const SavedContact& o) const {
       return key_hi != o.key_hi ? key_hi < o.key_hi : key_lo < o.key_lo;
     }
@@ -199,6 +281,7 @@ struct System::Impl {
     std::vector<SavedContact> pairs, surfaces;  // each sorted
   };
   ContactHistory saved_history() const;
+  double contact_range(double r_max) const;
   void rebuild();
   void rebuild(ContactHistory history);
   // The steps themselves (stepper.cpp): one OpenMP parallel region per run of steps between

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <set>
@@ -14,9 +15,23 @@ namespace {
 
 using csv::number_field;
 
+// Runs of kind "run" with no place in the measured dataset, and why.
+struct LeftOut {
+  store::Id run = 0;
+  std::string why;
+};
+
+bool has_treatment(const store::RunInfo& i) { return i.block && i.speed_kph && i.rake_deg && i.depth_cm; }
+
+bool left_out(const std::vector<LeftOut>& l, store::Id run) {
+  return std::any_of(l.begin(), l.end(), [&](const LeftOut& x) { return x.run == run; });
+}
+
+std::string opt_int(const std::optional<int>& v) { return v ? std::to_string(*v) : ""; }
+
 // One row per draft run: the measured dataset of DESIGN.md.
 void write_dataset(std::ostream& out, const store::Store& store, const std::vector<runs::RunSummary>& summaries,
-                   const runs::SummaryOptions& options) {
+                   const runs::SummaryOptions& options, const std::vector<LeftOut>& left) {
   std::vector<std::string> extras;  // union over runs, in first-seen order
   for (const auto& s : summaries)
     for (const auto& [name, value] : s.run.info.extras)
@@ -36,7 +51,7 @@ void write_dataset(std::ostream& out, const store::Store& store, const std::vect
   for (const auto& e : extras) out << "," << csv::escape(e);
   out << "\n";
   for (const auto& s : summaries) {
-    if (s.run.info.kind != "run") continue;
+    if (s.run.info.kind != "run" || left_out(left, s.run.id)) continue;
     const auto& i = s.run.info;
     out << *i.block << "," << number_field(*i.speed_kph) << "," << number_field(*i.rake_deg) << ","
         << number_field(*i.depth_cm) << "," << number_field(i.width_cm) << "," << i.replicate << ","
@@ -57,8 +72,8 @@ void write_readings(std::ostream& out, const store::Store& store, const std::vec
     const auto& i = s.run.info;
     out << "# run " << s.run.id << " " << i.kind << " " << i.source;
     if (i.kind == "run")
-      out << " block=" << *i.block << " speed_kph=" << number_field(*i.speed_kph)
-          << " rake_deg=" << number_field(*i.rake_deg) << " depth_cm=" << number_field(*i.depth_cm)
+      out << " block=" << opt_int(i.block) << " speed_kph=" << number_field(i.speed_kph)
+          << " rake_deg=" << number_field(i.rake_deg) << " depth_cm=" << number_field(i.depth_cm)
           << " width_cm=" << number_field(i.width_cm);
     out << " started_at_utc=" << store::format_utc(i.started_at_s) << "\n";
   }
@@ -89,11 +104,22 @@ int cmd_export(const QStringList& args) {
     const auto options = summary_options(p);
     auto store = store::Store::open_existing(to_std(required_value(p, "db")));
     const auto summaries = runs::summarise(store, options);
+    // A run without readings (stopped at once) or without a treatment has no row to give: it is
+    // left out, said on stderr, rather than blocking the rest. A run whose draft is missing for
+    // another reason (no rolling resistance) is the user's to settle, so the export refuses.
+    std::vector<LeftOut> left;
     if (!p.isSet("readings")) {
       std::string missing;
-      for (const auto& s : summaries)
-        if (s.run.info.kind == "run" && !s.specific_draft_kN_per_cm)
+      for (const auto& s : summaries) {
+        if (s.run.info.kind != "run") continue;
+        if (!has_treatment(s.run.info))
+          left.push_back({s.run.id, "no treatment (block, speed_kph, rake_deg, depth_cm): set it with 'draftlab runs "
+                                    "--edit " + std::to_string(s.run.id) + " --set FIELD=VALUE'"});
+        else if (!s.median_kN)
+          left.push_back({s.run.id, "no readings"});
+        else if (!s.specific_draft_kN_per_cm)
           missing += "\n  run " + std::to_string(s.run.id) + " (" + s.run.info.source + "): " + s.problem;
+      }
       if (!missing.empty()) throw std::runtime_error("no specific draft for" + missing);
     }
     std::ofstream out(path, std::ios::binary);
@@ -101,8 +127,11 @@ int cmd_export(const QStringList& args) {
     if (p.isSet("readings"))
       write_readings(out, store, summaries);
     else
-      write_dataset(out, store, summaries, options);
+      write_dataset(out, store, summaries, options, left);
     if (!out.flush()) throw std::runtime_error("cannot write " + path);
+    for (const auto& l : left)
+      std::fprintf(stderr, "draftlab export: run %lld left out of the dataset: %s\n", static_cast<long long>(l.run),
+                   l.why.c_str());
     std::printf("wrote %s\n", path.c_str());
     return 0;
   });

@@ -3,6 +3,7 @@
 #include <random>
 
 #include "command.hpp"
+#include "draftlab/core/csv.hpp"
 #include "draftlab/core/error.hpp"
 #include "draftlab/plan/plan.hpp"
 
@@ -14,10 +15,9 @@ std::vector<double> levels(const QCommandLineParser& p, const QString& option, s
   if (!p.isSet(option)) return fallback;
   std::vector<double> out;
   for (const auto& part : p.value(option).split(',', Qt::SkipEmptyParts)) {
-    bool ok = false;
-    const double v = part.trimmed().toDouble(&ok);
-    if (!ok) throw InputError({"", std::nullopt, "--" + to_std(option)}, "'" + to_std(part) + "' is not a number");
-    out.push_back(v);
+    const auto v = csv::parse_finite(to_std(part.trimmed()));
+    if (!v) throw InputError({"", std::nullopt, "--" + to_std(option)}, "'" + to_std(part) + "' is not a finite number");
+    out.push_back(*v);
   }
   return out;
 }
@@ -47,12 +47,8 @@ int cmd_plan(const QStringList& args) {
     l.rakes_deg = levels(p, "rakes", l.rakes_deg);
     l.depths_cm = levels(p, "depths", l.depths_cm);
     l.speeds_kph = levels(p, "speeds", l.speeds_kph);
-    if (p.isSet("blocks")) {
-      const double b = number_value(p, "blocks");
-      if (b != static_cast<int>(b)) throw InputError({"", std::nullopt, "--blocks"}, "must be a whole number");
-      l.blocks = static_cast<int>(b);
-    }
-    l.width_cm = number_value(p, "width-cm");
+    if (p.isSet("blocks")) l.blocks = static_cast<int>(integer_value(p, "blocks", 1, 1000));
+    l.width_cm = number_value(p, "width-cm", 0.1, 300.0);  // validate()'s (0, 300] cm
     l.rolling_first = !p.isSet("no-rolling");
     std::uint64_t seed = 0;
     if (p.isSet("seed")) {

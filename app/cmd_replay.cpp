@@ -19,6 +19,7 @@ int cmd_replay(const QStringList& args) {
                "string1"});
   p.addOption({"nominal-hz", "line rate of captures without a NAME.times.csv sidecar (default 10)", "HZ", "10"});
   p.addOption({"frozen-after-s", "an exactly repeated value this long is stale (default 2; 0: off)", "S", "2"});
+  p.addOption({"allow-outside", "let the manifest name captures outside its own folder (symbolic links resolved)"});
   p.addOption({"dropout-after-s", "a gap between readings longer than this is a dropout (default 2)", "S", "2"});
   int status = 0;
   if (!parse_or_exit(p, args,
@@ -33,12 +34,10 @@ int cmd_replay(const QStringList& args) {
     if (rate != "max" && rate != "realtime") throw InputError({"", std::nullopt, "--rate"}, "must be max or realtime");
     replay::Options o;
     o.rate = rate == "max" ? replay::Rate::max : replay::Rate::realtime;
-    o.nominal_rate_hz = number_value(p, "nominal-hz");
-    if (!(o.nominal_rate_hz > 0)) throw InputError({"", std::nullopt, "--nominal-hz"}, "must be positive");
-    o.monitor.frozen_after_s = number_value(p, "frozen-after-s");
-    o.monitor.dropout_after_s = number_value(p, "dropout-after-s");
-    if (o.monitor.frozen_after_s < 0) throw InputError({"", std::nullopt, "--frozen-after-s"}, "must not be negative");
-    if (o.monitor.dropout_after_s < 0) throw InputError({"", std::nullopt, "--dropout-after-s"}, "must not be negative");
+    // An MSI display sends at most a few hundred lines a second; a day is the longest gap that means anything.
+    o.nominal_rate_hz = number_value(p, "nominal-hz", 0.001, 10000.0);
+    o.monitor.frozen_after_s = number_value(p, "frozen-after-s", 0.0, 86400.0);
+    o.monitor.dropout_after_s = number_value(p, "dropout-after-s", 0.0, 86400.0);
     o.ingested_at_s = static_cast<double>(QDateTime::currentMSecsSinceEpoch()) / 1000.0;
     if (isatty(STDERR_FILENO))
       o.progress = [](std::size_t done, std::size_t total) {
@@ -46,7 +45,8 @@ int cmd_replay(const QStringList& args) {
         if (done == total) std::fputc('\n', stderr);
       };
     // Everything is checked before the store is opened: bad input leaves it untouched.
-    const auto manifest = replay::read_manifest(to_std(required_value(p, "manifest")), to_std(p.value("format")));
+    const auto manifest = replay::read_manifest(to_std(required_value(p, "manifest")), to_std(p.value("format")),
+                                                p.isSet("allow-outside"));
     auto store = store::Store::open(db);
     const auto result = replay::replay(manifest, store, o);
     if (result.already_stored) {

@@ -1,10 +1,13 @@
 #include "cmd_runs.hpp"
 
 #include <QDateTime>
+#include <algorithm>
 #include <cstdio>
 
 #include "command.hpp"
+#include "draftlab/core/csv.hpp"
 #include "draftlab/core/error.hpp"
+#include "draftlab/core/treatment.hpp"
 #include "draftlab/store/time.hpp"
 
 namespace draftlab::app {
@@ -18,11 +21,11 @@ void add_summary_options(QCommandLineParser& p) {
 
 runs::SummaryOptions summary_options(const QCommandLineParser& p) {
   runs::SummaryOptions o;
-  if (p.isSet("rolling-kN")) o.rolling_kN = number_value(p, "rolling-kN");
+  // A rolling resistance above the tractor's whole pull (~1000 kN) is a typo, not a tare.
+  if (p.isSet("rolling-kN")) o.rolling_kN = number_value(p, "rolling-kN", 0.0, 1000.0);
   if (p.isSet("filter-window")) {
-    const double w = number_value(p, "filter-window");
-    if (w < 1 || w != static_cast<int>(w) || static_cast<int>(w) % 2 == 0)
-      throw InputError({"", std::nullopt, "--filter-window"}, "must be an odd whole number of readings");
+    const long w = integer_value(p, "filter-window", 1, 100001);
+    if (w % 2 == 0) throw InputError({"", std::nullopt, "--filter-window"}, "must be an odd whole number of readings");
     o.filter_window = static_cast<int>(w);
   }
   o.trim_transients = p.isSet("trim-transients");
@@ -47,14 +50,42 @@ std::string opt(const std::optional<double>& v, const char* fmt = "%.4g") {
   return buf;
 }
 
+// An edited value passes the checks the manifest's would: a whole block and replicate, finite
+// numbers inside the physical ranges of validate(). Fields this does not know go on to the store.
+void check_edit(const std::string& field, const std::string& value) {
+  const InputLocation where{"", std::nullopt, field};
+  if (field == "kind") {
+    if (value != "run" && value != "rolling") throw InputError(where, "'" + value + "' is neither run nor rolling");
+    return;
+  }
+  if (field == "block" || field == "replicate") {
+    const auto v = csv::parse_integer(value);
+    if (!v) throw InputError(where, "'" + value + "' is not a whole number");
+    if (field == "replicate" && *v < 1) throw InputError(where, "must be 1 or more");
+    Treatment t{.speed_kph = 3, .rake_deg = 45, .depth_cm = 15};  // valid levels; only the block is checked
+    t.block = field == "block" ? static_cast<int>(std::clamp(*v, -1L, 1000000L)) : 0;
+    validate(t);
+    return;
+  }
+  if (field == "speed_kph" || field == "rake_deg" || field == "depth_cm" || field == "width_cm") {
+    const auto v = csv::parse_finite(value);
+    if (!v) throw InputError(where, "'" + value + "' is not a finite number");
+    Treatment t{.speed_kph = 3, .rake_deg = 45, .depth_cm = 15};  // valid levels; the edited one replaces its own
+    if (field == "speed_kph") t.speed_kph = *v;
+    if (field == "rake_deg") t.rake_deg = *v;
+    if (field == "depth_cm") t.depth_cm = *v;
+    if (field == "width_cm") t.width_cm = *v;
+    validate(t);
+  }
+}
+
 int edit(const QCommandLineParser& p, store::Store& store) {
-  bool ok = false;
-  const long long run = p.value("edit").toLongLong(&ok);
-  if (!ok) throw InputError({"", std::nullopt, "--edit"}, "must be a run number");
+  const long long run = integer_value(p, "edit", 1, std::numeric_limits<long>::max());
   const QString set = required_value(p, "set");
   const auto eq = set.indexOf('=');
   if (eq <= 0) throw InputError({"", std::nullopt, "--set"}, "must be FIELD=VALUE");
   const std::string reason = to_std(required_value(p, "reason"));
+  check_edit(to_std(set.left(eq)), to_std(set.mid(eq + 1)));
   const auto id = store.edit_run(run, to_std(set.left(eq)), to_std(set.mid(eq + 1)), reason,
                                  static_cast<double>(QDateTime::currentMSecsSinceEpoch()) / 1000.0);
   std::printf("edit %lld logged: run %lld %s\n", static_cast<long long>(id), run, qPrintable(set));
@@ -78,9 +109,9 @@ int cmd_runs(const QStringList& args) {
                      status))
     return status;
   return guarded("runs", [&] {
+    const auto options = summary_options(p);  // options first: a typo costs nothing
     auto store = store::Store::open_existing(to_std(required_value(p, "db")));
     if (p.isSet("edit")) return edit(p, store);
-    const auto options = summary_options(p);
     const auto summaries = runs::summarise(store, options);
     std::printf("# %s\n", describe(options).c_str());
     std::printf("%-4s %-7s %5s %5s %5s %5s %5s %-24s %6s %6s %8s %7s %8s %8s %8s %s\n", "run", "kind", "block", "speed",

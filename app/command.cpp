@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <exception>
 
+#include "draftlab/core/csv.hpp"
 #include "draftlab/core/error.hpp"
 
 namespace draftlab::app {
@@ -63,13 +64,38 @@ QString required_value(const QCommandLineParser& parser, const QString& option) 
   return parser.value(option);
 }
 
-double number_value(const QCommandLineParser& parser, const QString& option) {
-  bool ok = false;
-  double v = required_value(parser, option).toDouble(&ok);
-  if (!ok)
-    throw InputError({"", std::nullopt, "--" + to_std(option)},
-                     "'" + to_std(parser.value(option)) + "' is not a number");
-  return v;
+namespace {
+
+std::string range_text(double min, double max) {
+  char buf[128];
+  if (min == -std::numeric_limits<double>::max())
+    std::snprintf(buf, sizeof buf, "must be at most %g", max);
+  else if (max == std::numeric_limits<double>::max())
+    std::snprintf(buf, sizeof buf, "must be at least %g", min);
+  else
+    std::snprintf(buf, sizeof buf, "must be between %g and %g", min, max);
+  return buf;
+}
+
+}  // namespace
+
+double number_value(const QCommandLineParser& parser, const QString& option, double min, double max) {
+  const std::string text = to_std(required_value(parser, option).trimmed());
+  const InputLocation where{"", std::nullopt, "--" + to_std(option)};
+  const auto v = csv::parse_finite(text);
+  if (!v) throw InputError(where, "'" + text + "' is not a finite number");
+  if (*v < min || *v > max) throw InputError(where, "'" + text + "' " + range_text(min, max));
+  return *v;
+}
+
+long integer_value(const QCommandLineParser& parser, const QString& option, long min, long max) {
+  const std::string text = to_std(required_value(parser, option).trimmed());
+  const InputLocation where{"", std::nullopt, "--" + to_std(option)};
+  const auto v = csv::parse_integer(text);
+  if (!v) throw InputError(where, "'" + text + "' is not a whole number");
+  if (*v < min || *v > max)
+    throw InputError(where, "'" + text + "' " + range_text(static_cast<double>(min), static_cast<double>(max)));
+  return *v;
 }
 
 }  // namespace draftlab::app

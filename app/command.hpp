@@ -4,6 +4,7 @@
 #include <QCommandLineParser>
 #include <QStringList>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -30,8 +31,13 @@ int guarded(const char* command_name, const std::function<int()>& body);
 
 // A required option's value; throws InputError naming the option when it is absent.
 QString required_value(const QCommandLineParser& parser, const QString& option);
-// A numeric option's value; throws InputError naming the option when it is not a number.
-double number_value(const QCommandLineParser& parser, const QString& option);
+// The one parser of numeric options: the value as a finite number (nan, inf and 1e999 refused)
+// in [min, max]; InputError naming the option otherwise (exit 2).
+double number_value(const QCommandLineParser& parser, const QString& option,
+                    double min = -std::numeric_limits<double>::max(),
+                    double max = std::numeric_limits<double>::max());
+// The same for a whole number.
+long integer_value(const QCommandLineParser& parser, const QString& option, long min, long max);
 
 std::string to_std(const QString& s);
 

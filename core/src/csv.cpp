@@ -1,5 +1,6 @@
 #include "draftlab/core/csv.hpp"
 
+#include <cctype>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -19,6 +20,22 @@ std::string trim(const std::string& s) {
 }
 
 }  // namespace
+
+std::optional<double> parse_finite(std::string_view s) {
+  double v = 0.0;
+  if (s.size() > 1 && s.front() == '+' && s[1] != '-') s.remove_prefix(1);  // from_chars refuses a leading '+'
+  auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (s.empty() || ec != std::errc() || p != s.data() + s.size() || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+std::optional<long> parse_integer(std::string_view s) {
+  long v = 0;
+  if (s.size() > 1 && s.front() == '+' && s[1] != '-') s.remove_prefix(1);
+  auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (s.empty() || ec != std::errc() || p != s.data() + s.size()) return std::nullopt;
+  return v;
+}
 
 std::vector<std::string> split_record(const std::string& line) {
   std::vector<std::string> out;
@@ -121,13 +138,35 @@ InputLocation Table::where(std::size_t row, std::size_t col) const {
   return {file, row_lines.at(row), header.at(col)};
 }
 
+Range value_range(const std::string& column) {
+  std::string name;
+  for (char c : column) name += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  auto ends = [&](const char* suffix) {
+    const std::string s(suffix);
+    return name.size() >= s.size() && name.compare(name.size() - s.size(), s.size(), s) == 0;
+  };
+  if (ends("_kn_per_cm")) return {-100.0, 100.0};
+  if (ends("_kn")) return {-10000.0, 10000.0};
+  if (ends("_deg")) return {-360.0, 360.0};
+  if (ends("_cm")) return {-10000.0, 10000.0};
+  if (ends("_kph")) return {-200.0, 200.0};
+  if (ends("_pct")) return {-1000.0, 1000.0};
+  if (ends("_kpa")) return {-1e6, 1e6};
+  return {-1e12, 1e12};
+}
+
 double Table::number(std::size_t row, std::size_t col) const {
   const std::string& s = cell(row, col);
-  double v = 0.0;
-  auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (s.empty() || ec != std::errc() || p != s.data() + s.size() || !std::isfinite(v))
-    throw InputError(where(row, col), "'" + s + "' is not a number");
-  return v;
+  const auto v = parse_finite(s);
+  if (!v) throw InputError(where(row, col), "'" + s + "' is not a finite number");
+  const Range r = value_range(header.at(col));
+  if (*v < r.min || *v > r.max) {
+    char range[96];
+    std::snprintf(range, sizeof range, "%g to %g", r.min, r.max);
+    throw InputError(where(row, col), "'" + s + "' lies outside " + range + ", the range a '" + header.at(col) +
+                                          "' value can take");
+  }
+  return *v;
 }
 
 std::optional<double> Table::optional_number(std::size_t row, std::size_t col) const {
@@ -137,11 +176,9 @@ std::optional<double> Table::optional_number(std::size_t row, std::size_t col) c
 
 long Table::integer(std::size_t row, std::size_t col) const {
   const std::string& s = cell(row, col);
-  long v = 0;
-  auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (s.empty() || ec != std::errc() || p != s.data() + s.size())
-    throw InputError(where(row, col), "'" + s + "' is not an integer");
-  return v;
+  const auto v = parse_integer(s);
+  if (!v) throw InputError(where(row, col), "'" + s + "' is not an integer");
+  return *v;
 }
 
 TreatmentColumns treatment_columns(const Table& table) {

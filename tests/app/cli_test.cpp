@@ -2,6 +2,8 @@
 
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "run_process.hpp"
 
@@ -77,4 +79,73 @@ TEST(Cli, StudyOnAMissingFileIsBadInput) {
   auto r = run_process(DRAFTLAB_EXE, {"study", "--measured", "/nonexistent.csv", "--out", "/tmp/x-study"});
   EXPECT_EQ(r.exit_status, 2);
   EXPECT_NE(r.err.find("/nonexistent.csv"), std::string::npos);
+}
+
+namespace {
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void write(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+
+const std::string kAppendixB = std::string(DRAFTLAB_SOURCE_DIR) + "/data/thesis/thesis_appendix_b_specific_draft.csv";
+
+}  // namespace
+
+// Every numeric option goes through one parser that refuses nan, inf and overflow (which pass
+// any "< min" check) and values outside the option's range, naming the option, exit 2.
+TEST(Cli, NonFiniteAndOutOfRangeOptionsAreBadInputNamingTheOption) {
+  const std::string dir = std::string(DRAFTLAB_BINARY_DIR) + "/tests/app";
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"units", "--draft-kN", "nan"}, "--draft-kN"},
+      {{"units", "--draft-kN", "2", "--speed-kph", "inf"}, "--speed-kph"},
+      {{"units", "--draft-kN", "1e999"}, "--draft-kN"},
+      {{"export", "--db", dir + "/none.db", "--csv", dir + "/x.csv", "--rolling-kN", "nan"}, "--rolling-kN"},
+      {{"runs", "--db", dir + "/none.db", "--rolling-kN", "-inf"}, "--rolling-kN"},
+      {{"runs", "--db", dir + "/none.db", "--rolling-kN", "5000"}, "--rolling-kN"},
+      {{"runs", "--db", dir + "/none.db", "--filter-window", "nan"}, "--filter-window"},
+      {{"replay", "--db", dir + "/none.db", "--manifest", "m.csv", "--nominal-hz", "nan"}, "--nominal-hz"},
+      {{"replay", "--db", dir + "/none.db", "--manifest", "m.csv", "--frozen-after-s", "inf"}, "--frozen-after-s"},
+      {{"plan", "--out", dir + "/p.csv", "--width-cm", "inf"}, "--width-cm"},
+      {{"plan", "--out", dir + "/p.csv", "--blocks", "2.5"}, "--blocks"},
+      {{"plan", "--out", dir + "/p.csv", "--depths", "15,nan"}, "--depths"},
+      {{"log", "--db", dir + "/none.db", "--port", "/dev/null", "--kind", "rolling", "--commit-ms", "nan"},
+       "--commit-ms"},
+      {{"log", "--db", dir + "/none.db", "--port", "/dev/null", "--kind", "rolling", "--duration", "inf"},
+       "--duration"},
+  };
+  for (const auto& [args, option] : cases) {
+    auto r = run_process(DRAFTLAB_EXE, args);
+    EXPECT_EQ(r.exit_status, 2) << args[0] << " " << option << ": " << r.err;
+    EXPECT_NE(r.err.find("field '" + option + "'"), std::string::npos) << r.err;
+  }
+}
+
+// A measured value of 1e300 squares to inf: before, stats ended in a Boost error (exit 1) and
+// compare drew infinite axes. It is refused where it is read, naming file, line and field.
+TEST(Cli, AbsurdValueInAMeasuredFileIsBadInputNamingFileLineAndField) {
+  std::string text = slurp(kAppendixB);
+  // Line 6 of the file is its fifth run; its measured value becomes 1e300.
+  std::size_t at = 0;
+  for (int i = 0; i < 5; ++i) at = text.find('\n', at) + 1;
+  const std::string header = text.substr(0, text.find('\n'));
+  int col = 0;
+  for (std::size_t i = 0; i < header.find("measured_kN_per_cm"); ++i) col += header[i] == ',';
+  std::size_t cell = at;
+  for (int i = 0; i < col; ++i) cell = text.find(',', cell) + 1;
+  text.replace(cell, text.find_first_of(",\n", cell) - cell, "1e300");
+  const std::string path = std::string(DRAFTLAB_BINARY_DIR) + "/tests/app/huge.csv";
+  write(path, text);
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"stats", "--csv", path},
+        std::vector<std::string>{"compare", "--measured", path, "--predicted", kAppendixB, "--html",
+                                 std::string(DRAFTLAB_BINARY_DIR) + "/tests/app/huge_report"}}) {
+    auto r = run_process(DRAFTLAB_EXE, args);
+    EXPECT_EQ(r.exit_status, 2) << args[0] << ": " << r.err;
+    EXPECT_NE(r.err.find("huge.csv:6: field 'measured_kN_per_cm'"), std::string::npos) << r.err;
+  }
 }

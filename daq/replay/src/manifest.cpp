@@ -87,7 +87,7 @@ void check_sidecar(const std::string& path, std::uintmax_t capture_size) {
 
 }  // namespace
 
-Manifest read_manifest(const std::string& path, const std::string& default_format) {
+Manifest read_manifest(const std::string& path, const std::string& default_format, bool allow_outside) {
   Manifest m;
   m.path = path;
   m.text = read_all(path, {path, std::nullopt, "--manifest"});
@@ -124,6 +124,16 @@ Manifest read_manifest(const std::string& path, const std::string& default_forma
     const fs::path capture = fs::path(row.file).is_absolute() ? fs::path(row.file) : base / row.file;
     if (!fs::is_regular_file(capture))
       throw InputError(where("file"), "capture '" + row.file + "' not found (looked for " + capture.string() + ")");
+    if (!allow_outside) {
+      std::error_code ec_base, ec_capture;
+      const fs::path real_base = fs::weakly_canonical(fs::absolute(base.empty() ? fs::path(".") : base), ec_base);
+      const fs::path real = fs::weakly_canonical(fs::absolute(capture), ec_capture);
+      const fs::path rel = real.lexically_relative(real_base);
+      if (ec_base || ec_capture || rel.empty() || *rel.begin() == "..")
+        throw InputError(where("file"), "capture '" + row.file + "' lies outside the manifest's folder " +
+                                            real_base.string() + " (it is " + real.string() +
+                                            "): move it there, or give --allow-outside");
+    }
     row.capture_path = capture.string();
     row.sidecar_path = sidecar_for(capture);
 

@@ -1,5 +1,6 @@
 #include "draftlab/replay/replay.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -35,13 +36,34 @@ std::string file_bytes(const std::string& path) {
 }  // namespace
 
 std::string fingerprint(const Manifest& manifest, const Options& options) {
-  Fnv f;
-  f.add(manifest.text);
+  // What a row means, not how the manifest spells it: comments, line endings, quoting, column
+  // order, row order and the capture's path leave the fingerprint alone; a byte of a capture or
+  // a changed treatment changes it.
+  std::vector<std::uint64_t> row_hashes;
   for (const auto& row : manifest.rows) {
-    f.add(row.file);
+    Fnv f;
+    const auto& i = row.info;
+    char fields[400];
+    std::snprintf(fields, sizeof fields, "%s|%d|%.17g|%.17g|%.17g|%.17g|%d|%.17g|%d", i.kind.c_str(),
+                  i.block.value_or(-1), i.speed_kph.value_or(-1), i.rake_deg.value_or(-1), i.depth_cm.value_or(-1),
+                  i.width_cm, i.replicate, i.started_at_s, static_cast<int>(row.unit));
+    f.add(fields);
+    f.add(row.format);
+    f.add(i.note);
+    auto extras = i.extras;
+    std::sort(extras.begin(), extras.end());
+    for (const auto& [name, value] : extras) {
+      f.add(name);
+      f.add(value);
+    }
     f.add(file_bytes(row.capture_path));
     f.add(row.sidecar_path.empty() ? "" : file_bytes(row.sidecar_path));
+    row_hashes.push_back(f.h);
   }
+  std::sort(row_hashes.begin(), row_hashes.end());
+  Fnv f;
+  f.add("replay-v2");
+  for (auto h : row_hashes) f.add(std::string_view(reinterpret_cast<const char*>(&h), sizeof h));
   char opts[160];
   std::snprintf(opts, sizeof opts, "%.17g|%.17g|%.17g", options.nominal_rate_hz, options.monitor.dropout_after_s,
                 options.monitor.frozen_after_s);

@@ -1,6 +1,7 @@
 #pragma once
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "draftlab/core/error.hpp"
@@ -22,15 +23,31 @@ struct Table {
   std::size_t require_column(const std::string& name) const;
 
   const std::string& cell(std::size_t row, std::size_t col) const { return rows[row][col]; }
-  // Parse a cell as a finite number; InputError names file, line and column otherwise.
+  // Parse a cell as a finite number inside the range its column's unit allows (see
+  // value_range); InputError names file, line and column otherwise.
   double number(std::size_t row, std::size_t col) const;
   std::optional<double> optional_number(std::size_t row, std::size_t col) const;  // empty -> nullopt
   long integer(std::size_t row, std::size_t col) const;
   InputLocation where(std::size_t row, std::size_t col) const;
 };
 
+// The values a column may hold, from the unit its name ends in (names carry units): a specific
+// draft beyond +-100 kN/cm, a force beyond +-10 MN or an angle beyond a turn is a typo or a
+// broken export, not a measurement. Columns without a known unit: +-1e12, so sums of squares
+// stay finite.
+struct Range {
+  double min, max;
+};
+Range value_range(const std::string& column);
+
 Table read_file(const std::string& path);
 Table parse(const std::string& text, const std::string& file_name);
+
+// The whole of s as a finite number ("1.5", "-2e3"); nullopt for anything else ("nan", "inf",
+// "1e999", "3 kN", ""). Every number draftlab reads from a user goes through here.
+std::optional<double> parse_finite(std::string_view s);
+// The whole of s as a whole number ("12", "-3"); nullopt otherwise ("1.5", "1e3", "").
+std::optional<long> parse_integer(std::string_view s);
 
 // Split one CSV record (no newline) into fields.
 std::vector<std::string> split_record(const std::string& line);

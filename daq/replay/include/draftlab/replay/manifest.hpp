@@ -31,14 +31,17 @@ struct ManifestRow {
 
 struct Manifest {
   std::string path;
-  std::string text;  // as read, for the fingerprint
+  std::string text;  // as read
   std::vector<std::string> extra_columns;
   std::vector<ManifestRow> rows;
 };
 
 // Reads and validates everything (files exist, fields valid, sidecars well formed) before
-// anything is stored. InputError names the file, line and field.
-Manifest read_manifest(const std::string& path, const std::string& default_format = "string1");
+// anything is stored. InputError names the file, line and field. A capture must lie under the
+// manifest's folder, symbolic links resolved, unless allow_outside: a manifest copied from
+// elsewhere must not pull in files it does not travel with.
+Manifest read_manifest(const std::string& path, const std::string& default_format = "string1",
+                       bool allow_outside = false);
 
 // A capture's bytes in arrival chunks: from its sidecar, or without one at the nominal line
 // rate from the row's start time (one chunk per line).

@@ -38,7 +38,9 @@ struct Result {
 
 Result replay(const Manifest& manifest, store::Store& store, const Options& options);
 
-// FNV-1a over the manifest, every capture and sidecar, and the options that change results.
+// FNV-1a over what each row stores (kind, treatment, start time, format, unit, note, extra
+// columns), the bytes of every capture and sidecar, and the options that change results; not
+// over the manifest's text, so a reworded manifest of the same captures is recognised.
 std::string fingerprint(const Manifest& manifest, const Options& options);
 
 }  // namespace draftlab::replay

@@ -1,5 +1,5 @@
 file(GLOB draftlab_cmd_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
-add_executable(draftlab main.cpp command.cpp commands.cpp ${draftlab_cmd_sources})
+add_executable(draftlab main.cpp command.cpp commands.cpp model_catalogue.cpp ${draftlab_cmd_sources})
 target_compile_definitions(draftlab PRIVATE DRAFTLAB_VERSION="${PROJECT_VERSION}"
   DRAFTLAB_DATA_DIR="${PROJECT_SOURCE_DIR}/data/thesis")
 target_link_libraries(draftlab PRIVATE draftlab::core Qt6::Core draftlab_warnings)

@@ -10,15 +10,15 @@
 #include <cstdio>
 #include <cstring>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 
 #include "command.hpp"
+#include "model_catalogue.hpp"
 #include "draftlab/core/csv.hpp"
 #include "draftlab/core/error.hpp"
 #include "draftlab/core/treatment.hpp"
-#include "draftlab/models/registry.hpp"
-#include "draftlab/models/soil_file.hpp"
 #include "draftlab/msi/format.hpp"
 #include "draftlab/runs/robust.hpp"
 #include "draftlab/serial/line_reader.hpp"
@@ -67,18 +67,28 @@ Predictor predictions_from_file(const std::string& path) {
   };
 }
 
-// --model NAME: an analytical model's prediction for the soil of --soil (default the
-// thesis's site). A treatment the model cannot represent has no prediction, said so.
-Predictor predictions_from_model(const std::string& name, const Soil& soil) {
-  std::shared_ptr<const DraftModel> model = models::make_model(name);
-  return [model, soil](const Treatment& t) -> std::optional<double> {
+// --model NAME: the catalogue's model (model_catalogue.hpp) for the soil of --soil. A treatment
+// the model cannot represent has no prediction, said so. A simulation (the DEM) cannot run
+// while the port streams, so every treatment of the sheet is predicted before logging starts,
+// with its cost said first; a formula is evaluated as each run starts.
+Predictor predictions_from_model(const SelectedModel& m, const std::vector<Treatment>& sheet) {
+  auto one = [m](const Treatment& t) -> std::optional<double> {
     try {
-      return model->predict(t, soil).draft_kN;
+      return m.model->predict(t, m.soil).draft_kN;
     } catch (const InputError& e) {
-      std::fprintf(stderr, "draftlab log: no %s prediction for %s: %s\n", model->name().c_str(),
-                   describe(t).c_str(), e.what());
+      std::fprintf(stderr, "draftlab log: no %s prediction for %s: %s\n", m.name.c_str(), describe(t).c_str(),
+                   e.what());
       return std::nullopt;
     }
+  };
+  if (!m.inputs.simulation) return one;
+  if (!announce_cost(m, sheet, "log")) return nullptr;  // --estimate-cost
+  std::map<std::string, std::optional<double>> known;
+  for (const auto& t : distinct_treatments(sheet)) known[treatment_key(t, true)] = one(t);
+  report_cache_use(m, "log");
+  return [known](const Treatment& t) -> std::optional<double> {
+    const auto it = known.find(treatment_key(t, true));
+    return it == known.end() ? std::nullopt : it->second;
   };
 }
 
@@ -283,8 +293,7 @@ int cmd_log(const QStringList& args) {
   p.addOption({"garbage-window-s", "... within this window are a garbage burst (default 1)", "S", "1"});
   p.addOption({"commit-ms", "commit interval, 10-250 ms (default 250): what a power cut can lose", "MS", "250"});
   p.addOption({"predicted", "predictions CSV (treatment columns + predicted_kN_per_cm) shown beside the run", "FILE"});
-  p.addOption({"model", "analytical model whose prediction is shown beside the run (mckyes, godwin, asabe, ...)", "NAME"});
-  p.addOption({"soil", "soil parameters for --model, key,value CSV (default the thesis's Table 5.1)", "FILE"});
+  add_model_options(p, "");  // the model whose prediction is shown beside the run
   p.addOption({"status", "status line on stderr: auto (when a terminal, default), always, never", "WHEN", "auto"});
   int status = 0;
   if (!parse_or_exit(p, args,
@@ -328,9 +337,13 @@ int cmd_log(const QStringList& args) {
       throw option_error("model", "give either --predicted or --model, not both");
     Predictor predict;
     if (p.isSet("predicted")) predict = predictions_from_file(to_std(p.value("predicted")));
-    if (p.isSet("model"))
-      predict = predictions_from_model(
-          to_std(p.value("model")), p.isSet("soil") ? models::read_soil_file(to_std(p.value("soil"))) : Soil{});
+    if (p.isSet("model")) {
+      std::vector<Treatment> sheet;
+      for (const auto& tags : plan)
+        if (tags.treatment) sheet.push_back(*tags.treatment);
+      predict = predictions_from_model(select_model(p, to_std(p.value("model")), "log"), sheet);
+      if (!predict) return kExitOk;
+    }
     auto prediction_for = [&](const RunTags& tags) -> std::optional<double> {
       if (!predict || !tags.treatment) return std::nullopt;
       const auto kN = predict(*tags.treatment);

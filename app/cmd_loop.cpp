@@ -4,13 +4,14 @@
 #include <memory>
 
 #include "command.hpp"
+#include "model_catalogue.hpp"
 #include "draftlab/core/csv.hpp"
 #include "draftlab/core/error.hpp"
 #include "draftlab/loop/html.hpp"
 #include "draftlab/loop/loop.hpp"
 #include "draftlab/report/gui.hpp"
-#include "draftlab/models/registry.hpp"
-#include "draftlab/models/soil_file.hpp"
+#include "draftlab/core/units.hpp"
+#include "draftlab/models/predict_table.hpp"
 
 namespace draftlab::app {
 
@@ -68,8 +69,7 @@ void print_summary(const loop::LoopResult& r) {
 int cmd_loop(const QStringList& args) {
   QCommandLineParser p;
   p.addOption({"measured", "measured dataset (block,speed_kph,rake_deg,depth_cm,measured_kN_per_cm, other columns)", "FILE"});
-  p.addOption({"model", "the model to extend: " + QString::fromStdString(models::analytical_models().names()), "NAME"});
-  p.addOption({"soil", "the model's declared soil, key,value CSV (default: the thesis's site, Table 5.1)", "FILE"});
+  add_model_options(p, "");
   p.addOption({"predicted",
                "predictions to extend: a CSV with the treatment columns and predicted_kN_per_cm (the measured file "
                "itself to use its own predicted_kN_per_cm column)",
@@ -97,9 +97,27 @@ int cmd_loop(const QStringList& args) {
 
     std::unique_ptr<loop::Baseline> baseline;
     if (p.isSet("model")) {
-      const Soil soil = p.isSet("soil") ? models::read_soil_file(to_std(p.value("soil"))) : Soil{};
-      std::shared_ptr<const DraftModel> model = models::make_model(to_std(p.value("model")));
-      baseline = loop::model_baseline(model, soil, data);
+      const SelectedModel m = select_model(p, to_std(p.value("model")), "loop");
+      if (m.inputs.simulation) {
+        // A simulation cannot be re-run at every evaluation of every fit: each treatment is
+        // simulated once (cached) and the loop extends that table; the model ignores the Soil,
+        // so its calibration is a strength scale on the predictions.
+        std::vector<Treatment> nominal;
+        for (const auto& run : data.runs) nominal.push_back(run.treatment);
+        if (!announce_cost(m, nominal, "loop")) return 0;
+        const auto rows = models::predict_table(*m.model, nominal, m.soil);
+        report_cache_use(m, "loop");
+        for (std::size_t i = 0; i < rows.size(); ++i)
+          data.runs[i].predicted_kN_per_cm =
+              units::specific_draft_kN_per_cm(rows[i].prediction.draft_kN, rows[i].treatment.width_cm);
+        std::fprintf(stderr,
+                     "draftlab loop: %s reads no Soil (%s): its calibration here is one strength_scale on its "
+                     "predictions\n",
+                     m.name.c_str(), m.inputs.other.c_str());
+        baseline = loop::table_baseline(data, m.name);
+      } else {
+        baseline = loop::model_baseline(m.model, m.soil, data);
+      }
     } else {
       const std::string predicted_path = to_std(p.value("predicted"));
       std::error_code ec;

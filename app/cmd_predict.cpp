@@ -1,41 +1,19 @@
-#include <unistd.h>
-
 #include <cstdio>
 #include <fstream>
 #include <memory>
-#include <set>
 #include <sstream>
 
 #include "command.hpp"
+#include "model_catalogue.hpp"
 #include "draftlab/core/csv.hpp"
 #include "draftlab/core/error.hpp"
 #include "draftlab/core/units.hpp"
 #include "draftlab/models/predict_table.hpp"
-#include "draftlab/models/registry.hpp"
-#include "draftlab/models/soil_file.hpp"
-#include "draftlab/scenario/dem_model.hpp"
 #include "draftlab/stats/replicate_noise.hpp"
 
 namespace draftlab::app {
 
 namespace {
-
-// Every model `predict` can name. The DEM scenario registers "dem" here over its placeholder.
-models::ModelRegistry prediction_models() { return models::analytical_models(); }
-
-// The DEM's options (the analytical models ignore them).
-scenario::DemModelOptions dem_options(const QCommandLineParser& p) {
-  scenario::DemModelOptions o;
-  o.fidelity = to_std(p.value("fidelity"));
-  if (p.isSet("calibration")) o.calibration = to_std(p.value("calibration"));
-  o.cache_dir = to_std(p.value("cache"));
-  if (p.isSet("vtk")) o.vtk_dir = to_std(p.value("vtk"));
-  if (p.isSet("tine-stl")) o.tine_stl = to_std(p.value("tine-stl"));
-  o.threads = static_cast<int>(number_value(p, "threads"));
-  o.progress = isatty(fileno(stderr)) ? stderr : nullptr;
-  o.engine_version = DRAFTLAB_VERSION;
-  return o;
-}
 
 void print_score(std::FILE* to, const std::string& model, const csv::Table& table, const std::string& column,
                  const std::vector<models::PredictedRow>& rows) {
@@ -65,18 +43,13 @@ void print_score(std::FILE* to, const std::string& model, const csv::Table& tabl
 }  // namespace
 
 int cmd_predict(const QStringList& args) {
-  const auto registry = prediction_models();
   QCommandLineParser p;
-  p.addOption({"model",
-               QString::fromStdString("model: " + registry.names() +
-                                      " (default analytical = " + models::kDefaultAnalyticalModel + ")"),
-               "name", "analytical"});
+  add_model_options(p, "analytical", true);
   p.addOption({"treatments",
                "CSV with the treatment columns block,speed_kph,rake_deg,depth_cm "
                "(block, width_cm, attained_depth_cm optional; other columns ignored)",
                "file"});
   p.addOption({"out", "output CSV, '-' for standard output", "file"});
-  p.addOption({"soil", "soil parameters as key,value CSV (README); default the thesis's Table 5.1", "file"});
   p.addOption({"width-cm", "tool width for rows without width_cm (default 5, the thesis tine)", "cm", "5"});
   p.addOption({"power-delivery-efficiency",
                "drawbar / PTO power of the tractor (default 0.72: 2WD on firm soil, ASAE D497)", "ratio",
@@ -85,13 +58,6 @@ int cmd_predict(const QStringList& args) {
   p.addOption({"score-against",
                "a column of measured kN/cm in the treatments file: print RMSE, MAE, bias, R^2", "column"});
   p.addOption({"list-models", "list the models and exit"});
-  p.addOption({"fidelity", "dem: fast (coarse, quick) or thesis (the thesis's bin and particles)", "name", "fast"});
-  p.addOption({"calibration", "dem: calibration file from `draftlab calibrate repose` (default thesis Table 5.10)",
-               "file"});
-  p.addOption({"cache", "dem: folder of cached beds and results (a rerun resumes from it)", "dir", "dem-cache"});
-  p.addOption({"vtk", "dem: write ParaView frames of each treatment under this folder", "dir"});
-  p.addOption({"tine-stl", "dem: any tine as STL (tip at the origin, travel +x, z up)", "file"});
-  p.addOption({"threads", "dem: OpenMP threads (0: the default)", "n", "0"});
   int status = 0;
   if (!parse_or_exit(
           p, args,
@@ -101,15 +67,14 @@ int cmd_predict(const QStringList& args) {
           status))
     return status;
   return guarded("predict", [&] {
-    auto models_now = registry;
-    models_now.add("dem", "discrete element model of the tine in a soil bin (dem/scenario)",
-                   [&] { return std::make_unique<scenario::DemDraftModel>(dem_options(p)); });
     if (p.isSet("list-models")) {
-      for (const auto& e : models_now.entries())
+      const auto catalogue = model_catalogue(p);
+      for (const auto& e : catalogue.entries())
         std::printf("%-18s %s%s\n", e.name.c_str(), e.summary.c_str(), e.factory ? "" : " [not available]");
       return 0;
     }
-    const auto model = models_now.make(to_std(p.value("model")));
+    const SelectedModel selected = select_model(p, to_std(p.value("model")), "predict");
+    const auto& model = selected.model;
     const std::string treatments_path = to_std(required_value(p, "treatments"));
     const std::string out_path = to_std(required_value(p, "out"));
     const double width_cm = number_value(p, "width-cm");
@@ -123,16 +88,12 @@ int cmd_predict(const QStringList& args) {
       if (!(*power.tractor_pto_kW > 0.0))
         throw InputError({"", std::nullopt, "--tractor-pto-kW"}, "must be positive");
     }
-    const Soil soil = p.isSet("soil") ? models::read_soil_file(to_std(p.value("soil"))) : Soil{};
+    const Soil& soil = selected.soil;
     const auto table = csv::read_file(treatments_path);
     const auto treatments = csv::read_treatments(table, width_cm);
-    if (const auto* dem = dynamic_cast<const scenario::DemDraftModel*>(model.get())) {
-      std::set<std::string> distinct;
-      for (const auto& t : treatments)
-        distinct.insert(treatment_key(t, true) + "@" + std::to_string(t.working_depth_cm()));
-      dem->expect(static_cast<int>(distinct.size()));
-    }
+    if (!announce_cost(selected, treatments, "predict")) return 0;
     const auto rows = models::predict_table(*model, treatments, soil);
+    report_cache_use(selected, "predict");
 
     // Everything is computed before the output is touched, so bad input leaves it as it was.
     std::ostringstream text;

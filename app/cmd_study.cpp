@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "command.hpp"
+#include "model_catalogue.hpp"
 #include "draftlab/compare/compare.hpp"
 #include "draftlab/compare/report_page.hpp"
 #include "draftlab/core/csv.hpp"
@@ -41,14 +42,18 @@ std::vector<double> column_values(const csv::Table& table, const std::string& co
   return v;
 }
 
+struct EstimateOnly {};  // --estimate-cost: the cost said, nothing run
+
 struct ScoredModel {
   std::string name;
   models::ErrorSummary errors;
   stats::ReplicateReport replicates;  // the runs' floor, and the model's lack of fit above it
 };
 
-// Each available analytical model predicts every run; predictions go to predicted_NAME.csv.
-std::vector<ScoredModel> predict_with_each_model(const csv::Table& measured, const fs::path& out_dir) {
+// Each analytical model of the catalogue predicts every run, and a simulation model too when
+// --model names it; predictions go to predicted_NAME.csv.
+std::vector<ScoredModel> predict_with_each_model(const QCommandLineParser& p, const csv::Table& measured,
+                                                 const fs::path& out_dir) {
   const auto treatments = csv::read_treatments(measured);
   const auto observed = column_values(measured, stats::kMeasuredColumn);
   std::vector<std::string> treatment_keys;  // the blocks of one treatment are its replicates
@@ -58,11 +63,17 @@ std::vector<ScoredModel> predict_with_each_model(const csv::Table& measured, con
                        stats::replicate_report(observed, predicted, treatment_keys)};
   };
   std::vector<ScoredModel> scored;
-  const auto registry = models::analytical_models();
+  const auto registry = model_catalogue(p);
+  const std::string asked = p.isSet("model") ? to_std(p.value("model")) : "";
+  if (!asked.empty()) (void)registry.entry(asked);  // an unknown name is bad input before any work
   for (const auto& entry : registry.entries()) {
     if (!entry.factory || entry.name == "analytical") continue;  // "analytical" is an alias of mckyes
-    const auto model = entry.factory();
-    const auto rows = models::predict_table(*model, treatments, Soil{});
+    if (entry.inputs.simulation && entry.name != asked) continue;  // hours, not microseconds: only when asked
+    const SelectedModel selected = select_model(p, entry.name, "study", entry.name == asked ? stderr : nullptr);
+    const auto& model = selected.model;
+    if (!announce_cost(selected, treatments, "study")) throw EstimateOnly{};
+    const auto rows = models::predict_table(*model, treatments, entry.name == asked ? selected.soil : Soil{});
+    report_cache_use(selected, "study");
     std::ostringstream csv_text;
     models::write_predictions_csv(csv_text, model->name(), rows, models::PowerAssumptions{});
     write_text(out_dir / ("predicted_" + entry.name + ".csv"), csv_text.str());
@@ -132,11 +143,12 @@ int cmd_study(const QStringList& args) {
   p.addOption({"attained", "attained depths (rake_deg,nominal_depth_cm,attained_depth_cm) for the closed loop",
                "FILE", DRAFTLAB_DATA_DIR "/thesis_attained_depth.csv"});
   p.addOption({"out", "folder for the results (created)", "DIR"});
+  add_model_options(p, "");  // --model NAME: also scored (the DEM only when named) and the loop's model
   int status = 0;
   if (!parse_or_exit(p, args,
                      "The study end to end: statistics of the measured (and predicted) specific draft as the "
                      "thesis's SPSS tables, every analytical model's prediction of each run and its error, and the side-by-side HTML reports (analytical model; the file's own predicted column when it has one), and the closed loop on both. "
-                     "The DEM is not run here (see 'draftlab predict --model dem').",
+                     "The DEM is run only when --model dem names it.",
                      status))
     return status;
   return guarded("study", [&] {
@@ -145,7 +157,12 @@ int cmd_study(const QStringList& args) {
     const auto data = stats::read_measured_dataset(measured);
     const auto analysis = stats::analyse_measured(data);
     fs::create_directories(out_dir);
-    const auto scored = predict_with_each_model(measured, out_dir);
+    std::vector<ScoredModel> scored;
+    try {
+      scored = predict_with_each_model(p, measured, out_dir);
+    } catch (const EstimateOnly&) {
+      return 0;
+    }
     const std::string stats_text = stats::to_text(analysis);
     write_text(out_dir / "stats.txt", stats_text);
     write_text(out_dir / "stats.json", stats::to_json(analysis));
@@ -170,9 +187,17 @@ int cmd_study(const QStringList& args) {
     loop::Dataset loop_data = loop::read_measured(measured.file);
     loop::join_attained_depths(loop_data, csv::read_file(to_std(p.value("attained"))));
     std::printf("\n");
-    write_loop(loop_data,
-               *loop::model_baseline(models::make_model(models::kDefaultAnalyticalModel), Soil{}, loop_data),
-               out_dir, "analytical");
+    if (p.isSet("model") && select_model(p, to_std(p.value("model")), "study", nullptr).inputs.simulation) {
+      // Its predictions were written above (cached); the loop extends that table.
+      loop::Dataset dem_data = loop_data;
+      loop::join_predictions(dem_data, csv::read_file((out_dir / ("predicted_" + to_std(p.value("model")) + ".csv")).string()));
+      write_loop(dem_data, *loop::table_baseline(dem_data, to_std(p.value("model"))), out_dir, to_std(p.value("model")));
+    } else {
+      const SelectedModel m =
+          select_model(p, p.isSet("model") ? to_std(p.value("model")) : models::kDefaultAnalyticalModel, "study", nullptr);
+      write_loop(loop_data, *loop::model_baseline(m.model, m.soil, loop_data), out_dir,
+                 p.isSet("model") ? m.name : "analytical");
+    }
     if (loop_data.has_predictions())
       write_loop(loop_data, *loop::table_baseline(loop_data, "file_predicted"), out_dir, "file_predicted");
     std::printf("Closed-loop results: %s/loop_*.json and loop_*/index.html\n", out_dir.string().c_str());

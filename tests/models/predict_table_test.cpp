@@ -58,7 +58,7 @@ TEST(Registry, KnowsTheAnalyticalModelsAndRefusesTheRest) {
 
 TEST(Registry, ARegisteredModelReplacesItsPlaceholder) {
   auto registry = analytical_models();
-  registry.add("dem", "test stand-in", [] { return std::make_unique<CountingModel>(); });
+  registry.add("dem", "test stand-in", [] { return std::make_unique<CountingModel>(); }, ModelInputs{});
   EXPECT_EQ(registry.make("dem")->name(), "counting");
 }
 

@@ -31,9 +31,19 @@ scenario::ContactParameters parse_start(const std::string& text) {
 
 }  // namespace
 
+int cmd_calibrate_soil(const QStringList& args);  // cmd_calibrate_soil.cpp
+
 int cmd_calibrate(const QStringList& args) {
+  // `calibrate soil` has its own options (targets, lab tests).
+  if (args.size() > 1 && args[1] == "soil") {
+    QStringList rest = args;
+    rest.removeAt(1);
+    rest[0] = "calibrate soil";
+    return cmd_calibrate_soil(rest);
+  }
   QCommandLineParser p;
-  p.addPositionalArgument("test", "the calibration test: repose (the angle of repose)");
+  p.addPositionalArgument("test", "the calibration test: repose (the angle of repose) or soil (lab targets: "
+                                  "draftlab calibrate soil --help)");
   p.addOption({"target", "target angle of repose in degrees (thesis Table 5.1: 34)", "deg"});
   p.addOption({"grid", "run the thesis's Appendix C grid (94 runs) instead of the optimiser"});
   p.addOption({"appendix-c", "the Appendix C table for --grid", "file",
@@ -62,7 +72,7 @@ int cmd_calibrate(const QStringList& args) {
   return guarded("calibrate", [&] {
     if (test != "repose")
       throw InputError({.field = "test"}, "unknown calibration test '" + to_std(test) +
-                                              "': draftlab calibrate repose --target DEG");
+                                              "': draftlab calibrate repose --target DEG, or draftlab calibrate soil --targets FILE");
     const double target = number_value(p, "target");
     if (!(target > 0 && target < 90)) throw InputError({.field = "--target"}, "the angle must lie in (0, 90) deg");
     const double tolerance = number_value(p, "tolerance");

@@ -17,6 +17,7 @@ int cmd_compare(const QStringList& args);
 int cmd_loop(const QStringList& args);
 int cmd_bench(const QStringList& args);
 int cmd_calibrate(const QStringList& args);
+int cmd_soiltest(const QStringList& args);
 
 const std::vector<Command>& commands() {
   static const std::vector<Command> table = {
@@ -33,7 +34,8 @@ const std::vector<Command>& commands() {
       {"compare", "side-by-side report of measured against predicted draft", cmd_compare},
       {"loop", "closed loop: find the residual's cause, add the effect, error before and after", cmd_loop},
       {"bench", "DEM benchmark bed (same bed and physics as the LIGGGHTS anchor)", cmd_bench},
-      {"calibrate", "calibrate the DEM soil by the angle of repose (optimiser or the Appendix C grid)", cmd_calibrate},
+      {"calibrate", "calibrate the DEM soil by the angle of repose (repose) or on soil-lab targets (soil)", cmd_calibrate},
+      {"soiltest", "virtual soil-lab tests on the DEM soil: density, shear, triaxial, cone, repose", cmd_soiltest},
   };
   return table;
 }

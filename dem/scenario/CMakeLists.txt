@@ -13,7 +13,12 @@ set(scenario_sources
   src/soil.cpp
   src/repose.cpp
   src/soil_bin.cpp
-  src/dem_model.cpp)
+  src/dem_model.cpp
+  # The virtual soil lab: the platen bed, the lab tests, the soil calibration on their targets.
+  src/platen_bed.cpp
+  src/soil_lab.cpp
+  src/soil_calibration.cpp
+  src/soil_lab_report.cpp)
 set(scenario_deps draftlab::core draftlab::dem Eigen3::Eigen Boost::headers)
 
 # model_source_id(): a hash of the engine's and the scenarios' sources, part of every cache key.

@@ -1,6 +1,7 @@
 draftlab_test(scenario
   SOURCES steady_state_test.cpp heap_angle_test.cpp tine_test.cpp factory_test.cpp cache_test.cpp
           optimiser_test.cpp calibration_file_test.cpp model_source_id_test.cpp
+          soil_lab_test.cpp
   DEPS draftlab::scenario draftlab_testing)
 target_compile_definitions(test_scenario PRIVATE DRAFTLAB_CMAKE="${CMAKE_COMMAND}")
 # The simulations at `fast` fidelity. They share one bed checkpoint and use both cores, so they
@@ -14,3 +15,9 @@ draftlab_test(scenario_sim
 draftlab_test(cli_dem
   SOURCES cli_dem_test.cpp
   DEPS draftlab_testing)
+# The virtual soil lab (platen bed, shear box, triaxial cell, cone) on small samples of `fast`
+# particles: seconds each, both cores, one at a time with the other simulations.
+draftlab_test(soil_lab_sim
+  SOURCES platen_bed_sim_test.cpp
+  DEPS draftlab::scenario draftlab_testing
+  PROPERTIES RESOURCE_LOCK dem_bed_or_realtime ENVIRONMENT OMP_WAIT_POLICY=passive)

@@ -10,6 +10,7 @@
 #include "draftlab/core/error.hpp"
 #include "draftlab/scenario/cache.hpp"
 #include "draftlab/scenario/optimiser.hpp"
+#include "draftlab/scenario/platen_bed.hpp"
 
 namespace draftlab::scenario {
 namespace {
@@ -94,13 +95,29 @@ std::vector<GridRow> read_appendix_c(const std::string& csv_path) {
   return rows;
 }
 
+namespace {
+
+std::string number_list(const std::vector<double>& v) {
+  std::string s;
+  for (double x : v) {
+    if (!s.empty()) s += ',';
+    s += key_number(x);
+  }
+  return s;
+}
+
+}  // namespace
+
 void write_calibration(const std::filesystem::path& file, const Calibration& c) {
   if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
   std::ostringstream out;
-  out << "# draftlab DEM calibration by the angle of repose (draftlab calibrate repose)\n";
+  const bool soil = c.format_version == 2;
+  out << (soil ? "# draftlab DEM calibration on soil-lab targets (draftlab calibrate soil)\n"
+               : "# draftlab DEM calibration by the angle of repose (draftlab calibrate repose)\n");
   if (!c.note.empty()) out << "# " << c.note << "\n";
+  for (const std::string& line : c.comments) out << "# " << line << "\n";
   out
-      << "format = " << kCalibrationFormat << "\n"
+      << "format = " << (soil ? kSoilCalibrationFormat : kCalibrationFormat) << "\n"
       << "surface_energy_J_per_m2 = " << key_number(c.contact.surface_energy_J_per_m2) << "\n"
       << "restitution = " << key_number(c.contact.restitution) << "\n"
       << "static_friction = " << key_number(c.contact.static_friction) << "\n"
@@ -111,6 +128,14 @@ void write_calibration(const std::filesystem::path& file, const Calibration& c) 
       << "method = " << c.method << "\n"
       << "simulations = " << c.simulations << "\n"
       << "engine_version = " << c.engine_version << "\n";
+  if (soil)
+    out << "particle_density_kg_per_m3 = " << key_number(c.particle_density_kg_per_m3) << "\n"
+        << "bed_preparation = " << c.bed_preparation << "\n"
+        << "lab_size = " << c.lab_size << "\n"
+        << "strength_test = " << c.strength_test << "\n"
+        << "normal_stresses_kPa = " << number_list(c.normal_stresses_kPa) << "\n"
+        << "confining_kPa = " << number_list(c.confining_kPa) << "\n"
+        << "lab_seed = " << c.lab_seed << "\n";
   write_file_replacing(file, out.str());
 }
 
@@ -134,8 +159,14 @@ Calibration read_calibration(const std::filesystem::path& file) {
                                               "static_friction", "rolling_friction",        "target_angle_deg",
                                               "measured_angle_deg", "fidelity",             "method",
                                               "simulations",     "engine_version"};
+  static const std::set<std::string> soil_keys = {"particle_density_kg_per_m3", "bed_preparation", "lab_size",
+                                                  "strength_test", "normal_stresses_kPa", "confining_kPa",
+                                                  "lab_seed"};
+  const auto fmt = kv.find("format");
+  const bool soil = fmt != kv.end() && fmt->second.first == kSoilCalibrationFormat;
   for (const auto& [key, v] : kv)
-    if (!known.count(key)) throw InputError({.file = name, .line = v.second, .field = key}, "unknown setting");
+    if (!known.count(key) && !(soil && soil_keys.count(key)))
+      throw InputError({.file = name, .line = v.second, .field = key}, "unknown setting");
   auto text = [&](const std::string& key) -> std::pair<std::string, long> {
     const auto it = kv.find(key);
     if (it == kv.end()) throw InputError({.file = name, .field = key}, "missing from the calibration file");
@@ -152,20 +183,65 @@ Calibration read_calibration(const std::filesystem::path& file) {
     throw InputError({.file = name, .line = no, .field = key},
                      "'" + v + "' is not a number in [" + key_number(lo) + ", " + key_number(hi) + "]");
   };
-  if (const auto [f, no] = text("format"); f != kCalibrationFormat)
-    throw InputError({.file = name, .line = no, .field = "format"},
-                     "unsupported format '" + f + "' (expected " + kCalibrationFormat + ")");
+  if (const auto [f, no] = text("format"); f != kCalibrationFormat && f != kSoilCalibrationFormat)
+    throw InputError({.file = name, .line = no, .field = "format"}, "unsupported format '" + f + "' (expected " +
+                                                                        kCalibrationFormat + " or " +
+                                                                        kSoilCalibrationFormat + ")");
   Calibration c;
+  c.format_version = soil ? 2 : 1;
   c.contact.surface_energy_J_per_m2 = number("surface_energy_J_per_m2", 0, 1e6);
   c.contact.restitution = number("restitution", 1e-6, 1);
   c.contact.static_friction = number("static_friction", 0, 10);
   c.contact.rolling_friction = number("rolling_friction", 0, 10);
-  c.target_angle_deg = number("target_angle_deg", 0, 90);
-  c.measured_angle_deg = number("measured_angle_deg", 0, 90);
+  if (!soil || kv.count("target_angle_deg")) c.target_angle_deg = number("target_angle_deg", 0, 90);
+  if (!soil || kv.count("measured_angle_deg")) c.measured_angle_deg = number("measured_angle_deg", 0, 90);
   c.fidelity = text("fidelity").first;
   c.method = text("method").first;
   c.simulations = static_cast<int>(number("simulations", 0, 1e9));
   c.engine_version = text("engine_version").first;
+  if (soil) {
+    c.particle_density_kg_per_m3 = number("particle_density_kg_per_m3", 1, 20000);
+    const auto [prep, prep_no] = text("bed_preparation");
+    try {
+      parse_preparation(prep, "bed_preparation");
+    } catch (const InputError& e) {
+      throw InputError({.file = name, .line = prep_no, .field = "bed_preparation"}, e.what());
+    }
+    c.bed_preparation = prep;
+    const auto [size, size_no] = text("lab_size");
+    if (size != "standard" && size != "small")
+      throw InputError({.file = name, .line = size_no, .field = "lab_size"}, "'" + size + "' is not standard or small");
+    c.lab_size = size;
+    const auto [test, test_no] = text("strength_test");
+    if (test != "triaxial" && test != "shear")
+      throw InputError({.file = name, .line = test_no, .field = "strength_test"},
+                       "'" + test + "' is not triaxial or shear");
+    c.strength_test = test;
+    auto list = [&](const std::string& key) {
+      const auto [v, no] = text(key);
+      std::vector<double> out;
+      std::stringstream ss(v);
+      std::string item;
+      while (std::getline(ss, item, ',')) {
+        try {
+          std::size_t used = 0;
+          const double x = std::stod(trim(item), &used);
+          if (used == trim(item).size() && std::isfinite(x) && x > 0) {
+            out.push_back(x);
+            continue;
+          }
+        } catch (const std::exception&) {
+        }
+        throw InputError({.file = name, .line = no, .field = key}, "'" + v + "' is not a list of positive numbers");
+      }
+      if (out.size() < 3)
+        throw InputError({.file = name, .line = no, .field = key}, "needs three or more stresses");
+      return out;
+    };
+    c.normal_stresses_kPa = list("normal_stresses_kPa");
+    c.confining_kPa = list("confining_kPa");
+    c.lab_seed = static_cast<long>(number("lab_seed", 0, 1e15));
+  }
   return c;
 }
 

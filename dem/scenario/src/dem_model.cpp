@@ -42,6 +42,8 @@ DemDraftModel::DemDraftModel(DemModelOptions options)
   if (options_.calibration) {
     const Calibration c = read_calibration(*options_.calibration);
     contact_ = c.contact;
+    // A soil calibration (format 2) also sets the particles' density its bed was calibrated with.
+    fidelity_.particle_density_kg_per_m3 = c.particle_density_kg_per_m3;
   }
   if (options_.tine_stl) {
     state_->stl = dem::read_stl(*options_.tine_stl);

@@ -111,6 +111,7 @@ std::string describe_bed(const Fidelity& f) {
   o << "size=" << to_string(f.size) << ";";
   n("particle_radius_m", f.particle_radius_m);
   n("spheres_per_particle", f.spheres_per_particle);
+  if (f.particle_density_kg_per_m3 != 1818) n("particle_density_kg_per_m3", f.particle_density_kg_per_m3);  // keys as before
   n("scale_surface_energy", f.scale_surface_energy);
   n("time_step_fraction", f.time_step_fraction);
   n("overlap_limit", f.overlap_limit);

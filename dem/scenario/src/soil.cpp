@@ -20,7 +20,7 @@ constexpr double kThesisClumpVolume = 2.83314e-7;  // Table 5.6
 
 }  // namespace
 
-dem::Material soil_material() { return {"soil", 1e7, 0.25, 1818}; }
+dem::Material soil_material(double density_kg_per_m3) { return {"soil", 1e7, 0.25, density_kg_per_m3}; }
 dem::Material steel_material() { return {"steel", 7e10, 0.3, 7850}; }
 
 dem::Interaction soil_interaction(const ContactParameters& p, const Fidelity& f, double particle_radius_m) {
@@ -43,7 +43,7 @@ dem::System make_soil_system(const ContactParameters& p, const Fidelity& f, doub
   st.overlap_limit = f.overlap_limit;
   st.max_rayleigh_fraction = f.max_rayleigh_fraction;
   dem::System s(st);
-  ids.soil = s.add_material(soil_material());
+  ids.soil = s.add_material(soil_material(f.particle_density_kg_per_m3));
   ids.steel = s.add_material(steel_material());
   const dem::Interaction in = soil_interaction(p, f, particle_radius_m);
   s.set_interaction(ids.soil, ids.soil, in);
@@ -85,7 +85,7 @@ double bounding_radius_m(const Fidelity& f, double sphere_radius_m) {
 dem::BodyId add_particle(dem::System& s, const Fidelity& f, double sphere_radius_m, int material,
                          const Placement& p) {
   if (f.spheres_per_particle == 1) return s.add_sphere(p.centre, sphere_radius_m * p.scale, material, p.velocity);
-  return s.add_clump(thesis_clump(sphere_radius_m, p.scale, soil_material().density_kg_per_m3), p.centre,
+  return s.add_clump(thesis_clump(sphere_radius_m, p.scale, f.particle_density_kg_per_m3), p.centre,
                      p.orientation, material, p.velocity);
 }
 

@@ -60,7 +60,7 @@ double core_bulk_density(const dem::System& s, const Fidelity& f, double surface
 
 // Each particle's own bounding radius, from its mass (the radius scale goes as its cube root).
 double own_radius_m(const Fidelity& f, const dem::BodyState& b) {
-  const double unit_mass_kg = particle_volume_m3(f) * soil_material().density_kg_per_m3;
+  const double unit_mass_kg = particle_volume_m3(f) * f.particle_density_kg_per_m3;
   return bounding_radius_m(f, f.particle_radius_m) * std::cbrt(b.mass_kg / unit_mass_kg);
 }
 
@@ -469,7 +469,7 @@ long planned_bed_particles(const Fidelity& f) {
 
 double bed_time_step_s(const Fidelity& f) {
   const double r_min = f.particle_radius_m * (f.size.kind == SizeKind::fixed ? f.size.scale : f.size.min_scale);
-  return f.time_step_fraction * dem::rayleigh_time_step(r_min, soil_material());
+  return f.time_step_fraction * dem::rayleigh_time_step(r_min, soil_material(f.particle_density_kg_per_m3));
 }
 
 }  // namespace draftlab::scenario

@@ -76,8 +76,21 @@ struct Calibration {
   std::string engine_version;
   // Written as a comment line (e.g. that the search did not meet the target); not read back.
   std::string note;
+  // Format 2 (draftlab calibrate soil): the particles' density and the bed's preparation, and the
+  // lab set-up the calibration's figures were measured on (so `soiltest` gives them again). In
+  // format 2 the angle-of-repose fields are optional (0 when the repose was not a target).
+  int format_version = 1;
+  double particle_density_kg_per_m3 = 1818;
+  std::string bed_preparation = "none";  // parse_preparation's text (platen_bed.hpp)
+  std::string lab_size = "standard";     // soil_lab.hpp
+  std::string strength_test = "triaxial";
+  std::vector<double> normal_stresses_kPa = {10, 20, 40};
+  std::vector<double> confining_kPa = {10, 20, 40};
+  long lab_seed = 1;
+  std::vector<std::string> comments;     // written as comment lines (the target table); not read back
 };
 inline constexpr const char* kCalibrationFormat = "draftlab-dem-calibration/1";
+inline constexpr const char* kSoilCalibrationFormat = "draftlab-dem-calibration/2";
 void write_calibration(const std::filesystem::path& file, const Calibration& c);
 // Throws InputError naming the file, line and field.
 Calibration read_calibration(const std::filesystem::path& file);

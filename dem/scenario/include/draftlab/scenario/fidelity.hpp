@@ -17,6 +17,9 @@ struct Fidelity {
   double particle_radius_m = 0.004;  // of one sphere (before scaling)
   int spheres_per_particle = 1;      // 1: a sphere; 3: the thesis's clump of three
   SizeDistribution size;             // radius scale
+  // Of one particle (grain or aggregate), not of the bulk: the thesis's 1818 kg/m3 (Table 5.5) is
+  // its soil's dry density, so a bed of such particles is lighter than the field's 1322.5 wet bulk.
+  double particle_density_kg_per_m3 = 1818;
   // Surface energy is multiplied by (R / 4 mm)^2 so that the ratio of JKR pull-off (~R) to
   // weight (~R^3) stays the thesis's for coarser particles (the granular Bond number).
   bool scale_surface_energy = true;

@@ -14,8 +14,10 @@ struct SoilIds {
   int steel = -1;
 };
 
-// Table 5.5: soil G 1e7 Pa, nu 0.25, 1818 kg/m3; steel G 7e10 Pa, nu 0.3, 7850 kg/m3.
-dem::Material soil_material();
+// Table 5.5: soil G 1e7 Pa, nu 0.25, 1818 kg/m3; steel G 7e10 Pa, nu 0.3, 7850 kg/m3. The
+// particle density is a parameter (Fidelity::particle_density_kg_per_m3): the thesis's 1818 is its
+// soil's dry density, not the density of a solid grain.
+dem::Material soil_material(double density_kg_per_m3 = 1818);
 dem::Material steel_material();
 
 // The thesis calibrated soil on soil only; soil on steel takes the same coefficients (an

@@ -1,0 +1,204 @@
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <set>
+
+#include "command.hpp"
+#include "draftlab/core/error.hpp"
+#include "draftlab/scenario/cache.hpp"
+#include "draftlab/scenario/soil_lab_report.hpp"
+
+namespace draftlab::app {
+
+std::vector<double> stress_list(const QCommandLineParser& p, const QString& option);
+void write_json_file(const std::string& path, const std::string& json);
+
+namespace {
+
+scenario::ContactParameters parse_contact(const std::string& text) {
+  double v[4];
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%lf,%lf,%lf,%lf%c", &v[0], &v[1], &v[2], &v[3], &tail) != 4)
+    throw InputError({.field = "--start"}, "expected GAMMA,E,MU_S,MU_R, got '" + text + "'");
+  return {v[0], v[1], v[2], v[3]};
+}
+
+std::string figures_json(const scenario::SoilFigures& f) {
+  scenario::JsonObject o;
+  for (const auto& [name, fig] : f) {
+    o.number(name, fig.value);
+    if (fig.has_standard_error) o.number(name + "_se", fig.standard_error);
+  }
+  std::string s = o.str();
+  s.pop_back();
+  std::string indented;
+  for (char ch : s) indented += ch == '\n' ? std::string("\n    ") : std::string(1, ch);
+  return indented;
+}
+
+}  // namespace
+
+int cmd_calibrate_soil(const QStringList& args) {
+  QCommandLineParser p;
+  p.addOption({"targets", "CSV target,value,uncertainty[,source] (e.g. data/thesis/soil_targets.csv)", "file"});
+  p.addOption({"out", "calibration file to write (read by predict --calibration and soiltest)", "file",
+               "soil-calibration.txt"});
+  p.addOption({"json", "write the target table and every run as JSON here", "file"});
+  p.addOption({"fidelity", "fast (tests, quick looks) or thesis", "name", "fast"});
+  p.addOption({"lab-size", "standard or small", "name", "standard"});
+  p.addOption({"strength-test", "the test c and phi come from: triaxial (as the thesis) or shear", "name", "triaxial"});
+  p.addOption({"normal-stresses", "shear: normal stresses in kPa", "list", "10,20,40"});
+  p.addOption({"confining", "triaxial: confining pressures in kPa", "list", "10,20,40"});
+  p.addOption({"preparation", "the bed's: none, density:KG_PER_M3 or stress:KPA (default: the bulk density "
+                              "target's density when there is one, else none)", "text"});
+  p.addOption({"particle-density", "the particles' density (default: the bulk density target / --solid-fraction, "
+                                   "else 1818)", "kg_per_m3"});
+  p.addOption({"solid-fraction", "the solid fraction the bed is planned at when the particle density is derived "
+                                 "from the bulk density target", "fraction", "0.6"});
+  p.addOption({"start", "start GAMMA,E,MU_S,MU_R (default thesis Table 5.10)", "list", "5,0.2,0.4,0.06"});
+  p.addOption({"screen", "space-filling points run before the optimiser (the start included)", "n", "8"});
+  p.addOption({"max-runs", "most simulations (each: every test the targets need)", "n", "30"});
+  p.addOption({"seed", "the samples' factory seed", "n", "1"});
+  p.addOption({"threads", "OpenMP threads (0: the default)", "n", "0"});
+  int status = 0;
+  if (!parse_or_exit(p, args,
+                     "Calibrate the DEM soil on lab targets (bulk density, cone index, cohesion, friction angle, angle "
+                     "of repose, each with its uncertainty): a screen, then Nelder-Mead over surface energy, static "
+                     "and rolling friction, the figures from the virtual lab tests (soiltest). Writes a calibration "
+                     "file and prints every target against what the calibrated soil gives. The draft is never a "
+                     "target.",
+                     status))
+    return status;
+  return guarded("calibrate soil", [&] {
+    const std::clock_t cpu0 = std::clock();
+    const auto wall0 = std::chrono::steady_clock::now();
+    const std::string targets_file = to_std(required_value(p, "targets"));
+    const auto targets = scenario::read_soil_targets(targets_file);
+    std::set<std::string> wanted;
+    const scenario::SoilTarget* density_target = nullptr;
+    for (const auto& t : targets) {
+      wanted.insert(t.name);
+      if (t.name == "bulk_density_kg_per_m3") density_target = &t;
+    }
+    scenario::Calibration cal;
+    cal.format_version = 2;
+    cal.fidelity = to_std(p.value("fidelity"));
+    (void)scenario::fidelity_preset(cal.fidelity);  // checks the name
+    cal.lab_size = to_std(p.value("lab-size"));
+    (void)scenario::lab_geometry(cal.lab_size);
+    cal.strength_test = to_std(p.value("strength-test"));
+    if (cal.strength_test != "triaxial" && cal.strength_test != "shear")
+      throw InputError({.field = "--strength-test"}, "'" + cal.strength_test + "' is not triaxial or shear");
+    cal.normal_stresses_kPa = stress_list(p, "normal-stresses");
+    cal.confining_kPa = stress_list(p, "confining");
+    const double phi = number_value(p, "solid-fraction");
+    if (!(phi > 0.3 && phi < 0.75)) throw InputError({.field = "--solid-fraction"}, "must lie in (0.3, 0.75)");
+    if (p.isSet("particle-density")) {
+      cal.particle_density_kg_per_m3 = number_value(p, "particle-density");
+      if (!(cal.particle_density_kg_per_m3 > 0 && cal.particle_density_kg_per_m3 < 20000))
+        throw InputError({.field = "--particle-density"}, "must lie in (0, 20000) kg/m3");
+    } else if (density_target) {
+      cal.particle_density_kg_per_m3 = density_target->value / phi;
+    }
+    if (p.isSet("preparation")) {
+      cal.bed_preparation = to_std(p.value("preparation"));
+      (void)scenario::parse_preparation(cal.bed_preparation);
+    } else if (density_target) {
+      cal.bed_preparation = "density:" + scenario::key_number(density_target->value);
+    }
+    const double seed = number_value(p, "seed");
+    if (!(seed >= 0 && seed == std::floor(seed) && seed < 1e15)) throw InputError({.field = "--seed"}, "must be a whole number >= 0");
+    cal.lab_seed = static_cast<long>(seed);
+    scenario::SoilCalibrationSearch search;
+    search.start = parse_contact(to_std(p.value("start")));
+    search.screen = static_cast<int>(number_value(p, "screen"));
+    search.max_simulations = static_cast<int>(number_value(p, "max-runs"));
+    if (search.max_simulations < 1) throw InputError({.field = "--max-runs"}, "must be at least 1");
+    if (search.screen < 1) throw InputError({.field = "--screen"}, "must be at least 1");
+    const int threads = static_cast<int>(number_value(p, "threads"));
+    const scenario::SoilLabPlan plan = scenario::lab_plan_from(cal);
+
+    int run_no = 0;
+    auto lab = [&](const scenario::ContactParameters& c) {
+      ++run_no;
+      scenario::Calibration trial = cal;
+      trial.contact = c;
+      scenario::LabSetup setup = scenario::lab_setup_from(trial);
+      setup.threads = threads;
+      const auto t0 = std::chrono::steady_clock::now();
+      const scenario::SoilFigures f = scenario::run_soil_lab(setup, plan, wanted);
+      std::string figs;
+      for (const auto& [n, fig] : f) {
+        char one[96];
+        std::snprintf(one, sizeof one, " %s %.4g", n.c_str(), fig.value);
+        figs += one;
+      }
+      std::fprintf(stderr, "run %d: gamma %g e %g mu_s %g mu_r %g ->%s (%.0f s)\n", run_no, c.surface_energy_J_per_m2,
+                   c.restitution, c.static_friction, c.rolling_friction, figs.c_str(),
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      return f;
+    };
+    const scenario::SoilCalibrationOutcome outcome = scenario::calibrate_soil(lab, targets, search);
+
+    cal.contact = outcome.best;
+    cal.method = "soil-lab (screen + nelder-mead)";
+    cal.simulations = static_cast<int>(outcome.runs.size());
+    cal.engine_version = DRAFTLAB_VERSION;
+    if (const auto it = outcome.figures.find("repose_angle_deg"); it != outcome.figures.end()) {
+      for (const auto& t : targets)
+        if (t.name == "repose_angle_deg") cal.target_angle_deg = t.value;
+      cal.measured_angle_deg = std::clamp(it->second.value, 0.0, 90.0);
+    }
+    const auto lines = scenario::table_lines(outcome.table);
+    cal.comments.push_back("targets: " + targets_file);
+    for (const auto& l : lines) cal.comments.push_back(l);
+    cal.comments.push_back(outcome.statement);
+    const std::string out = to_std(p.value("out"));
+    scenario::write_calibration(out, cal);
+    for (const auto& l : lines) std::printf("%s\n", l.c_str());
+    std::printf("%s\ncalibration (%d simulations, %s fidelity, %s lab) written to %s\n", outcome.statement.c_str(),
+                cal.simulations, cal.fidelity.c_str(), cal.lab_size.c_str(), out.c_str());
+    const double cpu_s = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    std::printf("cost: %.1f s CPU, %.1f s wall\n", cpu_s, wall_s);
+    if (p.isSet("json")) {
+      scenario::JsonObject j;
+      j.text("targets_file", targets_file)
+          .text("calibration_file", out)
+          .text("fidelity", cal.fidelity)
+          .text("lab_size", cal.lab_size)
+          .text("strength_test", cal.strength_test)
+          .text("preparation", cal.bed_preparation)
+          .number("particle_density_kg_per_m3", cal.particle_density_kg_per_m3)
+          .number("surface_energy_J_per_m2", cal.contact.surface_energy_J_per_m2)
+          .number("restitution", cal.contact.restitution)
+          .number("static_friction", cal.contact.static_friction)
+          .number("rolling_friction", cal.contact.rolling_friction)
+          .integer("best_run", outcome.best_run)
+          .raw("table", scenario::table_json(outcome.table))
+          .text("statement", outcome.statement);
+      std::string runs = "[";
+      for (std::size_t i = 0; i < outcome.runs.size(); ++i) {
+        const auto& r = outcome.runs[i];
+        scenario::JsonObject o;
+        o.number("surface_energy_J_per_m2", r.contact.surface_energy_J_per_m2)
+            .number("static_friction", r.contact.static_friction)
+            .number("rolling_friction", r.contact.rolling_friction)
+            .number("objective", r.objective)
+            .raw("figures", figures_json(r.figures));
+        std::string one = o.str();
+        one.pop_back();
+        std::string indented;
+        for (char ch : one) indented += ch == '\n' ? std::string("\n    ") : std::string(1, ch);
+        if (i) runs += ", ";
+        runs += indented;
+      }
+      j.raw("runs", runs + "]").number("cpu_s", cpu_s).number("wall_s", wall_s);
+      write_json_file(to_std(p.value("json")), j.str());
+    }
+    return 0;
+  });
+}
+
+}  // namespace draftlab::app

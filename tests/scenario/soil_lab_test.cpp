@@ -1,0 +1,211 @@
+// The soil lab's arithmetic and files, without simulations: the least-squares line and its
+// standard errors, Mohr-Coulomb from shear and triaxial peaks, the targets file, the format-2
+// calibration file, the bed-preparation text and the soil calibration's search and statement on
+// a model of the lab.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+
+#include "draftlab/core/error.hpp"
+#include "draftlab/scenario/soil_calibration.hpp"
+#include "draftlab/scenario/soil_lab.hpp"
+#include "draftlab/scenario/soil_lab_report.hpp"
+
+using namespace draftlab::scenario;
+using draftlab::InputError;
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180;
+
+std::string scratch(const std::string& name, const std::string& content) {
+  const auto d = std::filesystem::path(DRAFTLAB_BINARY_DIR) / "test_scratch" / "soil_lab";
+  std::filesystem::create_directories(d);
+  std::ofstream(d / name, std::ios::trunc) << content;
+  return (d / name).string();
+}
+
+// The InputError's location, or a failure when nothing was thrown.
+draftlab::InputLocation error_of(const std::string& csv) {
+  try {
+    read_soil_targets(scratch("targets.csv", csv));
+  } catch (const InputError& e) {
+    return e.where();
+  }
+  ADD_FAILURE() << "no error for\n" << csv;
+  return {};
+}
+
+}  // namespace
+
+// Ordinary least squares by hand (x 0, 1, 2; y 0, 2, 1): b = Sxy / Sxx = 1 / 2, a = 1 - b = 0.5,
+// SSR = 1.5 on 1 degree of freedom, s^2 = 1.5, se(b) = sqrt(s^2 / Sxx), se(a) = sqrt(s^2 (1/n + mean_x^2 / Sxx)),
+// cov(a, b) = -mean_x s^2 / Sxx (the textbook formulas).
+TEST(SoilLab, LineFitAndItsStandardErrorsByHand) {
+  const LineFit f = fit_line({0, 1, 2}, {0, 2, 1});
+  EXPECT_NEAR(f.slope, 0.5, 1e-12);
+  EXPECT_NEAR(f.intercept, 0.5, 1e-12);
+  EXPECT_NEAR(f.slope_se, std::sqrt(1.5 / 2), 1e-12);
+  EXPECT_NEAR(f.intercept_se, std::sqrt(1.5 * (1.0 / 3 + 1.0 / 2)), 1e-12);  // mean x 1, Sxx 2
+  EXPECT_NEAR(f.covariance, -1.5 / 2, 1e-12);
+  const LineFit exact = fit_line({1, 2, 4}, {5, 8, 14});
+  EXPECT_NEAR(exact.slope, 3, 1e-12);
+  EXPECT_NEAR(exact.intercept, 2, 1e-12);
+  EXPECT_NEAR(exact.slope_se, 0, 1e-9);
+}
+
+// Peaks on the Mohr-Coulomb line give back its c and phi: tau = c + sigma tan(phi) for the shear
+// box; sigma1 = sigma3 Kp + 2 c sqrt(Kp), Kp = tan^2(45 + phi / 2), for the triaxial.
+TEST(SoilLab, MohrCoulombFromExactPeaks) {
+  const double c = 3, phi = 10;
+  std::vector<double> sn = {10, 20, 40}, tau;
+  for (double s : sn) tau.push_back(c + s * std::tan(phi * kDeg));
+  const MohrCoulomb m = mohr_coulomb_from_shear(sn, tau);
+  EXPECT_NEAR(m.cohesion_kPa, c, 1e-9);
+  EXPECT_NEAR(m.friction_angle_deg, phi, 1e-9);
+  const double kp = std::pow(std::tan((45 + phi / 2) * kDeg), 2);
+  std::vector<double> s3 = {10, 20, 40}, s1;
+  for (double s : s3) s1.push_back(s * kp + 2 * c * std::sqrt(kp));
+  const MohrCoulomb t = mohr_coulomb_from_triaxial(s3, s1);
+  EXPECT_NEAR(t.cohesion_kPa, c, 1e-9);
+  EXPECT_NEAR(t.friction_angle_deg, phi, 1e-9);
+  EXPECT_NEAR(t.friction_angle_se_deg, 0, 1e-6);
+}
+
+// Scatter about the line gives the slope's standard error through d atan(b) / db = 1 / (1 + b^2).
+TEST(SoilLab, FrictionAngleErrorByTheDeltaMethod) {
+  const LineFit f = fit_line({10, 20, 40}, {5, 9, 12});
+  const MohrCoulomb m = mohr_coulomb_from_shear({10, 20, 40}, {5, 9, 12});
+  EXPECT_NEAR(m.friction_angle_se_deg, f.slope_se / (1 + f.slope * f.slope) / kDeg, 1e-12);
+  EXPECT_NEAR(m.cohesion_se_kPa, f.intercept_se, 1e-12);
+  EXPECT_GT(m.friction_angle_se_deg, 0);
+}
+
+TEST(SoilLab, TheShippedThesisTargetsRead) {
+  const auto t = read_soil_targets(std::string(DRAFTLAB_SOURCE_DIR) + "/data/thesis/soil_targets.csv");
+  ASSERT_EQ(t.size(), 5u);
+  EXPECT_EQ(t[0].name, "bulk_density_kg_per_m3");
+  EXPECT_DOUBLE_EQ(t[0].value, 1322.5);  // Table 5.1
+  EXPECT_DOUBLE_EQ(t[1].value, 220.56);
+  EXPECT_DOUBLE_EQ(t[2].value, 3);
+  EXPECT_DOUBLE_EQ(t[3].value, 10);
+  EXPECT_DOUBLE_EQ(t[4].value, 34);
+}
+
+TEST(SoilLab, BadTargetsNameFileLineAndField) {
+  const std::string head = "target,value,uncertainty\n";
+  auto w = error_of(head + "bulk_density_kg_per_m3,1300,50\ndraft_kN,1.0,0.1\n");
+  EXPECT_EQ(w.line, 3);
+  EXPECT_EQ(w.field, "target");
+  EXPECT_NE(w.file.find("targets.csv"), std::string::npos);
+  w = error_of(head + "bulk_density_kg_per_m3,-1300,50\n");
+  EXPECT_EQ(w.line, 2);
+  EXPECT_EQ(w.field, "value");
+  w = error_of(head + "friction_angle_deg,95,3\n");
+  EXPECT_EQ(w.field, "value");
+  w = error_of(head + "cohesion_kPa,3,0\n");
+  EXPECT_EQ(w.field, "uncertainty");
+  w = error_of(head + "cohesion_kPa,3,1\ncohesion_kPa,4,1\n");
+  EXPECT_EQ(w.line, 3);
+  w = error_of(head + "cohesion_kPa,abc,1\n");
+  EXPECT_EQ(w.field, "value");
+  w = error_of("target,value\ncohesion_kPa,3\n");
+  EXPECT_EQ(w.field, "uncertainty");
+  w = error_of(head);
+  EXPECT_EQ(w.field, "target");
+}
+
+TEST(SoilLab, PreparationText) {
+  EXPECT_EQ(parse_preparation("none").mode, PlatenMode::none);
+  const Preparation d = parse_preparation("density:1322.5");
+  EXPECT_EQ(d.mode, PlatenMode::bulk_density);
+  EXPECT_DOUBLE_EQ(d.target, 1322.5);
+  EXPECT_EQ(to_string(d), "density:1322.5");
+  EXPECT_EQ(parse_preparation("stress:50").mode, PlatenMode::stress);
+  EXPECT_THROW(parse_preparation("density:-3"), InputError);
+  EXPECT_THROW(parse_preparation("density:"), InputError);
+  EXPECT_THROW(parse_preparation("squash:3"), InputError);
+}
+
+// A soil calibration file keeps every digit and the lab set-up; format 1 still reads.
+TEST(SoilLab, SoilCalibrationFileRoundTrips) {
+  Calibration c;
+  c.format_version = 2;
+  c.contact = {7.123456789012345, 0.2, 0.4321, 0.0612};
+  c.fidelity = "fast";
+  c.method = "soil-lab (screen + nelder-mead)";
+  c.engine_version = "x";
+  c.particle_density_kg_per_m3 = 2204.1666666666665;
+  c.bed_preparation = "density:1322.5";
+  c.lab_size = "small";
+  c.strength_test = "shear";
+  c.normal_stresses_kPa = {5, 15, 45};
+  c.lab_seed = 7;
+  c.comments = {"a table line"};
+  const auto file = scratch("soil_cal.txt", "");
+  write_calibration(file, c);
+  const Calibration r = read_calibration(file);
+  EXPECT_EQ(r.format_version, 2);
+  EXPECT_EQ(r.contact.surface_energy_J_per_m2, c.contact.surface_energy_J_per_m2);
+  EXPECT_EQ(r.particle_density_kg_per_m3, c.particle_density_kg_per_m3);
+  EXPECT_EQ(r.bed_preparation, c.bed_preparation);
+  EXPECT_EQ(r.lab_size, "small");
+  EXPECT_EQ(r.strength_test, "shear");
+  EXPECT_EQ(r.normal_stresses_kPa, c.normal_stresses_kPa);
+  EXPECT_EQ(r.lab_seed, 7);
+  const LabSetup s = lab_setup_from(r);
+  EXPECT_EQ(s.fidelity.particle_density_kg_per_m3, c.particle_density_kg_per_m3);
+  EXPECT_EQ(s.preparation.mode, PlatenMode::bulk_density);
+  EXPECT_EQ(s.geometry.name, "small");
+  // A format-2 key in a format-1 file is unknown there; a bad preparation names its line.
+  std::ifstream in(file);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string v1 = text;
+  v1.replace(v1.find("calibration/2"), 13, "calibration/1");
+  EXPECT_THROW(read_calibration(scratch("v1_with_soil.txt", v1)), InputError);
+  std::string badprep = text;
+  badprep.replace(badprep.find("density:1322.5"), 14, "density:-1");
+  try {
+    read_calibration(scratch("badprep.txt", badprep));
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().field, "bed_preparation");
+    EXPECT_TRUE(e.where().line.has_value());
+  }
+}
+
+// On a model of the lab whose figures are known functions of the parameters, the search meets
+// targets that are consistent, and says which two cannot be met together when both depend on the
+// same parameter in contradiction (friction angle 50 mu_s and repose 100 mu_s, asked 10 and 34:
+// mu_s 0.2 against 0.34).
+TEST(SoilLab, CalibrationMeetsConsistentTargetsAndNamesAConflict) {
+  auto model = [](const ContactParameters& p) {
+    SoilFigures f;
+    f["cohesion_kPa"] = {0.5 * p.surface_energy_J_per_m2, 0.1, true};
+    f["friction_angle_deg"] = {50 * p.static_friction, 0.5, true};
+    f["cone_index_kPa"] = {1000 * p.rolling_friction + 20, 5, true};
+    f["repose_angle_deg"] = {100 * p.static_friction, 0.5, true};
+    return f;
+  };
+  std::vector<SoilTarget> consistent = {{"cohesion_kPa", 3, 0.5, "", 2},
+                                        {"friction_angle_deg", 10, 1, "", 3},
+                                        {"cone_index_kPa", 120, 10, "", 4}};
+  SoilCalibrationSearch s;
+  s.max_simulations = 60;
+  const auto ok = calibrate_soil(model, consistent, s);
+  for (const auto& r : ok.table) EXPECT_TRUE(r.met) << r.target.name << " z " << r.z << "\n" << ok.statement;
+  EXPECT_NE(ok.statement.find("All 3 targets were met together"), std::string::npos) << ok.statement;
+  EXPECT_LE(static_cast<int>(ok.runs.size()), 60);
+
+  std::vector<SoilTarget> conflict = {{"friction_angle_deg", 10, 1, "", 2}, {"repose_angle_deg", 34, 1, "", 3}};
+  const auto bad = calibrate_soil(model, conflict, s);
+  EXPECT_FALSE(bad.table[0].met && bad.table[1].met);
+  EXPECT_TRUE(bad.statement.find("could not be met together") != std::string::npos ||
+              bad.statement.find("was met by no run") != std::string::npos)
+      << bad.statement;
+  // The table is the best run's figures against the targets.
+  EXPECT_DOUBLE_EQ(bad.table[0].achieved.value, model(bad.best)["friction_angle_deg"].value);
+}

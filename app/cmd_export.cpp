@@ -34,7 +34,9 @@ void write_dataset(std::ostream& out, const store::Store& store, const std::vect
   }
   out << "block,speed_kph,rake_deg,depth_cm,width_cm,replicate,measured_kN_per_cm,started_at_utc";
   for (const auto& e : extras) out << "," << csv::escape(e);
-  out << "\n";
+  // Excluded runs appear only when asked for, and then say so: `stats` leaves them out again.
+  if (options.include_excluded) out << ",excluded";
+  out << ",note\n";
   for (const auto& s : summaries) {
     if (s.run.info.kind != "run") continue;
     const auto& i = s.run.info;
@@ -47,7 +49,10 @@ void write_dataset(std::ostream& out, const store::Store& store, const std::vect
         if (name == e) value = v;
       out << "," << csv::escape(value);
     }
-    out << "\n";
+    if (options.include_excluded) out << "," << csv::escape(s.run.excluded ? s.run.excluded_reason : "");
+    std::string notes;
+    for (const auto& note : s.notes) notes += (notes.empty() ? "" : "; ") + note;
+    out << "," << csv::escape(notes) << "\n";
   }
 }
 

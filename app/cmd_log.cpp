@@ -1,6 +1,7 @@
 // draftlab log: live logging of one run, or of a run sheet run by run, from a serial port.
-// Thin: options -> daq/serial (port, watchdog, Asio loop) + daq/msi + daq/store; prints the
-// status line and each run's summary.
+// Options and wiring only: the session (sheet, store, prediction, what the operator sees) is
+// daq/serial's FieldSession; this file reads options, opens the port and the store, and puts
+// the session's text on the terminal.
 #include <unistd.h>
 
 #include <algorithm>
@@ -17,13 +18,14 @@
 #include "draftlab/core/csv.hpp"
 #include "draftlab/core/error.hpp"
 #include "draftlab/core/treatment.hpp"
+#include "draftlab/core/units.hpp"
 #include "draftlab/models/registry.hpp"
 #include "draftlab/models/soil_file.hpp"
 #include "draftlab/msi/format.hpp"
-#include "draftlab/runs/robust.hpp"
 #include "draftlab/serial/line_reader.hpp"
+#include "draftlab/plan/sheet.hpp"
+#include "draftlab/serial/field_session.hpp"
 #include "draftlab/serial/logger.hpp"
-#include "draftlab/serial/plan_walker.hpp"
 #include "draftlab/serial/port.hpp"
 #include "draftlab/serial/ports.hpp"
 #include "draftlab/serial/store_ingest.hpp"
@@ -39,8 +41,7 @@ InputError option_error(const std::string& option, const std::string& why) {
   return InputError({"", std::nullopt, "--" + option}, why);
 }
 
-// A predicted draft (kN) for a treatment, or nullopt when the source has none for it.
-using Predictor = std::function<std::optional<double>(const Treatment&)>;
+using serial::Predictor;
 
 // --predicted FILE: any CSV with the treatment columns and predicted_kN_per_cm (the
 // measured-dataset and `draftlab predict` layout). A row with the run's block wins over one
@@ -59,9 +60,8 @@ Predictor predictions_from_file(const std::string& path) {
     std::optional<double> any_block;
     for (const auto& row : rows) {
       if (treatment_key(row.t, true) != treatment_key(t, true)) continue;
-      const double kN = row.kN_per_cm * t.width_cm;
-      if (row.t.block == t.block) return kN;
-      if (row.t.block == 0 && !any_block) any_block = kN;
+      if (row.t.block == t.block) return row.kN_per_cm;
+      if (row.t.block == 0 && !any_block) any_block = row.kN_per_cm;
     }
     return any_block;
   };
@@ -73,7 +73,7 @@ Predictor predictions_from_model(const std::string& name, const Soil& soil) {
   std::shared_ptr<const DraftModel> model = models::make_model(name);
   return [model, soil](const Treatment& t) -> std::optional<double> {
     try {
-      return model->predict(t, soil).draft_kN;
+      return units::specific_draft_kN_per_cm(model->predict(t, soil).draft_kN, t.width_cm);
     } catch (const InputError& e) {
       std::fprintf(stderr, "draftlab log: no %s prediction for %s: %s\n", model->name().c_str(),
                    describe(t).c_str(), e.what());
@@ -82,36 +82,8 @@ Predictor predictions_from_model(const std::string& name, const Soil& soil) {
   };
 }
 
-// The whole run's median so far (daq/runs), as the status line and summary show it.
-std::optional<double> median_of(const std::vector<double>& values) {
-  if (values.empty()) return std::nullopt;
-  return runs::median(values);
-}
-
-std::string median_text(const std::vector<double>& values) {
-  const auto m = median_of(values);
-  if (!m) return "-";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3f", *m);
-  return buf;
-}
-
-std::string difference_text(std::optional<double> measured_kN, std::optional<double> predicted_kN) {
-  if (!measured_kN || !predicted_kN) return "";
-  char buf[96];
-  const double d = *measured_kN - *predicted_kN;
-  std::snprintf(buf, sizeof buf, "predicted %.3f kN, difference %+.3f kN (%+.1f %%)", *predicted_kN, d,
-                *predicted_kN != 0.0 ? 100.0 * d / *predicted_kN : 0.0);
-  return buf;
-}
-
-struct RunTags {
-  store::RunInfo info;
-  std::optional<Treatment> treatment;  // for the prediction; none for a rolling run
-};
-
-RunTags tags_from_options(const QCommandLineParser& p) {
-  RunTags tags;
+serial::SessionRun tags_from_options(const QCommandLineParser& p) {
+  serial::SessionRun tags;
   const std::string kind = to_std(p.value("kind"));
   if (kind != "run" && kind != "rolling") throw option_error("kind", "'" + kind + "' is not run or rolling");
   tags.info.kind = kind;
@@ -197,54 +169,6 @@ serial::OpenPort open_or_input_error(const std::string& path, const serial::Line
   }
 }
 
-// --plan FILE: a run sheet as `draftlab plan` writes it (run_order,kind,block,speed_kph,
-// rake_deg,depth_cm,width_cm; a rolling row leaves its treatment empty). Errors name the
-// file, line and column.
-std::vector<RunTags> read_plan(const std::string& path) {
-  const csv::Table table = csv::read_file(path);
-  const auto kind_col = table.column("kind");
-  const auto order_col = table.column("run_order");
-  const auto columns = csv::treatment_columns(table);
-  std::vector<RunTags> plan;
-  for (std::size_t r = 0; r < table.rows.size(); ++r) {
-    RunTags tags;
-    tags.info.kind = kind_col ? table.cell(r, *kind_col) : "run";
-    if (tags.info.kind != "run" && tags.info.kind != "rolling")
-      throw InputError(table.where(r, *kind_col), "'" + tags.info.kind + "' is not run or rolling");
-    tags.info.width_cm = columns.width_cm ? table.optional_number(r, *columns.width_cm).value_or(5.0) : 5.0;
-    if (order_col) tags.info.extras.push_back({"run_order", table.cell(r, *order_col)});
-    if (tags.info.kind == "rolling") {
-      plan.push_back(tags);
-      continue;
-    }
-    const Treatment t = csv::read_treatment(table, r, columns);
-    if (t.speed_kph <= 0.0)
-      throw InputError(table.where(r, columns.speed_kph), "a run needs a travel speed above 0 km/h");
-    if (t.block > 0) tags.info.block = t.block;
-    tags.info.speed_kph = t.speed_kph;
-    tags.info.rake_deg = t.rake_deg;
-    tags.info.depth_cm = t.depth_cm;
-    tags.info.replicate = t.replicate;
-    tags.treatment = t;
-    plan.push_back(tags);
-  }
-  if (plan.empty()) throw InputError({path, std::nullopt, ""}, "the run sheet has no runs");
-  return plan;
-}
-
-std::string label(const RunTags& tags) {
-  if (!tags.treatment) return "rolling resistance (tine lifted)";
-  return describe(*tags.treatment);
-}
-
-// Counts at a run's start, so its summary shows what happened during it.
-struct RunMark {
-  long dropouts = 0, frozen = 0, bursts = 0, vanishings = 0;
-  static RunMark of(const serial::Watchdog& w) {
-    return {w.dropouts(), w.frozen_events(), w.garbage_bursts(), w.vanishings()};
-  }
-};
-
 const char* stop_text(const serial::Logger& logger) {
   switch (logger.stop_reason()) {
     case serial::StopReason::duration: return "duration reached";
@@ -270,7 +194,7 @@ int cmd_log(const QStringList& args) {
   p.addOption({"kind", "run, or rolling for a dry pass with the tine lifted (default run)", "KIND", "run"});
   p.addOption({"note", "a note stored with the run", "TEXT"});
   p.addOption({"plan", "walk this run sheet ('draftlab plan'), commands on stdin: next, stop, skip, redo, "
-                       "note TEXT, quit", "FILE"});
+                       "note TEXT, quit; a sheet partly in the store resumes at its first run not logged", "FILE"});
   p.addOption({"format", "line format: string1 (default), bare, sma, condec", "F", msi::kDefaultFormat});
   p.addOption({"baud", "baud rate (default 9600)", "BAUD", "9600"});
   p.addOption({"frame", "data bits, parity, stop bits (default 8N1)", "8N1", "8N1"});
@@ -284,6 +208,8 @@ int cmd_log(const QStringList& args) {
   p.addOption({"commit-ms", "commit interval, 10-250 ms (default 250): what a power cut can lose", "MS", "250"});
   p.addOption({"predicted", "predictions CSV (treatment columns + predicted_kN_per_cm) shown beside the run", "FILE"});
   p.addOption({"model", "analytical model whose prediction is shown beside the run (mckyes, godwin, asabe, ...)", "NAME"});
+  p.addOption({"rolling-kN", "rolling resistance subtracted on the live screen (default: the rolling run nearest "
+                             "in time, as 'runs' takes it)", "kN"});
   p.addOption({"soil", "soil parameters for --model, key,value CSV (default the thesis's Table 5.1)", "FILE"});
   p.addOption({"status", "status line on stderr: auto (when a terminal, default), always, never", "WHEN", "auto"});
   int status = 0;
@@ -300,7 +226,11 @@ int cmd_log(const QStringList& args) {
     const bool walking = p.isSet("plan");
     for (const char* tag : {"block", "speed-kph", "rake-deg", "depth-cm", "kind", "replicate", "note"})
       if (walking && p.isSet(tag)) throw option_error(tag, "give the run's tags or --plan, not both");
-    const std::vector<RunTags> plan = walking ? read_plan(to_std(p.value("plan"))) : std::vector{tags_from_options(p)};
+    std::vector<serial::SessionRun> plan;
+    if (walking)
+      for (const auto& planned : plan::read_sheet(to_std(p.value("plan")))) plan.push_back(serial::session_run(planned));
+    else
+      plan.push_back(tags_from_options(p));
     const serial::LineSettings line = line_from_options(p);
     const std::string format_name = to_std(p.value("format"));
     std::unique_ptr<msi::LineFormat> format;
@@ -331,12 +261,12 @@ int cmd_log(const QStringList& args) {
     if (p.isSet("model"))
       predict = predictions_from_model(
           to_std(p.value("model")), p.isSet("soil") ? models::read_soil_file(to_std(p.value("soil"))) : Soil{});
-    auto prediction_for = [&](const RunTags& tags) -> std::optional<double> {
-      if (!predict || !tags.treatment) return std::nullopt;
-      const auto kN = predict(*tags.treatment);
-      if (!kN) std::fprintf(stderr, "draftlab log: no prediction for %s\n", describe(*tags.treatment).c_str());
-      return kN;
-    };
+    std::optional<double> rolling_kN;
+    if (p.isSet("rolling-kN")) {
+      rolling_kN = number_value(p, "rolling-kN");
+      if (!std::isfinite(*rolling_kN) || *rolling_kN < 0)
+        throw option_error("rolling-kN", "must be a finite force of 0 kN or more");
+    }
 
     // Everything the user gave is valid; a missing or busy port is still theirs to fix, and
     // is found before the store is touched.
@@ -344,114 +274,71 @@ int cmd_log(const QStringList& args) {
     options.path = serial::reopen_path(port_path);
 
     store::Store store = store::Store::open(db);
-    const store::Id session =
-        store.begin_session("serial:" + port_path + " " + serial::describe(line),
-                            walking ? "run sheet " + to_std(p.value("plan")) : plan.front().info.note,
-                            serial::epoch_seconds(std::chrono::system_clock::now()));
-    serial::StoreIngest ingest(store, session, std::move(format));
+    serial::FieldSessionConfig config;
+    config.runs = std::move(plan);
+    config.walking = walking;
+    config.session_source = "serial:" + port_path + " " + serial::describe(line);
+    config.session_note = walking ? "run sheet " + to_std(p.value("plan")) : config.runs.front().info.note;
+    config.format_name = format_name;
+    config.run_source = options.path;
+    config.predict = std::move(predict);
+    config.rolling_kN = rolling_kN;
+    if (options.duration) config.duration_s = std::chrono::duration<double>(*options.duration).count();
+
+    // The status takes two lines of stderr, redrawn in place; anything else printed clears it first.
+    bool status_drawn = false;
+    auto clear_status = [&] {
+      if (!status_drawn) return;
+      std::fputs("\r\x1b[K\n\x1b[K\x1b[A\r", stderr);
+      std::fflush(stderr);
+      status_drawn = false;
+    };
+    serial::FieldOutput output;
+    output.say = [&](const std::string& text) {
+      clear_status();
+      std::printf("%s\n", text.c_str());
+      std::fflush(stdout);
+    };
+    output.warn = [&](const std::string& text) {
+      clear_status();
+      std::fprintf(stderr, "draftlab log: %s\n", text.c_str());
+    };
+    serial::FieldSession session(store, std::move(config), std::move(format), output,
+                                 std::chrono::system_clock::now());
 
     boost::asio::io_context io;
     std::optional<serial::Logger> logger;
-    // The run being logged: its place in the sheet, prediction and the counts at its start.
-    std::optional<std::size_t> current;
-    std::optional<double> predicted_kN;
-    RunMark mark;
-    std::optional<store::Id> last_run;
-    int runs_logged = 0;
-
-    auto begin = [&](std::size_t index) {
-      store::RunInfo info = plan[index].info;
-      info.started_at_s = serial::epoch_seconds(std::chrono::system_clock::now());
-      info.format = format_name;
-      info.source = options.path;
-      last_run = ingest.begin_run(info);
-      current = index;
-      predicted_kN = prediction_for(plan[index]);
-      mark = RunMark::of(logger->watchdog());
-      ++runs_logged;
-      if (walking)
-        std::printf("run %lld: logging %zu/%zu %s\n", static_cast<long long>(*last_run), index + 1, plan.size(),
-                    label(plan[index]).c_str());
-      std::fflush(stdout);
-    };
-    auto end = [&](const std::string& outcome, const char* why) {
-      if (!current || !ingest.in_run()) return;
-      const store::Id run = *ingest.run();
-      const auto now = std::chrono::system_clock::now();
-      if (outcome != "done") store.append_event(run, serial::epoch_seconds(now), "operator", outcome, "run " + outcome + " by the operator");
-      ingest.end_run(now);
-      if (show_status) std::fputs("\n", stderr);
-      const auto& w = logger->watchdog();
-      const std::string diff = difference_text(median_of(ingest.run_kN()), predicted_kN);
-      std::printf("run %lld (%s): %ld readings, median %s kN, %ld rejected, %ld dropouts, %ld frozen, %ld garbage "
-                  "bursts, %ld reconnects%s%s\n",
-                  static_cast<long long>(run), why, ingest.run_readings(), median_text(ingest.run_kN()).c_str(),
-                  ingest.run_rejected(), w.dropouts() - mark.dropouts, w.frozen_events() - mark.frozen,
-                  w.garbage_bursts() - mark.bursts, w.vanishings() - mark.vanishings, diff.empty() ? "" : "; ",
-                  diff.c_str());
-      std::fflush(stdout);
-      current.reset();
-    };
-    auto prompt = [&](std::size_t upcoming) {
-      if (upcoming < plan.size())
-        std::printf("next: %zu/%zu %s ('next' starts it)\n", upcoming + 1, plan.size(), label(plan[upcoming]).c_str());
-      std::fflush(stdout);
-    };
-
+    std::optional<serial::LineReader> commands;
     if (show_status) {
       options.on_status = [&] {
-        const auto& w = logger->watchdog();
-        const auto last = logger->last_value();
-        char reading[32] = "-";
-        if (last) std::snprintf(reading, sizeof reading, "%.3f", *last);
-        const std::string diff = difference_text(median_of(ingest.run_kN()), predicted_kN);
-        std::fprintf(stderr, "\r%s%s kN | median %s kN | n %ld | rejected %ld | dropouts %ld%s%s%s\x1b[K",
-                     ingest.in_run() ? "" : "(between runs) ", reading, median_text(ingest.run_kN()).c_str(),
-                     ingest.run_readings(), ingest.run_rejected(), w.dropouts() - mark.dropouts,
-                     w.connected() ? "" : " | DEVICE GONE", diff.empty() ? "" : " | ", diff.c_str());
+        const auto lines = session.status(std::chrono::system_clock::now());
+        std::fprintf(stderr, "\r%s\x1b[K\n%s\x1b[K\x1b[A\r", lines.first.c_str(), lines.second.c_str());
         std::fflush(stderr);
+        status_drawn = true;
       };
     }
-    serial::PlanWalker walker(plan.size());
-    std::optional<serial::LineReader> commands;
     options.on_stop = [&] {
       if (commands) commands->stop();
     };
-    logger.emplace(io, options, ingest, std::move(port));
-    auto apply = [&](const std::vector<serial::PlanStep>& steps) {
-      for (const auto& step : steps) {
-        switch (step.kind) {
-          case serial::PlanStep::Kind::start_run: begin(step.index); break;
-          case serial::PlanStep::Kind::end_run: end(step.outcome, step.outcome.c_str()); break;
-          case serial::PlanStep::Kind::note:
-            if (last_run)
-              store.append_event(*last_run, serial::epoch_seconds(std::chrono::system_clock::now()), "note", "",
-                                 step.text);
-            break;
-          case serial::PlanStep::Kind::message: std::fprintf(stderr, "draftlab log: %s\n", step.text.c_str()); break;
-          case serial::PlanStep::Kind::finish:
-            if (commands) commands->stop();
-            logger->stop(serial::StopReason::requested);
-            break;
-        }
-      }
-      if (!walker.finished() && !walker.logging()) prompt(walker.upcoming());
+    session.on_finish = [&] {
+      if (commands) commands->stop();
+      logger->stop(serial::StopReason::requested);
     };
-    if (walking) {
+    logger.emplace(io, options, session, std::move(port));
+    if (walking)
       commands.emplace(
           io, STDIN_FILENO,
-          [&](const std::string& text) { apply(walker.on_command(serial::parse_operator_command(text))); },
-          [&] { apply(walker.on_end_of_input()); });
-      prompt(0);
-      commands->start();
-    } else {
-      begin(0);
-    }
+          [&](const std::string& text) { session.command(text, std::chrono::system_clock::now()); },
+          [&] { session.end_of_input(std::chrono::system_clock::now()); });
+    session.start(std::chrono::system_clock::now());
+    if (commands) commands->start();
     logger->start();
     io.run();
     if (commands) commands->stop();
-    end("done", stop_text(*logger));
-    if (walking) std::printf("session %lld: %d runs logged\n", static_cast<long long>(session), runs_logged);
+    session.close(stop_text(*logger), std::chrono::system_clock::now());
+    clear_status();
+    if (walking)
+      std::printf("session %lld: %d runs logged\n", static_cast<long long>(session.session()), session.runs_logged());
     return kExitOk;
   });
 }

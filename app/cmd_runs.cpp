@@ -14,6 +14,7 @@ void add_summary_options(QCommandLineParser& p) {
                "kN"});
   p.addOption({"filter-window", "sliding-median filter over N readings (odd) before the statistics", "N"});
   p.addOption({"trim-transients", "drop the start and stop transients before the statistics"});
+  p.addOption({"include-excluded", "use excluded runs (redone, skipped, or excluded by an edit) too"});
 }
 
 runs::SummaryOptions summary_options(const QCommandLineParser& p) {
@@ -26,15 +27,17 @@ runs::SummaryOptions summary_options(const QCommandLineParser& p) {
     o.filter_window = static_cast<int>(w);
   }
   o.trim_transients = p.isSet("trim-transients");
+  o.include_excluded = p.isSet("include-excluded");
   return o;
 }
 
 std::string describe(const runs::SummaryOptions& o) {
   char buf[200];
   std::string rolling = o.rolling_kN ? "given " + std::to_string(*o.rolling_kN) + " kN" : "nearest rolling run in time";
-  std::snprintf(buf, sizeof buf, "whole-run median; sliding-median filter %s; transients %s; rolling resistance: %s",
+  std::snprintf(buf, sizeof buf,
+                "whole-run median; sliding-median filter %s; transients %s; rolling resistance: %s; excluded runs %s",
                 o.filter_window > 1 ? std::to_string(o.filter_window).c_str() : "off",
-                o.trim_transients ? "trimmed" : "kept", rolling.c_str());
+                o.trim_transients ? "trimmed" : "kept", rolling.c_str(), o.include_excluded ? "used" : "left out");
   return buf;
 }
 
@@ -68,7 +71,9 @@ int cmd_runs(const QStringList& args) {
   p.addOption({"db", "the store", "DB"});
   add_summary_options(p);
   p.addOption({"edit", "change one field of run N (logged with the old value and the reason)", "N"});
-  p.addOption({"set", "with --edit: FIELD=VALUE (note, kind, block, speed_kph, rake_deg, depth_cm, width_cm, replicate)",
+  p.addOption({"set",
+               "with --edit: FIELD=VALUE (note, kind, block, speed_kph, rake_deg, depth_cm, width_cm, replicate; "
+               "excluded=yes|no, the reason becomes the exclusion's)",
                "FIELD=VALUE"});
   p.addOption({"reason", "with --edit: why", "TEXT"});
   int status = 0;
@@ -85,17 +90,32 @@ int cmd_runs(const QStringList& args) {
     std::printf("# %s\n", describe(options).c_str());
     std::printf("%-4s %-7s %5s %5s %5s %5s %5s %-24s %6s %6s %8s %7s %8s %8s %8s %s\n", "run", "kind", "block", "speed",
                 "rake", "depth", "width", "started_at_utc", "count", "reject", "median", "iqr", "rolling", "net_kN",
-                "kN/cm", "note");
+                "kN/cm", "remarks");
     for (const auto& s : summaries) {
       const auto& i = s.run.info;
       std::string rolling = opt(s.rolling_kN);
       if (s.rolling_run) rolling += "(r" + std::to_string(*s.rolling_run) + ")";
+      // The last column: why a figure is missing, the exclusion, then the notes.
+      std::string remarks = s.problem;
+      auto add = [&](const std::string& text) { remarks += (remarks.empty() ? "" : "; ") + text; };
+      if (s.run.excluded) add("EXCLUDED: " + s.run.excluded_reason);
+      for (const auto& note : s.notes) add("note: " + note);
       std::printf("%-4lld %-7s %5s %5s %5s %5s %5g %-24s %6zu %6zu %8s %7s %8s %8s %8s %s\n",
                   static_cast<long long>(s.run.id), i.kind.c_str(), i.block ? std::to_string(*i.block).c_str() : "-",
                   opt(i.speed_kph).c_str(), opt(i.rake_deg).c_str(), opt(i.depth_cm).c_str(), i.width_cm,
                   store::format_utc(i.started_at_s).c_str(), s.count, s.rejected, opt(s.median_kN).c_str(),
                   opt(s.iqr_kN).c_str(), i.kind == "rolling" ? "" : rolling.c_str(), opt(s.net_draft_kN).c_str(),
-                  opt(s.specific_draft_kN_per_cm).c_str(), s.problem.c_str());
+                  opt(s.specific_draft_kN_per_cm).c_str(), remarks.c_str());
+    }
+    if (!options.include_excluded) {
+      bool first = true;
+      for (const auto& r : store.runs()) {
+        if (!r.excluded) continue;
+        if (first) std::printf("# excluded runs, left out above (--include-excluded uses them):\n");
+        first = false;
+        std::printf("#   run %lld%s: %s\n", static_cast<long long>(r.id),
+                    r.info.kind == "rolling" ? " (rolling)" : "", r.excluded_reason.c_str());
+      }
     }
     return 0;
   });

@@ -13,6 +13,7 @@ int cmd_stats(const QStringList& args) {
       {"csv", "measured dataset (block,speed_kph,rake_deg,depth_cm,measured_kN_per_cm[,predicted_kN_per_cm])",
        "FILE"});
   p.addOption({"json", "also write the results as JSON to FILE", "FILE"});
+  p.addOption({"include-excluded", "use rows whose excluded column is set (export --include-excluded) too"});
   p.addOption(
       {"terms",
        "model terms, e.g. \"block,speed,rake,depth,rake:depth\" (a*b expands to a,b,a:b); default: main "
@@ -26,7 +27,22 @@ int cmd_stats(const QStringList& args) {
           status))
     return status;
   return guarded("stats", [&] {
-    const auto table = csv::read_file(to_std(required_value(p, "csv")));
+    auto table = csv::read_file(to_std(required_value(p, "csv")));
+    // A dataset exported with --include-excluded marks the excluded runs; they stay out unless asked.
+    if (const auto excluded = table.column("excluded"); excluded && !p.isSet("include-excluded")) {
+      std::size_t kept = 0;
+      for (std::size_t r = 0; r < table.rows.size(); ++r) {
+        if (*excluded < table.rows[r].size() && !table.rows[r][*excluded].empty()) continue;
+        table.rows[kept] = table.rows[r];
+        table.row_lines[kept] = table.row_lines[r];
+        ++kept;
+      }
+      if (kept < table.rows.size())
+        std::fprintf(stderr, "draftlab stats: %zu excluded rows left out (--include-excluded uses them)\n",
+                     table.rows.size() - kept);
+      table.rows.resize(kept);
+      table.row_lines.resize(kept);
+    }
     const auto data = stats::read_measured_dataset(table);
     std::vector<stats::Term> terms;
     if (p.isSet("terms")) terms = stats::parse_terms(to_std(p.value("terms")), data);

@@ -1,1 +1,1 @@
-draftlab_library(plan SOURCES src/plan.cpp DEPS draftlab::core)
+draftlab_library(plan SOURCES src/plan.cpp src/sheet.cpp src/walker.cpp DEPS draftlab::core)

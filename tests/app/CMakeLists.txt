@@ -1,2 +1,2 @@
-draftlab_test(app SOURCES cli_test.cpp DEPS draftlab::core draftlab_testing)
+draftlab_test(app SOURCES cli_test.cpp field_day_test.cpp DEPS draftlab::core draftlab_testing)
 add_dependencies(test_app draftlab)

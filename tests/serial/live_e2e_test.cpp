@@ -69,11 +69,12 @@ std::string integrity(const fs::path& db) {
 TEST(LiveLogging, EveryStoredReadingIsALineTheSimulatorSentInOrderWithoutGaps) {
   const fs::path dir = scratch_dir("clean");
   auto sim = start_sim(dir, profile(4.0));
-  // A prediction of 0.8 kN/cm for this treatment: 4.0 kN on the 5 cm tine.
+  // A prediction of 0.8 kN/cm for this treatment.
   const std::string predicted = write_file(dir / "predicted.csv",
                                            "speed_kph,rake_deg,depth_cm,predicted_kN_per_cm\n"
                                            "3,45,25,0.8\n5,45,25,0.9\n");
-  const auto r = run_process(DRAFTLAB_EXE, log_args(dir, 2.0, {"--predicted", predicted}));
+  // The live comparison is net of the rolling resistance, in kN/cm, as `runs` computes it.
+  const auto r = run_process(DRAFTLAB_EXE, log_args(dir, 2.0, {"--predicted", predicted, "--rolling-kN", "0.2"}));
   ASSERT_EQ(r.exit_status, 0) << r.err;
   EXPECT_NE(r.out.find("duration reached"), std::string::npos) << r.out;
   const auto readings = export_readings(dir / "field.db");
@@ -82,10 +83,12 @@ TEST(LiveLogging, EveryStoredReadingIsALineTheSimulatorSentInOrderWithoutGaps) {
   for (const auto& x : readings) kN.push_back(x.kN);
   std::sort(kN.begin(), kN.end());
   const double median = kN.size() % 2 ? kN[kN.size() / 2] : (kN[kN.size() / 2 - 1] + kN[kN.size() / 2]) / 2;
-  char expected[96];
+  char expected[160];
   std::snprintf(expected, sizeof expected, "median %.3f kN", median);
   EXPECT_NE(r.out.find(expected), std::string::npos) << r.out;
-  std::snprintf(expected, sizeof expected, "predicted 4.000 kN, difference %+.3f kN", median - 4.0);
+  const double specific = (median - 0.2) / 5.0;
+  std::snprintf(expected, sizeof expected, "net %.3f kN = %.3f kN/cm, predicted 0.800 kN/cm, difference %+.3f kN/cm",
+                median - 0.2, specific, specific - 0.8);
   EXPECT_NE(r.out.find(expected), std::string::npos) << r.out;
   const auto lines = valid_lines(read_truth(dir / "truth.csv"));
   // 2 s at 100 lines/s is 200 lines; the first after the open is dropped as a possible

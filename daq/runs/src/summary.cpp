@@ -42,6 +42,7 @@ RunSummary measure(const store::Store& store, const store::RunRecord& run, const
                    double baseline_kN, bool& all_gross) {
   RunSummary s;
   s.run = run;
+  if (!run.info.note.empty()) s.notes.push_back(run.info.note);
   std::vector<double> kN;
   all_gross = true;
   for (const auto& r : store.readings(run.id)) {
@@ -52,6 +53,7 @@ RunSummary measure(const store::Store& store, const store::RunRecord& run, const
     if (e.kind == "rejected") ++s.rejected;
     if (e.kind == "dropout") ++s.dropouts;
     if (e.kind == "frozen") s.frozen_dropped += static_cast<std::size_t>(e.count);
+    if (e.kind == "note" && !e.detail.empty()) s.notes.push_back(e.detail);
   }
   s.stored = kN.size();
   auto level = level_of(kN, options, baseline_kN);
@@ -65,8 +67,45 @@ RunSummary measure(const store::Store& store, const store::RunRecord& run, const
 
 }  // namespace
 
+NetDraft net_draft(std::optional<double> median_kN, std::optional<double> rolling_kN, bool rolling_given,
+                   bool all_gross, double width_cm) {
+  NetDraft d;
+  if (!median_kN)
+    d.problem = "no readings";
+  else if (!rolling_kN)
+    d.problem = "no rolling run to subtract (log one, or give the rolling resistance)";
+  else if (!all_gross && !rolling_given)
+    d.problem = "readings are not all GROSS: the display's tare is unknown, give the rolling resistance";
+  else {
+    d.net_draft_kN = *median_kN - *rolling_kN;
+    d.specific_draft_kN_per_cm = units::specific_draft_kN_per_cm(*d.net_draft_kN, width_cm);
+  }
+  return d;
+}
+
+namespace {
+std::vector<store::RunRecord> runs_in_use(const store::Store& store, const SummaryOptions& options) {
+  std::vector<store::RunRecord> runs;
+  for (auto& r : store.runs())
+    if (options.include_excluded || !r.excluded) runs.push_back(std::move(r));
+  return runs;
+}
+}  // namespace
+
+Rolling rolling_for(const store::Store& store, const SummaryOptions& options, double at_s) {
+  if (options.rolling_kN) return {options.rolling_kN, std::nullopt};
+  std::vector<RunSummary> rolling;
+  for (const auto& run : runs_in_use(store, options)) {
+    if (run.info.kind != "rolling") continue;
+    bool g = true;
+    rolling.push_back(measure(store, run, options, 0.0, g));
+  }
+  if (auto j = nearest_rolling(rolling, at_s)) return {rolling[*j].median_kN, rolling[*j].run.id};
+  return {};
+}
+
 std::vector<RunSummary> summarise(const store::Store& store, const SummaryOptions& options) {
-  const auto runs = store.runs();
+  const auto runs = runs_in_use(store, options);
   std::vector<RunSummary> out(runs.size());
   std::vector<bool> gross(runs.size());
   // Rolling runs first: a draft run's transients are trimmed relative to its rolling level.
@@ -91,14 +130,10 @@ std::vector<RunSummary> summarise(const store::Store& store, const SummaryOption
     s.rolling_kN = rolling;
     s.rolling_run = rolling_run;
     if (s.median_kN) {
-      if (!rolling)
-        s.problem = "no rolling run to subtract (log one, or give the rolling resistance)";
-      else if (!g && !options.rolling_kN)
-        s.problem = "readings are not all GROSS: the display's tare is unknown, give the rolling resistance";
-      else {
-        s.net_draft_kN = *s.median_kN - *rolling;
-        s.specific_draft_kN_per_cm = units::specific_draft_kN_per_cm(*s.net_draft_kN, runs[i].info.width_cm);
-      }
+      const auto d = net_draft(s.median_kN, rolling, options.rolling_kN.has_value(), g, runs[i].info.width_cm);
+      s.net_draft_kN = d.net_draft_kN;
+      s.specific_draft_kN_per_cm = d.specific_draft_kN_per_cm;
+      s.problem = d.problem;
     }
     out[i] = std::move(s);
   }

@@ -113,7 +113,15 @@ ALTER TABLE events ADD COLUMN count INTEGER NOT NULL DEFAULT 0;
 ALTER TABLE events ADD COLUMN duration_s REAL NOT NULL DEFAULT 0;
 )sql";
 
-constexpr std::array<const char*, kSchemaVersion> kMigrations = {kMigration1, kMigration2, kMigration3};
+// Version 3 -> 4: a run may be excluded (redone, skipped, a stone hit) with a reason; it keeps
+// every reading, and the summaries leave it out unless asked. Existing runs stay included.
+constexpr const char* kMigration4 = R"sql(
+ALTER TABLE runs ADD COLUMN excluded INTEGER NOT NULL DEFAULT 0 CHECK (excluded IN (0, 1));
+ALTER TABLE runs ADD COLUMN excluded_reason TEXT NOT NULL DEFAULT '';
+)sql";
+
+constexpr std::array<const char*, kSchemaVersion> kMigrations = {kMigration1, kMigration2, kMigration3,
+                                                                 kMigration4};
 
 }  // namespace
 

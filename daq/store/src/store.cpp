@@ -301,6 +301,11 @@ Id Store::edit_run(Id run, const std::string& field, const std::string& new_valu
   static const std::map<std::string, bool> editable = {  // field -> numeric
       {"note", false},     {"kind", false},    {"block", true},     {"speed_kph", true},
       {"rake_deg", true},  {"depth_cm", true}, {"width_cm", true},  {"replicate", true}};
+  if (field == "excluded") {
+    if (new_value == "yes" || new_value == "1" || new_value == "true") return set_excluded(run, true, reason, at_s);
+    if (new_value == "no" || new_value == "0" || new_value == "false") return set_excluded(run, false, reason, at_s);
+    throw InputError({"", std::nullopt, "excluded"}, "'" + new_value + "' is not yes or no");
+  }
   auto f = editable.find(field);
   if (f == editable.end()) throw InputError({"", std::nullopt, field}, "not an editable field of a run");
   if (reason.empty()) throw InputError({"", std::nullopt, "reason"}, "an edit needs a reason");
@@ -341,6 +346,29 @@ Id Store::edit_run(Id run, const std::string& field, const std::string& new_valu
   }
 }
 
+Id Store::set_excluded(Id run, bool excluded, const std::string& reason, double at_s) {
+  if (reason.empty()) throw InputError({"", std::nullopt, "reason"}, "an exclusion needs a reason");
+  commit();
+  exec(impl_->db, "BEGIN IMMEDIATE");
+  try {
+    Statement old(impl_->db, "SELECT excluded FROM runs WHERE id = ?");
+    old.bind(1, run);
+    if (!old.step()) throw InputError({"", std::nullopt, "run"}, "no run " + std::to_string(run));
+    const std::string old_value = old.integer(0) ? "1" : "0";
+    Statement log(impl_->db,
+                  "INSERT INTO edits(at_s, run_id, field, old_value, new_value, reason) VALUES (?, ?, 'excluded', ?, ?, ?)");
+    log.bind(1, at_s).bind(2, run).bind(3, old_value).bind(4, std::string(excluded ? "1" : "0")).bind(5, reason).run();
+    const Id edit = sqlite3_last_insert_rowid(impl_->db);
+    Statement up(impl_->db, "UPDATE runs SET excluded = ?, excluded_reason = ?, last_edit_id = ? WHERE id = ?");
+    up.bind(1, excluded ? 1 : 0).bind(2, excluded ? reason : std::string()).bind(3, edit).bind(4, run).run();
+    exec(impl_->db, "COMMIT");
+    return edit;
+  } catch (...) {
+    sqlite3_exec(impl_->db, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+}
+
 std::vector<SessionRecord> Store::sessions() const {
   Statement s(impl_->db, "SELECT id, started_at_s, source, note, fingerprint FROM sessions ORDER BY id");
   std::vector<SessionRecord> out;
@@ -357,7 +385,7 @@ std::optional<SessionRecord> Store::session_with_fingerprint(const std::string& 
 std::vector<RunRecord> Store::runs() const {
   Statement s(impl_->db,
               "SELECT id, session_id, kind, block, speed_kph, rake_deg, depth_cm, width_cm, replicate, started_at_s, "
-              "ended_at_s, note, format, source FROM runs ORDER BY id");
+              "ended_at_s, note, format, source, excluded, excluded_reason FROM runs ORDER BY id");
   std::vector<RunRecord> out;
   auto opt_real = [&](int c) { return s.is_null(c) ? std::nullopt : std::optional<double>(s.real(c)); };
   while (s.step()) {
@@ -376,6 +404,8 @@ std::vector<RunRecord> Store::runs() const {
     r.info.note = s.text(11);
     r.info.format = s.text(12);
     r.info.source = s.text(13);
+    r.excluded = s.integer(14) != 0;
+    r.excluded_reason = s.text(15);
     out.push_back(std::move(r));
   }
   Statement x(impl_->db, "SELECT run_id, name, value FROM run_extras ORDER BY run_id, position");

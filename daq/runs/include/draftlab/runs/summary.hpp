@@ -18,6 +18,9 @@ struct SummaryOptions {
   // Drop the start and stop transients (see steady_span) before the statistics.
   bool trim_transients = false;
   double trim_fraction = 0.5;
+  // Excluded runs (redone, skipped, set by an edit) are left out unless this is set; an
+  // excluded rolling run is then never subtracted either.
+  bool include_excluded = false;
 };
 
 struct RunSummary {
@@ -35,6 +38,8 @@ struct RunSummary {
   std::optional<double> net_draft_kN;
   std::optional<double> specific_draft_kN_per_cm;
   std::string problem;  // why a value above is missing
+  // The run's note and the operator's notes during and after it, in order.
+  std::vector<std::string> notes;
 };
 
 // The median and spread of one run's readings under the options (filter, trimming).
@@ -46,8 +51,29 @@ struct Level {
 };
 Level level_of(const std::vector<double>& kN, const SummaryOptions& options, double baseline_kN);
 
-// Summaries of every run in the store, rolling runs included, in run order.
+// A draft run's net and specific draft from its median and the rolling resistance (thesis
+// 5.3.1): the one computation that `runs`, `export` and the live screen of `log` show.
+// rolling_given: the rolling resistance was given by the user, so the display's tare (a NET
+// reading) does not matter.
+struct NetDraft {
+  std::optional<double> net_draft_kN;
+  std::optional<double> specific_draft_kN_per_cm;
+  std::string problem;  // why they are missing
+};
+NetDraft net_draft(std::optional<double> median_kN, std::optional<double> rolling_kN, bool rolling_given,
+                   bool all_gross, double width_cm);
+
+// Summaries of every run in the store, rolling runs included, in run order (excluded runs
+// left out unless options.include_excluded).
 std::vector<RunSummary> summarise(const store::Store& store, const SummaryOptions& options = {});
+
+// The rolling resistance a draft run starting at at_s is net of, as summarise finds it: the
+// given one, or the median of the rolling run nearest in time.
+struct Rolling {
+  std::optional<double> kN;
+  std::optional<store::Id> run;  // where it came from; unset when given or none
+};
+Rolling rolling_for(const store::Store& store, const SummaryOptions& options, double at_s);
 
 // The rolling run whose start is nearest the given time (ties: the earlier); nullopt if none
 // has a median.

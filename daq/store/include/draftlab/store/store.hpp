@@ -20,7 +20,7 @@
 
 namespace draftlab::store {
 
-inline constexpr int kSchemaVersion = 3;
+inline constexpr int kSchemaVersion = 4;
 
 using Id = std::int64_t;
 
@@ -46,6 +46,10 @@ struct RunRecord {
   Id session_id = 0;
   RunInfo info;
   std::optional<double> ended_at_s;
+  // Left out of summaries and exports unless asked (redone, skipped, or set by an edit); its
+  // readings stay stored.
+  bool excluded = false;
+  std::string excluded_reason;
 };
 
 struct SessionRecord {
@@ -124,9 +128,15 @@ class Store {
   std::size_t pending() const;  // writes since the last commit
 
   // Changes one field of a run (note, block, speed_kph, rake_deg, depth_cm, width_cm,
-  // replicate, kind) and logs it. Commits. InputError for an unknown run or field.
+  // replicate, kind, excluded) and logs it. Commits. InputError for an unknown run or field.
+  // excluded takes yes/no (1/0); excluding stores the edit's reason as the run's
+  // excluded_reason.
   Id edit_run(Id run, const std::string& field, const std::string& new_value, const std::string& reason,
               double at_s);
+
+  // Marks a run excluded (or included again) through a logged edit; the reason is both the
+  // edit's and the exclusion's. Commits.
+  Id set_excluded(Id run, bool excluded, const std::string& reason, double at_s);
 
   std::vector<SessionRecord> sessions() const;
   std::optional<SessionRecord> session_with_fingerprint(const std::string& fingerprint) const;

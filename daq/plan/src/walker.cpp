@@ -1,6 +1,6 @@
-#include "draftlab/serial/plan_walker.hpp"
+#include "draftlab/plan/walker.hpp"
 
-namespace draftlab::serial {
+namespace draftlab::plan {
 
 namespace {
 std::string_view trim(std::string_view s) {
@@ -16,13 +16,23 @@ OperatorCommand parse_operator_command(std::string_view line) {
   const std::string_view s = trim(line);
   const std::string_view word = s.substr(0, s.find(' '));
   const std::string_view rest = word.size() < s.size() ? trim(s.substr(word.size())) : std::string_view{};
-  if (s.empty() || word == "next" || word == "n") return {V::next, ""};
+  if (s.empty()) return {V::empty, ""};
+  if (word == "next" || word == "n") return {V::next, ""};
   if (word == "stop") return {V::stop, ""};
   if (word == "skip") return {V::skip, ""};
   if (word == "redo") return {V::redo, ""};
   if (word == "quit" || word == "q") return {V::quit, ""};
   if (word == "note") return {V::note, std::string(rest)};
   return {V::unknown, std::string(s)};
+}
+
+PlanWalker::PlanWalker(std::size_t planned, std::vector<bool> logged) : planned_(planned), logged_(std::move(logged)) {
+  logged_.resize(planned_, false);
+  advance();
+}
+
+void PlanWalker::advance() {
+  while (next_ < planned_ && logged_[next_]) ++next_;
 }
 
 std::vector<PlanStep> PlanWalker::start(std::size_t index) {
@@ -49,11 +59,13 @@ std::vector<PlanStep> PlanWalker::on_command(const OperatorCommand& command) {
   switch (command.verb) {
     case V::next:
       end(steps, "done");
+      advance();
       if (next_ >= planned_) {
         finish();
         break;
       }
       for (auto& s : start(next_++)) steps.push_back(s);
+      advance();
       break;
     case V::stop:
       if (!current_) steps.push_back({PlanStep::Kind::message, 0, "", "no run is being logged"});
@@ -61,10 +73,13 @@ std::vector<PlanStep> PlanWalker::on_command(const OperatorCommand& command) {
       break;
     case V::skip:
       if (current_) {
+        const std::size_t skipped = *current_;
         end(steps, "skipped");
+        steps.push_back({PlanStep::Kind::exclude, skipped, "skipped by the operator", ""});
       } else if (next_ < planned_) {
         steps.push_back({PlanStep::Kind::message, next_, "", "skipped planned run " + std::to_string(next_ + 1)});
         ++next_;
+        advance();
       }
       if (next_ >= planned_ && !current_) finish();
       break;
@@ -75,6 +90,7 @@ std::vector<PlanStep> PlanWalker::on_command(const OperatorCommand& command) {
       }
       const std::size_t again = *last_;
       end(steps, "redone");
+      steps.push_back({PlanStep::Kind::exclude, again, "redone by the operator", ""});
       for (auto& s : start(again)) steps.push_back(s);
       break;
     }
@@ -83,9 +99,16 @@ std::vector<PlanStep> PlanWalker::on_command(const OperatorCommand& command) {
         steps.push_back({PlanStep::Kind::message, 0, "", "no run to attach the note to yet"});
         break;
       }
+      if (command.text.empty()) {
+        steps.push_back({PlanStep::Kind::message, 0, "", "the note is empty: type note TEXT"});
+        break;
+      }
       steps.push_back({PlanStep::Kind::note, *last_, "", command.text});
       break;
     case V::quit: finish(); break;
+    case V::empty:
+      steps.push_back({PlanStep::Kind::message, 0, "", "empty line: nothing done (type next to go on)"});
+      break;
     case V::unknown:
       steps.push_back({PlanStep::Kind::message, 0, "",
                        "unknown command '" + command.text + "' (next, stop, skip, redo, note TEXT, quit)"});
@@ -94,4 +117,4 @@ std::vector<PlanStep> PlanWalker::on_command(const OperatorCommand& command) {
   return steps;
 }
 
-}  // namespace draftlab::serial
+}  // namespace draftlab::plan

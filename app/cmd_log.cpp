@@ -14,6 +14,7 @@
 #include <optional>
 #include <string>
 
+#include "cmd_log.hpp"
 #include "command.hpp"
 #include "draftlab/core/csv.hpp"
 #include "draftlab/core/error.hpp"
@@ -138,27 +139,6 @@ serial::LineSettings line_from_options(const QCommandLineParser& p) {
   return line;
 }
 
-serial::WatchdogConfig watchdog_from_options(const QCommandLineParser& p) {
-  serial::WatchdogConfig w;
-  if (p.isSet("interval-ms")) {
-    const double ms = number_value(p, "interval-ms");
-    if (ms < 1 || ms > 3'600'000) throw option_error("interval-ms", "must be between 1 ms and 1 h");
-    w.line_interval = serial::Millis{static_cast<long>(ms)};
-  }
-  w.dropout_factor = number_value(p, "dropout-factor");
-  if (w.dropout_factor < 1.5) throw option_error("dropout-factor", "must be at least 1.5 line intervals");
-  const double frozen_s = number_value(p, "frozen-s");
-  if (frozen_s <= 0) throw option_error("frozen-s", "must be above 0 s");
-  w.frozen_after = serial::Millis{static_cast<long>(frozen_s * 1000.0)};
-  const double lines = number_value(p, "garbage-lines");
-  if (lines < 1 || lines != std::floor(lines)) throw option_error("garbage-lines", "must be a whole number >= 1");
-  w.garbage_lines = static_cast<int>(lines);
-  const double window_s = number_value(p, "garbage-window-s");
-  if (window_s <= 0) throw option_error("garbage-window-s", "must be above 0 s");
-  w.garbage_window = serial::Millis{static_cast<long>(window_s * 1000.0)};
-  return w;
-}
-
 // A port problem at start is the user's to fix: exit 2.
 serial::OpenPort open_or_input_error(const std::string& path, const serial::LineSettings& line) {
   try {
@@ -181,6 +161,38 @@ const char* stop_text(const serial::Logger& logger) {
 
 }  // namespace
 
+void add_health_options(QCommandLineParser& p) {
+  p.addOption({"interval-ms", "the instrument's line interval (default: learned from the stream)", "MS"});
+  p.addOption({"dropout-factor", "silence longer than this many line intervals is a dropout (default 5)", "K", "5"});
+  p.addOption({"frozen-s", "identical readings for longer than this are flagged frozen (default 3; they stay "
+                           "stored, 'runs --drop-frozen' leaves them out)", "S", "3"});
+  p.addOption({"garbage-lines", "this many rejected lines ... (default 3)", "K", "3"});
+  p.addOption({"garbage-window-s", "... within this window are a garbage burst (default 1)", "S", "1"});
+}
+
+serial::WatchdogConfig health_from_options(const QCommandLineParser& p) {
+  serial::WatchdogConfig w;
+  if (p.isSet("interval-ms")) {
+    const double ms = number_value(p, "interval-ms");
+    if (!(ms >= 1 && ms <= 3'600'000)) throw option_error("interval-ms", "must be between 1 ms and 1 h");
+    w.line_interval = serial::Millis{static_cast<long>(ms)};
+  }
+  w.dropout_factor = number_value(p, "dropout-factor");
+  if (!(w.dropout_factor >= 1.5 && w.dropout_factor <= 1000))
+    throw option_error("dropout-factor", "must be between 1.5 and 1000 line intervals");
+  const double frozen_s = number_value(p, "frozen-s");
+  if (!(frozen_s > 0 && frozen_s <= 3600)) throw option_error("frozen-s", "must be above 0 s and at most 1 h");
+  w.frozen_after = serial::Millis{static_cast<long>(frozen_s * 1000.0)};
+  const double lines = number_value(p, "garbage-lines");
+  if (!(lines >= 1 && lines <= 1e6) || lines != std::floor(lines)) throw option_error("garbage-lines", "must be a whole number >= 1");
+  w.garbage_lines = static_cast<int>(lines);
+  const double window_s = number_value(p, "garbage-window-s");
+  if (!(window_s > 0 && window_s <= 3600))
+    throw option_error("garbage-window-s", "must be above 0 s and at most 1 h");
+  w.garbage_window = serial::Millis{static_cast<long>(window_s * 1000.0)};
+  return w;
+}
+
 int cmd_log(const QStringList& args) {
   QCommandLineParser p;
   p.addOption({"db", "the measurement store (created if absent)", "FILE"});
@@ -200,11 +212,7 @@ int cmd_log(const QStringList& args) {
   p.addOption({"frame", "data bits, parity, stop bits (default 8N1)", "8N1", "8N1"});
   p.addOption({"flow", "host flow control: none (default), xonxoff, rtscts; the host never transmits", "F", "none"});
   p.addOption({"duration", "stop after this many seconds (default: until SIGINT/SIGTERM)", "S"});
-  p.addOption({"interval-ms", "the instrument's line interval (default: learned from the stream)", "MS"});
-  p.addOption({"dropout-factor", "silence longer than this many line intervals is a dropout (default 5)", "K", "5"});
-  p.addOption({"frozen-s", "identical readings for longer than this are a frozen value (default 3)", "S", "3"});
-  p.addOption({"garbage-lines", "this many rejected lines ... (default 3)", "K", "3"});
-  p.addOption({"garbage-window-s", "... within this window are a garbage burst (default 1)", "S", "1"});
+  add_health_options(p);
   p.addOption({"commit-ms", "commit interval, 10-250 ms (default 250): what a power cut can lose", "MS", "250"});
   p.addOption({"predicted", "predictions CSV (treatment columns + predicted_kN_per_cm) shown beside the run", "FILE"});
   p.addOption({"model", "analytical model whose prediction is shown beside the run (mckyes, godwin, asabe, ...)", "NAME"});
@@ -240,7 +248,7 @@ int cmd_log(const QStringList& args) {
       throw option_error("format", e.what());
     }
     serial::LoggerOptions options;
-    options.watchdog = watchdog_from_options(p);
+    options.watchdog = health_from_options(p);
     options.line = line;
     const double commit_ms = number_value(p, "commit-ms");
     if (commit_ms < 10 || commit_ms > 250) throw option_error("commit-ms", "must be between 10 and 250 ms");

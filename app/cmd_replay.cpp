@@ -3,6 +3,7 @@
 #include <QDateTime>
 #include <cstdio>
 
+#include "cmd_log.hpp"
 #include "command.hpp"
 #include "draftlab/core/error.hpp"
 #include "draftlab/replay/replay.hpp"
@@ -18,11 +19,11 @@ int cmd_replay(const QStringList& args) {
   p.addOption({"format", "line format of rows without a format column: string1 (default), bare, sma, condec", "F",
                "string1"});
   p.addOption({"nominal-hz", "line rate of captures without a NAME.times.csv sidecar (default 10)", "HZ", "10"});
-  p.addOption({"frozen-after-s", "an exactly repeated value this long is stale (default 2; 0: off)", "S", "2"});
-  p.addOption({"dropout-after-s", "a gap between readings longer than this is a dropout (default 2)", "S", "2"});
+  add_health_options(p);
   int status = 0;
   if (!parse_or_exit(p, args,
-                     "Replay recorded captures through the MSI parser into the store, one run per manifest row. "
+                     "Replay recorded captures through the MSI parser into the store, one run per manifest row, "
+                     "judged by the live logger's stream-health policy (same options, same defaults). "
                      "The manifest and every capture are checked before anything is stored; the same captures "
                      "replayed again store nothing.",
                      status))
@@ -35,10 +36,7 @@ int cmd_replay(const QStringList& args) {
     o.rate = rate == "max" ? replay::Rate::max : replay::Rate::realtime;
     o.nominal_rate_hz = number_value(p, "nominal-hz");
     if (!(o.nominal_rate_hz > 0)) throw InputError({"", std::nullopt, "--nominal-hz"}, "must be positive");
-    o.monitor.frozen_after_s = number_value(p, "frozen-after-s");
-    o.monitor.dropout_after_s = number_value(p, "dropout-after-s");
-    if (o.monitor.frozen_after_s < 0) throw InputError({"", std::nullopt, "--frozen-after-s"}, "must not be negative");
-    if (o.monitor.dropout_after_s < 0) throw InputError({"", std::nullopt, "--dropout-after-s"}, "must not be negative");
+    o.health = health_from_options(p);
     o.ingested_at_s = static_cast<double>(QDateTime::currentMSecsSinceEpoch()) / 1000.0;
     if (isatty(STDERR_FILENO))
       o.progress = [](std::size_t done, std::size_t total) {
@@ -58,7 +56,7 @@ int cmd_replay(const QStringList& args) {
     for (const auto& r : result.runs)
       std::printf("%-6lld %-24s %8llu %9llu %9llu %7llu\n", static_cast<long long>(r.run), r.file.c_str(),
                   static_cast<unsigned long long>(r.lines), static_cast<unsigned long long>(r.readings),
-                  static_cast<unsigned long long>(r.rejected), static_cast<unsigned long long>(r.frozen_dropped));
+                  static_cast<unsigned long long>(r.rejected), static_cast<unsigned long long>(r.frozen_events));
     return 0;
   });
 }

@@ -15,6 +15,7 @@ void add_summary_options(QCommandLineParser& p) {
   p.addOption({"filter-window", "sliding-median filter over N readings (odd) before the statistics", "N"});
   p.addOption({"trim-transients", "drop the start and stop transients before the statistics"});
   p.addOption({"include-excluded", "use excluded runs (redone, skipped, or excluded by an edit) too"});
+  p.addOption({"drop-frozen", "leave out the stale repeats of each flagged frozen stretch (default: kept, flagged)"});
 }
 
 runs::SummaryOptions summary_options(const QCommandLineParser& p) {
@@ -28,6 +29,7 @@ runs::SummaryOptions summary_options(const QCommandLineParser& p) {
   }
   o.trim_transients = p.isSet("trim-transients");
   o.include_excluded = p.isSet("include-excluded");
+  o.drop_frozen = p.isSet("drop-frozen");
   return o;
 }
 
@@ -35,9 +37,11 @@ std::string describe(const runs::SummaryOptions& o) {
   char buf[200];
   std::string rolling = o.rolling_kN ? "given " + std::to_string(*o.rolling_kN) + " kN" : "nearest rolling run in time";
   std::snprintf(buf, sizeof buf,
-                "whole-run median; sliding-median filter %s; transients %s; rolling resistance: %s; excluded runs %s",
+                "whole-run median; sliding-median filter %s; transients %s; frozen repeats %s; rolling resistance: %s; "
+                "excluded runs %s",
                 o.filter_window > 1 ? std::to_string(o.filter_window).c_str() : "off",
-                o.trim_transients ? "trimmed" : "kept", rolling.c_str(), o.include_excluded ? "used" : "left out");
+                o.trim_transients ? "trimmed" : "kept", o.drop_frozen ? "dropped" : "kept", rolling.c_str(),
+                o.include_excluded ? "used" : "left out");
   return buf;
 }
 

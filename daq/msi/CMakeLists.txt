@@ -1,3 +1,3 @@
 draftlab_library(msi
-  SOURCES src/parser.cpp src/formats.cpp src/monitor.cpp
+  SOURCES src/parser.cpp src/formats.cpp
   DEPS draftlab::core)

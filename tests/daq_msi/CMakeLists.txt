@@ -1,1 +1,1 @@
-draftlab_test(daq_msi SOURCES parser_test.cpp formats_test.cpp monitor_test.cpp DEPS draftlab::msi)
+draftlab_test(daq_msi SOURCES parser_test.cpp formats_test.cpp DEPS draftlab::msi)

@@ -1,5 +1,5 @@
 // The run-sheet walk: what each operator command does, from the command table in
-// plan_walker.hpp.
+// walker.hpp.
 #include "draftlab/plan/walker.hpp"
 
 #include <gtest/gtest.h>

@@ -1,7 +1,8 @@
 // msi-sim capture + manifest -> draftlab replay -> draftlab export, through the binaries.
 // The expected specific draft of every run is computed from the simulator's own truth files:
 // the median of the good lines it sent (less the first line of each stream, which the parser
-// discards, and the repeats of a frozen value, which the monitor drops), minus the same median
+// discards, and the repeats of a frozen value, flagged by the stream-health policy and left out
+// by export --drop-frozen), minus the same median
 // of the rolling run nearest in time, divided by the width (thesis 5.3.1).
 #include <gtest/gtest.h>
 
@@ -104,9 +105,10 @@ std::string dump(const fs::path& db) {
 TEST(ReplayEndToEnd, SpecificDraftEqualsTheOneComputedFromTheSimulatorsTruth) {
   auto sim = simulate("e2e");
   const auto db = sim.dir / "store.db";
-  replay(db, sim.manifest);
+  // The 3 s freeze of run 2 is flagged at 2 s and its repeats left out when asked.
+  replay(db, sim.manifest, {"--frozen-s", "2"});
   const auto csv_path = sim.dir / "measured.csv";
-  auto r = run_process(DRAFTLAB_EXE, {"export", "--db", db.string(), "--csv", csv_path.string()});
+  auto r = run_process(DRAFTLAB_EXE, {"export", "--db", db.string(), "--csv", csv_path.string(), "--drop-frozen"});
   ASSERT_EQ(r.exit_status, 0) << r.err;
 
   const auto cap = sim.dir / "cap";
@@ -239,8 +241,19 @@ TEST(ReplayEndToEnd, ThesisProfileReproducesAppendixB) {
   auto sim = run_process(MSI_SIM_EXE, {"--profile", std::string(DRAFTLAB_SOURCE_DIR) + "/firmware-sim/profiles/thesis_appendix_b.json",
                                        "--out", (dir / "cap").string(), "--faults", "split,stray-ff,garbage"});
   ASSERT_EQ(sim.exit_status, 0) << sim.err;
-  // Noise-free lines repeat exactly, so frozen-value detection is off for this replay.
-  replay(dir / "store.db", dir / "cap" / "manifest.csv", {"--frozen-after-s", "0"});
+  // Noise-free lines repeat exactly: with the default policy they are flagged frozen and every
+  // one stays stored and counted (the old replay rule dropped all but the first).
+  replay(dir / "store.db", dir / "cap" / "manifest.csv");
+  {
+    auto s = store::Store::open_existing((dir / "store.db").string());
+    std::size_t flagged = 0;
+    for (const auto& sum : runs::summarise(s)) {
+      EXPECT_EQ(sum.count, sum.stored) << "run " << sum.run.id;
+      EXPECT_GT(sum.count, 1u) << "run " << sum.run.id;
+      flagged += sum.frozen_events;
+    }
+    EXPECT_GT(flagged, 0u);
+  }
   auto r = run_process(DRAFTLAB_EXE, {"export", "--db", (dir / "store.db").string(), "--csv", (dir / "m.csv").string()});
   ASSERT_EQ(r.exit_status, 0) << r.err;
   auto got = csv::read_file((dir / "m.csv").string());

@@ -106,3 +106,26 @@ TEST(ExcludedRuns, SummariesLeaveExcludedRunsOutUnlessAskedAndNeverSubtractAnExc
   EXPECT_DOUBLE_EQ(*every[2].specific_draft_kN_per_cm, (4.0 - 1.0) / 5.0);
   EXPECT_EQ(*runs::rolling_for(s, {}, 200).run, s.runs()[1].id);
 }
+
+// Flagged, not dropped: a frozen stretch's repeats count unless --drop-frozen. Readings 2.0,
+// then 5.0 eight times (the stale value, flagged frozen from t=200.1 to its end at 201.0), then
+// 2.2: kept, the median is 5.0; dropped (the first 5.0 kept), the median of 2.0, 5.0, 2.2 is 2.2.
+TEST(ExcludedRuns, FrozenRepeatsStayInTheSummaryUnlessDropFrozenIsAsked) {
+  auto s = store::Store::open(fresh_path("frozen"));
+  const auto session = s.begin_session("test", "", 0);
+  const auto run = add_run(s, session, "run", 200, {2.0, 5.0, 5.0, 5.0, 5.0, 5.0, 5.0, 5.0, 5.0, 2.2});
+  s.append_event(run, 200.6, "frozen", "", "", "", 6, 0.5);
+  s.append_event(run, 200.9, "frozen_end", "", "", "", 8, 0.8);
+  s.commit();
+  runs::SummaryOptions o;
+  o.rolling_kN = 0.0;
+  auto kept = runs::summarise(s, o);
+  EXPECT_DOUBLE_EQ(*kept[0].median_kN, 5.0);
+  EXPECT_EQ(kept[0].frozen_events, 1u);
+  EXPECT_EQ(kept[0].frozen_dropped, 0u);
+  o.drop_frozen = true;
+  auto dropped = runs::summarise(s, o);
+  EXPECT_DOUBLE_EQ(*dropped[0].median_kN, 2.2);
+  EXPECT_EQ(dropped[0].frozen_dropped, 7u);
+  EXPECT_EQ(dropped[0].count, 3u);
+}

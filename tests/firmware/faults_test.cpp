@@ -1,13 +1,15 @@
-// Every simulator fault (issue 3 item 6) through the parser and the stream monitor: the
-// readings that survive are exactly the good lines the simulator says it sent (its truth),
-// less the first line of the stream, which the parser always discards.
+// Every simulator fault (issue 3 item 6) through the replay path (serial::RecordedStream: the
+// parser and the one stream-health policy, into a store): the readings stored are exactly the
+// lines the simulator says it sent (its truth), less the first line of the stream, which the
+// parser always discards. A frozen value is flagged, its repeats stay stored.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include "draftlab/firmware/generate.hpp"
 #include "draftlab/firmware/sink.hpp"
-#include "draftlab/msi/monitor.hpp"
-#include "draftlab/msi/parser.hpp"
+#include "draftlab/msi/format.hpp"
+#include "draftlab/serial/stream_health.hpp"
+#include "draftlab/store/store.hpp"
 
 using namespace draftlab;
 using firmware::TruthLine;
@@ -35,32 +37,33 @@ firmware::Profile profile(firmware::Faults faults, const std::string& format = "
 
 struct Survivors {
   std::vector<double> kN;
-  std::vector<msi::Rejected> rejected;
-  std::vector<msi::MonitorEvent> events;
+  std::vector<store::EventRow> rejected;
+  std::vector<store::EventRow> events;  // the stream-health events
 };
 
+// The watchdog's frozen threshold is 3 s by default; the profiles freeze for 3 s, so the
+// tests judge at 2 s.
 Survivors parse(const firmware::RunStream& s, const std::string& format, msi::Unit unit = msi::Unit::kN) {
+  auto store = store::Store::open(":memory:");
+  store::RunInfo info;
+  const auto run = store.begin_run(store.begin_session("test", "", 0), info);
+  serial::WatchdogConfig health;
+  health.frozen_after = serial::Millis{2000};
+  serial::RecordedStream stream(store, run, msi::make_format(format, {unit}), health);
+  for (const auto& c : s.chunks) stream.bytes(c.at_s, c.bytes);
+  stream.finish(s.chunks.empty() ? 0.0 : s.chunks.back().at_s);
   Survivors out;
-  msi::Parser parser(format, {unit});
-  msi::StreamMonitor monitor({}, [&](msi::TimedReading&& r) { out.kN.push_back(r.reading.kN); },
-                             [&](msi::MonitorEvent&& e) { out.events.push_back(e); });
-  for (const auto& c : s.chunks)
-    parser.feed(c.bytes, [&](msi::Outcome&& o) {
-      if (auto* r = std::get_if<msi::Reading>(&o))
-        monitor.push({*r, c.at_s});
-      else
-        out.rejected.push_back(std::get<msi::Rejected>(o));
-    });
-  if (auto o = parser.finish()) out.rejected.push_back(std::get<msi::Rejected>(*o));
-  monitor.finish();
+  for (const auto& r : store.readings(run)) out.kN.push_back(r.kN);
+  for (auto& e : store.events(run)) (e.kind == "rejected" ? out.rejected : out.events).push_back(e);
   return out;
 }
 
-// The good lines the simulator sent, less the stream's first line.
+// The lines the simulator sent as readings (good ones and a frozen value's repeats), less the
+// stream's first line.
 std::vector<double> expected(const firmware::RunStream& s) {
   std::vector<double> kN;
   for (const auto& l : s.lines)
-    if (l.kind == TruthLine::Kind::valid && l.line > 1) kN.push_back(l.kN);
+    if ((l.kind == TruthLine::Kind::valid || l.kind == TruthLine::Kind::frozen) && l.line > 1) kN.push_back(l.kN);
   return kN;
 }
 
@@ -79,7 +82,8 @@ TEST(SimulatorFaults, CleanStreamLosesOnlyTheFirstLine) {
   EXPECT_EQ(got.kN, expected(s));
   EXPECT_EQ(got.kN.size(), 199u);
   ASSERT_EQ(got.rejected.size(), 1u);
-  EXPECT_EQ(got.rejected[0].reason, msi::RejectReason::first_line);
+  EXPECT_EQ(got.rejected[0].reason, "first_line");
+  EXPECT_TRUE(got.events.empty());
 }
 
 TEST(SimulatorFaults, SilenceIsADropoutAndNoGoodLineIsLost) {
@@ -89,21 +93,26 @@ TEST(SimulatorFaults, SilenceIsADropoutAndNoGoodLineIsLost) {
   EXPECT_EQ(s.lines.size(), 170u);  // 30 lines (3 s at 10 Hz) never sent
   auto got = parse(s, "string1");
   EXPECT_EQ(got.kN, expected(s));
-  ASSERT_EQ(got.events.size(), 1u);
-  EXPECT_EQ(got.events[0].kind, msi::MonitorEvent::Kind::dropout);
-  EXPECT_NEAR(got.events[0].duration_s, 3.1, 1e-3);  // last line at 7.9 s, next at 11.0 s
+  ASSERT_EQ(got.events.size(), 2u);
+  EXPECT_EQ(got.events[0].kind, "dropout");
+  EXPECT_EQ(got.events[1].kind, "dropout_end");
+  EXPECT_NEAR(got.events[1].duration_s, 3.1, 1e-6);  // last line at 7.9 s, next at 11.0 s
 }
 
-TEST(SimulatorFaults, FrozenValueRepeatsAreDropped) {
+// The value at 7.9 s repeated by 30 lines (8.0-10.9 s): flagged once, ended once, every
+// reading kept; the end event counts the 31 identical readings over 3.0 s.
+TEST(SimulatorFaults, FrozenValueRepeatsAreFlaggedAndKept) {
   firmware::Faults f;
   f.frozen = {{8.0, 3.0}};
   auto s = firmware::render_run(profile(f), 0);
   EXPECT_EQ(count(s, TruthLine::Kind::frozen), 30u);
   auto got = parse(s, "string1");
   EXPECT_EQ(got.kN, expected(s));
-  ASSERT_EQ(got.events.size(), 1u);
-  EXPECT_EQ(got.events[0].kind, msi::MonitorEvent::Kind::frozen);
-  EXPECT_EQ(got.events[0].count, 30u);
+  ASSERT_EQ(got.events.size(), 2u);
+  EXPECT_EQ(got.events[0].kind, "frozen");
+  EXPECT_EQ(got.events[1].kind, "frozen_end");
+  EXPECT_EQ(got.events[1].count, 31);
+  EXPECT_NEAR(got.events[1].duration_s, 3.1, 1e-6);  // the value changes at 11.0 s
 }
 
 TEST(SimulatorFaults, GarbageLinesAreRejectedNeverRead) {

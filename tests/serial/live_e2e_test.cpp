@@ -14,6 +14,7 @@
 #include <random>
 
 #include "draftlab/store/store.hpp"
+#include "draftlab/store/time.hpp"
 #include "live_support.hpp"
 #include "run_process.hpp"
 
@@ -254,5 +255,52 @@ TEST(LiveLogging, SigkillAtRandomMomentsNeverCorruptsAndLosesAtMostOneCommitInte
     worst_lost = std::max(worst_lost, lost);
   }
   std::printf("[ measured ] 20 SIGKILLs: worst lost tail %ld lines (bound %ld)\n", worst_lost, max_lost);
+  fs::remove_all(dir);
+}
+
+// One stream-health policy: the live run's stored bytes, with their arrival times as a
+// sidecar, replayed with the same options store the same readings and the same frozen events.
+// The freeze (1 s of one value against --frozen-s 0.5) is flagged, and its repeats are stored
+// by both, where replay's old rule dropped them.
+TEST(LiveLogging, AReplayOfTheLiveCaptureStoresWhatTheLiveRunStored) {
+  const fs::path dir = scratch_dir("replaylive");
+  auto sim = start_sim(dir, profile(4.0, R"({"frozen": [{"at_s": 1.0, "duration_s": 1.0}]})"));
+  const auto r = run_process(DRAFTLAB_EXE, log_args(dir, 2.5, {"--frozen-s", "0.5"}));
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  auto live = draftlab::store::Store::open_existing((dir / "field.db").string());
+  ASSERT_EQ(live.runs().size(), 1u);
+  const auto run = live.runs()[0].id;
+  std::string bytes, sidecar = "offset,received_at_utc\n";
+  for (const auto& c : live.raw(run)) {
+    sidecar += std::to_string(c.offset) + "," + draftlab::store::format_utc(c.received_at_s) + "\n";
+    bytes += c.bytes;
+  }
+  write_file(dir / "live.cap", bytes);
+  write_file(dir / "live.times.csv", sidecar);
+  write_file(dir / "manifest.csv", "file,kind,block,speed_kph,rake_deg,depth_cm\nlive.cap,run,1,3,45,25\n");
+  const auto rp = run_process(DRAFTLAB_EXE, {"replay", "--db", (dir / "replayed.db").string(), "--manifest",
+                                             (dir / "manifest.csv").string(), "--frozen-s", "0.5"});
+  ASSERT_EQ(rp.exit_status, 0) << rp.err;
+  auto replayed = draftlab::store::Store::open_existing((dir / "replayed.db").string());
+  ASSERT_EQ(replayed.runs().size(), 1u);
+  const auto a = live.readings(run), b = replayed.readings(replayed.runs()[0].id);
+  ASSERT_GE(a.size(), 150u);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].sequence, b[i].sequence);
+    EXPECT_EQ(a[i].kN, b[i].kN) << i;
+    EXPECT_EQ(a[i].mode, b[i].mode);
+    EXPECT_EQ(a[i].raw, b[i].raw);
+    EXPECT_NEAR(a[i].received_at_s, b[i].received_at_s, 0.0011) << i;  // the sidecar keeps milliseconds
+  }
+  const auto ea = live.events(run), eb = replayed.events(replayed.runs()[0].id);
+  EXPECT_EQ(count_kind(ea, "frozen"), 1);
+  EXPECT_EQ(count_kind(eb, "frozen"), 1);
+  EXPECT_EQ(count_kind(ea, "frozen_end"), count_kind(eb, "frozen_end"));
+  EXPECT_EQ(count_kind(ea, "garbage_burst"), count_kind(eb, "garbage_burst"));
+  long rejected_a = 0, rejected_b = 0;  // the replay ends with the live run's cut last line
+  for (const auto& e : ea) rejected_a += e.kind == "rejected" && e.reason != "partial";
+  for (const auto& e : eb) rejected_b += e.kind == "rejected" && e.reason != "partial";
+  EXPECT_EQ(rejected_a, rejected_b);
   fs::remove_all(dir);
 }

@@ -7,7 +7,7 @@
 #include <thread>
 
 #include "draftlab/msi/format.hpp"
-#include "draftlab/replay/ingest.hpp"
+#include "draftlab/serial/stream_health.hpp"
 
 namespace draftlab::replay {
 
@@ -42,9 +42,13 @@ std::string fingerprint(const Manifest& manifest, const Options& options) {
     f.add(file_bytes(row.capture_path));
     f.add(row.sidecar_path.empty() ? "" : file_bytes(row.sidecar_path));
   }
-  char opts[160];
-  std::snprintf(opts, sizeof opts, "%.17g|%.17g|%.17g", options.nominal_rate_hz, options.monitor.dropout_after_s,
-                options.monitor.frozen_after_s);
+  const auto& h = options.health;
+  char opts[240];
+  std::snprintf(opts, sizeof opts, "health1|%.17g|%lld|%lld|%.17g|%lld|%lld|%d|%lld", options.nominal_rate_hz,
+                h.line_interval ? static_cast<long long>(h.line_interval->count()) : -1LL,
+                static_cast<long long>(h.fallback_interval.count()), h.dropout_factor,
+                static_cast<long long>(h.min_dropout.count()), static_cast<long long>(h.frozen_after.count()),
+                h.garbage_lines, static_cast<long long>(h.garbage_window.count()));
   f.add(opts);
   char buf[32];
   std::snprintf(buf, sizeof buf, "fnv1a64:%016llx", static_cast<unsigned long long>(f.h));
@@ -66,7 +70,7 @@ Result replay(const Manifest& manifest, store::Store& store, const Options& opti
     for (const auto& row : manifest.rows) {
       const auto chunks = load_capture(row, options.nominal_rate_hz);
       const store::Id run = store.begin_run(result.session, row.info);
-      Ingest ingest(store, run, msi::make_format(row.format, {row.unit}), options.monitor);
+      serial::RecordedStream ingest(store, run, msi::make_format(row.format, {row.unit}), options.health);
       const auto wall_start = std::chrono::steady_clock::now();
       const double t0 = chunks.empty() ? 0.0 : chunks.front().at_s;
       for (const auto& c : chunks) {
@@ -79,8 +83,8 @@ Result replay(const Manifest& manifest, store::Store& store, const Options& opti
       ingest.finish(ended);
       store.end_run(run, ended);
       const auto& counts = ingest.counts();
-      result.runs.push_back({run, row.file, counts.lines, ingest.stored_readings(), counts.rejected_total(),
-                             ingest.frozen_dropped()});
+      result.runs.push_back({run, row.file, counts.lines, static_cast<std::uint64_t>(ingest.stored_readings()),
+                             counts.rejected_total(), static_cast<std::uint64_t>(ingest.frozen_events())});
       if (options.progress) options.progress(++done, manifest.rows.size());
     }
     store.commit();

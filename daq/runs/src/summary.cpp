@@ -43,19 +43,60 @@ RunSummary measure(const store::Store& store, const store::RunRecord& run, const
   RunSummary s;
   s.run = run;
   if (!run.info.note.empty()) s.notes.push_back(run.info.note);
-  std::vector<double> kN;
-  all_gross = true;
-  for (const auto& r : store.readings(run.id)) {
-    kN.push_back(r.kN);
-    all_gross = all_gross && r.mode == "gross";
-  }
+  const auto readings = store.readings(run.id);
+  std::vector<bool> keep(readings.size(), true);
+  std::vector<std::pair<double, double>> frozen;  // [start, end] of each flagged stretch
+  constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+  std::size_t open_stretch = kNone;  // the frozen stretch not yet ended
   for (const auto& e : store.events(run.id)) {
     if (e.kind == "rejected") ++s.rejected;
     if (e.kind == "dropout") ++s.dropouts;
-    if (e.kind == "frozen") s.frozen_dropped += static_cast<std::size_t>(e.count);
     if (e.kind == "note" && !e.detail.empty()) s.notes.push_back(e.detail);
+    if (e.kind == "frozen") {
+      ++s.frozen_events;
+      frozen.emplace_back(e.at_s - e.duration_s, HUGE_VAL);
+      open_stretch = frozen.size() - 1;
+    }
+    if (e.kind == "frozen_end" && open_stretch != kNone) {
+      frozen[open_stretch].second = e.at_s;
+      open_stretch = kNone;
+    }
   }
-  s.stored = kN.size();
+  if (options.drop_frozen) {
+    // In each stretch (arrival times carry a millisecond of slack: an event's times and a
+    // reading's are taken apart), the longest block of identical values is the stale one.
+    constexpr double kSlack_s = 1e-3;
+    for (const auto& [from, to] : frozen) {
+      std::size_t best_at = 0, best_len = 0;
+      for (std::size_t i = 0; i < readings.size();) {
+        const double t = readings[i].received_at_s;
+        if (t < from - kSlack_s || t > to + kSlack_s) {
+          ++i;
+          continue;
+        }
+        std::size_t j = i + 1;
+        while (j < readings.size() && readings[j].kN == readings[i].kN && readings[j].received_at_s <= to + kSlack_s) ++j;
+        if (j - i > best_len) {
+          best_at = i;
+          best_len = j - i;
+        }
+        i = j;
+      }
+      for (std::size_t k = best_at + 1; k < best_at + best_len; ++k)
+        if (keep[k]) {
+          keep[k] = false;
+          ++s.frozen_dropped;
+        }
+    }
+  }
+  std::vector<double> kN;
+  all_gross = true;
+  for (std::size_t i = 0; i < readings.size(); ++i) {
+    if (!keep[i]) continue;
+    kN.push_back(readings[i].kN);
+    all_gross = all_gross && readings[i].mode == "gross";
+  }
+  s.stored = readings.size();
   auto level = level_of(kN, options, baseline_kN);
   s.count = level.count;
   s.trimmed = level.trimmed;

@@ -1,4 +1,5 @@
 #include "draftlab/serial/logger.hpp"
+#include "draftlab/serial/stream_health.hpp"
 
 #include <boost/asio/error.hpp>
 #include <csignal>
@@ -95,12 +96,11 @@ void Logger::on_read(const boost::system::error_code& ec, std::size_t n) {
   for (const LineOutcome& line : ingest_.feed(buffer_.data(), n, received)) {
     if (line.rejected) {
       ++rejected_;
-      if (line.garbage) publish(watchdog_.on_rejected(steady));
     } else {
       ++readings_;
       last_value_ = line.value;
-      publish(watchdog_.on_reading(steady, line.value, line.mode));
     }
+    publish(observe(watchdog_, steady, line));
   }
   read_more();
 }

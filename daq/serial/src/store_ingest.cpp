@@ -28,6 +28,16 @@ void StoreIngest::end_run(SystemTime at) {
   run_.reset();
 }
 
+void StoreIngest::attach_run(store::Id run) {
+  run_ = run;
+  run_kN_.clear();
+  run_rejected_ = 0;
+}
+
+void StoreIngest::finish(SystemTime at) {
+  if (auto o = parser_.finish()) store_outcome(std::move(*o), epoch_seconds(at));
+}
+
 LineOutcome StoreIngest::store_outcome(msi::Outcome&& outcome, double at_s) {
   if (auto* r = std::get_if<msi::Reading>(&outcome)) {
     if (run_) {
@@ -63,7 +73,9 @@ void StoreIngest::record(const WatchdogEvent& event, SystemTime at, SystemTime s
     std::fprintf(stderr, "draftlab log: between runs: %s: %s\n", event_name(event.kind), detail.c_str());
     return;
   }
-  store_.append_event(*run_, epoch_seconds(at), event_name(event.kind), "", detail);
+  // The count and the span let a summary find a frozen stretch's readings (runs --drop-frozen).
+  store_.append_event(*run_, epoch_seconds(at), event_name(event.kind), "", detail, "", event.count,
+                      epoch_seconds(at) - epoch_seconds(since));
 }
 
 void StoreIngest::commit() { store_.commit(); }

@@ -1,6 +1,7 @@
 #pragma once
-// Replays recorded captures through the same parser into the store: one session per
-// manifest, one run per row, all in one transaction (a failure stores nothing). Replaying the
+// Replays recorded captures through the live logger's path into the store (parser, stream
+// health, stored events: serial::RecordedStream): one session per manifest, one run per row,
+// all in one transaction (a failure stores nothing). Replaying the
 // same captures with the same options again stores nothing new.
 #include <cstdint>
 #include <functional>
@@ -8,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "draftlab/msi/monitor.hpp"
 #include "draftlab/replay/manifest.hpp"
+#include "draftlab/serial/watchdog.hpp"
 #include "draftlab/store/store.hpp"
 
 namespace draftlab::replay {
@@ -19,7 +20,8 @@ enum class Rate { max, realtime };
 struct Options {
   Rate rate = Rate::max;
   double nominal_rate_hz = 10.0;  // captures without a sidecar
-  msi::MonitorOptions monitor;
+  // The stream-health policy's settings, the live logger's (its defaults unless given).
+  serial::WatchdogConfig health;
   double ingested_at_s = 0.0;  // the session's start: when the replay ran
   std::function<void(std::size_t done, std::size_t total)> progress;
 };
@@ -27,7 +29,8 @@ struct Options {
 struct RunResult {
   store::Id run = 0;
   std::string file;
-  std::uint64_t lines = 0, readings = 0, rejected = 0, frozen_dropped = 0;
+  std::uint64_t lines = 0, readings = 0, rejected = 0;
+  std::uint64_t frozen_events = 0;  // frozen stretches flagged (their readings stay stored)
 };
 
 struct Result {

@@ -21,6 +21,9 @@ struct SummaryOptions {
   // Excluded runs (redone, skipped, set by an edit) are left out unless this is set; an
   // excluded rolling run is then never subtracted either.
   bool include_excluded = false;
+  // Leave out the stale repeats of each flagged frozen stretch (the stretch's first reading is
+  // kept). Off by default: the stream-health policy flags, it does not drop.
+  bool drop_frozen = false;
 };
 
 struct RunSummary {
@@ -29,7 +32,8 @@ struct RunSummary {
   std::size_t stored = 0;    // readings stored
   std::size_t rejected = 0;  // lines refused by the parser (first lines included)
   std::size_t trimmed = 0;   // readings dropped as transients
-  std::size_t frozen_dropped = 0;
+  std::size_t frozen_dropped = 0;  // stale readings left out (drop_frozen)
+  std::size_t frozen_events = 0;   // frozen stretches flagged
   std::size_t dropouts = 0;
   std::optional<double> median_kN;
   std::optional<double> iqr_kN;

@@ -21,6 +21,11 @@ class StoreIngest : public Ingest {
   // Opens a run and commits it, so even a run killed at once exists.
   store::Id begin_run(const store::RunInfo& info);
   void end_run(SystemTime at);
+  // Stores into a run opened elsewhere (a replay's, inside its one transaction); no commit.
+  void attach_run(store::Id run);
+  // The end of a recorded stream: a pending fragment becomes a rejected line.
+  void finish(SystemTime at);
+  const msi::Counts& counts() const { return parser_.counts(); }
   bool in_run() const { return run_.has_value(); }
   std::optional<store::Id> run() const { return run_; }
 

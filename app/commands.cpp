@@ -12,6 +12,7 @@ int cmd_log(const QStringList& args);
 int cmd_plan(const QStringList& args);
 int cmd_replay(const QStringList& args);
 int cmd_runs(const QStringList& args);
+int cmd_show(const QStringList& args);
 int cmd_export(const QStringList& args);
 int cmd_compare(const QStringList& args);
 int cmd_loop(const QStringList& args);
@@ -26,6 +27,7 @@ const std::vector<Command>& commands() {
       {"plan", "randomised run sheet of the factorial block design", cmd_plan},
       {"replay", "ingest recorded captures through the MSI parser into the store", cmd_replay},
       {"runs", "per-run summary: median, rolling resistance, specific draft", cmd_runs},
+      {"show", "one run as stored: figures, events, force trace gross and net (text, --png or --html)", cmd_show},
       {"export", "measured dataset (or every reading) from the store as CSV", cmd_export},
       {"stats", "K-S, Type III ANOVA, paired t and regression of a measured dataset", cmd_stats},
       {"predict", "predict draft per treatment with an analytical model (mckyes|godwin|asabe|analytical)", cmd_predict},

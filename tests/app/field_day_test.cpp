@@ -4,6 +4,7 @@
 // arithmetic on the lines written here (thesis 5.3.1: (median - rolling) / width).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -25,21 +26,24 @@ fs::path fresh_dir(const std::string& name) {
 
 void write(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
 
+// NaN in the values stands for a garbage line.
 std::string capture(const std::vector<double>& kN) {
   std::string out = "   0.00 kN GROSS\r\n";  // the first line, dropped as a possible fragment
   for (double v : kN) {
     char line[32];
     std::snprintf(line, sizeof line, "%7.2f kN GROSS\r\n", v);
-    out += line;
+    out += std::isnan(v) ? std::string("garbage\r\n") : std::string(line);
   }
   return out;
 }
 
-// Rolling 1.00 kN; run 2 (block 1) 3.50 kN -> 0.5 kN/cm; run 3 (block 2) 6.00 kN -> 1.0 kN/cm.
+// Rolling 1.00 kN; run 2 (block 1) 3.50 kN -> 0.5 kN/cm, with one garbage line; run 3
+// (block 2) median 6.00 kN -> 1.0 kN/cm, with 6.00 held for 4 s at 1 Hz: longer than the
+// default 3 s, so flagged frozen (and kept).
 fs::path field_store(const fs::path& dir) {
   write(dir / "rolling.cap", capture({1.0, 1.0, 1.0}));
-  write(dir / "a.cap", capture({3.5, 3.4, 3.6}));
-  write(dir / "b.cap", capture({6.0, 6.1, 5.9}));
+  write(dir / "a.cap", capture({3.5, std::nan(""), 3.4, 3.6}));
+  write(dir / "b.cap", capture({6.1, 5.9, 6.0, 6.0, 6.0, 6.0, 6.0, 6.2}));
   write(dir / "manifest.csv",
         "file,kind,block,speed_kph,rake_deg,depth_cm,width_cm,started_at_utc,note\n"
         "rolling.cap,rolling,,,,,5,2026-03-01T08:00:00Z,\n"
@@ -124,5 +128,44 @@ TEST(FieldDay, StatsLeavesRowsMarkedExcludedOut) {
   auto c = run_process(DRAFTLAB_EXE, {"stats", "--csv", (dir / "marked.csv").string(), "--include-excluded"});
   ASSERT_EQ(c.exit_status, 0) << c.err;
   EXPECT_NE(c.out, b.out);
+  fs::remove_all(dir);
+}
+
+// show, right after a run: its figures and events as text, its trace as a PNG and a page.
+TEST(FieldDay, ShowGivesARunsFiguresEventsAndTrace) {
+  const auto dir = fresh_dir("show");
+  const auto db = field_store(dir);
+  auto r = run_process(DRAFTLAB_EXE, {"show", "--db", db.string(), "--run", "3"});
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_NE(r.out.find("Run 3: block 2, 3 km/h, rake 45 deg, depth 25 cm"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("8 readings stored"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("median 6.000 kN"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("rolling 1.000 kN (run 1); net 5.000 kN = 1.0000 kN/cm"), std::string::npos) << r.out;
+  // One line a second from 0 s (the first, dropped): 6.00 from 3 s to 7 s, changed at 8 s.
+  EXPECT_NE(r.out.find("   3.00-   8.00 s  frozen"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("FFF"), std::string::npos) << r.out;  // marked under the trace
+  EXPECT_NE(r.out.find("note: wet patch"), std::string::npos) << r.out;
+  auto garbage = run_process(DRAFTLAB_EXE, {"show", "--db", db.string(), "--run", "2"});
+  ASSERT_EQ(garbage.exit_status, 0) << garbage.err;
+  EXPECT_NE(garbage.out.find("2 lines rejected"), std::string::npos) << garbage.out;  // the first, and the garbage
+  EXPECT_NE(garbage.out.find("   2.00 s          rejected line partial"), std::string::npos) << garbage.out;
+
+  const auto png = dir / "run3.png";
+  auto drawn = run_process(DRAFTLAB_EXE, {"show", "--db", db.string(), "--run", "3", "--png", png.string(), "--html",
+                                          (dir / "page").string()});
+  ASSERT_EQ(drawn.exit_status, 0) << drawn.err;
+  std::ifstream in(png, std::ios::binary);
+  char magic[4] = {};
+  in.read(magic, 4);
+  EXPECT_EQ(std::string(magic, 4), "\x89PNG");
+  std::ifstream page(dir / "page" / "index.html");
+  std::stringstream html;
+  html << page.rdbuf();
+  EXPECT_NE(html.str().find("data:image/png;base64"), std::string::npos);
+  EXPECT_NE(html.str().find("frozen"), std::string::npos);
+
+  auto missing = run_process(DRAFTLAB_EXE, {"show", "--db", db.string(), "--run", "9"});
+  EXPECT_EQ(missing.exit_status, 2);
+  EXPECT_NE(missing.err.find("--run"), std::string::npos) << missing.err;
   fs::remove_all(dir);
 }

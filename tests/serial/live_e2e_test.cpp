@@ -304,3 +304,62 @@ TEST(LiveLogging, AReplayOfTheLiveCaptureStoresWhatTheLiveRunStored) {
   EXPECT_EQ(rejected_a, rejected_b);
   fs::remove_all(dir);
 }
+
+// A run sheet through the binary, commands on stdin as the operator types them: redo excludes
+// the earlier run, a note is acknowledged on the run on screen, an empty Enter starts nothing;
+// a second `log --plan` on the same store resumes at the first run not logged.
+TEST(LiveLogging, ARunSheetRedoesTakesNotesAndResumesThroughTheBinary) {
+  const fs::path dir = scratch_dir("sheet");
+  auto sim = start_sim(dir, profile(30.0), {"--loop"});
+  const std::string sheet = write_file(dir / "sheet.csv",
+                                       "run_order,kind,block,speed_kph,rake_deg,depth_cm,width_cm\n"
+                                       "1,rolling,,,,,5\n2,run,1,3,45,25,5\n3,run,1,5,45,25,5\n");
+  const std::vector<std::string> args = {"log",    "--db",   (dir / "field.db").string(),
+                                         "--port", (dir / "usb-MSI_8000-if00").string(),
+                                         "--plan", sheet, "--baud", "115200", "--status", "never"};
+  auto said = [](Child& c, const std::string& text) {
+    return wait_until([&] { return c.out().find(text) != std::string::npos; }, 10s);
+  };
+  {
+    Child log(DRAFTLAB_EXE, args, true);
+    ASSERT_TRUE(said(log, "next: 1/3")) << log.out() << log.err();
+    log.write_stdin("\n");
+    log.write_stdin("next\n");
+    ASSERT_TRUE(said(log, "run 1: logging 1/3")) << log.out() << log.err();
+    std::this_thread::sleep_for(300ms);
+    log.write_stdin("next\n");
+    ASSERT_TRUE(said(log, "run 2: logging 2/3")) << log.out();
+    std::this_thread::sleep_for(300ms);
+    log.write_stdin("note stone at 30 m\n");
+    ASSERT_TRUE(said(log, "note stored on run 2 (2/3): stone at 30 m")) << log.out();
+    log.write_stdin("redo\n");
+    ASSERT_TRUE(said(log, "run 2 excluded: redone by the operator")) << log.out();
+    ASSERT_TRUE(said(log, "run 3: logging 2/3")) << log.out();
+    std::this_thread::sleep_for(300ms);
+    log.write_stdin("stop\n");
+    ASSERT_TRUE(said(log, "run 3 (done)")) << log.out();
+    log.close_stdin();
+    ASSERT_EQ(log.wait(10s), 0) << log.err();
+    EXPECT_NE(log.err().find("empty line: nothing done"), std::string::npos) << log.err();
+  }
+  {
+    auto store = draftlab::store::Store::open_existing((dir / "field.db").string());
+    const auto runs = store.runs();
+    ASSERT_EQ(runs.size(), 3u);
+    EXPECT_TRUE(runs[1].excluded);
+    EXPECT_EQ(runs[1].excluded_reason, "redone by the operator");
+    EXPECT_FALSE(runs[2].excluded);
+    EXPECT_EQ(count_kind(store.events(runs[1].id), "note"), 1);
+  }
+  Child again(DRAFTLAB_EXE, args, true);
+  ASSERT_TRUE(said(again, "2 of 3 planned runs are already in the store; starting at 3/3")) << again.out();
+  again.write_stdin("next\n");
+  ASSERT_TRUE(said(again, "run 4: logging 3/3")) << again.out();
+  std::this_thread::sleep_for(300ms);
+  again.close_stdin();
+  ASSERT_EQ(again.wait(10s), 0) << again.err();
+  auto store = draftlab::store::Store::open_existing((dir / "field.db").string());
+  ASSERT_EQ(store.runs().size(), 4u);
+  EXPECT_EQ(store.runs()[3].info.speed_kph, 5.0);
+  fs::remove_all(dir);
+}

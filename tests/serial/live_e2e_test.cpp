@@ -14,6 +14,7 @@
 #include <random>
 
 #include "draftlab/store/store.hpp"
+#include "draftlab/store/time.hpp"
 #include "live_support.hpp"
 #include "run_process.hpp"
 
@@ -69,11 +70,12 @@ std::string integrity(const fs::path& db) {
 TEST(LiveLogging, EveryStoredReadingIsALineTheSimulatorSentInOrderWithoutGaps) {
   const fs::path dir = scratch_dir("clean");
   auto sim = start_sim(dir, profile(4.0));
-  // A prediction of 0.8 kN/cm for this treatment: 4.0 kN on the 5 cm tine.
+  // A prediction of 0.8 kN/cm for this treatment.
   const std::string predicted = write_file(dir / "predicted.csv",
                                            "speed_kph,rake_deg,depth_cm,predicted_kN_per_cm\n"
                                            "3,45,25,0.8\n5,45,25,0.9\n");
-  const auto r = run_process(DRAFTLAB_EXE, log_args(dir, 2.0, {"--predicted", predicted}));
+  // The live comparison is net of the rolling resistance, in kN/cm, as `runs` computes it.
+  const auto r = run_process(DRAFTLAB_EXE, log_args(dir, 2.0, {"--predicted", predicted, "--rolling-kN", "0.2"}));
   ASSERT_EQ(r.exit_status, 0) << r.err;
   EXPECT_NE(r.out.find("duration reached"), std::string::npos) << r.out;
   const auto readings = export_readings(dir / "field.db");
@@ -82,10 +84,12 @@ TEST(LiveLogging, EveryStoredReadingIsALineTheSimulatorSentInOrderWithoutGaps) {
   for (const auto& x : readings) kN.push_back(x.kN);
   std::sort(kN.begin(), kN.end());
   const double median = kN.size() % 2 ? kN[kN.size() / 2] : (kN[kN.size() / 2 - 1] + kN[kN.size() / 2]) / 2;
-  char expected[96];
+  char expected[160];
   std::snprintf(expected, sizeof expected, "median %.3f kN", median);
   EXPECT_NE(r.out.find(expected), std::string::npos) << r.out;
-  std::snprintf(expected, sizeof expected, "predicted 4.000 kN, difference %+.3f kN", median - 4.0);
+  const double specific = (median - 0.2) / 5.0;
+  std::snprintf(expected, sizeof expected, "net %.3f kN = %.3f kN/cm, predicted 0.800 kN/cm, difference %+.3f kN/cm",
+                median - 0.2, specific, specific - 0.8);
   EXPECT_NE(r.out.find(expected), std::string::npos) << r.out;
   const auto lines = valid_lines(read_truth(dir / "truth.csv"));
   // 2 s at 100 lines/s is 200 lines; the first after the open is dropped as a possible
@@ -251,5 +255,111 @@ TEST(LiveLogging, SigkillAtRandomMomentsNeverCorruptsAndLosesAtMostOneCommitInte
     worst_lost = std::max(worst_lost, lost);
   }
   std::printf("[ measured ] 20 SIGKILLs: worst lost tail %ld lines (bound %ld)\n", worst_lost, max_lost);
+  fs::remove_all(dir);
+}
+
+// One stream-health policy: the live run's stored bytes, with their arrival times as a
+// sidecar, replayed with the same options store the same readings and the same frozen events.
+// The freeze (1 s of one value against --frozen-s 0.5) is flagged, and its repeats are stored
+// by both, where replay's old rule dropped them.
+TEST(LiveLogging, AReplayOfTheLiveCaptureStoresWhatTheLiveRunStored) {
+  const fs::path dir = scratch_dir("replaylive");
+  auto sim = start_sim(dir, profile(4.0, R"({"frozen": [{"at_s": 1.0, "duration_s": 1.0}]})"));
+  const auto r = run_process(DRAFTLAB_EXE, log_args(dir, 2.5, {"--frozen-s", "0.5"}));
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  auto live = draftlab::store::Store::open_existing((dir / "field.db").string());
+  ASSERT_EQ(live.runs().size(), 1u);
+  const auto run = live.runs()[0].id;
+  std::string bytes, sidecar = "offset,received_at_utc\n";
+  for (const auto& c : live.raw(run)) {
+    sidecar += std::to_string(c.offset) + "," + draftlab::store::format_utc(c.received_at_s) + "\n";
+    bytes += c.bytes;
+  }
+  write_file(dir / "live.cap", bytes);
+  write_file(dir / "live.times.csv", sidecar);
+  write_file(dir / "manifest.csv", "file,kind,block,speed_kph,rake_deg,depth_cm\nlive.cap,run,1,3,45,25\n");
+  const auto rp = run_process(DRAFTLAB_EXE, {"replay", "--db", (dir / "replayed.db").string(), "--manifest",
+                                             (dir / "manifest.csv").string(), "--frozen-s", "0.5"});
+  ASSERT_EQ(rp.exit_status, 0) << rp.err;
+  auto replayed = draftlab::store::Store::open_existing((dir / "replayed.db").string());
+  ASSERT_EQ(replayed.runs().size(), 1u);
+  const auto a = live.readings(run), b = replayed.readings(replayed.runs()[0].id);
+  ASSERT_GE(a.size(), 150u);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].sequence, b[i].sequence);
+    EXPECT_EQ(a[i].kN, b[i].kN) << i;
+    EXPECT_EQ(a[i].mode, b[i].mode);
+    EXPECT_EQ(a[i].raw, b[i].raw);
+    EXPECT_NEAR(a[i].received_at_s, b[i].received_at_s, 0.0011) << i;  // the sidecar keeps milliseconds
+  }
+  const auto ea = live.events(run), eb = replayed.events(replayed.runs()[0].id);
+  EXPECT_EQ(count_kind(ea, "frozen"), 1);
+  EXPECT_EQ(count_kind(eb, "frozen"), 1);
+  EXPECT_EQ(count_kind(ea, "frozen_end"), count_kind(eb, "frozen_end"));
+  EXPECT_EQ(count_kind(ea, "garbage_burst"), count_kind(eb, "garbage_burst"));
+  long rejected_a = 0, rejected_b = 0;  // the replay ends with the live run's cut last line
+  for (const auto& e : ea) rejected_a += e.kind == "rejected" && e.reason != "partial";
+  for (const auto& e : eb) rejected_b += e.kind == "rejected" && e.reason != "partial";
+  EXPECT_EQ(rejected_a, rejected_b);
+  fs::remove_all(dir);
+}
+
+// A run sheet through the binary, commands on stdin as the operator types them: redo excludes
+// the earlier run, a note is acknowledged on the run on screen, an empty Enter starts nothing;
+// a second `log --plan` on the same store resumes at the first run not logged.
+TEST(LiveLogging, ARunSheetRedoesTakesNotesAndResumesThroughTheBinary) {
+  const fs::path dir = scratch_dir("sheet");
+  auto sim = start_sim(dir, profile(30.0), {"--loop"});
+  const std::string sheet = write_file(dir / "sheet.csv",
+                                       "run_order,kind,block,speed_kph,rake_deg,depth_cm,width_cm\n"
+                                       "1,rolling,,,,,5\n2,run,1,3,45,25,5\n3,run,1,5,45,25,5\n");
+  const std::vector<std::string> args = {"log",    "--db",   (dir / "field.db").string(),
+                                         "--port", (dir / "usb-MSI_8000-if00").string(),
+                                         "--plan", sheet, "--baud", "115200", "--status", "never"};
+  auto said = [](Child& c, const std::string& text) {
+    return wait_until([&] { return c.out().find(text) != std::string::npos; }, 10s);
+  };
+  {
+    Child log(DRAFTLAB_EXE, args, true);
+    ASSERT_TRUE(said(log, "next: 1/3")) << log.out() << log.err();
+    log.write_stdin("\n");
+    log.write_stdin("next\n");
+    ASSERT_TRUE(said(log, "run 1: logging 1/3")) << log.out() << log.err();
+    std::this_thread::sleep_for(300ms);
+    log.write_stdin("next\n");
+    ASSERT_TRUE(said(log, "run 2: logging 2/3")) << log.out();
+    std::this_thread::sleep_for(300ms);
+    log.write_stdin("note stone at 30 m\n");
+    ASSERT_TRUE(said(log, "note stored on run 2 (2/3): stone at 30 m")) << log.out();
+    log.write_stdin("redo\n");
+    ASSERT_TRUE(said(log, "run 2 excluded: redone by the operator")) << log.out();
+    ASSERT_TRUE(said(log, "run 3: logging 2/3")) << log.out();
+    std::this_thread::sleep_for(300ms);
+    log.write_stdin("stop\n");
+    ASSERT_TRUE(said(log, "run 3 (done)")) << log.out();
+    log.close_stdin();
+    ASSERT_EQ(log.wait(10s), 0) << log.err();
+    EXPECT_NE(log.err().find("empty line: nothing done"), std::string::npos) << log.err();
+  }
+  {
+    auto store = draftlab::store::Store::open_existing((dir / "field.db").string());
+    const auto runs = store.runs();
+    ASSERT_EQ(runs.size(), 3u);
+    EXPECT_TRUE(runs[1].excluded);
+    EXPECT_EQ(runs[1].excluded_reason, "redone by the operator");
+    EXPECT_FALSE(runs[2].excluded);
+    EXPECT_EQ(count_kind(store.events(runs[1].id), "note"), 1);
+  }
+  Child again(DRAFTLAB_EXE, args, true);
+  ASSERT_TRUE(said(again, "2 of 3 planned runs are already in the store; starting at 3/3")) << again.out();
+  again.write_stdin("next\n");
+  ASSERT_TRUE(said(again, "run 4: logging 3/3")) << again.out();
+  std::this_thread::sleep_for(300ms);
+  again.close_stdin();
+  ASSERT_EQ(again.wait(10s), 0) << again.err();
+  auto store = draftlab::store::Store::open_existing((dir / "field.db").string());
+  ASSERT_EQ(store.runs().size(), 4u);
+  EXPECT_EQ(store.runs()[3].info.speed_kph, 5.0);
   fs::remove_all(dir);
 }

@@ -295,3 +295,21 @@ TEST(FieldSession, StatusFitsEightyColumnsAndBetweenRunsShowsNoFiguresAsCurrent)
   EXPECT_EQ(between.second.find(" n "), std::string::npos) << between.second;
   fs::remove(db);
 }
+
+// Between runs nothing is stored, but a bad link is said (through the session's own output, so
+// the terminal's status is cleared first).
+TEST(FieldSession, AnEventBetweenRunsIsSaidAndNotStored) {
+  const auto db = fresh_db("between");
+  auto store = store::Store::open(db.string());
+  Screen screen;
+  Clock clock;
+  FieldSession s(store, sheet_config({draft_run(1, 3, 45, 25, "1")}), msi::make_format("string1"), screen.output(),
+                 clock.tick());
+  s.start(clock.tick());
+  const SteadyTime now{};
+  s.record({EventKind::dropout, now, now, 0, "no line for 0.600 s"}, clock.tick(), clock.t);
+  ASSERT_EQ(screen.warned.size(), 1u);
+  EXPECT_EQ(screen.warned[0], "between runs: dropout: no line for 0.600 s");
+  EXPECT_TRUE(store.runs().empty());
+  fs::remove(db);
+}

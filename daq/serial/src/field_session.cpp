@@ -329,7 +329,12 @@ void FieldSession::reopened(SystemTime at) { ingest_.reopened(at); }
 void FieldSession::record(const WatchdogEvent& event, SystemTime at, SystemTime since) {
   if (event.kind == EventKind::device_vanished) connected_ = false;
   if (event.kind == EventKind::device_back) connected_ = true;
-  if (ingest_.in_run()) {
+  if (!ingest_.in_run()) {
+    // Nothing is stored between runs, but the operator should know the link is bad before `next`.
+    out_.warn(std::string("between runs: ") + event_name(event.kind) + ": " + event.detail);
+    return;
+  }
+  {
     switch (event.kind) {
       case EventKind::dropout: ++dropouts_; break;
       case EventKind::frozen: ++frozen_; break;

@@ -363,3 +363,39 @@ TEST(LiveLogging, ARunSheetRedoesTakesNotesAndResumesThroughTheBinary) {
   EXPECT_EQ(store.runs()[3].info.speed_kph, 5.0);
   fs::remove_all(dir);
 }
+
+// The status through the binary: every line drawn on stderr, terminal escapes taken out, fits
+// 80 columns and carries the treatment, the elapsed time and the --duration countdown.
+TEST(LiveLogging, TheStatusFitsEightyColumnsWithTreatmentElapsedAndCountdown) {
+  const fs::path dir = scratch_dir("status");
+  auto sim = start_sim(dir, profile(4.0));
+  auto args = log_args(dir, 1.5, {"--rolling-kN", "0.2", "--model", "mckyes"});
+  for (auto& a : args)
+    if (a == "never") a = "always";
+  const auto r = run_process(DRAFTLAB_EXE, args);
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  std::vector<std::string> lines;
+  std::string line;
+  for (std::size_t i = 0; i < r.err.size(); ++i) {
+    const char c = r.err[i];
+    if (c == '\x1b') {  // CSI: ESC [ parameters final-byte
+      for (++i; i < r.err.size() && !(r.err[i] >= '@' && r.err[i] <= '~' && r.err[i] != '['); ++i) {
+      }
+      continue;
+    }
+    if (c == '\r' || c == '\n') {
+      if (!line.empty()) lines.push_back(line);
+      line.clear();
+      continue;
+    }
+    line += c;
+  }
+  std::size_t firsts = 0;
+  for (const auto& l : lines) {
+    EXPECT_LE(l.size(), 80u) << l;
+    if (l.rfind("run 1 b1 3km/h rake45 d25cm | 00:0", 0) == 0 && l.find("| stops in 00:0") != std::string::npos)
+      ++firsts;
+  }
+  EXPECT_GE(firsts, 2u) << r.err;  // redrawn every 250 ms over 1.5 s
+  fs::remove_all(dir);
+}

@@ -313,3 +313,35 @@ TEST(FieldSession, AnEventBetweenRunsIsSaidAndNotStored) {
   EXPECT_TRUE(store.runs().empty());
   fs::remove(db);
 }
+
+// The laptop died right after a bad run: after the resume, `redo` and `note` refer to the last
+// stored run, as they would have before.
+TEST(FieldSession, AfterAResumeRedoAndNoteReferToTheLastStoredRun) {
+  const auto db = fresh_db("resumeredo");
+  const std::vector<SessionRun> sheet = {rolling_run(), draft_run(1, 3, 45, 25, "2"), draft_run(1, 5, 45, 25, "3")};
+  Clock clock;
+  {
+    auto store = store::Store::open(db.string());
+    Screen screen;
+    FieldSession s(store, sheet_config(sheet), msi::make_format("string1"), screen.output(), clock.tick());
+    s.start(clock.tick());
+    s.command("next", clock.tick());
+    s.command("next", clock.tick());
+    s.close("SIGHUP", clock.tick());
+  }
+  auto store = store::Store::open(db.string());
+  Screen screen;
+  FieldSession s(store, sheet_config(sheet), msi::make_format("string1"), screen.output(), clock.tick());
+  s.start(clock.tick());
+  s.command("note stone under the tine", clock.tick());
+  s.command("redo", clock.tick());
+  EXPECT_NE(screen.all().find("note stored on run 2 (2/3): stone under the tine"), std::string::npos) << screen.all();
+  EXPECT_NE(screen.all().find("run 2 excluded: redone by the operator"), std::string::npos) << screen.all();
+  EXPECT_NE(screen.all().find("run 3: logging 2/3"), std::string::npos) << screen.all();
+  s.command("quit", clock.tick());
+  const auto runs = store.runs();
+  ASSERT_EQ(runs.size(), 3u);
+  EXPECT_TRUE(runs[1].excluded);
+  EXPECT_EQ(runs[2].info.speed_kph, 3.0);
+  fs::remove(db);
+}

@@ -88,13 +88,31 @@ FieldSession::FieldSession(store::Store& store, FieldSessionConfig config, std::
       out_(std::move(output)),
       session_(store_.begin_session(config_.session_source, config_.session_note, epoch_seconds(now))),
       ingest_(store_, session_, std::move(format)),
-      walker_(config_.runs.size(), config_.walking ? already_logged() : std::vector<bool>{}),
-      session_started_(now) {}
+      walker_(config_.runs.size(), config_.walking ? logged_flags(already_logged()) : std::vector<bool>{}),
+      session_started_(now) {
+  if (!config_.walking) return;
+  // A resumed sheet: the last stored run is the one on screen, for `redo` and `note`.
+  const auto stored = already_logged();
+  for (std::size_t i = 0; i < stored.size(); ++i) {
+    if (!stored[i]) continue;
+    run_of_[i] = *stored[i];
+    if (!last_run_ || *stored[i] > *last_run_) {
+      last_run_ = *stored[i];
+      walker_.set_last(i);
+    }
+  }
+}
+
+std::vector<bool> FieldSession::logged_flags(const std::vector<std::optional<store::Id>>& runs) {
+  std::vector<bool> flags;
+  for (const auto& r : runs) flags.push_back(r.has_value());
+  return flags;
+}
 
 // A planned run is already logged when an ended, included run of the store has its kind,
 // treatment, width and run_order; each stored run accounts for one planned run.
-std::vector<bool> FieldSession::already_logged() const {
-  std::vector<bool> logged(config_.runs.size(), false);
+std::vector<std::optional<store::Id>> FieldSession::already_logged() const {
+  std::vector<std::optional<store::Id>> logged(config_.runs.size());
   std::vector<store::RunRecord> stored;
   for (auto& r : store_.runs())
     if (r.ended_at_s && !r.excluded) stored.push_back(std::move(r));
@@ -108,7 +126,7 @@ std::vector<bool> FieldSession::already_logged() const {
           std::fabs(got.width_cm - want.width_cm) > 1e-9 || extra(got, "run_order") != extra(want, "run_order"))
         continue;
       used[j] = true;
-      logged[i] = true;
+      logged[i] = stored[j].id;
     }
   }
   return logged;
@@ -121,7 +139,7 @@ void FieldSession::start(SystemTime now) {
   }
   std::size_t logged = 0;
   const auto done = already_logged();
-  for (bool b : done) logged += b;
+  for (const auto& r : done) logged += r.has_value();
   if (logged > 0) {
     char buf[200];
     if (walker_.upcoming() >= config_.runs.size())

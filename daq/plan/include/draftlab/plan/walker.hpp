@@ -41,6 +41,9 @@ class PlanWalker {
   // logged[i]: planned run i is already in the store (a resumed sheet); the walk passes over it.
   explicit PlanWalker(std::size_t planned, std::vector<bool> logged = {});
 
+  // A resumed sheet: `redo` and `note` refer to this planned run until another starts.
+  void set_last(std::size_t index) { last_ = index; }
+
   std::vector<PlanStep> on_command(const OperatorCommand& command);
   std::vector<PlanStep> on_end_of_input() { return on_command({OperatorCommand::Verb::quit, ""}); }
 

@@ -97,7 +97,9 @@ class FieldSession : public Ingest {
   void end(const std::string& outcome, const std::string& why, SystemTime now);
   void apply(const std::vector<plan::PlanStep>& steps, SystemTime now);
   void prompt();
-  std::vector<bool> already_logged() const;
+  // The stored run of each planned run already logged (a resumed sheet), else nullopt.
+  std::vector<std::optional<store::Id>> already_logged() const;
+  static std::vector<bool> logged_flags(const std::vector<std::optional<store::Id>>& runs);
 
   store::Store& store_;
   FieldSessionConfig config_;

@@ -36,7 +36,7 @@ int cmd_compare(const QStringList& args) {
     const auto comparison = compare::join(measured, predicted);
     std::vector<compare::ForceTrace> traces;
     if (p.isSet("db")) {
-      const auto store = store::Store::open_existing(to_std(p.value("db")));
+      const auto store = store::Store::open_read_only(to_std(p.value("db")));
       traces = compare::force_traces(store, summary_options(p));
     }
     report::GuiSession gui;

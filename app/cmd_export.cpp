@@ -87,7 +87,7 @@ int cmd_export(const QStringList& args) {
   return guarded("export", [&] {
     const std::string path = to_std(required_value(p, "csv"));
     const auto options = summary_options(p);
-    auto store = store::Store::open_existing(to_std(required_value(p, "db")));
+    const auto store = store::Store::open_read_only(to_std(required_value(p, "db")));
     const auto summaries = runs::summarise(store, options);
     if (!p.isSet("readings")) {
       std::string missing;

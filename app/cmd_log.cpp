@@ -248,8 +248,10 @@ struct RunMark {
 const char* stop_text(const serial::Logger& logger) {
   switch (logger.stop_reason()) {
     case serial::StopReason::duration: return "duration reached";
-    case serial::StopReason::signal: return logger.stop_signal() == SIGTERM ? "SIGTERM" : "SIGINT";
+    case serial::StopReason::signal:
+      return logger.stop_signal() == SIGTERM ? "SIGTERM" : logger.stop_signal() == SIGHUP ? "SIGHUP" : "SIGINT";
     case serial::StopReason::requested: return "stopped";
+    case serial::StopReason::failed: return "store failed";
     case serial::StopReason::none: break;
   }
   return "port closed";
@@ -282,6 +284,8 @@ int cmd_log(const QStringList& args) {
   p.addOption({"garbage-lines", "this many rejected lines ... (default 3)", "K", "3"});
   p.addOption({"garbage-window-s", "... within this window are a garbage burst (default 1)", "S", "1"});
   p.addOption({"commit-ms", "commit interval, 10-250 ms (default 250): what a power cut can lose", "MS", "250"});
+  p.addOption({"disk-outage-s", "a full disk holds readings in memory this long before the run ends (default 300)",
+               "S", "300"});
   p.addOption({"predicted", "predictions CSV (treatment columns + predicted_kN_per_cm) shown beside the run", "FILE"});
   p.addOption({"model", "analytical model whose prediction is shown beside the run (mckyes, godwin, asabe, ...)", "NAME"});
   p.addOption({"soil", "soil parameters for --model, key,value CSV (default the thesis's Table 5.1)", "FILE"});
@@ -290,8 +294,9 @@ int cmd_log(const QStringList& args) {
   if (!parse_or_exit(p, args,
                      "Log a run live from an MSI 8000 on a serial port into the store, or walk a run sheet\n"
                      "run by run. Reads only; every reading, rejected line, dropout, frozen value, garbage\n"
-                     "burst and reconnect is stored. Commits at most every --commit-ms; SIGINT or SIGTERM\n"
-                     "end the run cleanly.",
+                     "burst and reconnect is stored. Commits at most every --commit-ms; SIGINT, SIGTERM or\n"
+                     "SIGHUP end the run cleanly. Exit 1 when the store was lost (deleted, moved, or its disk\n"
+                     "full past --disk-outage-s): stderr names the rescue copy holding everything logged.",
                      status))
     return status;
   return guarded("log", [&] {
@@ -315,6 +320,8 @@ int cmd_log(const QStringList& args) {
     const double commit_ms = number_value(p, "commit-ms");
     if (commit_ms < 10 || commit_ms > 250) throw option_error("commit-ms", "must be between 10 and 250 ms");
     options.commit_interval = serial::Millis{static_cast<long>(commit_ms)};
+    const double outage_s = number_value(p, "disk-outage-s");
+    if (!(outage_s > 0 && outage_s <= 86400)) throw option_error("disk-outage-s", "must be between 0 and 86400 s");
     if (p.isSet("duration")) {
       const double s = number_value(p, "duration");
       if (!(s > 0)) throw option_error("duration", "must be above 0 s");
@@ -349,6 +356,9 @@ int cmd_log(const QStringList& args) {
                             walking ? "run sheet " + to_std(p.value("plan")) : plan.front().info.note,
                             serial::epoch_seconds(std::chrono::system_clock::now()));
     serial::StoreIngest ingest(store, session, std::move(format));
+    ingest.set_disk_outage_limit(std::chrono::duration<double>(outage_s));
+    // A closed terminal's reader gone must not kill the logger mid-run: writes fail instead.
+    std::signal(SIGPIPE, SIG_IGN);
 
     boost::asio::io_context io;
     std::optional<serial::Logger> logger;
@@ -405,10 +415,12 @@ int cmd_log(const QStringList& args) {
         char reading[32] = "-";
         if (last) std::snprintf(reading, sizeof reading, "%.3f", *last);
         const std::string diff = difference_text(median_of(ingest.run_kN()), predicted_kN);
-        std::fprintf(stderr, "\r%s%s kN | median %s kN | n %ld | rejected %ld | dropouts %ld%s%s%s\x1b[K",
+        const std::string warning = ingest.warning();
+        std::fprintf(stderr, "\r%s%s kN | median %s kN | n %ld | rejected %ld | dropouts %ld%s%s%s%s%s\x1b[K",
                      ingest.in_run() ? "" : "(between runs) ", reading, median_text(ingest.run_kN()).c_str(),
                      ingest.run_readings(), ingest.run_rejected(), w.dropouts() - mark.dropouts,
-                     w.connected() ? "" : " | DEVICE GONE", diff.empty() ? "" : " | ", diff.c_str());
+                     w.connected() ? "" : " | DEVICE GONE", warning.empty() ? "" : " | ", warning.c_str(),
+                     diff.empty() ? "" : " | ", diff.c_str());
         std::fflush(stderr);
       };
     }
@@ -452,6 +464,11 @@ int cmd_log(const QStringList& args) {
     if (commands) commands->stop();
     end("done", stop_text(*logger));
     if (walking) std::printf("session %lld: %d runs logged\n", static_cast<long long>(session), runs_logged);
+    if (const auto trouble = ingest.settle()) {
+      std::fflush(stdout);
+      std::fprintf(stderr, "draftlab log: %s\n", trouble->c_str());
+      return kExitFailure;
+    }
     return kExitOk;
   });
 }

@@ -78,8 +78,13 @@ int cmd_runs(const QStringList& args) {
                      status))
     return status;
   return guarded("runs", [&] {
-    auto store = store::Store::open_existing(to_std(required_value(p, "db")));
-    if (p.isSet("edit")) return edit(p, store);
+    const std::string db = to_std(required_value(p, "db"));
+    // Only an edit writes; a listing reads, beside a logger or from a read-only copy.
+    if (p.isSet("edit")) {
+      auto writable = store::Store::open_existing(db);
+      return edit(p, writable);
+    }
+    const auto store = store::Store::open_read_only(db);
     const auto options = summary_options(p);
     const auto summaries = runs::summarise(store, options);
     std::printf("# %s\n", describe(options).c_str());

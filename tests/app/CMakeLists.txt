@@ -1,2 +1,3 @@
-draftlab_test(app SOURCES cli_test.cpp DEPS draftlab::core draftlab_testing)
-add_dependencies(test_app draftlab)
+draftlab_test(app SOURCES cli_test.cpp store_open_test.cpp DEPS draftlab::core draftlab_testing)
+target_compile_definitions(test_app PRIVATE MSI_SIM_EXE="$<TARGET_FILE:msi-sim>")
+add_dependencies(test_app draftlab msi-sim)

@@ -265,7 +265,8 @@ TEST(ReplayEndToEnd, RunsEditIsLoggedAndABadFieldIsRefused) {
   auto ok = run_process(DRAFTLAB_EXE, {"runs", "--db", db, "--edit", "1", "--set", "depth_cm=25", "--reason",
                                        "depth gauge misread"});
   ASSERT_EQ(ok.exit_status, 0) << ok.err;
-  auto s = store::Store::open_existing(db);
+  // A reader: a writer held open here would, rightly, make the edits below refused.
+  auto s = store::Store::open_read_only(db);
   EXPECT_EQ(*s.runs()[0].info.depth_cm, 25.0);
   ASSERT_EQ(s.edits().size(), 1u);
   EXPECT_EQ(s.edits()[0].reason, "depth gauge misread");

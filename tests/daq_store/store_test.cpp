@@ -1,7 +1,13 @@
+#include <grp.h>
 #include <gtest/gtest.h>
 #include <sqlite3.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <functional>
 
 #include "draftlab/core/error.hpp"
 #include "draftlab/store/store.hpp"
@@ -171,4 +177,227 @@ TEST(Store, MigratesAVersion1DatabaseKeepingItsData) {
 
 TEST(Store, OpenExistingRefusesAMissingFile) {
   EXPECT_THROW(Store::open_existing(fresh_path("missing")), draftlab::InputError);
+}
+
+// ---- Opening: one writer, readers beside it and on read-only media, user mistakes ----
+
+namespace {
+
+fs::path scratch_folder(const std::string& name) {
+  // Under /tmp, which an unprivileged user can reach, for the read-only cases run as one.
+  const fs::path d = fs::temp_directory_path() / ("draftlab-store-" + name + "-" + std::to_string(getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// Runs fn in a child process and returns its exit status. unprivileged: as user nobody when
+// the tests run as root (root ignores file modes, so a read-only store would not be one).
+int in_child(const std::function<int()>& fn, bool unprivileged = false) {
+  std::fflush(nullptr);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    int rc = 99;
+    try {
+      if (unprivileged && geteuid() == 0 && (setgroups(0, nullptr) != 0 || setgid(65534) != 0 || setuid(65534) != 0))
+        _exit(98);
+      rc = fn();
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "child: %s\n", e.what());
+      rc = 97;
+    }
+    _exit(rc);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+std::string message_of(const std::function<void()>& fn) {
+  try {
+    fn();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+// Before: a second writer opened the store and one of the two died on SQLite's 5 s busy
+// timeout mid-run. Now it is refused at once, told who holds the store; a reader still reads.
+TEST(StoreOpening, ASecondWriterIsRefusedNamingTheHolderWhileReadersRead) {
+  const fs::path dir = scratch_folder("lock");
+  const std::string path = (dir / "field.db").string();
+  int to_child[2], to_parent[2];
+  ASSERT_EQ(pipe(to_child), 0);
+  ASSERT_EQ(pipe(to_parent), 0);
+  std::fflush(nullptr);
+  const pid_t holder = fork();
+  if (holder == 0) {
+    auto s = Store::open(path);
+    const auto run = s.begin_run(s.begin_session("holder", "", 0), treatment());
+    s.append_reading(run, 1, 2.5, "gross", "x");
+    s.commit();
+    char c = 'r';
+    if (write(to_parent[1], &c, 1) != 1 || read(to_child[0], &c, 1) != 1) _exit(1);
+    _exit(0);
+  }
+  char c = 0;
+  ASSERT_EQ(read(to_parent[0], &c, 1), 1);
+  try {
+    Store::open(path);
+    ADD_FAILURE() << "a second writer was let in";
+  } catch (const StoreLocked& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(path), std::string::npos) << m;
+    EXPECT_NE(m.find("pid " + std::to_string(holder)), std::string::npos) << m;
+    EXPECT_NE(m.find("test_daq_store"), std::string::npos) << m;  // the holder's command
+  }
+  EXPECT_THROW(Store::open_existing(path), StoreLocked);
+  {
+    const auto reader = Store::open_read_only(path);
+    ASSERT_EQ(reader.runs().size(), 1u);
+    EXPECT_EQ(reader.readings(reader.runs()[0].id).size(), 1u);
+  }
+  ASSERT_EQ(write(to_child[1], &c, 1), 1);
+  int status = 0;
+  waitpid(holder, &status, 0);
+  EXPECT_EQ(status, 0);
+  // The lock died with its holder: the next writer gets in.
+  auto s = Store::open(path);
+  EXPECT_EQ(s.runs().size(), 1u);
+  fs::remove_all(dir);
+}
+
+// Six processes opening one new store at the same moment: before, they raced the schema
+// set-up ("table sessions already exists", "database is locked"); now each either is the
+// writer or is refused as a second writer, and the schema is set up once.
+TEST(StoreOpening, SimultaneousStartsOnANewStoreNeverRaceTheSchema) {
+  const fs::path dir = scratch_folder("race");
+  const std::string path = (dir / "new.db").string();
+  int gate[2];
+  ASSERT_EQ(pipe(gate), 0);
+  std::vector<pid_t> children;
+  std::fflush(nullptr);
+  for (int i = 0; i < 6; ++i) {
+    const pid_t pid = fork();
+    if (pid == 0) {
+      close(gate[1]);
+      char c;
+      if (read(gate[0], &c, 1) != 0) _exit(90);  // released together when the parent closes it
+      try {
+        auto s = Store::open(path);
+        s.begin_session("racer", "", 0);
+        s.commit();
+        usleep(200'000);
+        _exit(0);
+      } catch (const StoreLocked&) {
+        _exit(3);
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "racer: %s\n", e.what());
+        _exit(1);
+      }
+    }
+    children.push_back(pid);
+  }
+  close(gate[0]);
+  close(gate[1]);
+  int writers = 0;
+  for (const pid_t pid : children) {
+    int status = 0;
+    waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status));
+    const int rc = WEXITSTATUS(status);
+    EXPECT_TRUE(rc == 0 || rc == 3) << "a start failed otherwise than as a refused second writer: " << rc;
+    writers += rc == 0;
+  }
+  EXPECT_GE(writers, 1);
+  const auto s = Store::open_read_only(path);
+  EXPECT_EQ(s.schema_version(), kSchemaVersion);
+  EXPECT_EQ(s.sessions().size(), static_cast<std::size_t>(writers));
+  fs::remove_all(dir);
+}
+
+TEST(StoreOpening, APathThatIsNotAStoreIsTheUsersMistakeNamingTheFile) {
+  const fs::path dir = scratch_folder("notdb");
+  const std::string text = (dir / "notes.db").string();
+  std::ofstream(text) << "block,speed_kph\n1,3\n";
+  for (auto open : {&Store::open, &Store::open_existing, &Store::open_read_only}) {
+    try {
+      open(text);
+      ADD_FAILURE() << "a CSV file opened as a store";
+    } catch (const draftlab::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(text + ": not a draftlab store: not a SQLite database"), std::string::npos)
+          << e.what();
+    }
+  }
+  EXPECT_EQ(std::ifstream(text).rdbuf()->in_avail() > 0, true);  // left as it was
+  EXPECT_THROW(Store::open_read_only(dir.string()), draftlab::InputError);
+  EXPECT_THROW(Store::open((dir / "no-such-folder" / "x.db").string()), draftlab::InputError);
+  fs::remove_all(dir);
+}
+
+// An archive or a USB stick: before, reading a store in a read-only folder failed ("attempt to
+// write a readonly database": WAL needs its -shm file). Run as an unprivileged user.
+TEST(StoreOpening, AStoreInAReadOnlyFolderCanBeReadButNotWritten) {
+  const fs::path dir = scratch_folder("readonly");
+  const std::string path = (dir / "archive.db").string();
+  {
+    auto s = Store::open(path);
+    const auto run = s.begin_run(s.begin_session("field", "", 0), treatment());
+    for (int i = 0; i < 5; ++i) s.append_reading(run, i, 1.0 + i, "gross", "x");
+    s.end_run(run, 9);
+    s.commit();
+  }
+  fs::remove(path + ".lock");
+  fs::permissions(path, fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
+  fs::permissions(dir, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read |
+                           fs::perms::group_exec | fs::perms::others_read | fs::perms::others_exec);
+  EXPECT_EQ(in_child(
+                [&] {
+                  const auto s = Store::open_read_only(path);
+                  if (!s.read_only() || s.runs().size() != 1 || s.readings(s.runs()[0].id).size() != 5) return 1;
+                  return 0;
+                },
+                true),
+            0);
+  EXPECT_EQ(in_child(
+                [&] {
+                  const std::string m = message_of([&] { Store::open(path); });
+                  std::fprintf(stderr, "writer refused: %s\n", m.c_str());
+                  return m.find(path) != std::string::npos && m.find("read") != std::string::npos ? 0 : 1;
+                },
+                true),
+            0);
+  EXPECT_FALSE(fs::exists(path + "-wal"));  // nothing written
+  fs::permissions(dir, fs::perms::owner_all);
+  fs::remove_all(dir);
+}
+
+// ---- The store's folder deleted while a writer has it open ----
+
+// Before: commits went on into the deleted file and every reading was gone at exit. Now the
+// next commit says so, and rescue() writes what the connection still holds to a named file.
+TEST(StoreLoss, AFolderDeletedUnderTheWriterIsDetectedAtTheNextCommitAndRescued) {
+  const fs::path dir = scratch_folder("lost");
+  const std::string path = (dir / "field.db").string();
+  auto s = Store::open(path);
+  const auto run = s.begin_run(s.begin_session("field", "", 0), treatment());
+  for (int i = 0; i < 10; ++i) s.append_reading(run, i, i, "gross", "x");
+  s.commit();
+  EXPECT_FALSE(s.lost());
+  fs::remove_all(dir);
+  for (int i = 10; i < 20; ++i) s.append_reading(run, i, i, "gross", "x");
+  EXPECT_THROW(s.commit(), StoreLost);
+  ASSERT_TRUE(s.lost());
+  EXPECT_NE(s.lost()->find("folder"), std::string::npos) << *s.lost();
+  s.end_run(run, 30);
+  const std::string rescued = s.rescue();
+  EXPECT_NE(rescued.find("field.rescued-"), std::string::npos) << rescued;
+  const auto copy = Store::open_read_only(rescued);
+  ASSERT_EQ(copy.runs().size(), 1u);
+  EXPECT_EQ(copy.runs()[0].ended_at_s, 30);
+  EXPECT_EQ(copy.readings(run).size(), 20u);
+  fs::remove(rescued);
 }

@@ -175,22 +175,104 @@ TEST(LiveLogging, DeviceVanishingAndComingBackResumesTheSameRunWithTheGapAsEvent
   fs::remove_all(dir);
 }
 
-TEST(LiveLogging, SigintEndsTheRunCleanlyAndCheckpoints) {
-  const fs::path dir = scratch_dir("sigint");
+// SIGINT (Ctrl-C), SIGTERM (a shutdown) and SIGHUP (a closed terminal, a dropped SSH session)
+// each end the run cleanly: before, SIGHUP killed the logger and left its run open.
+class LiveLoggingSignal : public ::testing::TestWithParam<int> {};
+
+TEST_P(LiveLoggingSignal, EndsTheRunCleanlyAndCheckpoints) {
+  const int signo = GetParam();
+  const std::string name = signo == SIGINT ? "SIGINT" : signo == SIGTERM ? "SIGTERM" : "SIGHUP";
+  const fs::path dir = scratch_dir("signal-" + name);
   auto sim = start_sim(dir, profile(4.0));
   std::vector<std::string> args = log_args(dir, 30.0);
   Child logger(DRAFTLAB_EXE, args);
   ASSERT_TRUE(wait_until([&] { return fs::exists(dir / "field.db"); }, 10s));
   std::this_thread::sleep_for(700ms);
-  logger.signal(SIGINT);
+  logger.signal(signo);
   ASSERT_EQ(logger.wait(10s), 0) << logger.err();
-  EXPECT_NE(logger.out().find("SIGINT"), std::string::npos) << logger.out();
+  EXPECT_NE(logger.out().find("(" + name + ")"), std::string::npos) << logger.out();
   // The last connection's close checkpoints the WAL into the database and removes it.
   EXPECT_FALSE(fs::exists(dir / "field.db-wal"));
   auto store = draftlab::store::Store::open_existing((dir / "field.db").string());
   ASSERT_EQ(store.runs().size(), 1u);
   EXPECT_TRUE(store.runs()[0].ended_at_s.has_value());
   EXPECT_GE(export_readings(dir / "field.db").size(), 30u);
+  fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(Signals, LiveLoggingSignal, ::testing::Values(SIGINT, SIGTERM, SIGHUP),
+                         [](const auto& info) {
+                           return std::string(info.param == SIGINT ? "Sigint" : info.param == SIGTERM ? "Sigterm"
+                                                                                                      : "Sighup");
+                         });
+
+// Before: with its folder deleted the logger went on into the deleted file, printed a normal
+// summary, exited 0, and every reading was gone.
+TEST(LiveLogging, AStoreFolderDeletedWhileLoggingIsRescuedAndNeverReportedAsSuccess) {
+  const fs::path dir = scratch_dir("lost");
+  auto sim = start_sim(dir, profile(6.0));
+  const fs::path folder = dir / "campaign";
+  fs::create_directories(folder);
+  const fs::path rescue_folder = dir / "tmp";
+  fs::create_directories(rescue_folder);
+  std::vector<std::string> args = log_args(dir, 30.0);
+  args[2] = (folder / "field.db").string();
+  // The logger's working folder is the deleted one, as when the user cd'd into it: the rescue
+  // goes to $TMPDIR.
+  const fs::path cwd = fs::current_path();
+  fs::current_path(folder);
+  ::setenv("TMPDIR", rescue_folder.c_str(), 1);
+  Child logger(DRAFTLAB_EXE, args);
+  ::unsetenv("TMPDIR");
+  fs::current_path(cwd);
+  ASSERT_TRUE(wait_until([&] { return fs::exists(folder / "field.db"); }, 10s));
+  std::this_thread::sleep_for(1000ms);
+  fs::remove_all(folder);
+  const int status = logger.wait(10s);
+  EXPECT_EQ(status, 1) << logger.err();
+  const std::string err = logger.err();
+  EXPECT_NE(err.find("folder"), std::string::npos) << err;
+  const auto at = err.find("rescued to ");
+  ASSERT_NE(at, std::string::npos) << err;
+  const std::string rescued = err.substr(at + 11, err.find(",", at) - at - 11);
+  EXPECT_EQ(fs::path(rescued).parent_path(), rescue_folder) << rescued;
+  auto store = draftlab::store::Store::open_read_only(rescued);
+  ASSERT_EQ(store.runs().size(), 1u);
+  EXPECT_TRUE(store.runs()[0].ended_at_s.has_value());
+  // About 1 s at 100 lines/s before the folder went, and what came until the next commit.
+  const auto readings = export_readings(rescued);
+  EXPECT_GE(readings.size(), 60u);
+  EXPECT_TRUE(align(readings, valid_lines(read_truth(dir / "truth.csv"))).has_value());
+  fs::remove_all(dir);
+}
+
+// One writer at a time: a second logger (or a replay) is refused at once naming the first;
+// readers work beside it, and the first logger's run is untouched.
+TEST(LiveLogging, ASecondWriterIsRefusedNamingTheLoggerWhileReadersRead) {
+  const fs::path dir = scratch_dir("second");
+  auto sim = start_sim(dir, profile(6.0));
+  Child first(DRAFTLAB_EXE, log_args(dir, 2.5));
+  ASSERT_TRUE(wait_until([&] { return fs::exists(dir / "field.db"); }, 10s));
+  // A replay of a capture into the store being logged.
+  const auto capture = run_process(DRAFTLAB_MSI_SIM, {"--profile", (dir / "profile.json").string(), "--out",
+                                                      (dir / "capture").string()});
+  ASSERT_EQ(capture.exit_status, 0) << capture.err;
+  const auto second = run_process(DRAFTLAB_EXE, {"replay", "--db", (dir / "field.db").string(), "--manifest",
+                                                 (dir / "capture" / "manifest.csv").string()});
+  EXPECT_EQ(second.exit_status, 2) << second.err;
+  EXPECT_NE(second.err.find("in use by another writer, pid " + std::to_string(first.pid())), std::string::npos)
+      << second.err;
+  EXPECT_NE(second.err.find((dir / "field.db").string()), std::string::npos) << second.err;
+  const auto edit = run_process(DRAFTLAB_EXE, {"runs", "--db", (dir / "field.db").string(), "--edit", "1", "--set",
+                                               "note=x", "--reason", "test"});
+  EXPECT_EQ(edit.exit_status, 2) << edit.err;
+  const auto listing = run_process(DRAFTLAB_EXE, {"runs", "--db", (dir / "field.db").string()});
+  EXPECT_EQ(listing.exit_status, 0) << listing.err;
+  ASSERT_EQ(first.wait(10s), 0) << first.err();
+  const auto store = draftlab::store::Store::open_read_only((dir / "field.db").string());
+  ASSERT_EQ(store.runs().size(), 1u);
+  EXPECT_TRUE(store.runs()[0].ended_at_s.has_value());
+  EXPECT_GE(export_readings(dir / "field.db").size(), 150u);
   fs::remove_all(dir);
 }
 
@@ -213,7 +295,7 @@ TEST(LiveLogging, SigkillAtRandomMomentsNeverCorruptsAndLosesAtMostOneCommitInte
         [&] {
           if (!fs::exists(db)) return false;
           try {
-            return draftlab::store::Store::open_existing(db.string()).runs().size() > runs_before;
+            return draftlab::store::Store::open_read_only(db.string()).runs().size() > runs_before;
           } catch (const std::exception&) {
             return false;
           }

@@ -27,6 +27,7 @@ void Logger::start() {
   if (options_.handle_signals) {
     signals_.add(SIGINT);
     signals_.add(SIGTERM);
+    signals_.add(SIGHUP);
     signals_.async_wait([this](const boost::system::error_code& ec, int signo) {
       if (ec) return;
       stop_signal_ = signo;
@@ -111,6 +112,7 @@ void Logger::vanished(const std::string& why) {
   publish(watchdog_.on_vanished(SteadyClock::now(), options_.path + ": " + why));
   // The event is worth a commit of its own: the device going away is when power often goes too.
   commit_now();
+  if (stopped_) return;
   backoff_.reset();
   schedule_reopen();
 }
@@ -148,7 +150,13 @@ void Logger::schedule_tick() {
 
 void Logger::commit_now() {
   const auto t0 = SteadyClock::now();
-  ingest_.commit();
+  try {
+    ingest_.commit();
+  } catch (const std::exception& e) {
+    if (failure_.empty()) failure_ = e.what();
+    stop(StopReason::failed);  // no-op when already stopping
+    return;
+  }
   pacer_.took(SteadyClock::now() - t0);
 }
 
@@ -157,6 +165,7 @@ void Logger::schedule_commit(SteadyClock::duration delay) {
   commit_timer_.async_wait([this](const boost::system::error_code& ec) {
     if (ec || stopped_) return;
     commit_now();
+    if (stopped_) return;
     // Measured from this commit's deadline, not its end, so a slow commit does not push
     // every later one back.
     schedule_commit(commit_timer_.expiry() + pacer_.next_delay() - SteadyClock::now());

@@ -11,20 +11,22 @@ namespace draftlab::serial {
 double epoch_seconds(SystemTime t) { return std::chrono::duration<double>(t.time_since_epoch()).count(); }
 
 StoreIngest::StoreIngest(store::Store& store, store::Id session, std::unique_ptr<msi::LineFormat> format)
-    : store_(store), session_(session), parser_(std::move(format)) {}
+    : store_(store), session_(session), parser_(std::move(format)) {
+  store_.hold_writes_when_full(true);
+}
 
 store::Id StoreIngest::begin_run(const store::RunInfo& info) {
   run_ = store_.begin_run(session_, info);
   run_kN_.clear();
   run_rejected_ = 0;
-  store_.commit();
+  commit_quietly();
   return *run_;
 }
 
 void StoreIngest::end_run(SystemTime at) {
   if (!run_) return;
   store_.end_run(*run_, epoch_seconds(at));
-  store_.commit();
+  commit_quietly();
   run_.reset();
 }
 
@@ -66,6 +68,51 @@ void StoreIngest::record(const WatchdogEvent& event, SystemTime at, SystemTime s
   store_.append_event(*run_, epoch_seconds(at), event_name(event.kind), "", detail);
 }
 
-void StoreIngest::commit() { store_.commit(); }
+void StoreIngest::commit_quietly() {
+  try {
+    if (store_.try_commit() || problem_) return;
+    const auto o = store_.outage();
+    const double held_s = epoch_seconds(std::chrono::system_clock::now()) - o->since_s;
+    if (held_s > outage_limit_.count()) {
+      char text[160];
+      std::snprintf(text, sizeof text, "the disk holding the store has been full for %.0f s (limit %.0f s)", held_s,
+                    outage_limit_.count());
+      problem_ = text;
+    }
+  } catch (const store::StoreLost& e) {
+    if (!problem_) problem_ = e.what();
+  }
+}
+
+void StoreIngest::commit() {
+  commit_quietly();
+  if (problem_) throw std::runtime_error(*problem_);
+}
+
+std::string StoreIngest::warning() const {
+  const auto o = store_.outage();
+  if (!o) return "";
+  char text[120];
+  std::snprintf(text, sizeof text, "DISK FULL %.0f s: %zu readings held, retrying",
+                epoch_seconds(std::chrono::system_clock::now()) - o->since_s, o->held_readings);
+  return text;
+}
+
+std::optional<std::string> StoreIngest::settle() {
+  commit_quietly();
+  const auto o = store_.outage();
+  if (!problem_ && !o) return std::nullopt;
+  std::string what = problem_ ? *problem_ : "the disk holding the store is full";
+  try {
+    const std::string copy = store_.rescue();
+    return what + ". Everything logged is rescued to " + copy + ", a complete copy of the store: use it in place of " +
+           store_.path();
+  } catch (const std::exception& e) {
+    std::string lost = o ? std::to_string(o->held_readings) + " readings (and " +
+                               std::to_string(o->held_writes - o->held_readings) + " other writes) could not be stored"
+                         : "the store, now held only by this process's open file, is lost at exit";
+    return what + ". " + lost + "; " + e.what();
+  }
+}
 
 }  // namespace draftlab::serial

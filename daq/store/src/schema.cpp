@@ -1,6 +1,6 @@
 // The schema and its migrations. The version lives in PRAGMA user_version; migration N takes
-// a database from version N to N+1 inside one transaction. Never edit a published migration:
-// add the next one.
+// a database from version N to N+1; all that are due run in one exclusive transaction. Never
+// edit a published migration: add the next one.
 #include <array>
 
 #include "draftlab/store/store.hpp"
@@ -124,22 +124,24 @@ int user_version(sqlite3* db) {
 }
 
 int migrate(sqlite3* db, int target_version) {
-  const int found = user_version(db);
-  if (found > kSchemaVersion)
-    throw std::runtime_error("the database has schema version " + std::to_string(found) +
-                             ", newer than this draftlab (" + std::to_string(kSchemaVersion) + ")");
-  for (int v = found; v < target_version; ++v) {
-    exec(db, "BEGIN IMMEDIATE");
-    try {
-      exec(db, kMigrations[v]);
+  // The version is read inside the write transaction: read before it, two starts on a new
+  // store would both see 0 and the second would fail on "table sessions already exists".
+  exec(db, "BEGIN EXCLUSIVE");
+  try {
+    const int found = user_version(db);
+    if (found > kSchemaVersion)
+      throw std::runtime_error("the database has schema version " + std::to_string(found) +
+                               ", newer than this draftlab (" + std::to_string(kSchemaVersion) + ")");
+    for (int v = found; v < target_version; ++v) {
+      exec(db, kMigrations[static_cast<std::size_t>(v)]);
       exec(db, "PRAGMA user_version = " + std::to_string(v + 1));
-      exec(db, "COMMIT");
-    } catch (...) {
-      sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
-      throw;
     }
+    exec(db, "COMMIT");
+    return found;
+  } catch (...) {
+    sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
   }
-  return found;
 }
 
 }  // namespace draftlab::store::detail

@@ -9,6 +9,17 @@
 
 namespace draftlab::store::detail {
 
+// A failed SQLite call, with its result code (SQLITE_FULL is the one callers act on).
+class SqliteError : public std::runtime_error {
+ public:
+  SqliteError(int code, const std::string& what) : std::runtime_error(what), code_(code) {}
+  int code() const { return code_ & 0xff; }
+  int extended_code() const { return code_; }
+
+ private:
+  int code_;
+};
+
 class Statement {
  public:
   Statement() = default;
@@ -49,7 +60,9 @@ class Statement {
 void exec(sqlite3* db, const std::string& sql);
 [[noreturn]] void fail(sqlite3* db, const std::string& what);
 
-// Applies migrations up to kSchemaVersion; returns the version found before.
+// Applies migrations up to target_version in one exclusive transaction that also reads the
+// version, so two processes setting up a new store cannot both run a migration; returns the
+// version found before.
 int migrate(sqlite3* db, int target_version);
 int user_version(sqlite3* db);
 

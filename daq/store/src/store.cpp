@@ -1,9 +1,22 @@
 #include "draftlab/store/store.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <chrono>
+#include <cstring>
+#include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <map>
+#include <variant>
 
 #include "draftlab/core/error.hpp"
+#include "draftlab/store/time.hpp"
 #include "sqlite.hpp"
 
 namespace draftlab::store {
@@ -11,15 +24,16 @@ namespace draftlab::store {
 namespace detail {
 
 [[noreturn]] void fail(sqlite3* db, const std::string& what) {
-  throw std::runtime_error(what + ": " + (db ? sqlite3_errmsg(db) : "out of memory"));
+  throw SqliteError(db ? sqlite3_extended_errcode(db) : SQLITE_NOMEM,
+                    what + ": " + (db ? sqlite3_errmsg(db) : "out of memory"));
 }
 
 void exec(sqlite3* db, const std::string& sql) {
   char* message = nullptr;
-  if (sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &message) != SQLITE_OK) {
+  if (const int rc = sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &message); rc != SQLITE_OK) {
     std::string m = message ? message : "unknown error";
     sqlite3_free(message);
-    throw std::runtime_error("sqlite: " + m);
+    throw SqliteError(sqlite3_extended_errcode(db), "sqlite: " + m);
   }
 }
 
@@ -89,58 +103,318 @@ std::string Statement::blob(int col) const {
 }  // namespace detail
 
 using detail::exec;
+using detail::SqliteError;
 using detail::Statement;
+
+namespace fs = std::filesystem;
+
+namespace {
+
+double now_s() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+// The writes of the append path as data, so that while the disk is full they can wait in
+// memory and be written later, in order, into this store or a rescue copy. Ids are given by
+// this writer (it holds the lock, so nobody else takes one).
+struct SessionOp {
+  Id id;
+  double started_at_s;
+  std::string source, note, fingerprint;
+};
+struct RunOp {
+  Id id, session;
+  RunInfo info;
+};
+struct ReadingOp {
+  Id run;
+  std::int64_t sequence;
+  double received_at_s, kN;
+  std::string mode, raw;
+};
+struct EventOp {
+  Id id, run;
+  double at_s;
+  std::string kind, reason, detail, raw;
+  std::int64_t count;
+  double duration_s;
+};
+struct RawOp {
+  Id run;
+  std::int64_t offset;
+  double received_at_s;
+  std::string bytes;
+};
+struct EndRunOp {
+  Id run;
+  double ended_at_s;
+};
+using Op = std::variant<SessionOp, RunOp, ReadingOp, EventOp, RawOp, EndRunOp>;
+
+// Executes ops on one connection, its append statements prepared once, at first use (a store
+// created at an older schema version for a migration test never uses them).
+class Writer {
+ public:
+  explicit Writer(sqlite3* db) : db_(db) {}
+
+  void apply(const Op& op) {
+    std::visit([this](const auto& o) { write(o); }, op);
+  }
+
+ private:
+  void write(const SessionOp& o) {
+    Statement s(db_, "INSERT INTO sessions(id, started_at_s, source, note, fingerprint) VALUES (?, ?, ?, ?, ?)");
+    s.bind(1, o.id).bind(2, o.started_at_s).bind(3, o.source).bind(4, o.note).bind(5, o.fingerprint).run();
+  }
+  void write(const RunOp& o) {
+    const RunInfo& info = o.info;
+    Statement s(db_,
+                "INSERT INTO runs(id, session_id, kind, block, speed_kph, rake_deg, depth_cm, width_cm, replicate, "
+                "started_at_s, note, format, source) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    s.bind(1, o.id).bind(2, o.session).bind(3, info.kind).bind(4, info.block).bind(5, info.speed_kph);
+    s.bind(6, info.rake_deg).bind(7, info.depth_cm).bind(8, info.width_cm).bind(9, info.replicate);
+    s.bind(10, info.started_at_s).bind(11, info.note).bind(12, info.format).bind(13, info.source).run();
+    if (!info.extras.empty()) {
+      Statement x(db_, "INSERT INTO run_extras(run_id, position, name, value) VALUES (?, ?, ?, ?)");
+      int position = 0;
+      for (const auto& [name, value] : info.extras)
+        x.bind(1, o.id).bind(2, position++).bind(3, name).bind(4, value).run();
+    }
+  }
+  void write(const ReadingOp& o) {
+    if (!reading_.prepared())
+      reading_ = Statement(db_,
+                           "INSERT INTO readings(run_id, sequence, received_at_s, kN, mode, raw) "
+                           "VALUES (?, ?, ?, ?, ?, ?)");
+    reading_.bind(1, o.run).bind(2, o.sequence).bind(3, o.received_at_s).bind(4, o.kN).bind(5, o.mode);
+    reading_.bind(6, o.raw).run();
+  }
+  void write(const EventOp& o) {
+    if (!event_.prepared())
+      event_ = Statement(db_,
+                         "INSERT INTO events(id, run_id, at_s, kind, reason, detail, raw, count, duration_s) "
+                         "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    event_.bind(1, o.id).bind(2, o.run).bind(3, o.at_s).bind(4, o.kind).bind(5, o.reason).bind(6, o.detail);
+    if (o.raw.empty())
+      event_.bind_null(7);
+    else
+      event_.bind_blob(7, o.raw);
+    event_.bind(8, o.count).bind(9, o.duration_s).run();
+  }
+  void write(const RawOp& o) {
+    if (!raw_.prepared())
+      raw_ = Statement(db_, "INSERT INTO raw_chunks(run_id, offset, received_at_s, bytes) VALUES (?, ?, ?, ?)");
+    raw_.bind(1, o.run).bind(2, o.offset).bind(3, o.received_at_s).bind_blob(4, o.bytes).run();
+  }
+  void write(const EndRunOp& o) {
+    Statement s(db_, "UPDATE runs SET ended_at_s = ? WHERE id = ? AND ended_at_s IS NULL");
+    s.bind(1, o.ended_at_s).bind(2, o.run).run();
+    if (sqlite3_changes(db_) != 1)
+      throw std::runtime_error("run " + std::to_string(o.run) + " is unknown or already ended");
+  }
+
+  sqlite3* db_;
+  Statement reading_, event_, raw_;
+};
+
+// The writer lock: an flock on PATH.lock, released by the kernel when the holder dies, so a
+// crashed logger never leaves a store locked. The file names the holder for the refusal.
+class WriterLock {
+ public:
+  WriterLock() = default;
+  explicit WriterLock(const std::string& db_path);
+  WriterLock(WriterLock&& o) noexcept : fd_(o.fd_) { o.fd_ = -1; }
+  WriterLock& operator=(WriterLock&& o) noexcept {
+    std::swap(fd_, o.fd_);
+    return *this;
+  }
+  ~WriterLock() {
+    if (fd_ < 0) return;
+    // Emptied before the unlock: a stale description would mislead the next refusal.
+    if (::ftruncate(fd_, 0) != 0) {
+    }
+    ::close(fd_);
+  }
+
+ private:
+  int fd_ = -1;
+};
+
+std::string lock_path(const std::string& db_path) { return db_path + ".lock"; }
+
+std::string this_command() {
+  std::ifstream in("/proc/self/cmdline", std::ios::binary);
+  std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (char& c : all)
+    if (c == '\0' || c == '\n') c = ' ';
+  while (!all.empty() && all.back() == ' ') all.pop_back();
+  if (all.size() > 300) all = all.substr(0, 300) + "...";
+  return all;
+}
+
+std::string holder_of(const std::string& lock) {
+  std::ifstream in(lock);
+  std::map<std::string, std::string> info;
+  for (std::string line; std::getline(in, line);)
+    if (const auto eq = line.find('='); eq != std::string::npos) info[line.substr(0, eq)] = line.substr(eq + 1);
+  if (info.empty()) return "a writer that is just starting (its details are not written yet)";
+  return "pid " + info["pid"] + " on host " + info["host"] + ", since " + info["since"] + ": " + info["command"];
+}
+
+WriterLock::WriterLock(const std::string& db_path) {
+  const std::string lock = lock_path(db_path);
+  fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) {
+    const int e = errno;
+    const fs::path folder = fs::path(db_path).parent_path();
+    if (e == ENOENT) throw InputError({db_path, std::nullopt, ""}, "its folder " + folder.string() + " does not exist");
+    throw InputError({db_path, std::nullopt, ""},
+                     "cannot write beside the store (" + lock + ": " + std::strerror(e) +
+                         "); a read-only store can be read by runs, export and compare, not written");
+  }
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int e = errno;
+    ::close(fd_);
+    fd_ = -1;
+    if (e != EWOULDBLOCK) throw std::runtime_error("cannot lock " + lock + ": " + std::strerror(e));
+    throw StoreLocked({db_path, std::nullopt, ""},
+                      "in use by another writer, " + holder_of(lock) +
+                          ". One writer at a time: wait for it to end, or use another store; runs, export "
+                          "and compare can read it meanwhile (lock " + lock + ")");
+  }
+  char host[256] = "";
+  gethostname(host, sizeof host - 1);
+  const std::string text = "pid=" + std::to_string(getpid()) + "\nhost=" + host + "\nsince=" + format_utc(now_s()) +
+                           "\ncommand=" + this_command() + "\n";
+  if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, text.data(), text.size(), 0) != static_cast<ssize_t>(text.size())) {
+    // The lock holds all the same; only the refusal's description of it would be missing.
+  }
+}
+
+// A user's path that is not a store at all is theirs to fix: exit 2 naming it.
+void check_store_file(const std::string& path, bool may_be_absent) {
+  std::error_code ec;
+  const auto st = fs::status(path, ec);
+  if (!fs::exists(st)) {
+    if (may_be_absent) return;
+    throw InputError({path, std::nullopt, "--db"}, "no such database");
+  }
+  if (fs::is_directory(st)) throw InputError({path, std::nullopt, ""}, "is a folder, not a store (give its .db file)");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError({path, std::nullopt, ""}, std::string("cannot read it: ") + std::strerror(errno));
+  char head[16] = {};
+  in.read(head, sizeof head);
+  const auto n = in.gcount();
+  if (n == 0 && may_be_absent) return;  // an empty file: SQLite makes a new store of it
+  if (n < 16 || std::memcmp(head, "SQLite format 3", 16) != 0)
+    throw InputError({path, std::nullopt, ""}, "not a draftlab store: not a SQLite database file");
+}
+
+std::string uri_of(const std::string& path, const std::string& query) {
+  std::string uri = "file:";
+  for (const unsigned char c : fs::absolute(path).string()) {
+    if (c == '%' || c == '?' || c == '#' || c < 0x20 || c >= 0x7f) {
+      char buf[4];
+      std::snprintf(buf, sizeof buf, "%%%02X", c);
+      uri += buf;
+    } else {
+      uri += static_cast<char>(c);
+    }
+  }
+  return uri + "?" + query;
+}
+
+}  // namespace
 
 struct Store::Impl {
   std::string path;
   sqlite3* db = nullptr;
+  bool read_only = false;
+  WriterLock lock;
+  std::unique_ptr<Writer> writer;
   bool in_transaction = false;
   std::size_t pending = 0;
   std::map<Id, std::int64_t> next_sequence;
   std::map<Id, std::int64_t> next_offset;
-  Statement insert_reading, insert_event, insert_raw;
+  std::optional<Id> next_session_id, next_run_id, next_event_id;
+  bool hold_when_full = false;
+  std::vector<Op> held;          // with hold_when_full: every write since the last commit
+  std::optional<double> outage;  // since when writes fail for a full disk
 
   ~Impl() {
-    insert_reading = Statement();
-    insert_event = Statement();
-    insert_raw = Statement();
+    writer.reset();
     if (db) sqlite3_close(db);
   }
 
-  void write() {
-    if (!in_transaction) {
-      exec(db, "BEGIN IMMEDIATE");
-      in_transaction = true;
+  Id next_id(std::optional<Id>& next, const char* table) {
+    if (!next) {
+      Statement s(db, std::string("SELECT COALESCE(MAX(id), 0) + 1 FROM ") + table);
+      s.step();
+      next = s.integer(0);
     }
+    return (*next)++;
+  }
+
+  // After a failure SQLite may or may not have ended the transaction itself.
+  void rollback_quietly() {
+    if (!sqlite3_get_autocommit(db)) sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
+    in_transaction = false;
+  }
+
+  bool full(const SqliteError& e) const { return hold_when_full && e.code() == SQLITE_FULL; }
+
+  void submit(Op op) {
+    if (outage) {
+      held.push_back(std::move(op));
+      ++pending;
+      return;
+    }
+    try {
+      if (!in_transaction) {
+        exec(db, "BEGIN IMMEDIATE");
+        in_transaction = true;
+      }
+      writer->apply(op);
+    } catch (const SqliteError& e) {
+      if (!full(e)) throw;
+      // A spill of the page cache hit the full disk: everything since the last commit is in
+      // `held`; the transaction goes, the writes wait.
+      rollback_quietly();
+      outage = now_s();
+    }
+    if (hold_when_full) held.push_back(std::move(op));
     ++pending;
   }
 
-  // Statements of the append path, prepared once, at first use (a store created at an older
-  // schema version for a migration test never uses them).
-  Statement& reading_statement() {
-    if (!insert_reading.prepared())
-      insert_reading = Statement(db,
-                                 "INSERT INTO readings(run_id, sequence, received_at_s, kN, mode, raw) "
-                                 "VALUES (?, ?, ?, ?, ?, ?)");
-    return insert_reading;
-  }
-  Statement& event_statement() {
-    if (!insert_event.prepared())
-      insert_event = Statement(db,
-                               "INSERT INTO events(run_id, at_s, kind, reason, detail, raw, count, duration_s) "
-                               "VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
-    return insert_event;
-  }
-  Statement& raw_statement() {
-    if (!insert_raw.prepared())
-      insert_raw = Statement(db, "INSERT INTO raw_chunks(run_id, offset, received_at_s, bytes) VALUES (?, ?, ?, ?)");
-    return insert_raw;
+  // Writes the held ops in one transaction; false if the disk is still full.
+  bool retry_held() {
+    try {
+      exec(db, "BEGIN IMMEDIATE");
+      in_transaction = true;
+      for (const Op& op : held) writer->apply(op);
+      exec(db, "COMMIT");
+      in_transaction = false;
+    } catch (const SqliteError& e) {
+      rollback_quietly();
+      if (e.code() == SQLITE_FULL) return false;
+      throw;
+    }
+    return true;
   }
 
-  std::int64_t scalar(const std::string& sql, Id arg) {
-    Statement s(db, sql);
-    s.bind(1, arg);
-    return s.step() && !s.is_null(0) ? s.integer(0) : 0;
+  std::optional<std::string> why_lost() const {
+    if (read_only || !db) return std::nullopt;
+    int moved = 0;
+    if (sqlite3_file_control(db, "main", SQLITE_FCNTL_HAS_MOVED, &moved) != SQLITE_OK || !moved) return std::nullopt;
+    std::error_code ec;
+    const fs::path folder = fs::absolute(path).parent_path();
+    if (!fs::exists(folder, ec)) return "the store " + path + " is gone: its folder " + folder.string() + " was deleted or moved";
+    if (!fs::exists(path, ec)) return "the store " + path + " is gone: the file was deleted or moved";
+    return "the store " + path + " was replaced by another file";
+  }
+
+  void check_still_there() const {
+    if (auto why = why_lost()) throw StoreLost(*why + " while it was open; nothing written since is there");
   }
 };
 
@@ -149,9 +423,9 @@ Store::Store(Store&&) noexcept = default;
 Store& Store::operator=(Store&&) noexcept = default;
 
 Store::~Store() {
-  if (impl_ && impl_->in_transaction) {
+  if (impl_ && (impl_->in_transaction || impl_->outage)) {
     try {
-      commit();
+      try_commit();
     } catch (...) {
       // A destructor cannot report; the transaction rolls back when the connection closes.
     }
@@ -160,71 +434,128 @@ Store::~Store() {
 
 namespace {
 
-std::unique_ptr<Store::Impl> connect(const std::string& path, int flags) {
+sqlite3* open_connection(const std::string& name, int flags) {
   sqlite3* db = nullptr;
-  if (sqlite3_open_v2(path.c_str(), &db, flags, nullptr) != SQLITE_OK) {
+  if (sqlite3_open_v2(name.c_str(), &db, flags, nullptr) != SQLITE_OK) {
     std::string m = db ? sqlite3_errmsg(db) : "out of memory";
     sqlite3_close(db);
-    throw std::runtime_error("cannot open database " + path + ": " + m);
+    throw std::runtime_error("cannot open database " + name + ": " + m);
   }
+  sqlite3_busy_timeout(db, 5000);
+  return db;
+}
+
+// A writer's connection; the lock is taken first, so nothing is touched while another writes.
+std::unique_ptr<Store::Impl> connect_writer(const std::string& path, int flags) {
+  auto impl = std::make_unique<Store::Impl>();
+  impl->lock = WriterLock(path);
+  impl->path = path;
+  impl->db = open_connection(path, flags);
+  impl->writer = std::make_unique<Writer>(impl->db);
+  if (sqlite3_db_readonly(impl->db, "main") == 1)
+    throw InputError({path, std::nullopt, ""},
+                     "the store is read-only: runs, export and compare can read it; to log into it, copy it to a "
+                     "writable folder");
+  try {
+    exec(impl->db, "PRAGMA journal_mode = WAL");
+    exec(impl->db, "PRAGMA synchronous = FULL");
+    exec(impl->db, "PRAGMA foreign_keys = ON");
+  } catch (const SqliteError& e) {
+    if (e.code() == SQLITE_NOTADB) throw InputError({path, std::nullopt, ""}, "not a draftlab store: not a SQLite database file");
+    throw;
+  }
+  return impl;
+}
+
+void probe(sqlite3* db) { exec(db, "SELECT count(*) FROM sqlite_master"); }
+
+// A reader's connection. A WAL store in a read-only folder cannot get its shared-memory file;
+// when no WAL content is waiting (the store was closed cleanly) it is read as immutable.
+std::unique_ptr<Store::Impl> connect_reader(const std::string& path) {
   auto impl = std::make_unique<Store::Impl>();
   impl->path = path;
-  impl->db = db;
-  sqlite3_busy_timeout(db, 5000);
-  exec(db, "PRAGMA journal_mode = WAL");
-  exec(db, "PRAGMA synchronous = FULL");
-  exec(db, "PRAGMA foreign_keys = ON");
+  impl->read_only = true;
+  impl->db = open_connection(path, SQLITE_OPEN_READONLY);
+  try {
+    probe(impl->db);
+  } catch (const SqliteError& e) {
+    if (e.code() == SQLITE_NOTADB) throw InputError({path, std::nullopt, ""}, "not a draftlab store: not a SQLite database file");
+    if (e.code() != SQLITE_READONLY && e.code() != SQLITE_CANTOPEN) throw;
+    std::error_code ec;
+    const auto wal_bytes = fs::file_size(path + "-wal", ec);
+    if (!ec && wal_bytes > 0)
+      throw InputError({path, std::nullopt, ""},
+                       "its folder is read-only and it was not closed cleanly (" + path + "-wal holds " +
+                           std::to_string(wal_bytes) + " bytes not yet in it): copy the folder somewhere writable "
+                           "to read it");
+    sqlite3_close(impl->db);
+    impl->db = open_connection(uri_of(path, "immutable=1"), SQLITE_OPEN_READONLY | SQLITE_OPEN_URI);
+    probe(impl->db);
+  }
   return impl;
 }
 
 }  // namespace
 
 Store Store::open(const std::string& path) {
-  auto impl = connect(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+  check_store_file(path, true);
+  auto impl = connect_writer(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
   detail::migrate(impl->db, kSchemaVersion);
   return Store(std::move(impl));
 }
 
 Store Store::create_at_version(const std::string& path, int schema_version) {
-  auto impl = connect(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+  auto impl = connect_writer(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
   detail::migrate(impl->db, schema_version);
   return Store(std::move(impl));
 }
 
 Store Store::open_existing(const std::string& path) {
-  if (!std::filesystem::exists(path)) throw InputError({path, std::nullopt, "--db"}, "no such database");
-  auto impl = connect(path, SQLITE_OPEN_READWRITE);
+  check_store_file(path, false);
+  auto impl = connect_writer(path, SQLITE_OPEN_READWRITE);
   const int v = detail::user_version(impl->db);
   if (v == 0) throw InputError({path, std::nullopt, "--db"}, "not a draftlab database (no schema)");
   detail::migrate(impl->db, kSchemaVersion);
   return Store(std::move(impl));
 }
 
+Store Store::open_read_only(const std::string& path) {
+  check_store_file(path, false);
+  auto impl = connect_reader(path);
+  const int v = detail::user_version(impl->db);
+  if (v == 0) throw InputError({path, std::nullopt, "--db"}, "not a draftlab database (no schema)");
+  if (v > kSchemaVersion)
+    throw std::runtime_error(path + ": the database has schema version " + std::to_string(v) +
+                             ", newer than this draftlab (" + std::to_string(kSchemaVersion) + ")");
+  if (v < kSchemaVersion) {
+    // Reading needs the current tables; the upgrade is the one write a reader makes.
+    impl.reset();
+    try {
+      open_existing(path);
+    } catch (const InputError& e) {
+      throw InputError({path, std::nullopt, ""}, "schema version " + std::to_string(v) + " is older than this "
+                       "draftlab's " + std::to_string(kSchemaVersion) + " and cannot be upgraded here (" +
+                       e.what() + ")");
+    }
+    impl = connect_reader(path);
+  }
+  return Store(std::move(impl));
+}
+
 int Store::schema_version() const { return detail::user_version(impl_->db); }
 const std::string& Store::path() const { return impl_->path; }
+bool Store::read_only() const { return impl_->read_only; }
 
 Id Store::begin_session(const std::string& source, const std::string& note, double started_at_s,
                         const std::string& fingerprint) {
-  impl_->write();
-  Statement s(impl_->db, "INSERT INTO sessions(started_at_s, source, note, fingerprint) VALUES (?, ?, ?, ?)");
-  s.bind(1, started_at_s).bind(2, source).bind(3, note).bind(4, fingerprint).run();
-  return sqlite3_last_insert_rowid(impl_->db);
+  const Id id = impl_->next_id(impl_->next_session_id, "sessions");
+  impl_->submit(SessionOp{id, started_at_s, source, note, fingerprint});
+  return id;
 }
 
 Id Store::begin_run(Id session, const RunInfo& info) {
-  impl_->write();
-  Statement s(impl_->db,
-              "INSERT INTO runs(session_id, kind, block, speed_kph, rake_deg, depth_cm, width_cm, replicate, "
-              "started_at_s, note, format, source) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-  s.bind(1, session).bind(2, info.kind).bind(3, info.block).bind(4, info.speed_kph).bind(5, info.rake_deg);
-  s.bind(6, info.depth_cm).bind(7, info.width_cm).bind(8, info.replicate).bind(9, info.started_at_s);
-  s.bind(10, info.note).bind(11, info.format).bind(12, info.source).run();
-  const Id run = sqlite3_last_insert_rowid(impl_->db);
-  if (!info.extras.empty()) {
-    Statement x(impl_->db, "INSERT INTO run_extras(run_id, position, name, value) VALUES (?, ?, ?, ?)");
-    int position = 0;
-    for (const auto& [name, value] : info.extras) x.bind(1, run).bind(2, position++).bind(3, name).bind(4, value).run();
-  }
+  const Id run = impl_->next_id(impl_->next_run_id, "runs");
+  impl_->submit(RunOp{run, session, info});
   impl_->next_sequence[run] = 1;
   impl_->next_offset[run] = 0;
   return run;
@@ -233,14 +564,13 @@ Id Store::begin_run(Id session, const RunInfo& info) {
 std::int64_t Store::append_reading(Id run, double received_at_s, double kN, const std::string& mode,
                                    const std::string& raw) {
   auto it = impl_->next_sequence.find(run);
-  if (it == impl_->next_sequence.end())
-    it = impl_->next_sequence
-             .emplace(run, impl_->scalar("SELECT MAX(sequence) FROM readings WHERE run_id = ?", run) + 1)
-             .first;
-  impl_->write();
+  if (it == impl_->next_sequence.end()) {
+    Statement s(impl_->db, "SELECT COALESCE(MAX(sequence), 0) + 1 FROM readings WHERE run_id = ?");
+    s.bind(1, run).step();
+    it = impl_->next_sequence.emplace(run, s.integer(0)).first;
+  }
   const std::int64_t sequence = it->second;
-  auto& s = impl_->reading_statement();
-  s.bind(1, run).bind(2, sequence).bind(3, received_at_s).bind(4, kN).bind(5, mode).bind(6, raw).run();
+  impl_->submit(ReadingOp{run, sequence, received_at_s, kN, mode, raw});
   ++it->second;
   return sequence;
 }
@@ -248,53 +578,145 @@ std::int64_t Store::append_reading(Id run, double received_at_s, double kN, cons
 Id Store::append_event(Id run, double at_s, const std::string& kind, const std::string& reason,
                        const std::string& detail, const std::string& raw, std::int64_t count,
                        double duration_s) {
-  impl_->write();
-  auto& s = impl_->event_statement();
-  s.bind(1, run).bind(2, at_s).bind(3, kind).bind(4, reason).bind(5, detail);
-  if (raw.empty())
-    s.bind_null(6);
-  else
-    s.bind_blob(6, raw);
-  s.bind(7, count).bind(8, duration_s).run();
-  return sqlite3_last_insert_rowid(impl_->db);
+  const Id id = impl_->next_id(impl_->next_event_id, "events");
+  impl_->submit(EventOp{id, run, at_s, kind, reason, detail, raw, count, duration_s});
+  return id;
 }
 
 void Store::append_raw(Id run, double received_at_s, const std::string& bytes) {
   if (bytes.empty()) return;
   auto it = impl_->next_offset.find(run);
-  if (it == impl_->next_offset.end())
-    it = impl_->next_offset
-             .emplace(run, impl_->scalar("SELECT MAX(offset + length(bytes)) FROM raw_chunks WHERE run_id = ?", run))
-             .first;
-  impl_->write();
-  impl_->raw_statement().bind(1, run).bind(2, it->second).bind(3, received_at_s).bind_blob(4, bytes).run();
+  if (it == impl_->next_offset.end()) {
+    Statement s(impl_->db, "SELECT COALESCE(MAX(offset + length(bytes)), 0) FROM raw_chunks WHERE run_id = ?");
+    s.bind(1, run).step();
+    it = impl_->next_offset.emplace(run, s.integer(0)).first;
+  }
+  impl_->submit(RawOp{run, it->second, received_at_s, bytes});
   it->second += static_cast<std::int64_t>(bytes.size());
 }
 
-void Store::end_run(Id run, double ended_at_s) {
-  impl_->write();
-  Statement s(impl_->db, "UPDATE runs SET ended_at_s = ? WHERE id = ? AND ended_at_s IS NULL");
-  s.bind(1, ended_at_s).bind(2, run).run();
-  if (sqlite3_changes(impl_->db) != 1) throw std::runtime_error("run " + std::to_string(run) + " is unknown or already ended");
+void Store::end_run(Id run, double ended_at_s) { impl_->submit(EndRunOp{run, ended_at_s}); }
+
+bool Store::try_commit() {
+  auto& m = *impl_;
+  if (m.outage) {
+    if (!m.retry_held()) return false;
+    m.outage.reset();
+  } else if (m.in_transaction) {
+    try {
+      exec(m.db, "COMMIT");
+      m.in_transaction = false;
+    } catch (const SqliteError& e) {
+      const bool hold = m.full(e);
+      m.rollback_quietly();
+      if (!hold) {
+        m.pending = 0;
+        m.held.clear();
+        throw;
+      }
+      m.outage = now_s();
+      return false;
+    }
+  }
+  m.pending = 0;
+  m.held.clear();
+  m.check_still_there();
+  return true;
 }
 
 void Store::commit() {
-  if (!impl_->in_transaction) return;
-  exec(impl_->db, "COMMIT");
-  impl_->in_transaction = false;
-  impl_->pending = 0;
+  if (!try_commit())
+    throw std::runtime_error("cannot write " + impl_->path + ": the disk is full (" +
+                             std::to_string(impl_->held.size()) + " writes held in memory)");
 }
 
 void Store::rollback() {
-  if (!impl_->in_transaction) return;
-  exec(impl_->db, "ROLLBACK");
-  impl_->in_transaction = false;
-  impl_->pending = 0;
-  impl_->next_sequence.clear();
-  impl_->next_offset.clear();
+  auto& m = *impl_;
+  if (m.in_transaction) exec(m.db, "ROLLBACK");
+  m.in_transaction = false;
+  m.outage.reset();
+  m.held.clear();
+  m.pending = 0;
+  m.next_sequence.clear();
+  m.next_offset.clear();
+  m.next_session_id.reset();
+  m.next_run_id.reset();
+  m.next_event_id.reset();
 }
 
 std::size_t Store::pending() const { return impl_->pending; }
+
+void Store::hold_writes_when_full(bool on) { impl_->hold_when_full = on; }
+
+std::optional<Outage> Store::outage() const {
+  if (!impl_->outage) return std::nullopt;
+  Outage o;
+  o.since_s = *impl_->outage;
+  o.held_writes = impl_->held.size();
+  for (const Op& op : impl_->held) o.held_readings += std::holds_alternative<ReadingOp>(op);
+  return o;
+}
+
+std::optional<std::string> Store::lost() const { return impl_->why_lost(); }
+
+std::string Store::rescue() {
+  auto& m = *impl_;
+  if (m.in_transaction) {
+    // Committed into the open connection (if its file is deleted, into the unlinked file).
+    try {
+      exec(m.db, "COMMIT");
+      m.in_transaction = false;
+      m.held.clear();
+    } catch (const SqliteError& e) {
+      m.rollback_quietly();
+      if (!m.full(e)) throw;
+      m.outage = now_s();
+    }
+  }
+  std::vector<fs::path> folders;
+  std::error_code ec;
+  const fs::path own = fs::absolute(m.path, ec).parent_path();
+  if (fs::is_directory(own, ec)) folders.push_back(own);
+  if (const auto cwd = fs::current_path(ec); !ec) folders.push_back(cwd);
+  if (const char* tmp = std::getenv("TMPDIR"); tmp && *tmp) folders.emplace_back(tmp);
+  folders.emplace_back("/tmp");
+  char stamp[32];
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  std::strftime(stamp, sizeof stamp, "%Y%m%dT%H%M%SZ", &tm);
+  const std::string stem = fs::path(m.path).stem().string();
+  std::string tried;
+  for (std::size_t i = 0; i < folders.size(); ++i) {
+    bool seen = false;
+    for (std::size_t j = 0; j < i; ++j) seen = seen || fs::equivalent(folders[i], folders[j], ec);
+    if (seen) continue;
+    fs::path target = folders[i] / (stem + ".rescued-" + stamp + ".db");
+    for (int n = 2; fs::exists(target, ec); ++n) target = folders[i] / (stem + ".rescued-" + stamp + "-" + std::to_string(n) + ".db");
+    try {
+      Statement vacuum(m.db, "VACUUM INTO ?");
+      vacuum.bind(1, target.string()).run();
+      if (!m.held.empty()) {
+        sqlite3* copy = open_connection(target.string(), SQLITE_OPEN_READWRITE);
+        try {
+          Writer w(copy);
+          exec(copy, "BEGIN IMMEDIATE");
+          for (const Op& op : m.held) w.apply(op);
+          exec(copy, "COMMIT");
+        } catch (...) {
+          sqlite3_close(copy);
+          throw;
+        }
+        sqlite3_close(copy);
+      }
+      return target.string();
+    } catch (const std::exception& e) {
+      fs::remove(target, ec);
+      tried += "\n  " + target.string() + ": " + e.what();
+    }
+  }
+  throw std::runtime_error("no rescue copy could be written:" + tried);
+}
 
 Id Store::edit_run(Id run, const std::string& field, const std::string& new_value, const std::string& reason,
                    double at_s) {

@@ -1,6 +1,7 @@
 #pragma once
 // The live logger: one Boost.Asio io_context drives the port read, the watchdog tick, the
-// commit pacing, the optional stop-after timer and SIGINT/SIGTERM. What the bytes mean and
+// commit pacing, the optional stop-after timer and SIGINT/SIGTERM/SIGHUP (a closed terminal or
+// a dropped SSH session ends the run as Ctrl-C does). What the bytes mean and
 // where they go is the Ingest's business (daq/msi + daq/store in the CLI, a fake in tests),
 // the way libsigrok keeps transport, protocol parser and driver glue apart.
 #include <boost/asio/io_context.hpp>
@@ -41,11 +42,12 @@ class Ingest {
   // The port was reopened: whatever partial line was buffered belongs to the old connection.
   virtual void reopened(SystemTime at) = 0;
   virtual void record(const WatchdogEvent& event, SystemTime at, SystemTime since) = 0;
-  // Make everything fed so far durable.
+  // Make everything fed so far durable. Throws when logging cannot go on (the store lost, a
+  // long disk outage): the logger then stops with StopReason::failed.
   virtual void commit() = 0;
 };
 
-enum class StopReason { none, duration, signal, requested };
+enum class StopReason { none, duration, signal, requested, failed };
 
 struct LoggerOptions {
   std::string path;  // reopened by this path after the device vanishes
@@ -75,6 +77,8 @@ class Logger {
   void stop(StopReason reason);
   StopReason stop_reason() const { return stop_reason_; }
   int stop_signal() const { return stop_signal_; }
+  // With StopReason::failed: what the Ingest's commit threw.
+  const std::string& failure() const { return failure_; }
 
   const Watchdog& watchdog() const { return watchdog_; }
   long readings() const { return readings_; }
@@ -112,6 +116,7 @@ class Logger {
   long readings_ = 0, rejected_ = 0;
   std::optional<double> last_value_;
   std::string last_reopen_error_;
+  std::string failure_;
 };
 
 }  // namespace draftlab::serial

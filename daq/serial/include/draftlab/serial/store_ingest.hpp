@@ -2,6 +2,11 @@
 // The Ingest the command line uses: bytes through the MSI parser (daq/msi) into the store
 // (daq/store), each reading, rejected line, watchdog event and the raw bytes of the run.
 // Between runs of a run sheet the parser keeps its framing but nothing is stored.
+//
+// Nothing logged is lost to the store's troubles: a full disk holds the writes in memory and
+// retries them at every commit; only an outage longer than the limit ends logging. A store
+// whose file is deleted or moved ends it too. Either way settle() rescues what was logged.
+#include <chrono>
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,6 +23,9 @@ class StoreIngest : public Ingest {
  public:
   StoreIngest(store::Store& store, store::Id session, std::unique_ptr<msi::LineFormat> format);
 
+  // How long the disk may stay full before logging ends (default 300 s).
+  void set_disk_outage_limit(std::chrono::duration<double> limit) { outage_limit_ = limit; }
+
   // Opens a run and commits it, so even a run killed at once exists.
   store::Id begin_run(const store::RunInfo& info);
   void end_run(SystemTime at);
@@ -29,6 +37,14 @@ class StoreIngest : public Ingest {
   long run_rejected() const { return run_rejected_; }
   const std::vector<double>& run_kN() const { return run_kN_; }
 
+  // For the status line: the disk outage now going on, or empty.
+  std::string warning() const;
+  // Why logging must end (the store lost, a long outage), once it must.
+  const std::optional<std::string>& problem() const { return problem_; }
+  // Called once logging has ended: empty when everything logged is in the store; otherwise
+  // what went wrong and the rescue copy that holds it all (or what could not be kept).
+  std::optional<std::string> settle();
+
   std::vector<LineOutcome> feed(const std::uint8_t* data, std::size_t size, SystemTime received_at) override;
   void reopened(SystemTime at) override;
   void record(const WatchdogEvent& event, SystemTime at, SystemTime since) override;
@@ -36,6 +52,8 @@ class StoreIngest : public Ingest {
 
  private:
   LineOutcome store_outcome(msi::Outcome&& outcome, double at_s);
+  // A commit that records, rather than throws, why logging must end.
+  void commit_quietly();
 
   store::Store& store_;
   store::Id session_;
@@ -43,6 +61,8 @@ class StoreIngest : public Ingest {
   std::optional<store::Id> run_;
   std::vector<double> run_kN_;
   long run_rejected_ = 0;
+  std::chrono::duration<double> outage_limit_{300.0};
+  std::optional<std::string> problem_;
 };
 
 }  // namespace draftlab::serial

@@ -8,15 +8,23 @@
 // logger commits at most every 250 ms; replay commits once, so a failed replay leaves the
 // database as it was).
 //
+// One writer: a writer (open, open_existing) holds an flock on PATH.lock, which names it (pid,
+// host, command, since); a second writer is refused with StoreLocked (exit 2) instead of dying
+// on SQLite's busy timeout mid-run. Readers (open_read_only) take no lock and never write, so
+// they work beside a logger and on read-only media.
+//
 // Immutability: readings, events, raw bytes and sessions are never updated or deleted, and a
 // run, once ended, changes only through edit_run(), which logs old and new value and reason
 // (enforced by triggers in the schema, not only by this class).
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "draftlab/core/error.hpp"
 
 namespace draftlab::store {
 
@@ -92,12 +100,37 @@ struct EditRecord {
   std::string reason;
 };
 
+// Another writer holds the store (its lock file names who). A user's matter: exit 2.
+class StoreLocked : public InputError {
+ public:
+  using InputError::InputError;
+};
+
+// The file at path() is no longer the one this connection writes (its folder deleted, the file
+// moved or replaced): what is committed lives only in the open connection until rescue().
+class StoreLost : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Writes held in memory while the disk is full (hold_writes_when_full).
+struct Outage {
+  double since_s = 0.0;  // epoch seconds of the first failed write
+  std::size_t held_writes = 0;
+  std::size_t held_readings = 0;
+};
+
 class Store {
  public:
-  // Opens (creating if absent) and migrates to kSchemaVersion. Throws std::runtime_error.
+  // A writer: opens (creating if absent), takes the writer lock and migrates to kSchemaVersion
+  // (in one exclusive transaction, so two starts on a new store cannot race). Throws
+  // StoreLocked, InputError (not a SQLite file, a folder that cannot be written), runtime_error.
   static Store open(const std::string& path);
-  // Opens an existing store without creating or migrating it; InputError if it is absent.
+  // A writer of an existing store; InputError if it is absent or not a draftlab store.
   static Store open_existing(const std::string& path);
+  // A reader: never writes, takes no lock, works beside a writer and on a read-only file or
+  // folder. An older schema is upgraded first when the store can be written, else InputError.
+  static Store open_read_only(const std::string& path);
   // Creates a store at an older schema version, to test the migrations.
   static Store create_at_version(const std::string& path, int schema_version);
   Store(Store&&) noexcept;
@@ -106,6 +139,7 @@ class Store {
 
   int schema_version() const;
   const std::string& path() const;
+  bool read_only() const;
 
   Id begin_session(const std::string& source, const std::string& note, double started_at_s,
                    const std::string& fingerprint = "");
@@ -119,9 +153,24 @@ class Store {
   void append_raw(Id run, double received_at_s, const std::string& bytes);
   void end_run(Id run, double ended_at_s);
 
+  // Makes the writes durable. Throws StoreLost when the file at path() is no longer this one
+  // (checked at every call, also with nothing to commit), runtime_error on a failure.
   void commit();
+  // As commit(), but a full disk (SQLITE_FULL) is not an error: with hold_writes_when_full the
+  // writes stay in memory, in order, and false is returned; each later call retries them first.
+  bool try_commit();
   void rollback();  // drops writes since the last commit
   std::size_t pending() const;  // writes since the last commit
+  // Keep every write since the last commit in memory so a full disk loses nothing (the live
+  // logger; replay leaves it off and fails whole instead).
+  void hold_writes_when_full(bool on);
+  std::optional<Outage> outage() const;
+  // Why the file at path() is not the one open (deleted, moved or replaced), if it is not.
+  std::optional<std::string> lost() const;
+  // Writes everything this connection holds (committed, and held through a full disk) as a
+  // complete store to a new file STEM.rescued-UTC.db beside path(), else in the working folder,
+  // else in $TMPDIR or /tmp; returns its path. Throws runtime_error naming every place tried.
+  std::string rescue();
 
   // Changes one field of a run (note, block, speed_kph, rake_deg, depth_cm, width_cm,
   // replicate, kind) and logs it. Commits. InputError for an unknown run or field.

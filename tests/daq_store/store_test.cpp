@@ -11,6 +11,7 @@
 
 #include "draftlab/core/error.hpp"
 #include "draftlab/store/store.hpp"
+#include "full_disk_vfs.hpp"
 
 using namespace draftlab::store;
 namespace fs = std::filesystem;
@@ -400,4 +401,88 @@ TEST(StoreLoss, AFolderDeletedUnderTheWriterIsDetectedAtTheNextCommitAndRescued)
   EXPECT_EQ(copy.runs()[0].ended_at_s, 30);
   EXPECT_EQ(copy.readings(run).size(), 20u);
   fs::remove(rescued);
+}
+
+// ---- A full disk (SQLITE_FULL from a VFS over the real one: tests/support/full_disk_vfs.hpp) ----
+
+// Before: the commit failed with "database or disk is full", the transaction went, and the
+// logger died with its readings. Now the writes wait in memory, in order, and go in when
+// space returns.
+TEST(StoreFullDisk, WritesHeldThroughAFullDiskAreStoredInOrderWhenSpaceReturns) {
+  draftlab::testing::FullDiskVfs::install();
+  const fs::path dir = scratch_folder("full");
+  const std::string path = (dir / "field.db").string();
+  auto s = Store::open(path);
+  s.hold_writes_when_full(true);
+  const auto run = s.begin_run(s.begin_session("field", "", 0), treatment());
+  s.append_reading(run, 0, 0, "gross", "x");
+  ASSERT_TRUE(s.try_commit());
+  draftlab::testing::FullDiskVfs::set_full(dir.string());
+  for (int i = 1; i <= 50; ++i) s.append_reading(run, i, i, "gross", "x");
+  s.append_event(run, 25, "dropout", "", "");
+  s.append_raw(run, 1, "abc");
+  EXPECT_FALSE(s.try_commit());
+  ASSERT_TRUE(s.outage());
+  EXPECT_EQ(s.outage()->held_readings, 50u);
+  for (int i = 51; i <= 100; ++i) s.append_reading(run, i, i, "gross", "x");
+  s.end_run(run, 101);
+  EXPECT_FALSE(s.try_commit());  // still full: retried, held again
+  EXPECT_EQ(s.outage()->held_readings, 100u);
+  EXPECT_GT(draftlab::testing::FullDiskVfs::failed_writes(), 0);
+  draftlab::testing::FullDiskVfs::set_full("");
+  EXPECT_TRUE(s.try_commit());
+  EXPECT_FALSE(s.outage());
+  const auto readings = Store::open_read_only(path).readings(run);
+  ASSERT_EQ(readings.size(), 101u);
+  for (std::size_t i = 0; i < readings.size(); ++i) {
+    EXPECT_EQ(readings[i].sequence, static_cast<std::int64_t>(i + 1));
+    EXPECT_EQ(readings[i].kN, static_cast<double>(i));
+  }
+  EXPECT_EQ(s.events(run).size(), 1u);
+  EXPECT_EQ(s.raw(run).size(), 1u);
+  EXPECT_EQ(s.runs()[0].ended_at_s, 101);
+  fs::remove_all(dir);
+}
+
+// Replay holds nothing: it fails whole on a full disk and leaves the store as it was.
+TEST(StoreFullDisk, WithoutHoldingACommitOnAFullDiskFailsAndStoresNothing) {
+  draftlab::testing::FullDiskVfs::install();
+  const fs::path dir = scratch_folder("full-replay");
+  const std::string path = (dir / "field.db").string();
+  auto s = Store::open(path);
+  const auto run = s.begin_run(s.begin_session("replay", "", 0), treatment());
+  draftlab::testing::FullDiskVfs::set_full(dir.string());
+  for (int i = 1; i <= 20; ++i) s.append_reading(run, i, i, "gross", "x");
+  EXPECT_THROW(s.commit(), std::runtime_error);
+  draftlab::testing::FullDiskVfs::set_full("");
+  EXPECT_TRUE(s.runs().empty());
+  fs::remove_all(dir);
+}
+
+// A long outage: what is held goes, with the store, into a rescue copy on another disk.
+TEST(StoreFullDisk, ARescueCopyHoldsTheStoreAndTheWritesTheFullDiskRefused) {
+  draftlab::testing::FullDiskVfs::install();
+  const fs::path dir = scratch_folder("full-rescue");
+  const fs::path elsewhere = scratch_folder("full-rescue-cwd");
+  const std::string path = (dir / "field.db").string();
+  auto s = Store::open(path);
+  s.hold_writes_when_full(true);
+  const auto run = s.begin_run(s.begin_session("field", "", 0), treatment());
+  s.append_reading(run, 0, 0.5, "gross", "x");
+  ASSERT_TRUE(s.try_commit());
+  draftlab::testing::FullDiskVfs::set_full(dir.string());
+  for (int i = 1; i <= 30; ++i) s.append_reading(run, i, 0.5 + i, "gross", "x");
+  s.end_run(run, 31);
+  EXPECT_FALSE(s.try_commit());
+  const fs::path cwd = fs::current_path();
+  fs::current_path(elsewhere);  // beside the store is the full disk: the working folder is next
+  const std::string rescued = s.rescue();
+  fs::current_path(cwd);
+  draftlab::testing::FullDiskVfs::set_full("");
+  EXPECT_EQ(fs::path(rescued).parent_path(), elsewhere) << rescued;
+  const auto copy = Store::open_read_only(rescued);
+  ASSERT_EQ(copy.readings(run).size(), 31u);
+  EXPECT_EQ(copy.runs()[0].ended_at_s, 31);
+  fs::remove_all(dir);
+  fs::remove_all(elsewhere);
 }

@@ -1,6 +1,6 @@
 draftlab_test(serial
   SOURCES watchdog_test.cpp port_test.cpp logger_test.cpp log_bad_input_test.cpp plan_walker_test.cpp
-          live_e2e_test.cpp live_support.cpp
+          live_e2e_test.cpp live_support.cpp store_ingest_test.cpp
   DEPS draftlab::serial draftlab::store draftlab_testing SQLite::SQLite3 util
   # A simulator streams in real time and the logger must keep up (lines per second, silence
   # thresholds): under the DEM simulations' load on both cores they missed their timing in CI

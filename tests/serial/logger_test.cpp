@@ -155,3 +155,25 @@ TEST(Logger, StopsAfterTheDurationWithAFinalCommit) {
   EXPECT_EQ(ingest.values, std::vector<double>{1.5});
   EXPECT_EQ(ingest.commits, 1);
 }
+
+// An Ingest that cannot go on (the store lost, a long disk outage) stops the logger, and the
+// reason is kept for the caller to report.
+TEST(Logger, AFailingCommitStopsTheLoggerWithItsReason) {
+  struct Failing : FakeIngest {
+    void commit() override {
+      if (++commits >= 3) throw std::runtime_error("the store is gone");
+    }
+  } ingest;
+  Pty pty;
+  asio::io_context io;
+  LoggerOptions options;
+  options.path = pty.name;
+  options.commit_interval = 20ms;
+  options.handle_signals = false;
+  Logger logger(io, options, ingest, open_port(pty.name, options.line));
+  logger.start();
+  io.run_for(5s);
+  EXPECT_EQ(logger.stop_reason(), StopReason::failed);
+  EXPECT_EQ(logger.failure(), "the store is gone");
+  EXPECT_EQ(ingest.commits, 4);  // and stop()'s final commit is tried once, without recursing
+}

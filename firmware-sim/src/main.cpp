@@ -2,6 +2,7 @@
 // truth, replay manifest) from a profile.
 #include <QCommandLineParser>
 #include <QCoreApplication>
+#include <csignal>
 #include <cstdio>
 
 #include "draftlab/core/error.hpp"
@@ -82,7 +83,11 @@ int main(int argc, char** argv) {
       options.vanish_for_s = seconds("vanish-for");
       options.linger_s = seconds("linger");
       options.loop = p.isSet("loop");
-      draftlab::firmware::serve_pty(profile, options, stdout);
+      if (const int signo = draftlab::firmware::serve_pty(profile, options, stdout)) {
+        // Ended by a signal, its link removed: die of it, as the caller expects of one.
+        std::signal(signo, SIG_DFL);
+        std::raise(signo);
+      }
       return draftlab::kExitOk;
     }
     const auto manifest = draftlab::firmware::write_capture(profile, p.value("out").toStdString());

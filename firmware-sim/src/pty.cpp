@@ -1,6 +1,7 @@
 #include "draftlab/firmware/pty.hpp"
 
 #include <pty.h>
+#include <signal.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -50,6 +51,50 @@ void relink(const std::string& link, const std::string& target) {
   fs::create_symlink(target, tmp);
   fs::rename(tmp, link);
 }
+
+// Removes the link when it goes out of scope, however serve_pty ends.
+class LinkGuard {
+ public:
+  explicit LinkGuard(std::string link) : link_(std::move(link)) {}
+  LinkGuard(const LinkGuard&) = delete;
+  LinkGuard& operator=(const LinkGuard&) = delete;
+  ~LinkGuard() {
+    std::error_code ec;
+    if (!link_.empty()) fs::remove(link_, ec);
+  }
+
+ private:
+  std::string link_;
+};
+
+// Sleeps that a stop signal ends at once: the signals are blocked while streaming and taken
+// with sigtimedwait, so the link is removed by the code, not left by a default death.
+class StopSignals {
+ public:
+  StopSignals() {
+    sigemptyset(&set_);
+    for (const int s : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&set_, s);
+    sigprocmask(SIG_BLOCK, &set_, &old_);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+  ~StopSignals() { sigprocmask(SIG_SETMASK, &old_, nullptr); }
+
+  // 0 once `until` is reached, or the number of the stop signal that came first.
+  int sleep_until(Clock::time_point until) const {
+    for (;;) {
+      const auto left = until - Clock::now();
+      const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(left).count();
+      timespec ts{static_cast<time_t>(ns > 0 ? ns / 1'000'000'000 : 0), static_cast<long>(ns > 0 ? ns % 1'000'000'000 : 0)};
+      const int s = sigtimedwait(&set_, nullptr, &ts);
+      if (s > 0) return s;
+      if (errno == EAGAIN || ns <= 0) return 0;  // timed out (EINTR: another signal; wait on)
+    }
+  }
+
+ private:
+  sigset_t set_{}, old_{};
+};
 
 class TruthWriter {
  public:
@@ -113,7 +158,8 @@ void PtyPort::write(const std::string& bytes) {
   }
 }
 
-void serve_pty(const Profile& profile, const PtyOptions& options, std::FILE* announce) {
+int serve_pty(const Profile& profile, const PtyOptions& options, std::FILE* announce) {
+  const StopSignals signals;
   auto appear = [&] {
     auto port = std::make_unique<PtyPort>(options.baud);
     if (!options.link.empty()) relink(options.link, port->slave_path());
@@ -122,7 +168,9 @@ void serve_pty(const Profile& profile, const PtyOptions& options, std::FILE* ann
     return port;
   };
   TruthWriter truth(options.truth_path);
-  std::unique_ptr<PtyPort> port = appear();
+  std::unique_ptr<PtyPort> port;
+  const LinkGuard link_guard(options.link);  // declared after the port: removed before it closes
+  port = appear();
   const auto start = Clock::now();
   auto since_start_s = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
   const bool vanishes = options.vanish_at_s >= 0.0;
@@ -138,7 +186,7 @@ void serve_pty(const Profile& profile, const PtyOptions& options, std::FILE* ann
       for (const Chunk& c : s.chunks) {
         due = start + offset +
               std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(c.at_s - t0));
-        std::this_thread::sleep_until(due);
+        if (const int signo = signals.sleep_until(due)) return signo;
         const double t = since_start_s();
         const bool gone = vanishes && t >= options.vanish_at_s && t < options.vanish_at_s + options.vanish_for_s;
         if (gone && port) {
@@ -169,9 +217,8 @@ void serve_pty(const Profile& profile, const PtyOptions& options, std::FILE* ann
     }
   } while (options.loop);
   if (!port) port = appear();
-  std::this_thread::sleep_for(std::chrono::duration<double>(options.linger_s));
-  std::error_code ec;
-  if (!options.link.empty()) fs::remove(options.link, ec);  // before the pty closes, as above
+  return signals.sleep_until(Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                                std::chrono::duration<double>(options.linger_s)));
 }
 
 }  // namespace draftlab::firmware

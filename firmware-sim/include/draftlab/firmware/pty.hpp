@@ -37,7 +37,10 @@ struct PtyOptions {
 };
 
 // Streams the profile's runs back to back; prints "pty PATH" on `announce` whenever a pty
-// (re)appears and "vanished" when it goes. Returns when done (never with loop).
-void serve_pty(const Profile& profile, const PtyOptions& options, std::FILE* announce);
+// (re)appears and "vanished" when it goes. Returns when done (never with loop), 0, or when
+// SIGINT, SIGTERM or SIGHUP came, that signal's number. The link is removed on every ending,
+// an exception's too, before the pty closes: a link left naming a closed pty would lead a
+// logger onto whichever program gets that pty number next.
+int serve_pty(const Profile& profile, const PtyOptions& options, std::FILE* announce);
 
 }  // namespace draftlab::firmware

@@ -486,3 +486,28 @@ TEST(StoreFullDisk, ARescueCopyHoldsTheStoreAndTheWritesTheFullDiskRefused) {
   fs::remove_all(dir);
   fs::remove_all(elsewhere);
 }
+
+// A reader of a store from an older draftlab upgrades it first when it can be written (the
+// one write a reader makes), and says why not when it cannot.
+TEST(StoreOpening, AReaderUpgradesAnOlderStoreOrSaysWhyItCannot) {
+  const fs::path dir = scratch_folder("old-reader");
+  const std::string path = (dir / "old.db").string();
+  {
+    auto old = Store::create_at_version(path, 2);
+    old.begin_session("old", "", 0);
+    old.commit();
+  }
+  const std::string frozen = (dir / "frozen.db").string();
+  fs::copy_file(path, frozen);
+  EXPECT_EQ(Store::open_read_only(path).schema_version(), kSchemaVersion);
+  fs::permissions(frozen, fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
+  EXPECT_EQ(in_child(
+                [&] {
+                  const std::string m = message_of([&] { Store::open_read_only(frozen); });
+                  std::fprintf(stderr, "old read-only store: %s\n", m.c_str());
+                  return m.find("schema version 2 is older") != std::string::npos ? 0 : 1;
+                },
+                true),
+            0);
+  fs::remove_all(dir);
+}

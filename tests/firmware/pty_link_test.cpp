@@ -55,9 +55,10 @@ TEST_P(PtyLinkSignal, IsRemovedWhenASignalEndsTheSimulator) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Signals, PtyLinkSignal, ::testing::Values(SIGINT, SIGTERM, SIGHUP),
-                         [](const auto& info) {
-                           return std::string(info.param == SIGINT ? "Sigint" : info.param == SIGTERM ? "Sigterm"
-                                                                                                      : "Sighup");
+                         [](const ::testing::TestParamInfo<int>& param) {
+                           return std::string(param.param == SIGINT    ? "Sigint"
+                                              : param.param == SIGTERM ? "Sigterm"
+                                                                       : "Sighup");
                          });
 
 TEST(PtyLink, IsRemovedAtTheNormalEndAndAfterAVanishing) {

@@ -201,9 +201,10 @@ TEST_P(LiveLoggingSignal, EndsTheRunCleanlyAndCheckpoints) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Signals, LiveLoggingSignal, ::testing::Values(SIGINT, SIGTERM, SIGHUP),
-                         [](const auto& info) {
-                           return std::string(info.param == SIGINT ? "Sigint" : info.param == SIGTERM ? "Sigterm"
-                                                                                                      : "Sighup");
+                         [](const ::testing::TestParamInfo<int>& param) {
+                           return std::string(param.param == SIGINT    ? "Sigint"
+                                              : param.param == SIGTERM ? "Sigterm"
+                                                                       : "Sighup");
                          });
 
 // Before: with its folder deleted the logger went on into the deleted file, printed a normal

@@ -95,3 +95,15 @@ TEST(StoreIngestFullDisk, ShortOutagesLoseNothingAndALongOneEndsWithARescueCopy)
   fs::remove_all(dir);
   fs::remove_all(elsewhere);
 }
+
+// The session the caller opened is committed before writes are held: held writes of its runs
+// retried after an outage must find it (a foreign key), not a session rolled back with them.
+TEST(StoreIngestFullDisk, TheSessionIsDurableBeforeAnyWriteIsHeld) {
+  const fs::path dir = folder("session");
+  const std::string path = (dir / "field.db").string();
+  auto store = store::Store::open(path);
+  const auto session = store.begin_session("test", "", 0);
+  serial::StoreIngest ingest(store, session, msi::make_format("string1"));
+  EXPECT_EQ(store::Store::open_read_only(path).sessions().size(), 1u);
+  fs::remove_all(dir);
+}

@@ -12,6 +12,9 @@ double epoch_seconds(SystemTime t) { return std::chrono::duration<double>(t.time
 
 StoreIngest::StoreIngest(store::Store& store, store::Id session, std::unique_ptr<msi::LineFormat> format)
     : store_(store), session_(session), parser_(std::move(format)) {
+  // What the caller wrote before (the session) is made durable first: it is not among the
+  // held writes, so a full disk now would lose it from under the runs that refer to it.
+  store_.commit();
   store_.hold_writes_when_full(true);
 }
 

@@ -78,8 +78,8 @@ void StoreIngest::commit_quietly() {
     const double held_s = epoch_seconds(std::chrono::system_clock::now()) - o->since_s;
     if (held_s > outage_limit_.count()) {
       char text[160];
-      std::snprintf(text, sizeof text, "the disk holding the store has been full for %.0f s (limit %.0f s)", held_s,
-                    outage_limit_.count());
+      std::snprintf(text, sizeof text, "the disk holding the store has been full for %.1f s (--disk-outage-s %g)",
+                    held_s, outage_limit_.count());
       problem_ = text;
     }
   } catch (const store::StoreLost& e) {

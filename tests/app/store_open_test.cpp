@@ -1,11 +1,16 @@
 // Opening stores from the command line as a user has them: on a read-only archive or USB
 // stick, and the wrong file given as the store.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
+#include <thread>
 
+#include "child.hpp"
 #include "run_process.hpp"
 
 using draftlab::testing::ProcessResult;
@@ -86,5 +91,45 @@ TEST(CliStore, AFileThatIsNotAStoreIsBadInputNamingIt) {
   std::string header;
   std::getline(in, header);
   EXPECT_EQ(header, "block,speed_kph,rake_deg,depth_cm,measured_kN_per_cm");  // untouched
+  fs::remove_all(dir);
+}
+
+namespace {
+
+long stored_runs(const std::string& db) {
+  const auto r = run_process(DRAFTLAB_EXE, {"runs", "--db", db});
+  long n = 0;
+  std::istringstream lines(r.out);
+  for (std::string line; std::getline(lines, line);) n += !line.empty() && std::isdigit(static_cast<unsigned char>(line[0]));
+  return n;
+}
+
+}  // namespace
+
+// A replay is all or nothing: ended by SIGINT, SIGTERM or SIGHUP (a closed terminal) it stores
+// nothing, and the writer lock dies with it, so the next writer gets in at once.
+TEST(CliStore, AReplayEndedBySignalStoresNothingAndFreesTheStore) {
+  const fs::path dir = scratch("replay-signal");
+  const std::string profile = std::string(DRAFTLAB_SOURCE_DIR) + "/firmware-sim/profiles/example.json";
+  const std::string db = (dir / "field.db").string();
+  ASSERT_EQ(run_process(MSI_SIM_EXE, {"--profile", profile, "--out", (dir / "a").string()}).exit_status, 0);
+  ASSERT_EQ(run_process(MSI_SIM_EXE, {"--profile", profile, "--seed", "8", "--out", (dir / "b").string()}).exit_status, 0);
+  ASSERT_EQ(run_process(DRAFTLAB_EXE, {"replay", "--db", db, "--manifest", (dir / "a" / "manifest.csv").string()})
+                .exit_status,
+            0);
+  const long before = stored_runs(db);
+  ASSERT_EQ(before, 3);  // the example profile's rolling run and two runs
+  for (const int signo : {SIGINT, SIGTERM, SIGHUP}) {
+    // Realtime: the example's 80 s of streams are still being fed when the signal comes.
+    draftlab::testing::Child replay(DRAFTLAB_EXE, {"replay", "--db", db, "--manifest",
+                                                   (dir / "b" / "manifest.csv").string(), "--rate", "realtime"});
+    std::this_thread::sleep_for(std::chrono::milliseconds(700));
+    replay.signal(signo);
+    EXPECT_EQ(replay.wait(std::chrono::seconds(10)), 128 + signo) << replay.err();
+    EXPECT_EQ(stored_runs(db), before) << "signal " << signo;
+  }
+  const auto again = run_process(DRAFTLAB_EXE, {"replay", "--db", db, "--manifest", (dir / "b" / "manifest.csv").string()});
+  EXPECT_EQ(again.exit_status, 0) << again.err;
+  EXPECT_EQ(stored_runs(db), before + 3);
   fs::remove_all(dir);
 }

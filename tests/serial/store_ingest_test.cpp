@@ -74,7 +74,8 @@ TEST(StoreIngestFullDisk, ShortOutagesLoseNothingAndALongOneEndsWithARescueCopy)
   feed_lines(ingest, 61, 70);
   EXPECT_THROW(ingest.commit(), std::runtime_error);
   ASSERT_TRUE(ingest.problem());
-  EXPECT_NE(ingest.problem()->find("full for"), std::string::npos) << *ingest.problem();
+  EXPECT_NE(ingest.problem()->find("failed for"), std::string::npos) << *ingest.problem();
+  EXPECT_NE(ingest.problem()->find("disk full"), std::string::npos) << *ingest.problem();
   ingest.end_run(std::chrono::system_clock::now());
   const fs::path cwd = fs::current_path();
   fs::current_path(elsewhere);
@@ -105,5 +106,26 @@ TEST(StoreIngestFullDisk, TheSessionIsDurableBeforeAnyWriteIsHeld) {
   const auto session = store.begin_session("test", "", 0);
   serial::StoreIngest ingest(store, session, msi::make_format("string1"));
   EXPECT_EQ(store::Store::open_read_only(path).sessions().size(), 1u);
+  fs::remove_all(dir);
+}
+
+// A write error that is not ENOSPC (an exceeded quota, SQLITE_IOERR_WRITE) is ridden out the
+// same way, and named as such on the status line.
+TEST(StoreIngestFullDisk, AWriteErrorIsHeldAndRetriedLikeAFullDisk) {
+  FullDiskVfs::install();
+  const fs::path dir = folder("ioerr");
+  auto store = store::Store::open((dir / "field.db").string());
+  serial::StoreIngest ingest(store, store.begin_session("test", "", 0), msi::make_format("string1"));
+  store::RunInfo info;
+  info.kind = "rolling";
+  const auto run = ingest.begin_run(info);
+  FullDiskVfs::set_full(dir.string(), SQLITE_IOERR_WRITE);
+  feed_lines(ingest, 0, 20);
+  EXPECT_NO_THROW(ingest.commit());
+  EXPECT_NE(ingest.warning().find("STORE WRITE ERROR"), std::string::npos) << ingest.warning();
+  FullDiskVfs::set_full("");
+  EXPECT_NO_THROW(ingest.commit());
+  EXPECT_EQ(store.readings(run).size(), 20u);
+  EXPECT_FALSE(ingest.problem());
   fs::remove_all(dir);
 }

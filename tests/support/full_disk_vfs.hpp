@@ -35,10 +35,12 @@ class FullDiskVfs {
       sqlite3_vfs_register(&vfs, 1);
     });
   }
-  // Writes to files whose path starts with `folder` fail while set; "" clears it.
-  static void set_full(const std::string& folder) {
+  // Writes to files whose path starts with `folder` fail while set; "" clears it. `code` is
+  // what they fail with: SQLITE_FULL (ENOSPC), or SQLITE_IOERR_WRITE (EDQUOT, EIO).
+  static void set_full(const std::string& folder, int code = SQLITE_FULL) {
     std::lock_guard<std::mutex> l(mutex());
     full_folder() = folder;
+    failure_code() = code;
   }
   static long failed_writes() { return failures().load(); }
 
@@ -61,6 +63,10 @@ class FullDiskVfs {
     static std::string f;
     return f;
   }
+  static int& failure_code() {
+    static int code = SQLITE_FULL;
+    return code;
+  }
   static std::atomic<long>& failures() {
     static std::atomic<long> n{0};
     return n;
@@ -80,7 +86,8 @@ class FullDiskVfs {
         [](sqlite3_file* f, const void* p, int n, sqlite3_int64 o) {
           if (is_full(reinterpret_cast<File*>(f))) {
             ++failures();
-            return SQLITE_FULL;
+            std::lock_guard<std::mutex> l(mutex());
+            return failure_code();
           }
           return inner(f)->pMethods->xWrite(inner(f), p, n, o);
         },

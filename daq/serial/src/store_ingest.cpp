@@ -78,12 +78,14 @@ void StoreIngest::commit_quietly() {
     const double held_s = epoch_seconds(std::chrono::system_clock::now()) - o->since_s;
     if (held_s > outage_limit_.count()) {
       char text[160];
-      std::snprintf(text, sizeof text, "the disk holding the store has been full for %.1f s (--disk-outage-s %g)",
-                    held_s, outage_limit_.count());
-      problem_ = text;
+      std::snprintf(text, sizeof text, "writes to the store have failed for %.1f s (--disk-outage-s %g): ", held_s,
+                    outage_limit_.count());
+      problem_ = text + o->why;
     }
   } catch (const store::StoreLost& e) {
     if (!problem_) problem_ = e.what();
+  } catch (const std::exception& e) {
+    if (!problem_) problem_ = std::string("cannot write the store: ") + e.what();
   }
 }
 
@@ -96,7 +98,8 @@ std::string StoreIngest::warning() const {
   const auto o = store_.outage();
   if (!o) return "";
   char text[120];
-  std::snprintf(text, sizeof text, "DISK FULL %.0f s: %zu readings held, retrying",
+  std::snprintf(text, sizeof text, "%s %.0f s: %zu readings held, retrying",
+                o->why == "disk full" ? "DISK FULL" : "STORE WRITE ERROR",
                 epoch_seconds(std::chrono::system_clock::now()) - o->since_s, o->held_readings);
   return text;
 }
@@ -105,7 +108,7 @@ std::optional<std::string> StoreIngest::settle() {
   commit_quietly();
   const auto o = store_.outage();
   if (!problem_ && !o) return std::nullopt;
-  std::string what = problem_ ? *problem_ : "the disk holding the store is full";
+  std::string what = problem_ ? *problem_ : "the store refuses writes: " + o->why;
   try {
     const std::string copy = store_.rescue();
     return what + ". Everything logged is rescued to " + copy + ", a complete copy of the store: use it in place of " +

@@ -340,6 +340,7 @@ struct Store::Impl {
   bool hold_when_full = false;
   std::vector<Op> held;          // with hold_when_full: every write since the last commit
   std::optional<double> outage;  // since when writes fail for a full disk
+  std::string outage_why;
 
   ~Impl() {
     writer.reset();
@@ -361,7 +362,14 @@ struct Store::Impl {
     in_transaction = false;
   }
 
-  bool full(const SqliteError& e) const { return hold_when_full && e.code() == SQLITE_FULL; }
+  // A write the disk refused now (full, or a write error such as an exceeded quota) that a
+  // later retry may get through; anything else is a bug or a broken store.
+  static bool refused(const SqliteError& e) { return e.code() == SQLITE_FULL || e.code() == SQLITE_IOERR; }
+  bool full(const SqliteError& e) const { return hold_when_full && refused(e); }
+  void begin_outage(const SqliteError& e) {
+    outage = now_s();
+    outage_why = e.code() == SQLITE_FULL ? "disk full" : std::string("write error: ") + e.what();
+  }
 
   void submit(Op op) {
     if (outage) {
@@ -380,7 +388,7 @@ struct Store::Impl {
       // A spill of the page cache hit the full disk: everything since the last commit is in
       // `held`; the transaction goes, the writes wait.
       rollback_quietly();
-      outage = now_s();
+      begin_outage(e);
     }
     if (hold_when_full) held.push_back(std::move(op));
     ++pending;
@@ -396,7 +404,7 @@ struct Store::Impl {
       in_transaction = false;
     } catch (const SqliteError& e) {
       rollback_quietly();
-      if (e.code() == SQLITE_FULL) return false;
+      if (refused(e)) return false;
       throw;
     }
     return true;
@@ -610,11 +618,15 @@ bool Store::try_commit() {
       const bool hold = m.full(e);
       m.rollback_quietly();
       if (!hold) {
-        m.pending = 0;
-        m.held.clear();
+        if (m.hold_when_full) {
+          m.begin_outage(e);  // not worth a retry, but kept for the rescue copy
+        } else {
+          m.pending = 0;
+          m.held.clear();
+        }
         throw;
       }
-      m.outage = now_s();
+      m.begin_outage(e);
       return false;
     }
   }
@@ -626,7 +638,7 @@ bool Store::try_commit() {
 
 void Store::commit() {
   if (!try_commit())
-    throw std::runtime_error("cannot write " + impl_->path + ": the disk is full (" +
+    throw std::runtime_error("cannot write " + impl_->path + ": " + impl_->outage_why + " (" +
                              std::to_string(impl_->held.size()) + " writes held in memory)");
 }
 
@@ -652,6 +664,7 @@ std::optional<Outage> Store::outage() const {
   if (!impl_->outage) return std::nullopt;
   Outage o;
   o.since_s = *impl_->outage;
+  o.why = impl_->outage_why;
   o.held_writes = impl_->held.size();
   for (const Op& op : impl_->held) o.held_readings += std::holds_alternative<ReadingOp>(op);
   return o;
@@ -670,7 +683,7 @@ std::string Store::rescue() {
     } catch (const SqliteError& e) {
       m.rollback_quietly();
       if (!m.full(e)) throw;
-      m.outage = now_s();
+      m.begin_outage(e);
     }
   }
   std::vector<fs::path> folders;

@@ -113,9 +113,10 @@ class StoreLost : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Writes held in memory while the disk is full (hold_writes_when_full).
+// Writes held in memory while the disk refuses them (hold_writes_when_full).
 struct Outage {
   double since_s = 0.0;  // epoch seconds of the first failed write
+  std::string why;       // "disk full", or "write error: ..." (SQLITE_IOERR, e.g. a quota)
   std::size_t held_writes = 0;
   std::size_t held_readings = 0;
 };
@@ -156,8 +157,9 @@ class Store {
   // Makes the writes durable. Throws StoreLost when the file at path() is no longer this one
   // (checked at every call, also with nothing to commit), runtime_error on a failure.
   void commit();
-  // As commit(), but a full disk (SQLITE_FULL) is not an error: with hold_writes_when_full the
-  // writes stay in memory, in order, and false is returned; each later call retries them first.
+  // As commit(), but a write the disk refuses (SQLITE_FULL, SQLITE_IOERR) is not an error: with
+  // hold_writes_when_full the writes stay in memory, in order, and false is returned; each later
+  // call retries them first.
   bool try_commit();
   void rollback();  // drops writes since the last commit
   std::size_t pending() const;  // writes since the last commit

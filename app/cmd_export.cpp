@@ -107,7 +107,7 @@ int cmd_export(const QStringList& args) {
   return guarded("export", [&] {
     const std::string path = to_std(required_value(p, "csv"));
     const auto options = summary_options(p);
-    auto store = store::Store::open_existing(to_std(required_value(p, "db")));
+    const auto store = store::Store::open_read_only(to_std(required_value(p, "db")));
     const auto summaries = runs::summarise(store, options);
     // A run without readings (stopped at once) or without a treatment has no row to give: it is
     // left out, said on stderr, rather than blocking the rest. A run whose draft is missing for

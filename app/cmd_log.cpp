@@ -162,8 +162,10 @@ serial::OpenPort open_or_input_error(const std::string& path, const serial::Line
 const char* stop_text(const serial::Logger& logger) {
   switch (logger.stop_reason()) {
     case serial::StopReason::duration: return "duration reached";
-    case serial::StopReason::signal: return logger.stop_signal() == SIGTERM ? "SIGTERM" : "SIGINT";
+    case serial::StopReason::signal:
+      return logger.stop_signal() == SIGTERM ? "SIGTERM" : logger.stop_signal() == SIGHUP ? "SIGHUP" : "SIGINT";
     case serial::StopReason::requested: return "stopped";
+    case serial::StopReason::failed: return "store failed";
     case serial::StopReason::none: break;
   }
   return "port closed";
@@ -224,6 +226,8 @@ int cmd_log(const QStringList& args) {
   p.addOption({"duration", "stop after this many seconds (default: until SIGINT/SIGTERM)", "S"});
   add_health_options(p);
   p.addOption({"commit-ms", "commit interval, 10-250 ms (default 250): what a power cut can lose", "MS", "250"});
+  p.addOption({"disk-outage-s", "a full disk holds readings in memory this long before the run ends (default 300)",
+               "S", "300"});
   p.addOption({"predicted", "predictions CSV (treatment columns + predicted_kN_per_cm) shown beside the run", "FILE"});
   add_model_options(p, "");  // the model whose prediction is shown beside the run
   p.addOption({"rolling-kN", "rolling resistance subtracted on the live screen (default: the rolling run nearest "
@@ -233,8 +237,9 @@ int cmd_log(const QStringList& args) {
   if (!parse_or_exit(p, args,
                      "Log a run live from an MSI 8000 on a serial port into the store, or walk a run sheet\n"
                      "run by run. Reads only; every reading, rejected line, dropout, frozen value, garbage\n"
-                     "burst and reconnect is stored. Commits at most every --commit-ms; SIGINT or SIGTERM\n"
-                     "end the run cleanly.",
+                     "burst and reconnect is stored. Commits at most every --commit-ms; SIGINT, SIGTERM or\n"
+                     "SIGHUP end the run cleanly. Exit 1 when the store was lost (deleted, moved, or its disk\n"
+                     "full past --disk-outage-s): stderr names the rescue copy holding everything logged.",
                      status))
     return status;
   return guarded("log", [&] {
@@ -262,6 +267,8 @@ int cmd_log(const QStringList& args) {
     const double commit_ms = number_value(p, "commit-ms");
     if (commit_ms < 10 || commit_ms > 250) throw option_error("commit-ms", "must be between 10 and 250 ms");
     options.commit_interval = serial::Millis{static_cast<long>(commit_ms)};
+    const double outage_s = number_value(p, "disk-outage-s");
+    if (!(outage_s > 0 && outage_s <= 86400)) throw option_error("disk-outage-s", "must be between 0 and 86400 s");
     if (p.isSet("duration")) {
       const double s = number_value(p, "duration");
       if (!(s > 0)) throw option_error("duration", "must be above 0 s");
@@ -304,6 +311,7 @@ int cmd_log(const QStringList& args) {
     config.run_source = options.path;
     config.predict = std::move(predict);
     config.rolling_kN = rolling_kN;
+    config.disk_outage_s = outage_s;
     if (options.duration) config.duration_s = std::chrono::duration<double>(*options.duration).count();
 
     // The status takes two lines of stderr, redrawn in place; anything else printed clears it first.
@@ -326,6 +334,8 @@ int cmd_log(const QStringList& args) {
     };
     serial::FieldSession session(store, std::move(config), std::move(format), output,
                                  std::chrono::system_clock::now());
+    // A closed terminal's reader gone must not kill the logger mid-run: writes fail instead.
+    std::signal(SIGPIPE, SIG_IGN);
 
     boost::asio::io_context io;
     std::optional<serial::Logger> logger;
@@ -360,6 +370,11 @@ int cmd_log(const QStringList& args) {
     clear_status();
     if (walking)
       std::printf("session %lld: %d runs logged\n", static_cast<long long>(session.session()), session.runs_logged());
+    if (const auto trouble = session.settle()) {
+      std::fflush(stdout);
+      std::fprintf(stderr, "draftlab log: %s\n", trouble->c_str());
+      return kExitFailure;
+    }
     return kExitOk;
   });
 }

@@ -90,6 +90,7 @@ FieldSession::FieldSession(store::Store& store, FieldSessionConfig config, std::
       ingest_(store_, session_, std::move(format)),
       walker_(config_.runs.size(), config_.walking ? logged_flags(already_logged()) : std::vector<bool>{}),
       session_started_(now) {
+  if (config_.disk_outage_s) ingest_.set_disk_outage_limit(std::chrono::duration<double>(*config_.disk_outage_s));
   if (!config_.walking) return;
   // A resumed sheet: the last stored run is the one on screen, for `redo` and `note`.
   const auto stored = already_logged();
@@ -288,7 +289,9 @@ StatusLines FieldSession::status(SystemTime now) const {
   const double session_s = std::chrono::duration<double>(now - session_started_).count();
   std::string countdown;
   if (config_.duration_s) countdown = " | stops in " + clock_text(*config_.duration_s - session_s);
-  const std::string gone = connected_ ? "" : " | DEVICE GONE";
+  // The device's and the disk's state matter more than the counts: kept when the line is cut.
+  std::string gone = connected_ ? "" : " | DEVICE GONE";
+  if (const std::string disk = ingest_.warning(); !disk.empty()) gone += " | " + disk;
   if (current_ && ingest_.in_run()) {
     const SessionRun& planned = config_.runs[*current_];
     std::string where = "run " + std::to_string(*ingest_.run());
@@ -312,7 +315,6 @@ StatusLines FieldSession::status(SystemTime now) const {
       figures += " | drop " + std::to_string(dropouts_) + " froz " + std::to_string(frozen_) + " garb " +
                  std::to_string(bursts_);
     if (ingest_.run_rejected()) figures += " | rej " + std::to_string(ingest_.run_rejected());
-    // The device's state matters more than the counts: it is kept when the line is cut.
     if (!gone.empty() && figures.size() + gone.size() > kStatusColumns)
       figures.resize(kStatusColumns - gone.size());
     s.second = fit(figures + gone);

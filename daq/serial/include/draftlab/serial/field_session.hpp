@@ -43,6 +43,7 @@ struct FieldSessionConfig {
   Predictor predict;
   std::optional<double> rolling_kN;  // given; else the rolling run nearest in time, as `runs` finds it
   std::optional<double> duration_s;  // the logger stops this long after the session starts
+  std::optional<double> disk_outage_s;  // a full disk holds readings this long (StoreIngest's default otherwise)
 };
 
 struct FieldOutput {
@@ -73,6 +74,9 @@ class FieldSession : public Ingest {
   std::function<void()> on_finish;
 
   StatusLines status(SystemTime now) const;
+  // After the logger stopped: why logging had to end (the store lost, a long disk outage), with
+  // what was rescued, or nullopt when everything was stored (StoreIngest::settle).
+  std::optional<std::string> settle() { return ingest_.settle(); }
 
   store::Id session() const { return session_; }
   int runs_logged() const { return runs_logged_; }

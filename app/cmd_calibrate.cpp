@@ -36,8 +36,10 @@ int cmd_calibrate(const QStringList& args) {
   p.addPositionalArgument("test", "the calibration test: repose (the angle of repose)");
   p.addOption({"target", "target angle of repose in degrees (thesis Table 5.1: 34)", "deg"});
   p.addOption({"grid", "run the thesis's Appendix C grid (94 runs) instead of the optimiser"});
-  p.addOption({"appendix-c", "the Appendix C table for --grid", "file",
-               DRAFTLAB_DATA_DIR "/thesis_appendix_c_calibration.csv"});
+  p.addOption({"appendix-c",
+               "the Appendix C table for --grid (default thesis_appendix_c_calibration.csv in share/draftlab/thesis, "
+               "or $DRAFTLAB_DATA_DIR)",
+               "file"});
   p.addOption({"grid-out", "with --grid: CSV of every run beside the thesis's angle", "file"});
   p.addOption({"out", "calibration file to write (read by predict --calibration)", "file", "dem-calibration.txt"});
   p.addOption({"fidelity", "fast (tests, quick looks) or thesis", "name", "fast"});
@@ -111,7 +113,8 @@ int cmd_calibrate(const QStringList& args) {
     cal.fidelity = fidelity.name;
     cal.engine_version = DRAFTLAB_VERSION;
     if (p.isSet("grid")) {
-      const auto rows = scenario::read_appendix_c(to_std(p.value("appendix-c")));
+      const auto rows = scenario::read_appendix_c(
+          p.isSet("appendix-c") ? to_std(p.value("appendix-c")) : data_file("thesis_appendix_c_calibration.csv", "appendix-c"));
       std::string csv = "sim_no,surface_energy_J_m2,restitution,static_friction,rolling_friction,"
                         "thesis_angle_deg,draftlab_angle_deg\n";
       double best_err = 1e300;

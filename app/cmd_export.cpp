@@ -27,26 +27,13 @@ bool left_out(const std::vector<LeftOut>& l, store::Id run) {
   return std::any_of(l.begin(), l.end(), [&](const LeftOut& x) { return x.run == run; });
 }
 
-std::string opt_int(const std::optional<int>& v) { return v ? std::to_string(*v) : ""; }
 
-// One row per draft run: the measured dataset of DESIGN.md.
-void write_dataset(std::ostream& out, const store::Store& store, const std::vector<runs::RunSummary>& summaries,
-                   const runs::SummaryOptions& options, const std::vector<LeftOut>& left) {
+// One row per draft run: the measured dataset of DESIGN.md. Line 1 is the header.
+void write_dataset(std::ostream& out, const std::vector<runs::RunSummary>& summaries, const std::vector<LeftOut>& left) {
   std::vector<std::string> extras;  // union over runs, in first-seen order
   for (const auto& s : summaries)
     for (const auto& [name, value] : s.run.info.extras)
       if (std::find(extras.begin(), extras.end(), name) == extras.end()) extras.push_back(name);
-  out << "# draftlab export: measured dataset\n# database: " << store.path() << "\n# " << describe(options) << "\n";
-  out << "# specific draft = (median - rolling resistance) / width_cm\n";
-  for (const auto& s : summaries) {
-    out << "# run " << s.run.id << " " << s.run.info.kind << " " << s.run.info.source << ": readings "
-        << s.count << ", lines rejected " << s.rejected << ", median " << number_field(s.median_kN) << " kN";
-    if (s.run.info.kind == "run") {
-      out << ", rolling " << number_field(s.rolling_kN) << " kN";
-      if (s.rolling_run) out << " (run " << *s.rolling_run << ")";
-    }
-    out << "\n";
-  }
   out << "block,speed_kph,rake_deg,depth_cm,width_cm,replicate,measured_kN_per_cm,started_at_utc";
   for (const auto& e : extras) out << "," << csv::escape(e);
   out << "\n";
@@ -67,21 +54,42 @@ void write_dataset(std::ostream& out, const store::Store& store, const std::vect
 }
 
 void write_readings(std::ostream& out, const store::Store& store, const std::vector<runs::RunSummary>& summaries) {
-  out << "# draftlab export: every stored reading\n# database: " << store.path() << "\n";
-  for (const auto& s : summaries) {
-    const auto& i = s.run.info;
-    out << "# run " << s.run.id << " " << i.kind << " " << i.source;
-    if (i.kind == "run")
-      out << " block=" << opt_int(i.block) << " speed_kph=" << number_field(i.speed_kph)
-          << " rake_deg=" << number_field(i.rake_deg) << " depth_cm=" << number_field(i.depth_cm)
-          << " width_cm=" << number_field(i.width_cm);
-    out << " started_at_utc=" << store::format_utc(i.started_at_s) << "\n";
-  }
   out << "run,sequence,received_at_utc,kN,mode\n";
   for (const auto& s : summaries)
     for (const auto& r : store.readings(s.run.id))
       out << s.run.id << "," << r.sequence << "," << store::format_utc(r.received_at_s) << ","
           << number_field(r.kN) << "," << r.mode << "\n";
+}
+
+std::string json_opt(const std::optional<double>& v) { return v ? json_number(*v) : "null"; }
+
+// Each run as the export saw it: what was stored, what the summary made of it, why a run has no row.
+std::string runs_json(const std::vector<runs::RunSummary>& summaries, const std::vector<LeftOut>& left) {
+  std::string out = "[";
+  for (std::size_t k = 0; k < summaries.size(); ++k) {
+    const auto& s = summaries[k];
+    const auto& i = s.run.info;
+    JsonFields f = {{"run", std::to_string(s.run.id)},
+                    {"kind", json_quote(i.kind)},
+                    {"source", json_quote(i.source)},
+                    {"block", i.block ? std::to_string(*i.block) : "null"},
+                    {"speed_kph", json_opt(i.speed_kph)},
+                    {"rake_deg", json_opt(i.rake_deg)},
+                    {"depth_cm", json_opt(i.depth_cm)},
+                    {"width_cm", json_number(i.width_cm)},
+                    {"started_at_utc", json_quote(store::format_utc(i.started_at_s))},
+                    {"readings", std::to_string(s.count)},
+                    {"lines_rejected", std::to_string(s.rejected)},
+                    {"median_kN", json_opt(s.median_kN)}};
+    if (i.kind == "run") {
+      f.emplace_back("rolling_kN", json_opt(s.rolling_kN));
+      f.emplace_back("rolling_run", s.rolling_run ? std::to_string(*s.rolling_run) : "null");
+    }
+    for (const auto& l : left)
+      if (l.run == s.run.id) f.emplace_back("left_out", json_quote(l.why));
+    out += (k ? ",\n    " : "\n    ") + json_object(f, 6);
+  }
+  return out + "\n  ]";
 }
 
 }  // namespace
@@ -122,17 +130,24 @@ int cmd_export(const QStringList& args) {
       }
       if (!missing.empty()) throw std::runtime_error("no specific draft for" + missing);
     }
-    std::ofstream out(path, std::ios::binary);
-    if (!out) throw InputError({path, std::nullopt, "--csv"}, "cannot create the file");
+    std::ofstream out = open_output(path, "csv");
     if (p.isSet("readings"))
       write_readings(out, store, summaries);
     else
-      write_dataset(out, store, summaries, options, left);
+      write_dataset(out, summaries, left);
     if (!out.flush()) throw std::runtime_error("cannot write " + path);
+    JsonFields meta = {{"content", json_quote(p.isSet("readings") ? "every stored reading" : "measured dataset")},
+                       {"database", json_quote(store.path())}};
+    if (!p.isSet("readings")) {
+      meta.emplace_back("summary", json_quote(describe(options)));
+      meta.emplace_back("specific_draft", json_quote("(median - rolling resistance) / width_cm"));
+    }
+    meta.emplace_back("runs", runs_json(summaries, left));
+    write_meta(path, "export", meta);
     for (const auto& l : left)
       std::fprintf(stderr, "draftlab export: run %lld left out of the dataset: %s\n", static_cast<long long>(l.run),
                    l.why.c_str());
-    std::printf("wrote %s\n", path.c_str());
+    std::printf("wrote %s (provenance in %s.meta.json)\n", path.c_str(), path.c_str());
     return 0;
   });
 }

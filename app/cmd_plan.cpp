@@ -59,10 +59,23 @@ int cmd_plan(const QStringList& args) {
       seed = std::random_device{}();
     }
     const auto rows = plan::make_plan(l, seed);
-    std::ofstream f(out, std::ios::binary);
-    if (!f) throw InputError({out, std::nullopt, "--out"}, "cannot create the file");
-    f << plan::to_csv(rows, seed);
+    std::ofstream f = open_output(out, "out");
+    f << plan::to_csv(rows);
     if (!f.flush()) throw std::runtime_error("cannot write " + out);
+    auto list = [](const std::vector<double>& v) {
+      std::string s = "[";
+      for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + json_number(v[i]);
+      return s + "]";
+    };
+    write_meta(out, "plan",
+               {{"design", json_quote("factorial RCBD, runs randomised separately per rake angle (thesis 4.2.2)")},
+                {"seed", std::to_string(seed)},
+                {"rakes_deg", list(l.rakes_deg)},
+                {"depths_cm", list(l.depths_cm)},
+                {"speeds_kph", list(l.speeds_kph)},
+                {"blocks", std::to_string(l.blocks)},
+                {"width_cm", json_number(l.width_cm)},
+                {"rolling_first", l.rolling_first ? "true" : "false"}});
     std::printf("%zu runs written to %s (seed %llu)\n", rows.size(), out.c_str(), static_cast<unsigned long long>(seed));
     return 0;
   });

@@ -140,8 +140,7 @@ int cmd_predict(const QStringList& args) {
     if (out_path == "-") {
       std::fputs(text.str().c_str(), stdout);
     } else {
-      std::ofstream out(out_path, std::ios::binary | std::ios::trunc);
-      if (!out) throw std::runtime_error("cannot write " + out_path);
+      std::ofstream out = open_output(out_path, "out");
       out << text.str();
       if (!out.flush()) throw std::runtime_error("cannot write " + out_path);
     }

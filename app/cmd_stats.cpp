@@ -33,7 +33,7 @@ int cmd_stats(const QStringList& args) {
     const auto analysis = stats::analyse_measured(data, terms);
     if (p.isSet("json")) {
       const std::string path = to_std(p.value("json"));
-      std::ofstream out(path, std::ios::binary);
+      std::ofstream out = open_output(path, "json");
       out << stats::to_json(analysis);
       if (!out.flush()) throw std::runtime_error("cannot write " + path);
     }

@@ -127,10 +127,13 @@ std::string errors_table(const std::vector<ScoredModel>& scored) {
 int cmd_study(const QStringList& args) {
   QCommandLineParser p;
   p.addOption({"measured",
-               "measured dataset (DESIGN.md layout); default the thesis's Appendix B embedded in data/thesis/",
-               "FILE", DRAFTLAB_DATA_DIR "/thesis_appendix_b_specific_draft.csv"});
-  p.addOption({"attained", "attained depths (rake_deg,nominal_depth_cm,attained_depth_cm) for the closed loop",
-               "FILE", DRAFTLAB_DATA_DIR "/thesis_attained_depth.csv"});
+               "measured dataset (DESIGN.md layout); default the thesis's Appendix B "
+               "(thesis_appendix_b_specific_draft.csv in share/draftlab/thesis, or $DRAFTLAB_DATA_DIR)",
+               "FILE"});
+  p.addOption({"attained",
+               "attained depths (rake_deg,nominal_depth_cm,attained_depth_cm) for the closed loop; default the "
+               "thesis's (thesis_attained_depth.csv)",
+               "FILE"});
   p.addOption({"out", "folder for the results (created)", "DIR"});
   int status = 0;
   if (!parse_or_exit(p, args,
@@ -141,7 +144,10 @@ int cmd_study(const QStringList& args) {
     return status;
   return guarded("study", [&] {
     const fs::path out_dir = to_std(required_value(p, "out"));
-    const auto measured = csv::read_file(to_std(p.value("measured")));
+    const auto measured = csv::read_file(p.isSet("measured") ? to_std(p.value("measured"))
+                                                             : data_file("thesis_appendix_b_specific_draft.csv", "measured"));
+    const std::string attained =
+        p.isSet("attained") ? to_std(p.value("attained")) : data_file("thesis_attained_depth.csv", "attained");
     const auto data = stats::read_measured_dataset(measured);
     const auto analysis = stats::analyse_measured(data);
     fs::create_directories(out_dir);
@@ -168,7 +174,7 @@ int cmd_study(const QStringList& args) {
 
     // The closed loop, with the attained depths of the embedded study (thesis Table 5.16).
     loop::Dataset loop_data = loop::read_measured(measured.file);
-    loop::join_attained_depths(loop_data, csv::read_file(to_std(p.value("attained"))));
+    loop::join_attained_depths(loop_data, csv::read_file(attained));
     std::printf("\n");
     write_loop(loop_data,
                *loop::model_baseline(models::make_model(models::kDefaultAnalyticalModel), Soil{}, loop_data),

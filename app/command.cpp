@@ -1,8 +1,11 @@
 #include "command.hpp"
 
 #include <QTextStream>
+#include <cmath>
 #include <cstdio>
 #include <exception>
+#include <cstdlib>
+#include <filesystem>
 
 #include "draftlab/core/csv.hpp"
 #include "draftlab/core/error.hpp"
@@ -26,7 +29,8 @@ QString help_text(const QCommandLineParser& parser, const QString& command) {
 bool parse_or_exit(QCommandLineParser& parser, const QStringList& args, const QString& description,
                    int& exit_status) {
   parser.setApplicationDescription(description);
-  parser.addHelpOption();
+  // Our own -h/--help: Qt's addHelpOption() also adds --help-all, which lists Qt's own options.
+  parser.addOption({{"h", "help"}, "this help"});
   if (!parser.parse(args)) {
     std::fprintf(stderr, "draftlab %s: %s\n\n%s", qPrintable(args.value(0)), qPrintable(parser.errorText()),
                  qPrintable(help_text(parser, args.value(0))));
@@ -96,6 +100,105 @@ long integer_value(const QCommandLineParser& parser, const QString& option, long
   if (*v < min || *v > max)
     throw InputError(where, "'" + text + "' " + range_text(static_cast<double>(min), static_cast<double>(max)));
   return *v;
+}
+
+}  // namespace draftlab::app
+
+namespace draftlab::app {
+
+std::ofstream open_output(const std::string& path, const std::string& option) {
+  namespace fs = std::filesystem;
+  const InputLocation where{path, std::nullopt, "--" + option};
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw InputError(where, "is a folder: give a file name");
+  const fs::path parent = fs::path(path).parent_path();
+  if (!parent.empty() && !fs::is_directory(parent, ec))
+    throw InputError(where, "folder " + parent.string() + " does not exist");
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw InputError(where, "cannot create the file (permission? read-only medium?)");
+  return out;
+}
+
+std::string json_quote(const std::string& s) {
+  std::string out = "\"";
+  for (unsigned char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += static_cast<char>(c);
+    } else if (c < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      out += buf;
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  return out + "\"";
+}
+
+std::string json_number(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+std::string json_object(const JsonFields& fields, int indent) {
+  const std::string pad(static_cast<std::size_t>(indent), ' ');
+  std::string out = "{";
+  for (std::size_t i = 0; i < fields.size(); ++i)
+    out += (i ? ",\n" : "\n") + pad + json_quote(fields[i].first) + ": " + fields[i].second;
+  return out + "\n" + std::string(static_cast<std::size_t>(indent > 2 ? indent - 2 : 0), ' ') + "}";
+}
+
+void write_meta(const std::string& csv_path, const std::string& command, const JsonFields& fields) {
+  JsonFields all = {{"draftlab_version", json_quote(DRAFTLAB_VERSION)},
+                    {"command", json_quote(command)},
+                    {"csv", json_quote(std::filesystem::path(csv_path).filename().string())}};
+  all.insert(all.end(), fields.begin(), fields.end());
+  const std::string path = csv_path + ".meta.json";
+  std::ofstream out(path, std::ios::binary);
+  out << json_object(all) << "\n";
+  if (!out.flush()) throw std::runtime_error("cannot write " + path);
+}
+
+}  // namespace draftlab::app
+
+namespace draftlab::app {
+
+std::vector<std::string> data_dir_candidates() {
+  namespace fs = std::filesystem;
+  std::vector<std::string> out;
+  if (const char* env = std::getenv("DRAFTLAB_DATA_DIR"); env && *env) out.emplace_back(env);
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path bin = exe.parent_path();
+    out.push_back((bin.parent_path() / "share" / "draftlab" / "thesis").string());
+    out.push_back((bin / "data" / "thesis").string());
+  }
+  return out;
+}
+
+std::optional<std::string> data_dir() {
+  for (const auto& d : data_dir_candidates()) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(d, ec)) return d;
+  }
+  return std::nullopt;
+}
+
+std::string data_file(const std::string& name, const std::string& option) {
+  for (const auto& d : data_dir_candidates()) {
+    const auto path = std::filesystem::path(d) / name;
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(path, ec)) return path.string();
+  }
+  std::string looked;
+  for (const auto& d : data_dir_candidates()) looked += "\n  " + d;
+  throw InputError({name, std::nullopt, "--" + option},
+                   "the study's data file is not found; looked in:" + looked +
+                       "\ngive --" + option + " FILE, or set DRAFTLAB_DATA_DIR to the folder holding it");
 }
 
 }  // namespace draftlab::app

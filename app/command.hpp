@@ -3,8 +3,10 @@
 // and stays thin: parse options, call the libraries, print.
 #include <QCommandLineParser>
 #include <QStringList>
+#include <fstream>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,5 +42,27 @@ double number_value(const QCommandLineParser& parser, const QString& option,
 long integer_value(const QCommandLineParser& parser, const QString& option, long min, long max);
 
 std::string to_std(const QString& s);
+
+// The study's data (the thesis tables). Looked for, in order: $DRAFTLAB_DATA_DIR; the install
+// layout beside the executable, PREFIX/bin/draftlab -> PREFIX/share/draftlab/thesis (the build
+// tree mirrors it: build/app -> build/share/draftlab/thesis); data/thesis in the executable's
+// folder (a copied bundle). No source path is compiled in.
+std::vector<std::string> data_dir_candidates();
+std::optional<std::string> data_dir();
+// NAME in data_dir(); InputError naming where it looked when the data are not found.
+std::string data_file(const std::string& name, const std::string& option);
+
+// Output files. A folder, a missing parent folder or a place that cannot be written is the
+// user's to fix: InputError naming the file and the option (exit 2).
+std::ofstream open_output(const std::string& path, const std::string& option);
+
+// The provenance of a CSV draftlab writes goes beside it, in FILE.meta.json, so the CSV itself
+// starts with its header and opens in R, pandas, Excel and SPSS with their defaults.
+// fields: key and JSON value text, in order; "draftlab_version" comes first.
+using JsonFields = std::vector<std::pair<std::string, std::string>>;
+std::string json_quote(const std::string& s);
+std::string json_number(double v);  // null when not finite
+std::string json_object(const JsonFields& fields, int indent = 2);
+void write_meta(const std::string& csv_path, const std::string& command, const JsonFields& fields);
 
 }  // namespace draftlab::app

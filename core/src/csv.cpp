@@ -37,7 +37,7 @@ std::optional<long> parse_integer(std::string_view s) {
   return v;
 }
 
-std::vector<std::string> split_record(const std::string& line) {
+std::vector<std::string> split_record(const std::string& line, char separator) {
   std::vector<std::string> out;
   std::string field;
   bool quoted = false;
@@ -57,9 +57,9 @@ std::vector<std::string> split_record(const std::string& line) {
       field.clear();  // spaces before an opening quote are not part of the field
       quoted = true;
       was_quoted = true;
-    } else if (was_quoted && (c == ' ' || c == '\t')) {
+    } else if (was_quoted && (c == ' ' || c == '\t') && c != separator) {
       // spaces after the closing quote are not part of the field either
-    } else if (c == ',') {
+    } else if (c == separator) {
       out.push_back(was_quoted ? field : trim(field));
       field.clear();
       was_quoted = false;
@@ -89,9 +89,62 @@ std::string number_field(double value) {
 
 std::string number_field(const std::optional<double>& value) { return value ? number_field(*value) : ""; }
 
-Table parse(const std::string& text, const std::string& file_name) {
+namespace {
+
+// The separator a header line uses: the most frequent of ',', ';' and tab outside quotes.
+char sniff_separator(const std::string& line) {
+  std::size_t comma = 0, semicolon = 0, tab = 0;
+  bool quoted = false;
+  for (char c : line) {
+    if (c == '"') quoted = !quoted;
+    if (quoted) continue;
+    comma += c == ',';
+    semicolon += c == ';';
+    tab += c == '\t';
+  }
+  if (semicolon > comma && semicolon >= tab) return ';';
+  if (tab > comma && tab > semicolon) return '\t';
+  return ',';
+}
+
+// "-0,42" or "1,5e3" (one comma between digits, nothing else but a sign and an exponent) as
+// "-0.42": the decimal comma of a ';' file. Anything else is left as written.
+void decimal_point(std::string& cell) {
+  const auto comma = cell.find(',');
+  if (comma == std::string::npos || cell.find(',', comma + 1) != std::string::npos) return;
+  std::string dotted = cell;
+  dotted[comma] = '.';
+  if (comma > 0 && std::isdigit(static_cast<unsigned char>(cell[comma - 1])) && comma + 1 < cell.size() &&
+      std::isdigit(static_cast<unsigned char>(cell[comma + 1])) && parse_finite(dotted))
+    cell = dotted;
+}
+
+bool same_name(const std::string& a, const std::string& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i]))) return false;
+  return true;
+}
+
+}  // namespace
+
+bool Table::is_missing(const std::string& cell) {
+  return cell.empty() || same_name(cell, "NA") || same_name(cell, "N/A") || same_name(cell, "#N/A") ||
+         same_name(cell, "NaN");
+}
+
+std::string Table::header_as_read() const {
+  std::string out;
+  for (const auto& h : header) out += (out.empty() ? "\"" : ", \"") + h + "\"";
+  return out;
+}
+
+Table parse(const std::string& text_in, const std::string& file_name) {
   Table t;
   t.file = file_name;
+  // A spreadsheet's UTF-8 byte-order mark would otherwise become part of the first column's name.
+  const std::string_view bom = "\xEF\xBB\xBF";
+  const std::string text = text_in.compare(0, bom.size(), bom) == 0 ? text_in.substr(bom.size()) : text_in;
   std::istringstream in(text);
   std::string line;
   long line_no = 0;
@@ -99,11 +152,14 @@ Table parse(const std::string& text, const std::string& file_name) {
     ++line_no;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (trim(line).empty() || line[0] == '#') continue;
-    auto fields = split_record(line);
     if (t.header.empty()) {
-      t.header = fields;
+      t.separator = sniff_separator(line);
+      t.header = split_record(line, t.separator);
       continue;
     }
+    auto fields = split_record(line, t.separator);
+    if (t.separator == ';')
+      for (auto& f : fields) decimal_point(f);
     if (fields.size() != t.header.size())
       throw InputError({file_name, line_no, ""}, "expected " + std::to_string(t.header.size()) +
                                                      " fields as in the header, found " +
@@ -125,13 +181,15 @@ Table read_file(const std::string& path) {
 
 std::optional<std::size_t> Table::column(const std::string& name) const {
   for (std::size_t i = 0; i < header.size(); ++i)
-    if (header[i] == name) return i;
+    if (same_name(header[i], name)) return i;
   return std::nullopt;
 }
 
 std::size_t Table::require_column(const std::string& name) const {
   if (auto c = column(name)) return *c;
-  throw InputError({file, std::nullopt, name}, "required column is missing");
+  throw InputError({file, std::nullopt, name},
+                   "required column is missing; the header as read: " + header_as_read() +
+                       (separator == ',' ? "" : std::string(" (separator '") + (separator == ';' ? ";" : "tab") + "')"));
 }
 
 InputLocation Table::where(std::size_t row, std::size_t col) const {
@@ -157,6 +215,8 @@ Range value_range(const std::string& column) {
 
 double Table::number(std::size_t row, std::size_t col) const {
   const std::string& s = cell(row, col);
+  if (is_missing(s))
+    throw InputError(where(row, col), s.empty() ? "the value is missing (empty)" : "the value is missing ('" + s + "')");
   const auto v = parse_finite(s);
   if (!v) throw InputError(where(row, col), "'" + s + "' is not a finite number");
   const Range r = value_range(header.at(col));
@@ -170,12 +230,14 @@ double Table::number(std::size_t row, std::size_t col) const {
 }
 
 std::optional<double> Table::optional_number(std::size_t row, std::size_t col) const {
-  if (cell(row, col).empty()) return std::nullopt;
+  if (missing(row, col)) return std::nullopt;
   return number(row, col);
 }
 
 long Table::integer(std::size_t row, std::size_t col) const {
   const std::string& s = cell(row, col);
+  if (is_missing(s))
+    throw InputError(where(row, col), s.empty() ? "the value is missing (empty)" : "the value is missing ('" + s + "')");
   const auto v = parse_integer(s);
   if (!v) throw InputError(where(row, col), "'" + s + "' is not an integer");
   return *v;
@@ -189,13 +251,13 @@ TreatmentColumns treatment_columns(const Table& table) {
 
 Treatment read_treatment(const Table& table, std::size_t r, const TreatmentColumns& c, double default_width_cm) {
   Treatment t;
-  if (c.block && !table.cell(r, *c.block).empty()) t.block = static_cast<int>(table.integer(r, *c.block));
+  if (c.block && !table.missing(r, *c.block)) t.block = static_cast<int>(table.integer(r, *c.block));
   t.speed_kph = table.number(r, c.speed_kph);
   t.rake_deg = table.number(r, c.rake_deg);
   t.depth_cm = table.number(r, c.depth_cm);
   t.width_cm = c.width_cm ? table.optional_number(r, *c.width_cm).value_or(default_width_cm) : default_width_cm;
   if (c.attained_depth_cm) t.attained_depth_cm = table.optional_number(r, *c.attained_depth_cm);
-  if (c.replicate && !table.cell(r, *c.replicate).empty())
+  if (c.replicate && !table.missing(r, *c.replicate))
     t.replicate = static_cast<int>(table.integer(r, *c.replicate));
   validate(t, table.file, table.row_lines[r]);
   return t;

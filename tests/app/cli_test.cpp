@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -148,4 +150,111 @@ TEST(Cli, AbsurdValueInAMeasuredFileIsBadInputNamingFileLineAndField) {
     EXPECT_EQ(r.exit_status, 2) << args[0] << ": " << r.err;
     EXPECT_NE(r.err.find("huge.csv:6: field 'measured_kN_per_cm'"), std::string::npos) << r.err;
   }
+}
+
+// Predictions of the thesis treatments from the file as Excel saves it (a BOM; or ';', decimal
+// commas and capitalised names) are those from the plain file: the block column is not lost.
+TEST(Cli, PredictAndLoopReadSpreadsheetCsvAsThePlainFile) {
+  const std::string dir = std::string(DRAFTLAB_BINARY_DIR) + "/tests/app";
+  const std::string plain = slurp(kAppendixB);
+  write(dir + "/bom.csv", "\xEF\xBB\xBF" + plain);
+  std::string excel = plain;
+  for (auto& c : excel) c = c == ',' ? ';' : c == '.' ? ',' : c;
+  excel.replace(0, 5, "BLOCK");
+  write(dir + "/excel.csv", excel);
+  auto want = run_process(DRAFTLAB_EXE, {"predict", "--treatments", kAppendixB, "--out", "-"});
+  ASSERT_EQ(want.exit_status, 0) << want.err;
+  ASSERT_NE(want.out.find("\n4,5,75,40,"), std::string::npos) << want.out.substr(0, 300);  // block 4 is there
+  for (const char* file : {"/bom.csv", "/excel.csv"}) {
+    auto got = run_process(DRAFTLAB_EXE, {"predict", "--treatments", dir + file, "--out", "-"});
+    ASSERT_EQ(got.exit_status, 0) << got.err;
+    EXPECT_EQ(got.out, want.out) << file;
+  }
+  auto loop_plain = run_process(DRAFTLAB_EXE, {"loop", "--measured", kAppendixB, "--model", "analytical", "--json",
+                                               dir + "/loop_plain.json"});
+  ASSERT_EQ(loop_plain.exit_status, 0) << loop_plain.err;
+  auto loop_bom = run_process(DRAFTLAB_EXE, {"loop", "--measured", dir + "/bom.csv", "--model", "analytical",
+                                             "--json", dir + "/loop_bom.json"});
+  ASSERT_EQ(loop_bom.exit_status, 0) << loop_bom.err;
+  EXPECT_EQ(slurp(dir + "/loop_bom.json"), slurp(dir + "/loop_plain.json"));
+}
+
+TEST(Cli, MissingColumnShowsTheHeaderAsRead) {
+  const std::string path = std::string(DRAFTLAB_BINARY_DIR) + "/tests/app/nodepth.csv";
+  write(path, "block,speed_kph,rake_deg,Depth\n1,3,30,15\n");
+  auto r = run_process(DRAFTLAB_EXE, {"predict", "--treatments", path, "--out", "-"});
+  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_NE(r.err.find("nodepth.csv: field 'depth_cm': required column is missing; the header as read: \"block\", "
+                       "\"speed_kph\", \"rake_deg\", \"Depth\""),
+            std::string::npos)
+      << r.err;
+}
+
+TEST(Cli, HelpCommandShowsThatCommandsHelp) {
+  auto r = run_process(DRAFTLAB_EXE, {"help", "plan"});
+  EXPECT_EQ(r.exit_status, 0);
+  EXPECT_EQ(r.out.rfind("Usage: draftlab plan ", 0), 0u) << r.out.substr(0, 80);
+  EXPECT_EQ(run_process(DRAFTLAB_EXE, {"help", "frobnicate"}).exit_status, 2);
+}
+
+// Qt's --help-all lists Qt's own options, and Qt warns about XDG_RUNTIME_DIR when a report
+// draws its figures: neither is the user's business.
+TEST(Cli, NoQtOptionOrWarningReachesTheUser) {
+  auto h = run_process(DRAFTLAB_EXE, {"compare", "--help"});
+  EXPECT_EQ(h.out.find("--help-all"), std::string::npos) << h.out;
+  EXPECT_EQ(run_process(DRAFTLAB_EXE, {"compare", "--help-all"}).exit_status, 2);
+  unsetenv("XDG_RUNTIME_DIR");
+  auto r = run_process(DRAFTLAB_EXE, {"compare", "--measured", kAppendixB, "--predicted", kAppendixB, "--html",
+                                      std::string(DRAFTLAB_BINARY_DIR) + "/tests/app/qt_report"});
+  EXPECT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_EQ(r.err.find("XDG_RUNTIME_DIR"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("QStandardPaths"), std::string::npos) << r.err;
+}
+
+TEST(Cli, AnOutputThatIsAFolderIsBadInputNamingIt) {
+  const std::string dir = std::string(DRAFTLAB_BINARY_DIR) + "/tests/app";
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"plan", "--out", dir}, std::vector<std::string>{"predict", "--treatments", kAppendixB,
+                                                                                  "--out", dir},
+        std::vector<std::string>{"plan", "--out", dir + "/no/such/folder/plan.csv"}}) {
+    auto r = run_process(DRAFTLAB_EXE, args);
+    EXPECT_EQ(r.exit_status, 2) << args[0] << ": " << r.err;
+    EXPECT_NE(r.err.find(args.back() + ": field '--out': "), std::string::npos) << r.err;
+  }
+}
+
+// `cmake --install` puts the binary, the study's data, the man page and the bash completion
+// under the prefix; the installed binary finds its data there, a lone copy says where it looked,
+// DRAFTLAB_DATA_DIR overrides both, and no path of the source tree is compiled into the binary.
+TEST(Cli, InstalledBinaryFindsItsDataAndNoSourcePathIsCompiledIn) {
+  namespace fs = std::filesystem;
+  const fs::path prefix = fs::path(DRAFTLAB_BINARY_DIR) / "tests" / "app" / "prefix";
+  fs::remove_all(prefix);
+  auto inst = run_process(CMAKE_COMMAND, {"--install", DRAFTLAB_BINARY_DIR, "--prefix", prefix.string()});
+  ASSERT_EQ(inst.exit_status, 0) << inst.out << inst.err;
+  const fs::path data = prefix / "share" / "draftlab" / "thesis";
+  for (const fs::path& f : {prefix / "bin" / "draftlab", prefix / "bin" / "msi-sim",
+                            data / "thesis_appendix_b_specific_draft.csv", data / "thesis_attained_depth.csv",
+                            prefix / "share" / "man" / "man1" / "draftlab.1",
+                            prefix / "share" / "bash-completion" / "completions" / "draftlab"})
+    EXPECT_TRUE(fs::is_regular_file(f)) << f;
+  auto v = run_process((prefix / "bin" / "draftlab").string(), {"--version"});
+  EXPECT_NE(v.out.find("data: " + data.string() + "\n"), std::string::npos) << v.out;
+  EXPECT_NE(slurp((prefix / "share" / "man" / "man1" / "draftlab.1").string()).find(".SH COMMANDS"), std::string::npos);
+
+  const fs::path lone = fs::path(DRAFTLAB_BINARY_DIR) / "tests" / "app" / "lone" / "bin";  // no share/ beside
+  fs::remove_all(lone);
+  fs::create_directories(lone);
+  fs::copy_file(prefix / "bin" / "draftlab", lone / "draftlab");
+  auto lost = run_process((lone / "draftlab").string(), {"study", "--out", (prefix / "study").string()});
+  EXPECT_EQ(lost.exit_status, 2) << lost.err;
+  EXPECT_NE(lost.err.find("thesis_appendix_b_specific_draft.csv"), std::string::npos) << lost.err;
+  EXPECT_NE(lost.err.find("DRAFTLAB_DATA_DIR"), std::string::npos) << lost.err;
+  setenv("DRAFTLAB_DATA_DIR", data.c_str(), 1);
+  auto found = run_process((lone / "draftlab").string(), {"--version"});
+  unsetenv("DRAFTLAB_DATA_DIR");
+  EXPECT_NE(found.out.find("data: " + data.string() + "\n"), std::string::npos) << found.out;
+
+  EXPECT_EQ(slurp((prefix / "bin" / "draftlab").string()).find(std::string(DRAFTLAB_SOURCE_DIR) + "/data"),
+            std::string::npos);
 }

@@ -44,9 +44,9 @@ TEST(Plan, EachRakeAngleIsRandomisedOnItsOwn) {
 }
 
 TEST(Plan, TheSeedReproducesTheSheet) {
-  auto a = plan::to_csv(plan::make_plan({}, 7), 7);
-  EXPECT_EQ(a, plan::to_csv(plan::make_plan({}, 7), 7));
-  EXPECT_NE(a, plan::to_csv(plan::make_plan({}, 8), 8));
+  auto a = plan::to_csv(plan::make_plan({}, 7));
+  EXPECT_EQ(a, plan::to_csv(plan::make_plan({}, 7)));
+  EXPECT_NE(a, plan::to_csv(plan::make_plan({}, 8)));
 }
 
 TEST(Plan, AnyFactorLevels) {
@@ -80,7 +80,13 @@ TEST(PlanCommand, WritesTheSheetAndRefusesBadLevels) {
   std::ifstream in(out);
   std::stringstream ss;
   ss << in.rdbuf();
-  EXPECT_EQ(ss.str(), plan::to_csv(plan::make_plan({}, 5), 5));
+  EXPECT_EQ(ss.str(), plan::to_csv(plan::make_plan({}, 5)));
+  // Line 1 is the header, for R's read.csv and Excel; the seed is in the sidecar.
+  EXPECT_EQ(ss.str().rfind("run_order,kind,block,speed_kph,rake_deg,depth_cm,width_cm\n", 0), 0u);
+  std::ifstream meta(out + ".meta.json");
+  std::stringstream ms;
+  ms << meta.rdbuf();
+  EXPECT_NE(ms.str().find("\"seed\": 5"), std::string::npos) << ms.str();
   auto bad = draftlab::testing::run_process(DRAFTLAB_EXE, {"plan", "--out", out, "--depths", "15,deep"});
   EXPECT_EQ(bad.exit_status, 2);
   EXPECT_NE(bad.err.find("--depths"), std::string::npos);

@@ -90,6 +90,34 @@ TEST(FieldInput, ExportLeavesOutEmptyRunsAndRunsWithoutTreatment) {
   EXPECT_EQ(readings.exit_status, 0) << readings.err;
 }
 
+// R's read.csv, pandas and Excel take line 1 as the header: no '#' line may come before it. The
+// provenance (store, options, each run's median and rolling resistance, why a run is left out)
+// is in FILE.meta.json beside it.
+TEST(FieldInput, ExportsStartWithTheHeaderAndKeepProvenanceBeside) {
+  const auto dir = field_day("export_header");
+  const auto db = (dir / "store.db").string();
+  const auto out = (dir / "measured.csv").string();
+  auto r = run_process(DRAFTLAB_EXE, {"export", "--db", db, "--csv", out});
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  const std::string text = slurp(out);
+  EXPECT_EQ(text.rfind("block,speed_kph,rake_deg,depth_cm,width_cm,replicate,measured_kN_per_cm,started_at_utc\n", 0),
+            0u)
+      << text.substr(0, 200);
+  EXPECT_EQ(text.find("\n#"), std::string::npos);
+  const std::string meta = slurp(out + ".meta.json");
+  EXPECT_EQ(meta.rfind("{\n  \"draftlab_version\": ", 0), 0u) << meta;
+  EXPECT_NE(meta.find("\"database\": \"" + db + "\""), std::string::npos) << meta;
+  EXPECT_NE(meta.find("\"left_out\": \"no readings\""), std::string::npos) << meta;
+  EXPECT_NE(meta.find("\"median_kN\": 3.1"), std::string::npos) << meta;
+  auto readings = run_process(DRAFTLAB_EXE, {"export", "--db", db, "--csv", out, "--readings"});
+  ASSERT_EQ(readings.exit_status, 0) << readings.err;
+  EXPECT_EQ(slurp(out).rfind("run,sequence,received_at_utc,kN,mode\n", 0), 0u);
+  // An --csv that is a folder is the user's mistake: exit 2 naming it, and nothing written.
+  auto folder = run_process(DRAFTLAB_EXE, {"export", "--db", db, "--csv", dir.string()});
+  EXPECT_EQ(folder.exit_status, 2) << folder.err;
+  EXPECT_NE(folder.err.find(dir.string() + ": field '--csv': is a folder"), std::string::npos) << folder.err;
+}
+
 namespace {
 
 std::string replay_out(const fs::path& db, const fs::path& manifest, std::vector<std::string> extra = {}) {

@@ -49,10 +49,8 @@ std::vector<Row> make_plan(const Levels& levels, std::uint64_t seed) {
   return rows;
 }
 
-std::string to_csv(const std::vector<Row>& rows, std::uint64_t seed) {
+std::string to_csv(const std::vector<Row>& rows) {
   std::ostringstream out;
-  out << "# draftlab plan: factorial RCBD, runs randomised separately per rake angle (thesis 4.2.2)\n";
-  out << "# seed: " << seed << "\n";
   out << "run_order,kind,block,speed_kph,rake_deg,depth_cm,width_cm\n";
   for (const auto& r : rows) {
     char buf[200];

@@ -1,6 +1,7 @@
 #include "draftlab/replay/manifest.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -58,6 +59,15 @@ void scan_comments(const std::string& text, std::vector<std::string>& extras, lo
   }
 }
 
+std::string lower(std::string s) {
+  for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+bool listed(const std::vector<std::string>& names, const std::string& name) {
+  return std::any_of(names.begin(), names.end(), [&](const std::string& n) { return lower(n) == lower(name); });
+}
+
 std::string sidecar_for(const fs::path& capture) {
   for (const fs::path& p : {fs::path(capture).replace_extension(".times.csv"), fs::path(capture.string() + ".times.csv")})
     if (fs::exists(p)) return p.string();
@@ -97,13 +107,11 @@ Manifest read_manifest(const std::string& path, const std::string& default_forma
   for (const auto& name : kRequired) table.require_column(name);
   std::set<std::string> seen;
   for (const auto& col : table.header) {
-    const bool known = std::find(kRequired.begin(), kRequired.end(), col) != kRequired.end() ||
-                       std::find(kOptional.begin(), kOptional.end(), col) != kOptional.end() ||
-                       std::find(m.extra_columns.begin(), m.extra_columns.end(), col) != m.extra_columns.end();
+    const bool known = listed(kRequired, col) || listed(kOptional, col) || listed(m.extra_columns, col);
     if (!known)
       throw InputError({path, header_line, col},
                        "unknown column (a typo? to carry it into the export, declare it: '# extra-columns: " + col + "')");
-    if (!seen.insert(col).second) throw InputError({path, header_line, col}, "column appears twice");
+    if (!seen.insert(lower(col)).second) throw InputError({path, header_line, col}, "column appears twice");
   }
   for (const auto& e : m.extra_columns)
     if (!table.column(e)) throw InputError({path, header_line, e}, "declared in '# extra-columns' but not in the header");
@@ -144,7 +152,7 @@ Manifest read_manifest(const std::string& path, const std::string& default_forma
     info.source = row.file;
     if (info.kind == "rolling") {
       for (const char* f : {"block", "speed_kph", "rake_deg", "depth_cm"})
-        if (!text(f).empty())
+        if (!csv::Table::is_missing(text(f)))
           throw InputError(where(f), "a rolling run (tine lifted) has no treatment: leave it empty");
     } else {
       Treatment t;
@@ -152,8 +160,8 @@ Manifest read_manifest(const std::string& path, const std::string& default_forma
       t.speed_kph = table.number(r, *col("speed_kph"));
       t.rake_deg = table.number(r, *col("rake_deg"));
       t.depth_cm = table.number(r, *col("depth_cm"));
-      if (auto w = col("width_cm"); w && !table.cell(r, *w).empty()) t.width_cm = table.number(r, *w);
-      if (auto a = col("attained_depth_cm"); a && !table.cell(r, *a).empty()) t.attained_depth_cm = table.number(r, *a);
+      if (auto w = col("width_cm"); w && !table.missing(r, *w)) t.width_cm = table.number(r, *w);
+      if (auto a = col("attained_depth_cm"); a && !table.missing(r, *a)) t.attained_depth_cm = table.number(r, *a);
       validate(t, path, row.line);
       info.block = t.block;
       info.speed_kph = t.speed_kph;
@@ -162,16 +170,16 @@ Manifest read_manifest(const std::string& path, const std::string& default_forma
       info.width_cm = t.width_cm;
     }
     if (info.kind == "rolling")
-      if (auto w = col("width_cm"); w && !table.cell(r, *w).empty()) {
+      if (auto w = col("width_cm"); w && !table.missing(r, *w)) {
         info.width_cm = table.number(r, *w);
         if (!(info.width_cm > 0)) throw InputError(where("width_cm"), "must be positive");
       }
-    if (auto c = col("replicate"); c && !table.cell(r, *c).empty()) {
+    if (auto c = col("replicate"); c && !table.missing(r, *c)) {
       const long rep = table.integer(r, *c);
       if (rep < 1) throw InputError(where("replicate"), "must be 1 or more");
       info.replicate = static_cast<int>(rep);
     }
-    if (auto c = col("run_order"); c && !table.cell(r, *c).empty()) table.integer(r, *c);  // validated, carried as text
+    if (auto c = col("run_order"); c && !table.missing(r, *c)) table.integer(r, *c);  // validated, carried as text
     info.note = text("note");
     row.format = text("format").empty() ? default_format : text("format");
     try {
@@ -208,9 +216,9 @@ Manifest read_manifest(const std::string& path, const std::string& default_forma
     // Carried to the measured dataset, in the manifest's column order.
     for (std::size_t c = 0; c < table.header.size(); ++c) {
       const auto& name = table.header[c];
-      if (name == "attained_depth_cm" || name == "run_order" ||
-          std::find(m.extra_columns.begin(), m.extra_columns.end(), name) != m.extra_columns.end())
-        info.extras.emplace_back(name, table.cell(r, c));
+      if (lower(name) == "attained_depth_cm" || lower(name) == "run_order" || listed(m.extra_columns, name))
+        info.extras.emplace_back(lower(name) == "attained_depth_cm" || lower(name) == "run_order" ? lower(name) : name,
+                                 table.cell(r, c));
     }
     m.rows.push_back(std::move(row));
   }

@@ -10,23 +10,31 @@
 namespace draftlab::csv {
 
 // A CSV file read whole: a header and rows, each row remembering its line in the file, so
-// every error can name file, line and column. Lines starting with '#' are comments
-// (exports carry run metadata there). Fields may be double-quoted (RFC 4180).
+// every error can name file, line and column. Lines starting with '#' are comments. Fields may
+// be double-quoted (RFC 4180). CSV as spreadsheets write it is read too: a UTF-8 byte-order
+// mark is dropped; a header with more ';' than ',' (or tabs) sets the separator, and in a ';'
+// file a number with a decimal comma ("0,42") reads as 0.42; column names match in any case;
+// an empty cell or NA (N/A, #N/A, NaN) is a missing value, never zero.
 struct Table {
   std::string file;
-  std::vector<std::string> header;
+  char separator = ',';
+  std::vector<std::string> header;  // as read (BOM dropped)
   std::vector<std::vector<std::string>> rows;
   std::vector<long> row_lines;  // 1-based line of each row
 
-  std::optional<std::size_t> column(const std::string& name) const;
-  // Throws InputError naming the file and the column when it is missing.
+  std::optional<std::size_t> column(const std::string& name) const;  // any case
+  // Throws InputError naming the file and the column when it is missing, with the header as read.
   std::size_t require_column(const std::string& name) const;
+  // The header as read, for messages: "block", "speed_kph", ...
+  std::string header_as_read() const;
 
   const std::string& cell(std::size_t row, std::size_t col) const { return rows[row][col]; }
   // Parse a cell as a finite number inside the range its column's unit allows (see
   // value_range); InputError names file, line and column otherwise.
   double number(std::size_t row, std::size_t col) const;
-  std::optional<double> optional_number(std::size_t row, std::size_t col) const;  // empty -> nullopt
+  std::optional<double> optional_number(std::size_t row, std::size_t col) const;  // missing -> nullopt
+  bool missing(std::size_t row, std::size_t col) const { return is_missing(cell(row, col)); }
+  static bool is_missing(const std::string& cell);  // "", NA, N/A, #N/A, NaN (any case)
   long integer(std::size_t row, std::size_t col) const;
   InputLocation where(std::size_t row, std::size_t col) const;
 };
@@ -50,7 +58,7 @@ std::optional<double> parse_finite(std::string_view s);
 std::optional<long> parse_integer(std::string_view s);
 
 // Split one CSV record (no newline) into fields.
-std::vector<std::string> split_record(const std::string& line);
+std::vector<std::string> split_record(const std::string& line, char separator = ',');
 // Quote a field if it needs it.
 std::string escape(const std::string& field);
 // A number as a field: ten significant digits, as the exports write them; an absent one is empty.

@@ -28,9 +28,10 @@ struct Row {
 // Throws draftlab::InputError (field named) for empty levels or a non-positive block count.
 std::vector<Row> make_plan(const Levels& levels, std::uint64_t seed);
 
-// CSV with a '#' header (seed, design): run_order,kind,block,speed_kph,rake_deg,depth_cm,width_cm.
+// CSV whose line 1 is the header (R, pandas, Excel read it as it is; the seed goes to the
+// command's FILE.meta.json): run_order,kind,block,speed_kph,rake_deg,depth_cm,width_cm.
 // The rolling row leaves its treatment fields empty, as the replay manifest does.
-std::string to_csv(const std::vector<Row>& rows, std::uint64_t seed);
+std::string to_csv(const std::vector<Row>& rows);
 
 // Uniform integer in [0, n) from a 64-bit Mersenne Twister by rejection (no modulo bias),
 // defined here so the sheet does not depend on the standard library's distributions.

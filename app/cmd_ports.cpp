@@ -1,4 +1,8 @@
+#include <unistd.h>
+
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 
 #include "command.hpp"
 #include "draftlab/serial/ports.hpp"
@@ -15,6 +19,18 @@ int cmd_ports(const QStringList& args) {
                      status))
     return status;
   return guarded("ports", [&] {
+    // libserialport finds ports under sysfs; a container or chroot often has none mounted.
+    // That is not a failure of this machine's ports, only of listing them: say so, exit 0.
+    const char* env = std::getenv("DRAFTLAB_SYS_CLASS_TTY");
+    const std::string sys_tty = env && *env ? env : "/sys/class/tty";
+    std::error_code ec;
+    if (!std::filesystem::is_directory(sys_tty, ec) || access(sys_tty.c_str(), R_OK | X_OK) != 0) {
+      std::fprintf(stderr,
+                   "draftlab ports: cannot list serial ports: %s cannot be read (no sysfs here: a container or "
+                   "chroot?). Give the port's path to 'draftlab log --port' instead, e.g. /dev/ttyUSB0.\n",
+                   sys_tty.c_str());
+      return 0;
+    }
     const auto ports = serial::list_ports();
     if (ports.empty()) {
       std::fprintf(stderr, "draftlab ports: no serial ports found\n");

@@ -6,6 +6,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 
 #include "pty_fixture.hpp"
@@ -97,8 +98,23 @@ TEST(LogCli, MissingDbOrPortIsExit2) {
   EXPECT_EQ(run_process(DRAFTLAB_EXE, {"log", "--db", "/tmp/x.db"}).exit_status, 2);
 }
 
+// Whatever this machine has: a table, none, or (no sysfs, as in a container) why none can be listed.
 TEST(PortsCli, ListsWithAHeaderOrSaysThereAreNone) {
   auto r = run_process(DRAFTLAB_EXE, {"ports"});
   EXPECT_EQ(r.exit_status, 0) << r.err;
-  EXPECT_TRUE(r.out.rfind("path", 0) == 0 || r.err.find("no serial ports") != std::string::npos) << r.out;
+  EXPECT_TRUE(r.out.rfind("path", 0) == 0 || r.err.find("no serial ports") != std::string::npos ||
+              r.err.find("cannot list serial ports") != std::string::npos)
+      << r.out << r.err;
+}
+
+// Where sysfs's tty list cannot be read (a bare chroot), ports says why and exits 0; before, it
+// ended with libserialport's error, exit 1.
+TEST(PortsCli, WithoutSysfsSaysWhyAndExitsCleanly) {
+  setenv("DRAFTLAB_SYS_CLASS_TTY", "/nonexistent/sys/class/tty", 1);
+  auto r = run_process(DRAFTLAB_EXE, {"ports"});
+  unsetenv("DRAFTLAB_SYS_CLASS_TTY");
+  EXPECT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_NE(r.err.find("cannot list serial ports: /nonexistent/sys/class/tty cannot be read"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("--port"), std::string::npos) << r.err;
 }

@@ -121,5 +121,7 @@ TEST(Ports, ReopenPathPrefersTheByIdLinkOfTheDevice) {
 TEST(Ports, FormatsVidPidAsLsusbDoes) { EXPECT_EQ(format_vid_pid(0x0403, 0x6001), "0403:6001"); }
 
 TEST(Ports, EnumerationSucceedsAndEveryPortHasAPath) {
+  // libserialport lists from sysfs; a chroot or container without it has nothing to list.
+  if (!fs::is_directory("/sys/class/tty")) GTEST_SKIP() << "no /sys/class/tty on this machine";
   for (const auto& p : list_ports()) EXPECT_FALSE(p.path.empty());
 }

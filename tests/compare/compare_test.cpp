@@ -244,3 +244,29 @@ TEST(CompareCommand, WritesFiguresThatAreNotBlank) {
   }
   EXPECT_EQ(pngs, 11u);
 }
+
+// A model's prediction is one value per treatment, the same in every block: its ANOVA has no
+// residual (error SS 0 but for rounding), and F = MS / ~0 came out near 1e31 with every term
+// "significant". The report says it is an exact fit instead; the measured ANOVA keeps its F. The
+// figures name the model (the predict file's model column) and carry the runs' SD as error bars.
+TEST(CompareCommand, DeterministicPredictionsGetNoAnovaFAndFiguresNameTheModel) {
+  const auto dir = scratch("exact_fit");
+  const auto predicted = (dir / "mckyes.csv").string();
+  auto p = run_process(DRAFTLAB_EXE, {"predict", "--model", "mckyes", "--treatments", kThesis, "--out", predicted});
+  ASSERT_EQ(p.exit_status, 0) << p.err;
+  const auto r = run_process(DRAFTLAB_EXE, {"compare", "--measured", kThesis, "--predicted", predicted, "--html",
+                                            (dir / "report").string()});
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  std::ifstream in(dir / "report" / "index.html");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string html = ss.str();
+  EXPECT_NE(html.find("An exact fit: predicted_kN_per_cm has no residual variance"), std::string::npos);
+  EXPECT_EQ(html.find("An exact fit: measured_kN_per_cm"), std::string::npos);
+  EXPECT_NE(html.find("(model: mckyes)"), std::string::npos);
+  std::size_t named = 0;
+  for (auto at = html.find("Predictions: mckyes. Error bars: +-1 SD"); at != std::string::npos;
+       at = html.find("Predictions: mckyes. Error bars: +-1 SD", at + 1))
+    ++named;
+  EXPECT_EQ(named, 10u);  // every panel but the scatter (2 speeds + 4 rakes + 4 rakes)
+}

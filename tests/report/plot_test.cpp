@@ -131,6 +131,26 @@ TEST(Plot, PngShowsEachSeriesInItsColour) {
   for (const auto& s : plot.series) EXPECT_GT(pixels_of(image, s.colour), 100u) << s.label;
 }
 
+// Error bars are drawn in the series' colour (here a series with no marker and no line, so every
+// pixel of its colour is a bar), the axis takes them in, and a length that does not match is refused.
+TEST(Plot, ErrorBarsAreDrawnInsideTheAxes) {
+  Plot plot;
+  plot.x.label = "x";
+  plot.y.label = "y";
+  Series s;
+  s.x = {1, 2};
+  s.y = {5, 5};
+  s.colour = palette(1);
+  s.marker = Marker::none;
+  plot.series = {s};
+  EXPECT_EQ(pixels_of(decode_png(render_png(plot, {400, 300}, 2.0)), s.colour), 0u);
+  plot.series[0].y_error = {4, 2};
+  const QImage image = decode_png(render_png(plot, {400, 300}, 2.0));
+  EXPECT_GT(pixels_of(image, s.colour), 100u);
+  plot.series[0].y_error = {4};
+  EXPECT_THROW(render_png(plot, {400, 300}), std::invalid_argument);
+}
+
 TEST(Plot, EmptySeriesAndNanPointsAreSkipped) {
   Plot plot = two_series_plot();
   plot.series[0].y[1] = std::nan("");

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <set>
 #include <tuple>
@@ -109,6 +110,11 @@ const Prediction* Predictions::find(const Treatment& t) const {
   return block_free;
 }
 
+std::string Predictions::model() const {
+  if (!model_.empty()) return model_;
+  return std::filesystem::path(file_).stem().string();
+}
+
 Predictions predictions_from_table(const csv::Table& table) {
   const auto treatments = csv::read_treatments(table);
   const auto predicted = table.require_column("predicted_kN_per_cm");
@@ -119,7 +125,13 @@ Predictions predictions_from_table(const csv::Table& table) {
     if (v < 0.0) throw InputError(table.where(r, predicted), "a specific draft cannot be negative");
     rows.push_back({treatments[r], v, table.row_lines[r]});
   }
-  return Predictions(table.file, std::move(rows));
+  Predictions out(table.file, std::move(rows));
+  if (auto m = table.column("model"); m && !table.rows.empty()) {
+    bool same = true;
+    for (std::size_t r = 1; r < table.rows.size(); ++r) same = same && table.cell(r, *m) == table.cell(0, *m);
+    if (same && !table.cell(0, *m).empty()) out.set_model(table.cell(0, *m));
+  }
+  return out;
 }
 
 Predictions read_predictions(const std::string& path) { return predictions_from_table(csv::read_file(path)); }
@@ -157,7 +169,7 @@ MismatchError::MismatchError(std::vector<Mismatch> mismatches)
     : InputError(first_where(mismatches), mismatch_summary(mismatches)), mismatches_(std::move(mismatches)) {}
 
 Comparison join(const MeasuredSet& measured, const Predictions& predictions) {
-  Comparison c{measured.file, predictions.file(), {}};
+  Comparison c{measured.file, predictions.file(), {}, predictions.model()};
   // Treatments (all factor levels but the block) without a prediction, with their lines.
   std::map<std::string, std::pair<Treatment, std::vector<long>>> missing;
   std::vector<std::string> missing_order;

@@ -62,13 +62,14 @@ const Trend* find_trend(const std::vector<Trend>* trends, double panel, double g
 // gets its fitted curve; without, its points are joined (two levels on x: the straight line).
 Plot grouped_plot(double panel, const std::vector<const TreatmentSummary*>& cells, const Grouping& g,
                   const std::function<std::string(double)>& group_label, std::size_t colour_offset,
-                  const std::vector<Trend>* trends) {
+                  const std::vector<Trend>* trends, const std::string& model) {
   std::map<double, std::vector<const TreatmentSummary*>> groups;
   for (const auto* c : cells) groups[g.group(*c)].push_back(c);
   Plot plot;
   plot.legend = report::LegendPlace::outside_right;
   plot.y.label = kDraftLabel;
   std::size_t index = 0;
+  double lowest = 0.0;
   for (auto& [value, members] : groups) {
     std::sort(members.begin(), members.end(), [&](auto* a, auto* b) { return g.x(*a) < g.x(*b); });
     const report::Rgb colour = report::palette(colour_offset + index++);
@@ -82,12 +83,15 @@ Plot grouped_plot(double panel, const std::vector<const TreatmentSummary*>& cell
     for (const auto* c : members) {
       measured.x.push_back(g.x(*c));
       measured.y.push_back(c->measured_mean_kN_per_cm);
+      measured.y_error.push_back(c->measured_sd_kN_per_cm.value_or(0.0));
+      lowest = std::min({lowest, c->measured_mean_kN_per_cm - c->measured_sd_kN_per_cm.value_or(0.0),
+                         c->predicted_kN_per_cm});
       predicted.x.push_back(g.x(*c));
       predicted.y.push_back(c->predicted_kN_per_cm);
     }
     const std::string label = group_label(value);
-    plot.series.push_back(legend_only(label + " measured", colour, Marker::circle, true, Stroke::dashed));
-    plot.series.push_back(legend_only(label + " predicted", colour, Marker::square, false, Stroke::solid));
+    plot.series.push_back(legend_only(label + " measured (mean +- SD)", colour, Marker::circle, true, Stroke::dashed));
+    plot.series.push_back(legend_only(label + " " + model, colour, Marker::square, false, Stroke::solid));
     const double x0 = measured.x.front(), x1 = measured.x.back();
     for (auto* s : {&predicted, &measured}) {
       const bool is_measured = s == &measured;
@@ -101,22 +105,25 @@ Plot grouped_plot(double panel, const std::vector<const TreatmentSummary*>& cell
     plot.series.push_back(std::move(predicted));
     plot.series.push_back(std::move(measured));
   }
-  plot.y.min = 0.0;
+  // Draft from zero, as the thesis draws it, unless the data go below (a negative net draft).
+  if (lowest >= 0.0) plot.y.min = 0.0;
   return plot;
 }
 
 std::vector<Figure> panels(const std::vector<TreatmentSummary>& cells, const Grouping& g,
                            const std::function<void(double, Figure&)>& describe,
                            const std::function<std::string(double)>& group_label, std::size_t colour_offset,
-                           const std::vector<Trend>* trends) {
+                           const std::vector<Trend>* trends, const std::string& model) {
   std::map<double, std::vector<const TreatmentSummary*>> by_panel;
   for (const auto& c : cells) by_panel[g.panel(c)].push_back(&c);
   std::vector<Figure> out;
   for (const auto& [value, members] : by_panel) {
     Figure f;
-    f.plot = grouped_plot(value, members, g, group_label, colour_offset, trends);
+    f.plot = grouped_plot(value, members, g, group_label, colour_offset, trends, model);
     f.size = {760, 480};
     describe(value, f);
+    f.plot.title += " (" + model + ")";
+    f.caption += " Predictions: " + model + ". Error bars: +-1 SD of the runs of a treatment.";
     out.push_back(std::move(f));
   }
   return out;
@@ -131,22 +138,25 @@ Figure measured_against_predicted(const Comparison& comparison,
   points.colour = report::palette(3);
   points.marker = Marker::circle;
   points.marker_size_px = 6.0;
-  double hi = 0.0;
+  double hi = 0.0, lo = 0.0;
   for (const auto& p : comparison.pairs) {
     points.x.push_back(p.prediction.predicted_kN_per_cm);
     points.y.push_back(p.run.measured_kN_per_cm);
     hi = std::max({hi, p.prediction.predicted_kN_per_cm, p.run.measured_kN_per_cm});
+    lo = std::min({lo, p.prediction.predicted_kN_per_cm, p.run.measured_kN_per_cm});
   }
   Figure f;
   f.name = "measured_vs_predicted";
   f.caption =
       "Measured against predicted specific draft, one point per run, with the 1:1 line (thesis Figure 5.3).";
   f.size = {640, 600};
-  f.plot.x.label = "Predicted specific draft (kN/cm)";
+  f.plot.title = "Measured against " + comparison.model;
+  f.plot.x.label = "Predicted specific draft (kN/cm), " + comparison.model;
   f.plot.y.label = "Measured specific draft (kN/cm)";
-  // The same range on both axes, so the 1:1 line is the diagonal.
-  const auto ticks = report::nice_ticks(0.0, hi > 0.0 ? hi : 1.0);
-  f.plot.x.min = f.plot.y.min = 0.0;
+  // The same range on both axes, so the 1:1 line is the diagonal; from 0, or below where a
+  // value is negative.
+  const auto ticks = report::nice_ticks(lo, hi > lo ? hi : lo + 1.0);
+  f.plot.x.min = f.plot.y.min = ticks.front();
   f.plot.x.max = f.plot.y.max = ticks.back();
   f.plot.x.ticks = f.plot.y.ticks = ticks;
   f.plot.references.push_back({"1:1 (measured = predicted)", 0.0, 1.0, {90, 90, 90}, Stroke::dashed});
@@ -188,7 +198,7 @@ Figure measured_against_predicted(const Comparison& comparison,
   return f;
 }
 
-std::vector<Figure> against_rake(const std::vector<TreatmentSummary>& cells) {
+std::vector<Figure> against_rake(const std::vector<TreatmentSummary>& cells, const std::string& model) {
   const auto trends = rake_trends(cells);
   Grouping g{[](const TreatmentSummary& c) { return c.treatment.speed_kph; },
              [](const TreatmentSummary& c) { return c.treatment.depth_cm; },
@@ -204,10 +214,10 @@ std::vector<Figure> against_rake(const std::vector<TreatmentSummary>& cells) {
         f.plot.title = "Specific draft against rake angle at " + num(speed) + " km/h";
         f.plot.x.label = "Rake angle (deg)";
       },
-      [](double depth) { return num(depth) + " cm"; }, 0, &trends);
+      [](double depth) { return num(depth) + " cm"; }, 0, &trends, model);
 }
 
-std::vector<Figure> against_depth(const std::vector<TreatmentSummary>& cells) {
+std::vector<Figure> against_depth(const std::vector<TreatmentSummary>& cells, const std::string& model) {
   const auto trends = depth_trends(cells);
   Grouping g{[](const TreatmentSummary& c) { return c.treatment.rake_deg; },
              [](const TreatmentSummary& c) { return c.treatment.speed_kph; },
@@ -223,10 +233,10 @@ std::vector<Figure> against_depth(const std::vector<TreatmentSummary>& cells) {
         f.plot.title = "Specific draft against depth, rake angle " + num(rake) + " deg";
         f.plot.x.label = "Depth (cm)";
       },
-      [](double speed) { return num(speed) + " km/h"; }, 3, &trends);
+      [](double speed) { return num(speed) + " km/h"; }, 3, &trends, model);
 }
 
-std::vector<Figure> against_speed(const std::vector<TreatmentSummary>& cells) {
+std::vector<Figure> against_speed(const std::vector<TreatmentSummary>& cells, const std::string& model) {
   Grouping g{[](const TreatmentSummary& c) { return c.treatment.rake_deg; },
              [](const TreatmentSummary& c) { return c.treatment.depth_cm; },
              [](const TreatmentSummary& c) { return c.treatment.speed_kph; }};
@@ -241,7 +251,7 @@ std::vector<Figure> against_speed(const std::vector<TreatmentSummary>& cells) {
         f.plot.title = "Specific draft against speed, rake angle " + num(rake) + " deg";
         f.plot.x.label = "Speed (km/h)";
       },
-      [](double depth) { return num(depth) + " cm"; }, 0, nullptr);
+      [](double depth) { return num(depth) + " cm"; }, 0, nullptr, model);
 }
 
 report::Table treatment_table(const std::vector<TreatmentSummary>& cells) {

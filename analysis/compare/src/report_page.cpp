@@ -18,7 +18,7 @@ report::Page build_report(const Comparison& comparison, const std::vector<ForceT
   const auto analysis = analyse(comparison);
   report::Page page("draftlab: measured against predicted specific draft");
   page.paragraph("Measured: " + comparison.measured_file + " (" + std::to_string(comparison.pairs.size()) +
-                 " runs). Predicted: " + comparison.predicted_file + ". " + std::to_string(cells.size()) +
+                 " runs). Predicted: " + comparison.predicted_file + " (model: " + comparison.model + "). " + std::to_string(cells.size()) +
                  " treatments.");
 
   page.heading("Measured against predicted");
@@ -37,16 +37,16 @@ report::Page build_report(const Comparison& comparison, const std::vector<ForceT
   page.table(replicate_table(comparison));
 
   page.heading("Specific draft against rake angle");
-  add_figures(page, against_rake(cells));
+  add_figures(page, against_rake(cells, comparison.model));
   page.table(trend_table(rake_trends(cells),
                          "Equations of best fit against rake angle x (deg), cubic (thesis Tables 5.14, 5.15)",
                          "Speed (km/h)", "Depth (cm)"));
   page.heading("Specific draft against depth");
-  add_figures(page, against_depth(cells));
+  add_figures(page, against_depth(cells, comparison.model));
   page.table(trend_table(depth_trends(cells), "Straight lines against depth x (cm) (thesis Sec. 5.6.2)",
                          "Rake (deg)", "Speed (km/h)"));
   page.heading("Specific draft against speed");
-  add_figures(page, against_speed(cells));
+  add_figures(page, against_speed(cells, comparison.model));
   if (!traces.empty()) {
     page.heading("Force traces");
     page.paragraph(

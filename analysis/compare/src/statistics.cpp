@@ -1,5 +1,6 @@
 #include "draftlab/compare/statistics.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -187,9 +188,13 @@ std::vector<report::Table> analysis_tables(const stats::MeasuredAnalysis& a) {
                 " (thesis Tables 5.4, 5.12)";
     t.header = {"Source", "Type III sum of squares", "df", "Mean square", "F", "Sig."};
     t.numeric = {false, true, true, true, true, true};
+    // A deterministic model predicts one value per treatment: the error sum of squares is zero
+    // but for rounding, F = MS / ~0 runs to 1e31 and every term looks "significant". There is
+    // nothing to test: say so instead of printing F.
+    const bool exact = g.error.ss <= 1e-12 * std::max(g.corrected_total.ss, 1e-300);
     auto row = [&](const stats::AnovaRow& r) {
-      t.rows.push_back(
-          {r.source, fixed(r.ss, 3), std::to_string(r.df), fixed(r.ms, 3), fixed(r.f, 3), p_text(r.p)});
+      t.rows.push_back({r.source, fixed(r.ss, 3), std::to_string(r.df), fixed(r.ms, 3),
+                        exact ? std::string("-") : fixed(r.f, 3), exact ? std::string("-") : p_text(r.p)});
     };
     row(g.corrected_model);
     row(g.intercept);
@@ -201,6 +206,10 @@ std::vector<report::Table> analysis_tables(const stats::MeasuredAnalysis& a) {
              "); uncorrected (model / total, " + "the form of thesis Table 5.4) " +
              fixed(g.r2_uncorrected, 3) + " (adjusted " + fixed(g.r2_adj_uncorrected, 3) +
              "). N = " + std::to_string(g.n) + ".";
+    if (exact)
+      t.note = "An exact fit: " + variable +
+               " has no residual variance (one value per treatment, as a deterministic model gives), so no F "
+               "test is made and no term is called significant. " + t.note;
     out.push_back(std::move(t));
   }
   if (a.paired) {

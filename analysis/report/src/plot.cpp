@@ -143,6 +143,10 @@ std::pair<Range, Range> data_ranges(const Plot& plot) {
       if (std::isfinite(s.x[i]) && std::isfinite(s.y[i])) {
         x.add(s.x[i]);
         y.add(s.y[i]);
+        if (i < s.y_error.size() && std::isfinite(s.y_error[i])) {
+          y.add(s.y[i] - s.y_error[i]);
+          y.add(s.y[i] + s.y_error[i]);
+        }
       }
   }
   for (const auto& b : plot.bands)
@@ -270,7 +274,10 @@ void draw_legend(QPainter& p, const std::vector<LegendEntry>& entries, QRectF bo
 }  // namespace
 
 void check(const Plot& plot) {
-  for (const auto& s : plot.series) check_lengths("series", s.label, s.x.size(), s.y.size());
+  for (const auto& s : plot.series) {
+    check_lengths("series", s.label, s.x.size(), s.y.size());
+    if (!s.y_error.empty()) check_lengths("series error bars", s.label, s.x.size(), s.y_error.size());
+  }
   for (const auto& b : plot.bands) {
     check_lengths("band", b.label, b.x.size(), b.low.size());
     check_lengths("band", b.label, b.x.size(), b.high.size());
@@ -404,6 +411,17 @@ void paint(const Plot& plot, QPainter& p, const QRectF& area) {
     p.setBrush(Qt::NoBrush);
     p.drawPath(path);
   }
+  for (const auto& s : plot.series)
+    for (std::size_t i = 0; i < s.y_error.size(); ++i) {
+      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i]) || !std::isfinite(s.y_error[i]) || s.y_error[i] <= 0)
+        continue;
+      const double cx = px(s.x[i]), top = py(s.y[i] + s.y_error[i]), bottom = py(s.y[i] - s.y_error[i]);
+      const double cap = s.marker_size_px * 0.6;
+      p.setPen(QPen(qcolour(s.colour), 1.2));
+      p.drawLine(QPointF(cx, top), QPointF(cx, bottom));
+      p.drawLine(QPointF(cx - cap, top), QPointF(cx + cap, top));
+      p.drawLine(QPointF(cx - cap, bottom), QPointF(cx + cap, bottom));
+    }
   for (const auto& s : plot.series)
     for (std::size_t i = 0; i < s.x.size(); ++i)
       if (std::isfinite(s.x[i]) && std::isfinite(s.y[i]))

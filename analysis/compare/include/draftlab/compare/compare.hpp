@@ -44,12 +44,17 @@ class Predictions {
 
   const std::string& file() const { return file_; }
   const std::vector<Prediction>& rows() const { return rows_; }
+  // The model that made them: the file's "model" column when every row names the same one,
+  // else the file's name without its folder and extension.
+  std::string model() const;
+  void set_model(std::string model) { model_ = std::move(model); }
   // The prediction for this treatment's block if there is one, else the block-free one.
   const Prediction* find(const Treatment& treatment) const;
 
  private:
   std::string file_;
   std::vector<Prediction> rows_;
+  std::string model_;
 };
 
 // Any CSV with the treatment columns and predicted_kN_per_cm (block optional). A measured
@@ -79,6 +84,7 @@ struct Pair {
 struct Comparison {
   std::string measured_file, predicted_file;
   std::vector<Pair> pairs;  // in the measured file's order
+  std::string model;        // Predictions::model(), named on every figure
 };
 
 // One treatment that does not join, with where to look.

@@ -17,11 +17,13 @@ namespace draftlab::compare {
 report::Figure measured_against_predicted(
     const Comparison& comparison, const std::optional<stats::LinearRegression>& regression = std::nullopt);
 // One figure per speed (rake on x, a series per depth), with the trend lines (rake_trends).
-std::vector<report::Figure> against_rake(const std::vector<TreatmentSummary>& cells);
+// model: named in each figure's title and legend. Measured means carry error bars of +-1 SD
+// of their runs; the draft axis starts at 0 unless a value or bar lies below it.
+std::vector<report::Figure> against_rake(const std::vector<TreatmentSummary>& cells, const std::string& model);
 // One figure per rake angle (depth on x, a series per speed), with straight lines (depth_trends).
-std::vector<report::Figure> against_depth(const std::vector<TreatmentSummary>& cells);
+std::vector<report::Figure> against_depth(const std::vector<TreatmentSummary>& cells, const std::string& model);
 // One figure per rake angle (speed on x, a series per depth), points joined.
-std::vector<report::Figure> against_speed(const std::vector<TreatmentSummary>& cells);
+std::vector<report::Figure> against_speed(const std::vector<TreatmentSummary>& cells, const std::string& model);
 
 // The per-treatment table: levels, runs, measured mean and SD, predicted, difference, percent.
 report::Table treatment_table(const std::vector<TreatmentSummary>& cells);

@@ -36,6 +36,9 @@ struct Series {
   Stroke line = Stroke::none;  // joins the points in the order given; a NaN breaks the line
   double marker_size_px = 7.0;
   double line_width_px = 1.6;
+  // Half-length of a vertical error bar at each point (y - e to y + e); empty: no bars. The
+  // axis range takes the bars in, so none is cut.
+  std::vector<double> y_error;
 };
 
 // A shaded region between low(x) and high(x), drawn under the series.

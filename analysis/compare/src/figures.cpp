@@ -138,12 +138,12 @@ Figure measured_against_predicted(const Comparison& comparison,
   points.colour = report::palette(3);
   points.marker = Marker::circle;
   points.marker_size_px = 6.0;
-  double hi = 0.0, lo = 0.0;
+  double hi = 0.0, axis_lo = 0.0;
   for (const auto& p : comparison.pairs) {
     points.x.push_back(p.prediction.predicted_kN_per_cm);
     points.y.push_back(p.run.measured_kN_per_cm);
     hi = std::max({hi, p.prediction.predicted_kN_per_cm, p.run.measured_kN_per_cm});
-    lo = std::min({lo, p.prediction.predicted_kN_per_cm, p.run.measured_kN_per_cm});
+    axis_lo = std::min({axis_lo, p.prediction.predicted_kN_per_cm, p.run.measured_kN_per_cm});
   }
   Figure f;
   f.name = "measured_vs_predicted";
@@ -155,7 +155,7 @@ Figure measured_against_predicted(const Comparison& comparison,
   f.plot.y.label = "Measured specific draft (kN/cm)";
   // The same range on both axes, so the 1:1 line is the diagonal; from 0, or below where a
   // value is negative.
-  const auto ticks = report::nice_ticks(lo, hi > lo ? hi : lo + 1.0);
+  const auto ticks = report::nice_ticks(axis_lo, hi > axis_lo ? hi : axis_lo + 1.0);
   f.plot.x.min = f.plot.y.min = ticks.front();
   f.plot.x.max = f.plot.y.max = ticks.back();
   f.plot.x.ticks = f.plot.y.ticks = ticks;

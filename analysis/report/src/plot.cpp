@@ -415,12 +415,12 @@ void paint(const Plot& plot, QPainter& p, const QRectF& area) {
     for (std::size_t i = 0; i < s.y_error.size(); ++i) {
       if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i]) || !std::isfinite(s.y_error[i]) || s.y_error[i] <= 0)
         continue;
-      const double cx = px(s.x[i]), top = py(s.y[i] + s.y_error[i]), bottom = py(s.y[i] - s.y_error[i]);
+      const double cx = px(s.x[i]), bar_top = py(s.y[i] + s.y_error[i]), bar_bottom = py(s.y[i] - s.y_error[i]);
       const double cap = s.marker_size_px * 0.6;
       p.setPen(QPen(qcolour(s.colour), 1.2));
-      p.drawLine(QPointF(cx, top), QPointF(cx, bottom));
-      p.drawLine(QPointF(cx - cap, top), QPointF(cx + cap, top));
-      p.drawLine(QPointF(cx - cap, bottom), QPointF(cx + cap, bottom));
+      p.drawLine(QPointF(cx, bar_top), QPointF(cx, bar_bottom));
+      p.drawLine(QPointF(cx - cap, bar_top), QPointF(cx + cap, bar_top));
+      p.drawLine(QPointF(cx - cap, bar_bottom), QPointF(cx + cap, bar_bottom));
     }
   for (const auto& s : plot.series)
     for (std::size_t i = 0; i < s.x.size(); ++i)

@@ -29,7 +29,8 @@ bool left_out(const std::vector<LeftOut>& l, store::Id run) {
 
 
 // One row per draft run: the measured dataset of DESIGN.md. Line 1 is the header.
-void write_dataset(std::ostream& out, const std::vector<runs::RunSummary>& summaries, const std::vector<LeftOut>& left) {
+void write_dataset(std::ostream& out, const std::vector<runs::RunSummary>& summaries, const std::vector<LeftOut>& left,
+                   bool include_excluded) {
   std::vector<std::string> extras;  // union over runs, in first-seen order
   for (const auto& s : summaries)
     for (const auto& [name, value] : s.run.info.extras)
@@ -37,7 +38,7 @@ void write_dataset(std::ostream& out, const std::vector<runs::RunSummary>& summa
   out << "block,speed_kph,rake_deg,depth_cm,width_cm,replicate,measured_kN_per_cm,started_at_utc";
   for (const auto& e : extras) out << "," << csv::escape(e);
   // Excluded runs appear only when asked for, and then say so: `stats` leaves them out again.
-  if (options.include_excluded) out << ",excluded";
+  if (include_excluded) out << ",excluded";
   out << ",note\n";
   for (const auto& s : summaries) {
     if (s.run.info.kind != "run" || left_out(left, s.run.id)) continue;
@@ -51,7 +52,7 @@ void write_dataset(std::ostream& out, const std::vector<runs::RunSummary>& summa
         if (name == e) value = v;
       out << "," << csv::escape(value);
     }
-    if (options.include_excluded) out << "," << csv::escape(s.run.excluded ? s.run.excluded_reason : "");
+    if (include_excluded) out << "," << csv::escape(s.run.excluded ? s.run.excluded_reason : "");
     std::string notes;
     for (const auto& note : s.notes) notes += (notes.empty() ? "" : "; ") + note;
     out << "," << csv::escape(notes) << "\n";
@@ -139,7 +140,7 @@ int cmd_export(const QStringList& args) {
     if (p.isSet("readings"))
       write_readings(out, store, summaries);
     else
-      write_dataset(out, summaries, left);
+      write_dataset(out, summaries, left, options.include_excluded);
     if (!out.flush()) throw std::runtime_error("cannot write " + path);
     JsonFields meta = {{"content", json_quote(p.isSet("readings") ? "every stored reading" : "measured dataset")},
                        {"database", json_quote(store.path())}};

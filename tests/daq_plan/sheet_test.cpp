@@ -26,7 +26,7 @@ TEST(RunSheet, WhatThePlannerWritesReadsBackRowForRow) {
   plan::Levels levels;
   levels.blocks = 2;
   const auto rows = plan::make_plan(levels, 7);
-  const auto path = write_sheet("roundtrip", plan::to_csv(rows, 7));
+  const auto path = write_sheet("roundtrip", plan::to_csv(rows));
   const auto sheet = plan::read_sheet(path.string());
   ASSERT_EQ(sheet.size(), rows.size());
   for (std::size_t i = 0; i < rows.size(); ++i) {

@@ -265,8 +265,10 @@ TEST(CompareCommand, DeterministicPredictionsGetNoAnovaFAndFiguresNameTheModel) 
   EXPECT_EQ(html.find("An exact fit: measured_kN_per_cm"), std::string::npos);
   EXPECT_NE(html.find("(model: mckyes)"), std::string::npos);
   std::size_t named = 0;
-  for (auto at = html.find("Predictions: mckyes. Error bars: +-1 SD"); at != std::string::npos;
-       at = html.find("Predictions: mckyes. Error bars: +-1 SD", at + 1))
-    ++named;
+  // Counted in the visible captions (the same text is also each image's alt text).
+  for (auto at = html.find("<figcaption"); at != std::string::npos; at = html.find("<figcaption", at + 1)) {
+    const auto end = html.find("</figcaption>", at);
+    if (html.substr(at, end - at).find("Predictions: mckyes. Error bars: +-1 SD") != std::string::npos) ++named;
+  }
   EXPECT_EQ(named, 10u);  // every panel but the scatter (2 speeds + 4 rakes + 4 rakes)
 }

@@ -63,9 +63,12 @@ TEST(FieldInput, RunsEditRefusesWhatTheManifestRefuses) {
     EXPECT_EQ(r.exit_status, 2) << set << ": " << r.err;
     EXPECT_NE(r.err.find("field '" + field + "'"), std::string::npos) << set << ": " << r.err;
   }
-  auto s = store::Store::open_existing(db);
-  EXPECT_TRUE(s.edits().empty());
-  EXPECT_EQ(*s.runs()[1].info.depth_cm, 15.0);
+  {
+    // A reader: a writer held here would (rightly) make the edit below wait its turn.
+    const auto s = store::Store::open_read_only(db);
+    EXPECT_TRUE(s.edits().empty());
+    EXPECT_EQ(*s.runs()[1].info.depth_cm, 15.0);
+  }
   auto ok = run_process(DRAFTLAB_EXE, {"runs", "--db", db, "--edit", "2", "--set", "block=2", "--reason", "test"});
   EXPECT_EQ(ok.exit_status, 0) << ok.err;
 }
@@ -100,7 +103,7 @@ TEST(FieldInput, ExportsStartWithTheHeaderAndKeepProvenanceBeside) {
   auto r = run_process(DRAFTLAB_EXE, {"export", "--db", db, "--csv", out});
   ASSERT_EQ(r.exit_status, 0) << r.err;
   const std::string text = slurp(out);
-  EXPECT_EQ(text.rfind("block,speed_kph,rake_deg,depth_cm,width_cm,replicate,measured_kN_per_cm,started_at_utc\n", 0),
+  EXPECT_EQ(text.rfind("block,speed_kph,rake_deg,depth_cm,width_cm,replicate,measured_kN_per_cm,started_at_utc,", 0),
             0u)
       << text.substr(0, 200);
   EXPECT_EQ(text.find("\n#"), std::string::npos);

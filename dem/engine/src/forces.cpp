@@ -113,11 +113,11 @@ DRAFTLAB_DEM_KERNEL void System::Impl::contacts_range(long k0, long k1, Vec3* ac
       // from a neighbour (a shared edge or vertex) and is dropped; any other edge or vertex (a step,
       // the rim of another part of the mesh) is a contact of its own. Coincident edge or vertex
       // contacts (a shared edge seen from both triangles) count once.
-      const std::uint32_t k1 = C.begin[i + 1];
-      for (std::uint32_t k = C.begin[i]; k < k1;) {
+      const std::uint32_t c1 = C.begin[i + 1];
+      for (std::uint32_t k = C.begin[i]; k < c1;) {
         const std::uint32_t fs = C.surface[k];
         std::uint32_t kend = k;
-        while (kend < k1 && C.surface[kend] == fs) ++kend;
+        while (kend < c1 && C.surface[kend] == fs) ++kend;
         const Surface& s = surfaces[fs];
         const PairCoefficients& c = tab[mi * nm + s.material];
         const double gap = contact::reach(c, ri);

@@ -139,7 +139,9 @@ class System {
 
   double kinetic_energy_J() const;       // translational + rotational
   double potential_energy_J() const;     // gravity, zero at the origin
-  double elastic_energy_J() const;       // Hertz normal springs 2/5 Fn delta (no tangential part)
+  // Hertz normal springs 2/5 Fn delta of every active contact, whatever its normal law (exact for
+  // Hertz; no tangential part).
+  double elastic_energy_J() const;
   std::size_t contact_count() const;     // active sphere-sphere contacts in the last step
   std::size_t surface_contact_count() const;
   double max_overlap_ratio() const;      // largest overlap / smaller radius in the last step

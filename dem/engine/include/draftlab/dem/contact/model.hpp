@@ -11,9 +11,10 @@
 // A new law touches: its header under contact/<kind>/ (formulas, its reach if it holds beyond
 // contact, its history if any) and its test under tests/dem/; then here, one case in evaluate()
 // and in reach(); in material.hpp/.cpp, its enum value, its Interaction parameters, their check
-// and their PairCoefficients. A law with per-contact memory beyond History's (shear, roll,
-// touching, plastic) also adds a column in system_impl.hpp's contact columns (one line: every
-// copy, permutation, saved history and checkpoint visits that list).
+// and their PairCoefficients; checkpoint.cpp's kMagic (Interaction is written as bytes). A law
+// with per-contact memory beyond History's (shear, roll, touching, plastic) also adds a column in
+// system_impl.hpp's HistoryColumns (every copy, saved history and checkpoint visits that list)
+// and its pointer in History below.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>

@@ -222,6 +222,38 @@ TEST(Eepa, PairPressedAndPulledApartFollowsTheCurveAndLetsGoAtTouching) {
   }
 }
 
+// The same law on a wall (the sphere's radius as R*, the plane's own plastic-overlap column): a
+// sphere pressed onto a plane and drawn back follows the closed form step by step.
+TEST(Eepa, SpherePressedOntoAWallFollowsTheCurve) {
+  const Law law = kHertzLike;
+  auto t = testing::make_system(law.interaction());
+  const double R = 0.004, v = 1e-3, d_max = 8e-5;
+  const int floor = t.system.add_plane({{0, 0, 0}, {0, 0, 1}}, t.steel);
+  const BodyId s = t.system.add_sphere({0, 0, R}, R, t.soil);
+  t.system.set_prescribed_velocity(s, {0, 0, -v});
+  t.system.set_time_step(0.05 * t.system.rayleigh_time_step());
+  ClosedForm ref{law};
+  bool reversed = false;
+  long in_contact = 0;
+  for (long i = 0; i < 100000; ++i) {
+    t.system.step();
+    const double d = R - t.system.position(s).z();
+    if (!reversed && d >= d_max) {
+      t.system.set_prescribed_velocity(s, {0, 0, v});
+      reversed = true;
+    }
+    if (t.system.surface_contact_count() == 0) {
+      if (reversed) break;
+      continue;
+    }
+    ++in_contact;
+    const double on_floor = -t.system.surface_load(floor).force.z();  // the sphere pushes the floor down
+    ASSERT_NEAR(on_floor, ref.force(d), 1e-9 * law.k1 * std::pow(d_max, law.n)) << "step " << i;
+  }
+  EXPECT_TRUE(reversed);
+  EXPECT_GT(in_contact, 1000);
+}
+
 // The plastic overlap is per-contact history: it survives a list rebuild (with reordering) and a
 // checkpoint, so that unloading after either follows the unloading line, bit for bit as without.
 TEST(Eepa, PlasticOverlapSurvivesRebuildAndCheckpoint) {

@@ -63,8 +63,8 @@ const PairCoefficients& System::coefficients(int a, int b) const {
 
 namespace {
 
-// Appends one zero row to every column of a table (Bodies, Spheres): the caller then sets the
-// row, and a column it forgets is zero rather than missing.
+// Appends one row to every column of a table (Bodies, Spheres), so the table stays rectangular
+// whatever columns it gains; the caller then sets the row's values.
 template <class Table>
 std::size_t append_row(Table& t) {
   const std::size_t k = t.size();

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "draftlab/core/error.hpp"
 #include "draftlab/dem/contact/normal/jkr.hpp"
 #include "draftlab/dem/contact/model.hpp"
 #include "draftlab/dem/contact/cohesion/sjkr.hpp"
@@ -20,6 +21,26 @@ constexpr double kGamma = 5.0;  // thesis surface energy, J/m2 (Appendix C choic
 Interaction jkr(double e) {
   return {.restitution = e, .static_friction = 0.4, .rolling_friction = 0, .cohesion = Cohesion::jkr,
           .surface_energy_J_per_m2 = kGamma};
+}
+
+// JKR is a normal law (NormalLaw::jkr); Cohesion::jkr, the older spelling, selects the same law,
+// its reach is the critical gap -delta_c, and a cohesion law beside it is refused.
+TEST(Jkr, IsANormalLawWithItsOwnReach) {
+  const Material soil{"soil", 1e7, 0.25, 1818};
+  Interaction as_normal{.restitution = 0.3};
+  as_normal.normal = NormalLaw::jkr;
+  as_normal.surface_energy_J_per_m2 = kGamma;
+  const PairCoefficients a = pair_coefficients(soil, soil, as_normal);
+  const PairCoefficients b = pair_coefficients(soil, soil, jkr(0.3));
+  EXPECT_EQ(a.normal, NormalLaw::jkr);
+  EXPECT_EQ(b.normal, NormalLaw::jkr);
+  EXPECT_EQ(b.cohesion, Cohesion::none);
+  EXPECT_EQ(contact::reach(a, kR), -contact::jkr_critical_overlap(a.E_eff, kR, kGamma));
+  EXPECT_GT(contact::reach(a, kR), 0.0);
+  EXPECT_EQ(contact::reach(pair_coefficients(soil, soil, {}), kR), 0.0);  // Hertz acts only in contact
+  as_normal.cohesion = Cohesion::sjkr;
+  as_normal.cohesion_energy_density_J_per_m3 = 1e4;
+  EXPECT_THROW(pair_coefficients(soil, soil, as_normal), InputError);
 }
 
 TEST(Jkr, ContactRadiusInvertsTheOverlapRelation) {

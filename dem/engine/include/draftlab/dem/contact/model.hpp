@@ -88,10 +88,9 @@ inline double sjkr_area(const Geometry& g) {
 [[gnu::always_inline]] inline Result evaluate(const PairCoefficients& c, const Geometry& g, History h, double dt) {
   Result out;
   double a = 0;           // contact radius
-  double a_dashpot = 0;   // the radius the dashpots' stiffness is taken at
   double fn_elastic = 0;  // conservative normal force (Hertz or JKR; EEPA's hysteretic force)
   double fn_friction = 0; // the normal force the Coulomb and rolling limits see
-  double sn_dashpot = -1; // the normal dashpot's stiffness when the law gives it (EEPA)
+  double sn_dashpot = 0;  // the stiffness the normal dashpot is taken at
   if (c.normal == NormalLaw::jkr) {
     const double delta_c = jkr_critical_overlap(c.E_eff, g.r_eff, c.gamma);
     if (g.overlap >= 0) *h.touching = 1;
@@ -100,16 +99,17 @@ inline double sjkr_area(const Geometry& g) {
       return out;
     }
     a = jkr_contact_radius(c.E_eff, g.r_eff, c.gamma, g.overlap);
+    // The dashpot's radius: JKR's a, or Hertz's sqrt(R* delta) (material.hpp).
+    const double a_dashpot = c.jkr_dashpot_from_overlap ? std::sqrt(g.r_eff * std::max(g.overlap, 0.0)) : a;
     fn_elastic = jkr_force(c.E_eff, g.r_eff, c.gamma, a);
     fn_friction = hertz_elastic_force(c.E_eff, g.r_eff, a);  // EDEM: friction sees the repulsive part only
-    a_dashpot = c.jkr_dashpot_from_overlap ? std::sqrt(g.r_eff * std::max(g.overlap, 0.0)) : a;
+    sn_dashpot = hertz_normal_stiffness(c.E_eff, a_dashpot);
   } else {
     if (g.overlap <= 0) {
       forget(h);
       return out;
     }
     a = std::sqrt(g.r_eff * g.overlap);
-    a_dashpot = a;
     if (c.normal == NormalLaw::eepa) {
       const double k1 =
           c.eepa_k1 > 0 ? c.eepa_k1 : eepa_loading_stiffness_from_modulus(c.E_eff, g.r_eff, c.eepa_n_linear);
@@ -120,14 +120,14 @@ inline double sjkr_area(const Geometry& g) {
       sn_dashpot = eepa_loading_slope(k1, g.overlap, c.eepa_n_linear);
     } else {
       fn_elastic = hertz_elastic_force_at_overlap(c.E_eff, a, g.overlap);
+      sn_dashpot = hertz_normal_stiffness(c.E_eff, a);
     }
   }
   out.active = true;
   const double vn = g.v_rel.dot(g.n);  // < 0 while approaching
   const Vec3 vt = g.v_rel - vn * g.n;
   const double St = mindlin_tangential_stiffness(c.G_eff, a);
-  const double cn = viscous_coefficient(
-      c.damping, sn_dashpot >= 0 ? sn_dashpot : hertz_normal_stiffness(c.E_eff, a_dashpot), g.m_eff);
+  const double cn = viscous_coefficient(c.damping, sn_dashpot, g.m_eff);
   double fn = fn_elastic - cn * vn;
   if (c.cohesion == Cohesion::sjkr) fn -= c.k_cohesion * sjkr_area(g);
   if (c.normal != NormalLaw::jkr) fn_friction = fn;  // LIGGGHTS: the total normal force

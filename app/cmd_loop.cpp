@@ -62,6 +62,13 @@ void print_summary(const loop::LoopResult& r) {
   }
   line("after", r.after.metrics);
   for (const auto& x : r.rejected) std::printf("- %s: %s\n", x.name.c_str(), x.reason.c_str());
+  if (r.unexplained) {
+    std::printf("%s\nresidual (measured - predicted) per treatment, kN/cm:\n  speed_kph rake_deg depth_cm runs mean     sd\n",
+                r.unexplained->reason.c_str());
+    for (const auto& c : r.unexplained->residuals)
+      std::printf("  %9g %8g %8g %4zu %+.4f  %.4f\n", c.speed_kph, c.rake_deg, c.depth_cm, c.runs, c.mean_kN_per_cm,
+                  c.sd_kN_per_cm);
+  }
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <memory>
 
 #include "draftlab/loop/loop.hpp"
@@ -125,26 +126,99 @@ TEST(Loop, FindsAttainedDepthAtTwoSizes) {
   }
 }
 
-TEST(Loop, FindsASoilLayerBelowOrAboveAtTwoSizes) {
+// The truth: the field soil with a layer of strength ratio k from depth z (the layered draft's
+// definition, effect.hpp: each depth band at its own strength).
+std::function<double(const DesignRun&)> layered(double z_cm, double ratio) {
+  return [z_cm, ratio](const DesignRun& r) {
+    const Soil s = field_soil(), k = testing::scaled(s, ratio);
+    if (r.treatment.depth_cm <= z_cm) return testing::specific(model, r.treatment, s);
+    return testing::specific(model, r.treatment, s, z_cm) + testing::specific(model, r.treatment, k) -
+           testing::specific(model, r.treatment, k, z_cm);
+  };
+}
+
+TEST(Loop, FindsAStrongerLayerBelowAtTwoSizes) {
   struct Case {
     double depth_cm, ratio;
   };
-  // A hardpan at 25 cm (strength x1.6), and loose soil below 17 cm (x0.6).
-  for (const Case c : {Case{25.0, 1.6}, Case{17.0, 0.6}}) {
-    const auto o = run(five_depths(), [c](const DesignRun& r) {
-      const Soil s = field_soil(), k = testing::scaled(s, c.ratio);
-      const double d = r.treatment.depth_cm;
-      if (d <= c.depth_cm) return testing::specific(model, r.treatment, s);
-      // The layered draft's definition (effect.hpp): each depth band at its own strength.
-      return testing::specific(model, r.treatment, s, c.depth_cm) + testing::specific(model, r.treatment, k) -
-             testing::specific(model, r.treatment, k, c.depth_cm);
-    }, noisy());
+  // A hardpan at 25 cm (strength x1.6), and a compacted subsoil from 17 cm (x2.2).
+  for (const Case c : {Case{25.0, 1.6}, Case{17.0, 2.2}}) {
+    const auto o = run(five_depths(), layered(c.depth_cm, c.ratio), noisy());
     print(o.result);
     expect_only(o.result, "soil_layer");
     expect_within_uncertainty(o.result, "depth_cm", c.depth_cm);
     expect_within_uncertainty(o.result, "strength_ratio", c.ratio);
     EXPECT_LT(o.result.after.metrics.cv_rmse, 0.7 * o.result.calibrated->metrics.cv_rmse);
+    EXPECT_FALSE(o.result.unexplained);
   }
+}
+
+TEST(Loop, AWeakerLayerBelowIsResidualStructureTheVocabularyDoesNotExplain) {
+  // Loose soil below 17 cm (x0.6): no soil the vocabulary knows (a layer is stronger or
+  // denser below). The loop must not name soil_layer with a ratio below 1, nor any effect in
+  // its place, and must give the residual table.
+  const auto o = run(five_depths(), layered(17.0, 0.6), noisy());
+  print(o.result);
+  EXPECT_TRUE(o.result.effects.empty());
+  ASSERT_TRUE(o.result.unexplained);
+  const auto& u = *o.result.unexplained;
+  EXPECT_NE(u.reason.find("not explained by the vocabulary"), std::string::npos) << u.reason;
+  EXPECT_EQ(u.closest_effect, "soil_layer");
+  EXPECT_NE(u.needs.find("strength_ratio"), std::string::npos) << u.needs;
+  // What it would need is the truth's ratio (within 3 se), outside the plausible [1, 5].
+  for (const auto& p : u.parameters)
+    if (p.name == "strength_ratio") {
+      EXPECT_LT(p.value, 1.0);
+      EXPECT_NEAR(p.value, 0.6, 3 * p.standard_error);
+    }
+  // One cell per treatment (2 speeds x 4 rakes x 5 depths), each over the 4 blocks.
+  ASSERT_EQ(u.residuals.size(), 40u);
+  EXPECT_EQ(u.residuals.front().runs, 4u);
+  // The deep cells carry the structure: measured below the calibrated model at 40 cm on average
+  // (the weaker soil) by more than the noise's standard error of a 4-run mean.
+  double deep = 0.0;
+  int n_deep = 0;
+  for (const auto& c : u.residuals)
+    if (c.depth_cm == 40) deep += c.mean_kN_per_cm, ++n_deep;
+  EXPECT_LT(deep / n_deep, -kSigma / 2) << deep / n_deep;
+}
+
+TEST(Loop, EachEffectDeclaresTheRangesASoilOrInstrumentCanHave) {
+  auto design = five_depths();
+  for (auto& r : design) r.attained_depth_cm = r.treatment.depth_cm - 2;
+  const auto data = parse_measured(testing::measured_csv(design, [](const DesignRun&) { return 0.5; }, {}), "b.csv");
+  auto m = std::make_shared<testing::WedgeTestModel>();
+  const auto baseline = model_baseline(m, declared_soil(), data);
+  std::map<std::string, const Effect*> by_name;
+  const auto library = effect_library(data, *baseline);
+  for (const auto& e : library) by_name[e->name()] = e.get();
+  auto spec = [&](const std::string& effect, const std::string& parameter) -> const ParameterSpec& {
+    for (const auto& s : by_name.at(effect)->parameters())
+      if (s.name == parameter) return s;
+    throw std::out_of_range(parameter);
+  };
+  // An attained depth not deeper than nominal, and not shallower than measured: 0 <= f <= 1.
+  EXPECT_EQ(spec("attained_depth", "shortfall_fraction").lower, 0.0);
+  EXPECT_EQ(spec("attained_depth", "shortfall_fraction").upper, 1.0);
+  // A layer inside the tested depths (10-40 cm), stronger below: ratio >= 1.
+  EXPECT_EQ(spec("soil_layer", "depth_cm").lower, 10.0);
+  EXPECT_EQ(spec("soil_layer", "depth_cm").upper, 40.0);
+  EXPECT_EQ(spec("soil_layer", "strength_ratio").lower, 1.0);
+  EXPECT_TRUE(spec("soil_layer", "strength_ratio").has_wide_range());  // so a weaker one is told
+  // Adhesion and inertia pull against the travel: >= 0.
+  EXPECT_EQ(spec("tool_adhesion", "adhesion_kPa").lower, 0.0);
+  EXPECT_EQ(spec("speed_inertia", "inertia_factor").lower, 0.0);
+  // The field gradient keeps every position's strength positive (1 + g x >= 0.25 over the
+  // positions: position_m 10-40 m, centred, |x| <= 15 m).
+  const auto& g = spec("spatial_strength", "gradient_per_m");
+  EXPECT_NEAR(g.upper * 15, 0.75, 1e-12);
+  EXPECT_NEAR(g.lower * 15, -0.75, 1e-12);
+  // Every start of the plausible fit lies inside its range.
+  for (const auto& e : library)
+    for (const auto& s : e->parameters()) {
+      EXPECT_TRUE(s.plausible(s.initial)) << e->name() << "." << s.name;
+      for (double v : s.other_starts) EXPECT_TRUE(s.plausible(v)) << e->name() << "." << s.name;
+    }
 }
 
 TEST(Loop, FindsASpatialStrengthGradientAtTwoSizes) {

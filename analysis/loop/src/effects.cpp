@@ -24,7 +24,11 @@ class AttainedDepth final : public Effect {
                            [](const Run& r) { return *r.attained_depth_cm == r.treatment.depth_cm; })) {
       reason_ = "every run reached its nominal depth";
     }
-    parameters_ = {{"shortfall_fraction", "", 0.0, 2.0, 0.5, {1.0}}};
+    // 0 <= f <= 1: the tine ran between the nominal depth and the attained depth measured,
+    // never deeper than nominal; f in (1, 2] is fitted only to tell a misfit that wants more.
+    parameters_ = {{"shortfall_fraction", "", 0.0, 1.0, 0.5, {1.0}}};
+    parameters_[0].wide_upper = 2.0;
+    parameters_[0].wide_starts = {1.5};
   }
   std::string name() const override { return "attained_depth"; }
   std::string meaning() const override {
@@ -57,13 +61,20 @@ class SoilLayer final : public Effect {
   explicit SoilLayer(const Dataset& data) {
     const auto depths = distinct_depths(data);
     if (depths.size() < 2) reason_ = "one depth level only: a layer cannot be told from the soil's strength";
-    const double lo = depths.front() * 0.2, hi = depths.back();
+    // A layer the data can see lies inside the tested depths, and is stronger or denser below
+    // (a pan, a compacted subsoil): a weaker soil below a stronger one is not a soil the
+    // vocabulary knows, so a ratio below 1 and a layer above the shallowest depth are only
+    // fitted to tell that the misfit wants one.
+    const double lo = depths.front(), hi = depths.back();
     std::vector<double> mids;
     for (std::size_t i = 1; i < depths.size(); ++i) mids.push_back(0.5 * (depths[i - 1] + depths[i]));
     const double first = mids.empty() ? 0.5 * (lo + hi) : mids.back();
     if (!mids.empty()) mids.pop_back();
     parameters_ = {{"depth_cm", "cm", lo, hi, first, mids, std::numeric_limits<double>::quiet_NaN()},
-                   {"strength_ratio", "", 0.2, 5.0, 1.5, {0.67}, 1.0}};
+                   {"strength_ratio", "", 1.0, 5.0, 1.5, {}, 1.0}};
+    parameters_[0].wide_lower = depths.front() * 0.2;
+    parameters_[1].wide_lower = 0.2;
+    parameters_[1].wide_starts = {0.67};
   }
   std::string name() const override { return "soil_layer"; }
   std::string meaning() const override {
@@ -154,7 +165,11 @@ class SpatialStrength final : public Effect {
 class ToolAdhesion final : public Effect {
  public:
   explicit ToolAdhesion(const Baseline& baseline) : represented_(baseline.represents_adhesion()) {
+    // Adhesion pulls the soil along the face: >= 0. A negative value is fitted only to tell
+    // that the misfit wants one.
     parameters_ = {{"adhesion_kPa", "kPa", 0.0, 200.0, 5.0, {}}};
+    parameters_[0].wide_lower = -200.0;
+    parameters_[0].wide_starts = {-5.0};
   }
   std::string name() const override { return "tool_adhesion"; }
   std::string meaning() const override { return "soil-steel adhesion on the tool face (wet, sticky soil)"; }
@@ -184,7 +199,10 @@ class SpeedInertia final : public Effect {
     std::set<double> speeds;
     for (const auto& r : data.runs) speeds.insert(r.treatment.speed_kph);
     if (speeds.size() < 2) reason_ = "one speed only: an inertia term cannot be told from the soil's strength";
+    // Accelerating soil costs force: f >= 0 (a draft that falls with speed is another cause).
     parameters_ = {{"inertia_factor", "", 0.0, 1000.0, 10.0, {}}};
+    parameters_[0].wide_lower = -1000.0;
+    parameters_[0].wide_starts = {-10.0};
   }
   std::string name() const override { return "speed_inertia"; }
   std::string meaning() const override {

@@ -88,6 +88,16 @@ std::filesystem::path write_html(const LoopResult& r, const Dataset& data, const
   rejected.header = {"effect", "reason"};
   for (const auto& x : r.rejected) rejected.rows.push_back({x.name, x.reason});
   page.table(rejected);
+  if (r.unexplained) {
+    page.paragraph(r.unexplained->reason + ".");
+    report::Table cells;
+    cells.caption = "Residual (measured - predicted) per treatment, kN/cm";
+    cells.header = {"speed km/h", "rake deg", "depth cm", "runs", "mean", "sd"};
+    for (const auto& c : r.unexplained->residuals)
+      cells.rows.push_back({num(c.speed_kph, "%g"), num(c.rake_deg, "%g"), num(c.depth_cm, "%g"),
+                            std::to_string(c.runs), num(c.mean_kN_per_cm, "%+.4f"), num(c.sd_kN_per_cm, "%.4f")});
+    page.table(cells);
+  }
 
   std::vector<std::pair<std::string, const Stage*>> stages = {{"before", &r.before}};
   if (r.calibrated) stages.emplace_back("calibrated", &*r.calibrated);

@@ -144,6 +144,29 @@ std::string to_json(const LoopResult& r, const Dataset& data) {
     confounded.append(a);
   }
   o["confounded"] = confounded;
+  if (r.unexplained) {
+    const auto& u = *r.unexplained;
+    QJsonObject x;
+    x["reason"] = q(u.reason);
+    x["closest_effect"] = q(u.closest_effect);
+    x["needs"] = q(u.needs);
+    add_parameters(x, u.parameters);
+    x["cv_robust_rmse_current"] = number(u.cv_robust_current);
+    x["cv_robust_rmse_closest"] = number(u.cv_robust_closest);
+    x["cv_robust_rmse_best_plausible"] = number(u.cv_robust_best_plausible);
+    QJsonArray cells;
+    for (const auto& c : u.residuals)
+      cells.append(QJsonObject{{"speed_kph", c.speed_kph},
+                               {"rake_deg", c.rake_deg},
+                               {"depth_cm", c.depth_cm},
+                               {"runs", static_cast<qint64>(c.runs)},
+                               {"mean_residual_kN_per_cm", number(c.mean_kN_per_cm)},
+                               {"sd_residual_kN_per_cm", number(c.sd_kN_per_cm)}});
+    x["residual_table"] = cells;
+    o["unexplained"] = x;
+  } else {
+    o["unexplained"] = QJsonValue();
+  }
 
   const auto res_after = residuals(data, r.after.predicted);
   QJsonArray outliers;

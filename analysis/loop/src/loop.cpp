@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <tuple>
 
 #include "draftlab/core/error.hpp"
 #include "draftlab/loop/fit.hpp"
@@ -21,12 +22,20 @@ std::string fmt(const char* format, double v) {
   return buf;
 }
 
-// All combinations of each parameter's starts (its initial value and its other starts).
-std::vector<std::vector<double>> start_grid(const std::vector<ParameterSpec>& specs) {
+// All combinations of each parameter's starts (its initial value and its other starts, and in
+// the wide range its wide starts), inside the bounds fitted.
+std::vector<std::vector<double>> start_grid(const std::vector<ParameterSpec>& specs, bool wide) {
   std::vector<std::vector<double>> grid = {{}};
   for (const auto& s : specs) {
-    std::vector<double> values = {s.initial};
-    values.insert(values.end(), s.other_starts.begin(), s.other_starts.end());
+    std::vector<double> values;
+    auto add = [&](double v) {
+      v = std::clamp(v, s.fit_lower(wide), s.fit_upper(wide));
+      if (std::find(values.begin(), values.end(), v) == values.end()) values.push_back(v);
+    };
+    add(s.initial);
+    for (double v : s.other_starts) add(v);
+    if (wide)
+      for (double v : s.wide_starts) add(v);
     std::vector<std::vector<double>> next;
     for (const auto& g : grid)
       for (double v : values) {
@@ -88,7 +97,10 @@ class StageFitter {
   }
 
   // warm: the stage this one extends; its fitted values start the shared parameters.
-  Stage fit(const std::vector<const Effect*>& effects, const std::string& label, const Stage* warm) const {
+  // wide: the effects' parameters in their wide ranges (ParameterSpec), to tell when the data
+  // want values no soil or instrument has.
+  Stage fit(const std::vector<const Effect*>& effects, const std::string& label, const Stage* warm,
+            bool wide = false) const {
     std::vector<ParameterSpec> specs;
     if (calibrate_) specs = baseline_.calibration();
     for (const auto* e : effects) specs.insert(specs.end(), e->parameters().begin(), e->parameters().end());
@@ -113,10 +125,10 @@ class StageFitter {
     problem.response = &response_;
     problem.rows = all;
     for (const auto& s : specs) {
-      problem.lower.push_back(s.lower);
-      problem.upper.push_back(s.upper);
+      problem.lower.push_back(s.fit_lower(wide));
+      problem.upper.push_back(s.fit_upper(wide));
     }
-    problem.starts = starts(effects, specs, warm);
+    problem.starts = starts(effects, specs, warm, wide);
     const FitResult full = loop::fit(problem);
     predict(full.theta, all, st.predicted);
 
@@ -208,7 +220,7 @@ class StageFitter {
   }
 
   std::vector<std::vector<double>> starts(const std::vector<const Effect*>& effects,
-                                          const std::vector<ParameterSpec>& specs, const Stage* warm) const {
+                                          const std::vector<ParameterSpec>& specs, const Stage* warm, bool wide) const {
     // Parameters the warm stage fitted start at its values; new effects at each of their starts.
     // The calibration starts both where the stage being extended left it and at the declared
     // soil: a calibration that ran to a bound to mimic the missing effect is a poor start.
@@ -232,7 +244,7 @@ class StageFitter {
         for (const auto& p : *known) v.push_back(p.value);
         values.push_back(v);
       } else {
-        values = start_grid(e->parameters());
+        values = start_grid(e->parameters(), wide);
       }
       std::vector<std::vector<double>> next;
       for (const auto& g : grid)
@@ -275,11 +287,28 @@ class StageFitter {
 struct Candidate {
   const Effect* effect = nullptr;
   Stage stage;
+  bool wide = false;  // fitted in the wide ranges
   double p = 1.0, aicc_current = 0.0, aicc = 0.0;
   double score = 0.0;  // robust cross-validated RMSE at the round's common clip
   double wald_z = 0.0;  // largest |value - null| / se of the effect's parameters
   bool pays = false;
 };
+
+// "strength_ratio = 0.61 outside [1, 5]" for each of the stage's parameters beyond its
+// plausible range; empty when all are inside.
+std::string outside_range(const Candidate& c) {
+  std::string out;
+  for (const auto& [name, params] : c.stage.effects) {
+    for (std::size_t j = 0; j < params.size(); ++j) {
+      const ParameterSpec* spec = nullptr;
+      if (name == c.effect->name() && j < c.effect->parameters().size()) spec = &c.effect->parameters()[j];
+      if (!spec || spec->plausible(params[j].value)) continue;
+      out += (out.empty() ? "" : ", ") + name + "." + params[j].name + " = " + fmt("%.4g", params[j].value) +
+             " outside [" + fmt("%g", spec->lower) + ", " + fmt("%g", spec->upper) + "]";
+    }
+  }
+  return out;
+}
 
 std::string pay_summary(const Candidate& c, double current_score) {
   return "cross-validated error " + fmt("%.4g", current_score) + " -> " + fmt("%.4g", c.score) +
@@ -291,6 +320,28 @@ std::string pay_summary(const Candidate& c, double current_score) {
 
 std::vector<double> residuals(const Dataset& data, const std::vector<double>& predicted) {
   return residuals_of(data, predicted);
+}
+
+std::vector<ResidualCell> residual_table(const Dataset& data, const std::vector<double>& residuals_kN_per_cm) {
+  std::map<std::tuple<double, double, double>, std::vector<double>> cells;
+  for (std::size_t i = 0; i < data.runs.size(); ++i) {
+    const auto& t = data.runs[i].treatment;
+    cells[{t.speed_kph, t.rake_deg, t.depth_cm}].push_back(residuals_kN_per_cm[i]);
+  }
+  std::vector<ResidualCell> out;
+  for (const auto& [key, values] : cells) {
+    ResidualCell c;
+    std::tie(c.speed_kph, c.rake_deg, c.depth_cm) = key;
+    c.runs = values.size();
+    for (double v : values) c.mean_kN_per_cm += v / static_cast<double>(values.size());
+    if (values.size() > 1) {
+      double ss = 0.0;
+      for (double v : values) ss += (v - c.mean_kN_per_cm) * (v - c.mean_kN_per_cm);
+      c.sd_kN_per_cm = std::sqrt(ss / static_cast<double>(values.size() - 1));
+    }
+    out.push_back(c);
+  }
+  return out;
 }
 
 std::vector<std::size_t> folds_for(const Dataset& data, std::size_t k_folds, std::string* description) {
@@ -369,18 +420,22 @@ LoopResult run_loop(const Dataset& data, const Baseline& baseline, const LoopOpt
   }
 
   while (!remaining.empty()) {
-    std::vector<Candidate> cands;
+    std::vector<Candidate> cands, wide_cands;
     for (const auto* e : remaining) {
       auto set = chosen;
       set.push_back(e);
       cands.push_back({e, fitter.fit(set, "+ " + e->name(), &current)});
+      const bool has_wide = std::any_of(e->parameters().begin(), e->parameters().end(),
+                                        [](const ParameterSpec& s) { return s.has_wide_range(); });
+      if (has_wide) wide_cands.push_back({e, fitter.fit(set, "+ " + e->name() + " (wide)", &current, true), true});
     }
     // A common clip for the round, so the robust scores compare.
     double sigma = robust_scale(residuals_of(data, current.cv_predicted));
     for (const auto& c : cands) sigma = std::min(sigma, robust_scale(residuals_of(data, c.stage.cv_predicted)));
     const double tau = kScoreTau * std::max(sigma, 1e-12);
     const double current_score = std::sqrt(huber_ss(residuals_of(data, current.cv_predicted), tau) / static_cast<double>(n));
-    for (auto& c : cands) {
+    for (auto* list : {&cands, &wide_cands})
+    for (auto& c : *list) {
       c.score = std::sqrt(huber_ss(residuals_of(data, c.stage.cv_predicted), tau) / static_cast<double>(n));
       const double tau_fit = kScoreTau * std::max(c.stage.scale, 1e-12);
       const double ss0 = huber_ss(residuals_of(data, current.predicted), tau_fit);
@@ -407,6 +462,34 @@ LoopResult run_loop(const Dataset& data, const Baseline& baseline, const LoopOpt
     std::vector<Candidate*> paying;
     for (auto& c : cands)
       if (c.pays) paying.push_back(&c);
+    // The best candidate fitted in the wide ranges that pays with a value outside what a soil or
+    // an instrument can have: when the plausible candidates gain less than half of what it gains,
+    // the structure is the vocabulary's gap, not that effect.
+    const Candidate* implausible = nullptr;
+    for (const auto& c : wide_cands) {
+      if (!c.pays || outside_range(c).empty()) continue;
+      if (!implausible || c.score < implausible->score) implausible = &c;
+    }
+    double best_plausible_score = current_score;
+    for (const auto* c : paying) best_plausible_score = std::min(best_plausible_score, c->score);
+    if (implausible && current_score - best_plausible_score < 0.5 * (current_score - implausible->score)) {
+      UnexplainedStructure u;
+      u.closest_effect = implausible->effect->name();
+      u.needs = outside_range(*implausible);
+      u.cv_robust_current = current_score;
+      u.cv_robust_closest = implausible->score;
+      u.cv_robust_best_plausible = best_plausible_score;
+      for (const auto& [name, params] : implausible->stage.effects)
+        if (name == u.closest_effect) u.parameters = params;
+      u.reason = "residual structure not explained by the vocabulary: the best candidate, " + u.closest_effect +
+                 ", would need " + u.needs + " (" + pay_summary(*implausible, current_score) +
+                 "); within what a soil or an instrument can have, the best candidate lowers the error only to " +
+                 fmt("%.4g", best_plausible_score) + " kN/cm, so no effect is named";
+      u.residuals = residual_table(data, residuals_of(data, current.predicted));
+      out.rejected.push_back({u.closest_effect, "needs " + u.needs});
+      out.unexplained = std::move(u);
+      break;
+    }
     if (paying.empty()) {
       for (const auto& c : cands) out.rejected.push_back({c.effect->name(), "does not pay: " + pay_summary(c, current_score)});
       break;

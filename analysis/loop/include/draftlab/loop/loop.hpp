@@ -2,6 +2,7 @@
 // The closed loop: residuals of a model against measured draft, calibration of the model's
 // declared soil strength, then effects from the library added one at a time while they pay
 // in cross-validated error, with errors before, calibrated and after.
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -79,6 +80,26 @@ struct Rejected {
   std::string reason;
 };
 
+// The mean residual of one treatment cell (over its blocks and replicates).
+struct ResidualCell {
+  double speed_kph = 0.0, rake_deg = 0.0, depth_cm = 0.0;
+  std::size_t runs = 0;
+  double mean_kN_per_cm = 0.0;
+  double sd_kN_per_cm = std::numeric_limits<double>::quiet_NaN();  // sample SD; NaN for one run
+};
+
+// Residual structure the vocabulary does not explain: the candidate that would explain it
+// needs parameters no soil or instrument can have (ParameterSpec), and nothing plausible comes
+// close. The loop stops there and names no effect for it.
+struct UnexplainedStructure {
+  std::string reason;         // the sentence the report prints
+  std::string closest_effect;
+  std::string needs;          // "soil_layer.strength_ratio = 0.6 outside [1, 5]"
+  std::vector<FittedParameter> parameters;  // as it would need them
+  double cv_robust_current = 0.0, cv_robust_closest = 0.0, cv_robust_best_plausible = 0.0;
+  std::vector<ResidualCell> residuals;  // of the model as it stands, per treatment
+};
+
 struct LoopResult {
   std::string model;
   std::size_t n_runs = 0;
@@ -92,6 +113,7 @@ struct LoopResult {
   std::vector<Rejected> rejected;
   std::vector<std::vector<std::string>> confounded;
   std::vector<std::size_t> outliers;  // runs beyond 3.5 robust sigma under the final model
+  std::optional<UnexplainedStructure> unexplained;
   // Residual ANOVA and covariate regressions of the before, calibrated and after residuals.
   std::vector<std::pair<std::string, ResidualStructure>> structure;
 };
@@ -110,5 +132,7 @@ std::string to_json(const LoopResult& result, const Dataset& data);
 
 // residual = measured - predicted, per run.
 std::vector<double> residuals(const Dataset& data, const std::vector<double>& predicted);
+// The residuals' mean per treatment cell (speed, rake, depth), sorted by them.
+std::vector<ResidualCell> residual_table(const Dataset& data, const std::vector<double>& residuals_kN_per_cm);
 
 }  // namespace draftlab::loop

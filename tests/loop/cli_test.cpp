@@ -73,7 +73,7 @@ TEST(LoopCli, ThesisAgainstItsEdemColumnWritesTheIssuesJson) {
   EXPECT_NEAR(before["bias"].toDouble(), sum / n, 1e-12);
   EXPECT_NEAR(before["r2"].toDouble(), 1.0 - ss / ss_tot, 1e-12);
   // Every effect of the library is either added or rejected with a reason.
-  EXPECT_EQ(o["effects"].toArray().size() + o["rejected"].toArray().size(), 6);
+  EXPECT_EQ(o["effects"].toArray().size() + o["rejected"].toArray().size(), 7);
   for (const auto& e : o["effects"].toArray()) {
     const auto ev = e.toObject()["evidence"].toObject();
     EXPECT_LT(ev["cv_rmse_after"].toDouble(), ev["cv_rmse_before"].toDouble());

@@ -278,6 +278,37 @@ TEST(Loop, FindsInstrumentDriftAtTwoSizes) {
   }
 }
 
+TEST(Loop, FindsADriftZeroedEachDayAtTwoSizes) {
+  // Four days, one block each, a run every 6 min from 08:00 (40 runs, 3.9 h): the instrument
+  // is zeroed each morning and drifts linearly through the day. The loop is told only the
+  // start times; the whole-campaign drift must not take it.
+  for (double per_hour : {0.02, 0.05}) {
+    auto design = five_depths();
+    testing::one_block_a_day(design);
+    const auto o = run(design, [per_hour](const DesignRun& r) {
+      return testing::specific(model, r.treatment, field_soil()) + per_hour * r.hours_into_session;
+    }, noisy());
+    print(o.result);
+    expect_only(o.result, "session_drift");
+    expect_within_uncertainty(o.result, "drift_kN_per_cm_per_hour", per_hour);
+    expect_within_uncertainty(o.result, "curvature_kN_per_cm_per_hour2", 0.0);
+    EXPECT_LT(o.result.after.metrics.cv_rmse, 0.7 * o.result.calibrated->metrics.cv_rmse);
+  }
+}
+
+TEST(Loop, PureNoiseOverSeveralDaysAddsNothing) {
+  auto design = five_depths();
+  testing::one_block_a_day(design);
+  const auto o = run(design, [](const DesignRun& r) { return testing::specific(model, r.treatment, field_soil()); }, noisy());
+  print(o.result);
+  EXPECT_TRUE(o.result.effects.empty());
+  EXPECT_FALSE(o.result.unexplained);
+  bool tried = false;
+  for (const auto& x : o.result.rejected)
+    if (x.name == "session_drift") tried = x.reason.find("does not pay") != std::string::npos;
+  EXPECT_TRUE(tried);  // it was fitted, and did not pay
+}
+
 // The Wald criterion off: in this design the gradient's own standard error is large (about
 // 1.1 se from no effect), so with the defaults the loop keeps the drift (the truth) alone;
 // here the test is of the confounding check itself.

@@ -3,6 +3,7 @@
 // plus one effect the loop is not told of, noise and outliers, written as a measured dataset.
 #include <cmath>
 #include <functional>
+#include <map>
 #include <random>
 #include <string>
 #include <vector>
@@ -42,6 +43,8 @@ struct DesignRun {
   int run_order = 0;
   double attained_depth_cm = 0.0;
   double position_m = 0.0;
+  std::string started_at_utc;  // written as a column when the first run has one
+  double hours_into_session = 0.0;
 };
 
 struct Design {
@@ -84,6 +87,21 @@ inline std::vector<DesignRun> make_design(const Design& d) {
   return out;
 }
 
+// Each block on its own day (2026-03-0B), its runs every `minutes` from 08:00 UTC in run
+// order: the instrument is zeroed at each day's first run.
+inline void one_block_a_day(std::vector<DesignRun>& runs, double minutes = 6.0) {
+  std::map<int, int> within;
+  for (auto& r : runs) {
+    const int k = within[r.treatment.block]++;
+    const double h = k * minutes / 60.0;
+    const int hh = 8 + static_cast<int>(h), mm = static_cast<int>(std::lround((h - std::floor(h)) * 60.0)) % 60;
+    char t[40];
+    std::snprintf(t, sizeof t, "2026-03-%02dT%02d:%02d:00Z", r.treatment.block, hh, mm);
+    r.started_at_utc = t;
+    r.hours_into_session = (hh - 8) + mm / 60.0;
+  }
+}
+
 struct Noise {
   double sigma_kN_per_cm = 0.0;
   std::vector<std::size_t> outlier_runs;  // indices that get +outlier_sigmas sigma
@@ -98,6 +116,8 @@ inline std::string measured_csv(const std::vector<DesignRun>& runs, const std::f
   std::normal_distribution<double> gauss(0.0, 1.0);
   std::string csv = "block,speed_kph,rake_deg,depth_cm,measured_kN_per_cm,run_order,position_m";
   if (with_attained) csv += ",attained_depth_cm";
+  const bool timed = !runs.empty() && !runs.front().started_at_utc.empty();
+  if (timed) csv += ",started_at_utc";
   csv += "\n";
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const auto& r = runs[i];
@@ -112,6 +132,7 @@ inline std::string measured_csv(const std::vector<DesignRun>& runs, const std::f
       std::snprintf(line, sizeof line, ",%g", r.attained_depth_cm);
       csv += line;
     }
+    if (timed) csv += "," + r.started_at_utc;
     csv.push_back('\n');
   }
   return csv;

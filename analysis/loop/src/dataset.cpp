@@ -13,7 +13,8 @@ namespace {
 
 const std::set<std::string>& design_columns() {
   static const std::set<std::string> names = {"block", "speed_kph", "rake_deg", "depth_cm", "width_cm",
-                                              "replicate", "measured_kN_per_cm", "predicted_kN_per_cm"};
+                                              "replicate", "measured_kN_per_cm", "predicted_kN_per_cm",
+                                              "session"};
   return names;
 }
 
@@ -32,6 +33,22 @@ long days_from_civil(long y, unsigned m, unsigned d) {
   const unsigned doy = (153 * (m + (m > 2 ? -3 : 9)) + 2) / 5 + d - 1;
   const unsigned doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
   return era * 146097 + static_cast<long>(doe) - 719468;
+}
+
+// The civil date of a day number since 1970-01-01 (the inverse of days_from_civil, after Hinnant).
+std::string civil_from_days(long z) {
+  z += 719468;
+  const long era = (z >= 0 ? z : z - 146096) / 146097;
+  const unsigned doe = static_cast<unsigned>(z - era * 146097);
+  const unsigned yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
+  const unsigned doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+  const unsigned mp = (5 * doy + 2) / 153;
+  const unsigned d = doy - (153 * mp + 2) / 5 + 1;
+  const unsigned m = mp < 10 ? mp + 3 : mp - 9;
+  const long y = static_cast<long>(yoe) + era * 400 + (m <= 2);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%04ld-%02u-%02u", y, m, d);
+  return buf;
 }
 
 }  // namespace
@@ -67,6 +84,9 @@ bool Dataset::has_run_order() const {
 }
 bool Dataset::has_start_times() const {
   return !runs.empty() && std::all_of(runs.begin(), runs.end(), [](const Run& r) { return r.started_at_s; });
+}
+bool Dataset::has_sessions() const {
+  return !runs.empty() && std::all_of(runs.begin(), runs.end(), [](const Run& r) { return r.session; });
 }
 bool Dataset::has_predictions() const {
   return !runs.empty() &&
@@ -119,6 +139,7 @@ Dataset from_table(const csv::Table& table) {
   const auto attained = table.column("attained_depth_cm");
   const auto order = table.column("run_order");
   const auto started = table.column("started_at_utc");
+  const auto session = table.column("session");
   std::vector<Treatment> treatments = csv::read_treatments(table);
   if (treatments.empty()) throw InputError({file_name, std::nullopt, "measured_kN_per_cm"}, "the file has no runs");
 
@@ -151,12 +172,16 @@ Dataset from_table(const csv::Table& table) {
                          "'" + table.cell(r, *started) + "' is not an ISO 8601 UTC time (2026-03-14T09:30:00Z)");
       run.treatment.run_time_s = run.started_at_s;
     }
+    if (session && !table.cell(r, *session).empty()) run.session = table.cell(r, *session);
+    else if (!session && run.started_at_s)
+      run.session = civil_from_days(static_cast<long>(std::floor(*run.started_at_s / 86400.0)));
     if (run.attained_depth_cm && (*run.attained_depth_cm <= 0.0 || *run.attained_depth_cm > 2.0 * run.treatment.depth_cm))
       throw InputError(table.where(r, *attained), "attained depth must be positive and at most twice the nominal depth");
     for (auto c : numeric) run.columns[table.header[c]] = table.number(r, c);
     data.runs.push_back(std::move(run));
   }
   for (auto c : numeric) data.covariates.push_back(table.header[c]);
+  data.session_source = session ? "session column" : "date of started_at_utc";
   add_standard_covariates(data);
   return data;
 }

@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 
 #include "draftlab/core/units.hpp"
@@ -290,10 +291,86 @@ class InstrumentDrift final : public Effect {
   std::vector<ParameterSpec> parameters_;
 };
 
+// The dynamometer is zeroed at the start of each session (each day, or each time the logger is
+// started), so its drift restarts there: an offset r t + q t^2 in the time t since the
+// session's first run (hours from started_at_utc, else runs from run_order), q letting it bend
+// (a warm-up that levels off, or one that speeds up).
+class SessionDrift final : public Effect {
+ public:
+  explicit SessionDrift(const Dataset& data) : source_(data.session_source) {
+    if (!data.has_sessions()) {
+      reason_ = "needs each run's session: a session column or started_at_utc";
+    } else if (data.has_start_times()) {
+      unit_ = "hour";
+    } else if (data.has_run_order()) {
+      unit_ = "run";
+    } else {
+      reason_ = "needs started_at_utc or run_order to time the runs within a session";
+    }
+    std::map<std::string, double> first;
+    std::vector<double> t(data.runs.size(), 0.0);
+    auto time_of = [&](const Run& r) {
+      return unit_ == "hour" ? *r.started_at_s / 3600.0 : unit_ == "run" ? *r.run_order : 0.0;
+    };
+    if (!reason_) {
+      for (const auto& r : data.runs) {
+        auto [it, fresh] = first.try_emplace(*r.session, time_of(r));
+        if (!fresh) it->second = std::min(it->second, time_of(r));
+      }
+      for (std::size_t i = 0; i < t.size(); ++i) t[i] = time_of(data.runs[i]) - first.at(*data.runs[i].session);
+    }
+    double t_max = 0.0, f_max = 0.0;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      t_max = std::max(t_max, t[i]);
+      f_max = std::max(f_max, std::abs(data.runs[i].measured_kN_per_cm));
+    }
+    time_ = t;
+    sessions_ = first.size();
+    if (!reason_ && sessions_ < 2) reason_ = "one session only: the same as instrument_drift";
+    else if (!reason_ && t_max == 0.0) reason_ = "every run starts its session";
+    // Over a session the drift is bounded by the largest draft measured.
+    const double span = t_max > 0.0 ? t_max : 1.0, bound = std::max(f_max, 1e-6);
+    const std::string u = unit_.empty() ? "run" : unit_;
+    parameters_ = {{"drift_kN_per_cm_per_" + u, "kN/cm", -bound / span, bound / span, 0.0, {}},
+                   {"curvature_kN_per_cm_per_" + u + "2", "kN/cm", -bound / (span * span), bound / (span * span), 0.0, {}}};
+  }
+  std::string name() const override { return "session_drift"; }
+  std::string meaning() const override {
+    return "the dynamometer's zero drifts within each session and is zeroed again at the next (temperature, "
+           "warm-up of the load cell and its amplifier), so the offset restarts each day or session";
+  }
+  std::string signature() const override {
+    return "residuals that rise (or fall) within each session and start again at zero in the next, the same for "
+           "every treatment (additive): a saw-tooth in time";
+  }
+  std::string extension() const override {
+    return "any model: an offset r t + q t^2 in the time since the session's first run added to the "
+           "measured-side prediction; the instrument, not the soil, so the DEM scenario is unchanged";
+  }
+  std::optional<std::string> not_applicable() const override { return reason_; }
+  const std::vector<ParameterSpec>& parameters() const override { return parameters_; }
+  std::vector<std::pair<std::string, std::string>> notes() const override {
+    return {{"session", source_ + " (" + std::to_string(sessions_) + " sessions)"},
+            {"time", unit_ == "hour" ? "hours since the session's first run" : "runs since the session's first run"}};
+  }
+  int stage() const override { return 5; }
+  void apply(std::size_t run, std::span<const double> v, Plan& plan) const override {
+    plan.added_kN_per_cm += v[0] * time_[run] + v[1] * time_[run] * time_[run];
+  }
+
+ private:
+  std::string source_, unit_;
+  std::vector<double> time_;
+  std::size_t sessions_ = 0;
+  std::optional<std::string> reason_;
+  std::vector<ParameterSpec> parameters_;
+};
+
 }  // namespace
 
 std::vector<std::string> effect_names() {
-  return {"attained_depth", "soil_layer", "spatial_strength", "tool_adhesion", "speed_inertia", "instrument_drift"};
+  return {"attained_depth", "soil_layer",      "spatial_strength", "tool_adhesion",
+          "speed_inertia",  "instrument_drift", "session_drift"};
 }
 
 std::vector<std::unique_ptr<Effect>> effect_library(const Dataset& data, const Baseline& baseline) {
@@ -304,6 +381,7 @@ std::vector<std::unique_ptr<Effect>> effect_library(const Dataset& data, const B
   out.push_back(std::make_unique<ToolAdhesion>(baseline));
   out.push_back(std::make_unique<SpeedInertia>(data, baseline));
   out.push_back(std::make_unique<InstrumentDrift>(data));
+  out.push_back(std::make_unique<SessionDrift>(data));
   return out;
 }
 

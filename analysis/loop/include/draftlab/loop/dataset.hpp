@@ -21,6 +21,9 @@ struct Run {
   std::optional<double> attained_depth_cm;
   std::optional<double> run_order;     // 1, 2, ... in the order the runs were made
   std::optional<double> started_at_s;  // seconds since the epoch, from started_at_utc
+  // The instrument's session (zeroed at its start): a `session` column, else the UTC date of
+  // started_at_utc.
+  std::optional<std::string> session;
   std::map<std::string, double> columns;  // every other numeric column, by name
   long line = 0;                           // in the file, for messages
 };
@@ -37,6 +40,8 @@ struct Dataset {
   bool has_run_order() const;
   bool has_start_times() const;
   bool has_predictions() const;  // every run has predicted_kN_per_cm
+  bool has_sessions() const;     // every run has a session
+  std::string session_source;    // "session column" or "date of started_at_utc"
   std::vector<int> blocks() const;  // distinct, sorted; {0} for a design without blocks
   // The value of a covariate for run i (throws std::out_of_range for an unknown name).
   double covariate(std::size_t run, const std::string& name) const;

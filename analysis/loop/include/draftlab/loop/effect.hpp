@@ -50,7 +50,8 @@ class Effect {
 
 // The library, each effect bound to the dataset it will be fitted to (time origins, position
 // references and bounds come from the data). Names: attained_depth, soil_layer,
-// spatial_strength, tool_adhesion, speed_inertia, instrument_drift.
+// spatial_strength, tool_adhesion, speed_inertia, instrument_drift (the whole campaign's),
+// session_drift (zeroed at each session or day).
 std::vector<std::unique_ptr<Effect>> effect_library(const Dataset& data, const Baseline& baseline);
 std::vector<std::string> effect_names();
 

@@ -27,6 +27,7 @@
 #include "draftlab/serial/port.hpp"
 #include "draftlab/serial/ports.hpp"
 #include "draftlab/serial/store_ingest.hpp"
+#include "draftlab/stats/prediction_table.hpp"
 #include "draftlab/store/store.hpp"
 
 namespace draftlab::app {
@@ -43,27 +44,13 @@ InputError option_error(const std::string& option, const std::string& why) {
 using Predictor = std::function<std::optional<double>(const Treatment&)>;
 
 // --predicted FILE: any CSV with the treatment columns and predicted_kN_per_cm (the
-// measured-dataset and `draftlab predict` layout). A row with the run's block wins over one
-// without a block.
+// measured-dataset and `draftlab predict` layout), joined by the one rule (stats/prediction_table.hpp).
 Predictor predictions_from_file(const std::string& path) {
-  const csv::Table table = csv::read_file(path);
-  const auto treatments = csv::read_treatments(table);
-  const auto column = table.require_column("predicted_kN_per_cm");
-  struct Row {
-    Treatment t;
-    double kN_per_cm;
-  };
-  std::vector<Row> rows;
-  for (std::size_t r = 0; r < treatments.size(); ++r) rows.push_back({treatments[r], table.number(r, column)});
-  return [rows](const Treatment& t) -> std::optional<double> {
-    std::optional<double> any_block;
-    for (const auto& row : rows) {
-      if (treatment_key(row.t, true) != treatment_key(t, true)) continue;
-      const double kN = row.kN_per_cm * t.width_cm;
-      if (row.t.block == t.block) return kN;
-      if (row.t.block == 0 && !any_block) any_block = kN;
-    }
-    return any_block;
+  auto table = std::make_shared<const stats::PredictionTable>(stats::read_prediction_table(path));
+  return [table](const Treatment& t) -> std::optional<double> {
+    const auto* p = table->find(t);
+    if (!p) return std::nullopt;
+    return p->predicted_kN_per_cm * t.width_cm;
   };
 }
 

@@ -124,3 +124,42 @@ TEST(LoopCli, AttainedSideTableWithoutTheRunsLevelsIsBadInput) {
 }
 
 }  // namespace
+
+TEST(LoopCli, APredictionsFileWithAnEmptyBlockJoinsAsCompareJoinsIt) {
+  // One join rule (stats/prediction_table.hpp): a row with an empty block holds for every
+  // block. Predictions: 0.5 kN/cm at 15 cm and 1.0 at 25 cm for every block, 1.1 at 25 cm for
+  // block 2 alone (a rake of its own); the JSON's "before" RMSE is then the RMSE of measured
+  // against these, computed here by hand.
+  const std::string predicted = temp_path("empty_block.csv");
+  std::ofstream(predicted) << "block,speed_kph,rake_deg,depth_cm,predicted_kN_per_cm\n"
+                              ",3,45,15,0.5\n,3,45,25,1.0\n";
+  const std::string measured = temp_path("empty_block_measured.csv");
+  std::string text = "block,speed_kph,rake_deg,depth_cm,measured_kN_per_cm\n";
+  double ss = 0.0;
+  for (int b = 1; b <= 4; ++b)
+    for (int d : {15, 25}) {
+      const double m = (d == 15 ? 0.55 : 1.2) + 0.01 * b;
+      const double p = d == 15 ? 0.5 : 1.0;
+      ss += (m - p) * (m - p);
+      text += std::to_string(b) + ",3,45," + std::to_string(d) + "," + std::to_string(m) + "\n";
+    }
+  std::ofstream(measured) << text;
+  const std::string json = temp_path("empty_block.json");
+  const auto r = run_process(DRAFTLAB_EXE, {"loop", "--measured", measured, "--predicted", predicted, "--json", json,
+                                            "--no-calibration", "--effects", "instrument_drift"});
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_NEAR(read_json(json)["before"].toObject()["rmse"].toDouble(), std::sqrt(ss / 8), 1e-5);
+  const auto c = run_process(DRAFTLAB_EXE, {"compare", "--measured", measured, "--predicted", predicted, "--html",
+                                            temp_path("empty_block_html")});
+  EXPECT_EQ(c.exit_status, 0) << c.err;
+  // A treatment predicted both for a block and for no block is ambiguous to both: exit 2 naming
+  // the field.
+  std::ofstream(predicted, std::ios::app) << "2,3,45,25,1.1\n";
+  for (const auto& args : std::vector<std::vector<std::string>>{
+           {"loop", "--measured", measured, "--predicted", predicted, "--json", json},
+           {"compare", "--measured", measured, "--predicted", predicted, "--html", temp_path("empty_block_html")}}) {
+    const auto x = run_process(DRAFTLAB_EXE, args);
+    EXPECT_EQ(x.exit_status, 2) << x.err;
+    EXPECT_NE(x.err.find("'block'"), std::string::npos) << x.err;
+  }
+}

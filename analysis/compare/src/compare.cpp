@@ -17,16 +17,7 @@ std::string format(const char* fmt, double v) {
   return buf;
 }
 
-// "speed 3 km/h, rake 30 deg, depth 15 cm" (+ block, width when they matter).
-std::string describe_levels(const Treatment& t) {
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "speed %g km/h, rake %g deg, depth %g cm", t.speed_kph, t.rake_deg,
-                t.depth_cm);
-  std::string s = buf;
-  if (t.width_cm != 5.0) s += ", width " + format("%g", t.width_cm) + " cm";
-  if (t.block != 0) s = "block " + std::to_string(t.block) + ", " + s;
-  return s;
-}
+std::string describe_levels(const Treatment& t) { return stats::describe_levels(t); }
 
 std::string lines_text(const std::vector<long>& lines) {
   std::string s = lines.size() == 1 ? "line " : "lines ";
@@ -68,59 +59,7 @@ MeasuredSet measured_from_table(const csv::Table& table) {
 
 MeasuredSet read_measured(const std::string& path) { return measured_from_table(csv::read_file(path)); }
 
-Predictions::Predictions(std::string file, std::vector<Prediction> rows) : file_(std::move(file)) {
-  std::map<std::string, const Prediction*> by_key;
-  std::map<std::string, std::pair<bool, bool>> blocks_seen;  // treatment -> (block-free, per-block)
-  std::map<std::string, long> first_line;
-  for (const auto& p : rows) {
-    const std::string key = treatment_key(p.treatment);
-    if (auto it = by_key.find(key); it != by_key.end()) {
-      if (it->second->predicted_kN_per_cm != p.predicted_kN_per_cm)
-        throw InputError({file_, p.line, "predicted_kN_per_cm"},
-                         describe_levels(p.treatment) +
-                             " is predicted twice with different values (also line " +
-                             std::to_string(it->second->line) + ")");
-      continue;  // an identical repeat (a prediction per replicate) adds nothing
-    }
-    by_key[key] = &p;
-    const std::string levels = treatment_key(p.treatment, true);
-    auto& seen = blocks_seen[levels];
-    (p.treatment.block == 0 ? seen.first : seen.second) = true;
-    if (seen.first && seen.second)
-      throw InputError({file_, p.line, "block"},
-                       describe_levels(p.treatment) +
-                           " has predictions both for a block and for no block (line " +
-                           std::to_string(first_line[levels]) + "); which applies is ambiguous");
-    first_line.emplace(levels, p.line);
-    rows_.push_back(p);
-  }
-  if (rows_.empty()) throw InputError({file_, std::nullopt, ""}, "no predictions in the file");
-}
-
-const Prediction* Predictions::find(const Treatment& t) const {
-  const Prediction* block_free = nullptr;
-  for (const auto& p : rows_) {
-    if (!(p.treatment.speed_kph == t.speed_kph && p.treatment.rake_deg == t.rake_deg &&
-          p.treatment.depth_cm == t.depth_cm && p.treatment.width_cm == t.width_cm))
-      continue;
-    if (p.treatment.block == t.block) return &p;
-    if (p.treatment.block == 0) block_free = &p;
-  }
-  return block_free;
-}
-
-Predictions predictions_from_table(const csv::Table& table) {
-  const auto treatments = csv::read_treatments(table);
-  const auto predicted = table.require_column("predicted_kN_per_cm");
-  std::vector<Prediction> rows;
-  rows.reserve(treatments.size());
-  for (std::size_t r = 0; r < treatments.size(); ++r) {
-    const double v = table.number(r, predicted);
-    if (v < 0.0) throw InputError(table.where(r, predicted), "a specific draft cannot be negative");
-    rows.push_back({treatments[r], v, table.row_lines[r]});
-  }
-  return Predictions(table.file, std::move(rows));
-}
+Predictions predictions_from_table(const csv::Table& table) { return stats::prediction_table(table); }
 
 Predictions read_predictions(const std::string& path) { return predictions_from_table(csv::read_file(path)); }
 

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "draftlab/core/error.hpp"
+#include "draftlab/stats/prediction_table.hpp"
 
 namespace draftlab::loop {
 
@@ -220,18 +221,13 @@ void join_attained_depths(Dataset& data, const csv::Table& side) {
 }
 
 void join_predictions(Dataset& data, const csv::Table& predicted) {
-  const auto value = predicted.require_column("predicted_kN_per_cm");
-  const bool by_block = predicted.column("block").has_value();
-  const std::vector<Treatment> treatments = csv::read_treatments(predicted);
-  std::map<std::string, double> by_key;
-  for (std::size_t r = 0; r < treatments.size(); ++r)
-    by_key[treatment_key(treatments[r], !by_block)] = predicted.number(r, value);
+  const stats::PredictionTable table = stats::prediction_table(predicted);
   for (auto& run : data.runs) {
-    const auto it = by_key.find(treatment_key(run.treatment, !by_block));
-    if (it == by_key.end())
+    const auto* p = table.find(run.treatment);
+    if (!p)
       throw InputError({data.file, run.line, "predicted_kN_per_cm"},
                        "no prediction in " + predicted.file + " for " + describe(run.treatment));
-    run.predicted_kN_per_cm = it->second;
+    run.predicted_kN_per_cm = p->predicted_kN_per_cm;
   }
 }
 

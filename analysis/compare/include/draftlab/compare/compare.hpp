@@ -10,6 +10,7 @@
 #include "draftlab/core/csv.hpp"
 #include "draftlab/core/error.hpp"
 #include "draftlab/core/treatment.hpp"
+#include "draftlab/stats/prediction_table.hpp"
 
 namespace draftlab::compare {
 
@@ -29,28 +30,9 @@ struct MeasuredSet {
 MeasuredSet measured_from_table(const csv::Table& table);
 MeasuredSet read_measured(const std::string& path);
 
-struct Prediction {
-  Treatment treatment;  // block 0: holds for every block
-  double predicted_kN_per_cm = 0.0;
-  long line = 0;  // in the predictions file
-};
-
-class Predictions {
- public:
-  // Throws InputError naming both lines when one treatment (same block, or both without
-  // one) has two different predictions, or when a treatment has a prediction for a block
-  // and one for no block (which would apply is ambiguous).
-  Predictions(std::string file, std::vector<Prediction> rows);
-
-  const std::string& file() const { return file_; }
-  const std::vector<Prediction>& rows() const { return rows_; }
-  // The prediction for this treatment's block if there is one, else the block-free one.
-  const Prediction* find(const Treatment& treatment) const;
-
- private:
-  std::string file_;
-  std::vector<Prediction> rows_;
-};
+// The prediction table and its join rule are stats' (prediction_table.hpp), shared with the loop.
+using Prediction = stats::Prediction;
+using Predictions = stats::PredictionTable;
 
 // Any CSV with the treatment columns and predicted_kN_per_cm (block optional). A measured
 // dataset that carries a predicted_kN_per_cm column is one too.

@@ -59,8 +59,9 @@ Dataset parse_measured(const std::string& text, const std::string& file_name);
 void join_attained_depths(Dataset& data, const csv::Table& side);
 
 // Predictions from a file with the treatment columns and predicted_kN_per_cm, joined onto
-// the runs by treatment key (with block when the file has one, else ignoring it). A run
-// without a prediction is an InputError naming the measured file's line.
+// the runs by the one join rule (stats/prediction_table.hpp: the run's block wins, a row
+// without a block holds for every block). A run without a prediction is an InputError naming
+// the measured file's line.
 void join_predictions(Dataset& data, const csv::Table& predicted);
 
 // "2026-03-14T09:30:00Z" (fractional seconds and a +hh:mm offset allowed) -> epoch seconds.

@@ -1,7 +1,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <cmath>
+#include <map>
 #include <memory>
+#include <optional>
 
 #include "command.hpp"
 #include "model_catalogue.hpp"
@@ -12,6 +18,7 @@
 #include "draftlab/report/gui.hpp"
 #include "draftlab/core/units.hpp"
 #include "draftlab/models/predict_table.hpp"
+#include "draftlab/scenario/calibration.hpp"
 
 namespace draftlab::app {
 
@@ -71,6 +78,125 @@ void print_summary(const loop::LoopResult& r) {
   }
 }
 
+// The loop closed on the DEM: the effects fitted on its table are put into the DEM itself and
+// the treatments they change simulated again (cached), with the table's calibration scale.
+// What the scenario's public interface (DemModelOptions, the calibration file) can carry:
+// a working depth (attained_depth) and a per-block soil (spatial_strength, as the bond
+// strength: surface energy x the fitted strength ratio, an assumption: the bed's strength is
+// taken to follow its JKR surface energy). A layered bed and soil-steel adhesion have no
+// interface there yet and are said not simulated; additive terms (instrument drift, inertia)
+// are kept as fitted.
+struct SimulatedStage {
+  std::vector<double> predicted;
+  loop::Metrics metrics;  // in sample: the scale and effect sizes were fitted on these runs
+  std::vector<std::string> simulated, not_simulated, kept;
+  int computed = 0, reused = 0;
+};
+
+std::optional<SimulatedStage> simulate_effects(const SelectedModel& m, const loop::LoopResult& r,
+                                               const loop::Dataset& data, const loop::Baseline& baseline,
+                                               bool& stop) {
+  SimulatedStage out;
+  bool depth = false, strength = false;
+  for (const auto& e : r.effects) {
+    if (e.name == "attained_depth") depth = true, out.simulated.push_back(e.name + " (the tine at its working depth)");
+    else if (e.name == "spatial_strength")
+      strength = true, out.simulated.push_back(e.name + " (a bed per strength: surface energy x ratio)");
+    else if (e.name == "soil_layer")
+      out.not_simulated.push_back(e.name + ": dem/scenario has no layered bed in DemModelOptions");
+    else if (e.name == "tool_adhesion")
+      out.not_simulated.push_back(e.name + ": dem/scenario has no soil-steel adhesion in DemModelOptions");
+    else out.kept.push_back(e.name + " (additive, as fitted)");
+  }
+  if (!depth && !strength) return std::nullopt;
+  const auto plans = loop::final_plans(r, data, baseline);
+  double scale = 1.0;
+  if (r.after.calibration.size() == 1 && r.after.calibration[0].name == "strength_scale")
+    scale = r.after.calibration[0].value;
+
+  // One model per strength ratio (a bed each), the runs it predicts.
+  std::map<double, std::vector<std::size_t>> by_ratio;
+  std::vector<Treatment> asked(data.runs.size());
+  for (std::size_t i = 0; i < data.runs.size(); ++i) {
+    asked[i] = data.runs[i].treatment;
+    if (depth && plans[i].working_depth_cm != asked[i].depth_cm) asked[i].attained_depth_cm = plans[i].working_depth_cm;
+    const double ratio = strength ? std::round(plans[i].strength_ratio * 1e6) / 1e6 : 1.0;
+    by_ratio[ratio].push_back(i);
+  }
+  std::vector<Treatment> all;
+  for (const auto& [ratio, runs] : by_ratio)
+    for (auto i : runs) {
+      Treatment t = asked[i];
+      t.block = static_cast<int>(std::lround(ratio * 1e6));  // distinct per bed for the count
+      all.push_back(t);
+    }
+  const DemCost cost = dem_cost(m.dem_options.fidelity, all, static_cast<int>(by_ratio.size()));
+  std::fprintf(stderr, "draftlab loop: simulating the effects on the dem: %s\n", cost.text.c_str());
+  if (m.estimate_only) {
+    stop = true;
+    return std::nullopt;
+  }
+  out.predicted.assign(data.runs.size(), 0.0);
+  for (const auto& [ratio, runs] : by_ratio) {
+    std::shared_ptr<const DraftModel> model = m.model;
+    if (ratio != 1.0) {
+      scenario::Calibration c;
+      c.contact = m.dem->contact();
+      c.contact.surface_energy_J_per_m2 *= ratio;
+      c.fidelity = m.dem_options.fidelity;
+      c.method = "loop-strength-ratio";
+      c.engine_version = DRAFTLAB_VERSION;
+      c.note = "surface energy x " + std::to_string(ratio) + " for the loop's spatial_strength";
+      const auto dir = m.dem_options.cache_dir / "loop-strength";
+      std::filesystem::create_directories(dir);
+      char name[64];
+      std::snprintf(name, sizeof name, "ratio_%.6f.txt", ratio);
+      scenario::write_calibration(dir / name, c);
+      auto o = m.dem_options;
+      o.calibration = dir / name;
+      model = std::make_shared<scenario::DemDraftModel>(o);
+    }
+    std::vector<Treatment> ts;
+    for (auto i : runs) ts.push_back(asked[i]);
+    const auto rows = models::predict_table(*model, ts, m.soil);
+    for (std::size_t k = 0; k < runs.size(); ++k)
+      out.predicted[runs[k]] =
+          scale * units::specific_draft_kN_per_cm(rows[k].prediction.draft_kN, rows[k].treatment.width_cm) +
+          plans[runs[k]].added_kN_per_cm;
+    if (const auto* d = dynamic_cast<const scenario::DemDraftModel*>(model.get())) {
+      out.computed += d->stats().computed;
+      out.reused += d->stats().reused;
+    }
+  }
+  out.metrics = loop::metrics_of(data, out.predicted, out.predicted);
+  return out;
+}
+
+// The JSON with the simulated stage added.
+std::string with_simulated(const std::string& json, const SimulatedStage& s) {
+  QJsonObject o = QJsonDocument::fromJson(QByteArray::fromStdString(json)).object();
+  QJsonObject x;
+  x["rmse"] = s.metrics.rmse;
+  x["mae"] = s.metrics.mae;
+  x["bias"] = s.metrics.bias;
+  x["r2"] = s.metrics.r2;
+  x["note"] = "in sample: the DEM re-simulated with the effects fitted on its table, times the table's strength scale";
+  QJsonArray sim, not_sim, kept;
+  for (const auto& v : s.simulated) sim.append(QString::fromStdString(v));
+  for (const auto& v : s.not_simulated) not_sim.append(QString::fromStdString(v));
+  for (const auto& v : s.kept) kept.append(QString::fromStdString(v));
+  x["simulated"] = sim;
+  x["not_simulated"] = not_sim;
+  x["kept_as_fitted"] = kept;
+  x["dem_runs_simulated"] = s.computed;
+  x["dem_runs_from_cache"] = s.reused;
+  QJsonArray predicted;
+  for (double v : s.predicted) predicted.append(v);
+  x["predicted"] = predicted;
+  o["simulated"] = x;
+  return QJsonDocument(o).toJson(QJsonDocument::Indented).toStdString();
+}
+
 }  // namespace
 
 int cmd_loop(const QStringList& args) {
@@ -86,6 +212,9 @@ int cmd_loop(const QStringList& args) {
   p.addOption({"html", "write an HTML page with the residual plots into DIR", "DIR"});
   p.addOption({"no-calibration", "skip the calibration stage (the model's soil strength as given)"});
   p.addOption({"effects", "only try these effects (comma-separated names)", "LIST"});
+  p.addOption({"simulate-effects",
+               "dem: put the effects found into the DEM and simulate the treatments they change (the default)"});
+  p.addOption({"no-simulate-effects", "dem: report the effects fitted on its table only"});
   int status = 0;
   if (!parse_or_exit(p, args,
                      "Closed loop: residuals of a model against measured draft, the model's soil strength "
@@ -103,6 +232,9 @@ int cmd_loop(const QStringList& args) {
     if (p.isSet("attained")) loop::join_attained_depths(data, csv::read_file(to_std(p.value("attained"))));
 
     std::unique_ptr<loop::Baseline> baseline;
+    std::optional<SelectedModel> simulation;
+    if (p.isSet("simulate-effects") && p.isSet("no-simulate-effects"))
+      throw InputError({"", std::nullopt, "--simulate-effects"}, "give --simulate-effects or --no-simulate-effects");
     if (p.isSet("model")) {
       const SelectedModel m = select_model(p, to_std(p.value("model")), "loop");
       if (m.inputs.simulation) {
@@ -122,6 +254,7 @@ int cmd_loop(const QStringList& args) {
                      "predictions\n",
                      m.name.c_str(), m.inputs.other.c_str());
         baseline = loop::table_baseline(data, m.name);
+        if (m.dem && !p.isSet("no-simulate-effects")) simulation = m;
       } else {
         baseline = loop::model_baseline(m.model, m.soil, data);
       }
@@ -146,12 +279,30 @@ int cmd_loop(const QStringList& args) {
           throw InputError({"", std::nullopt, "--effects"}, "unknown effect '" + e + "'");
     }
     const auto result = loop::run_loop(data, *baseline, options);
-    write_atomically(json_path, loop::to_json(result, data), "--json");
+    std::string json = loop::to_json(result, data);
+    std::optional<SimulatedStage> simulated;
+    if (simulation) {
+      bool stop = false;
+      simulated = simulate_effects(*simulation, result, data, *baseline, stop);
+      if (stop) return 0;  // --estimate-cost
+      if (simulated) json = with_simulated(json, *simulated);
+    }
+    write_atomically(json_path, json, "--json");
     if (p.isSet("html")) {
       const report::GuiSession gui;
       loop::write_html(result, data, to_std(p.value("html")));
     }
     print_summary(result);
+    if (simulated) {
+      const auto& m = simulated->metrics;
+      std::printf("simulated   rmse %.4f  mae %.4f  bias %+.4f  r2 %.4f (in sample; dem %d simulated, %d cached)\n",
+                  m.rmse, m.mae, m.bias, m.r2, simulated->computed, simulated->reused);
+      for (const auto& s : simulated->simulated) std::printf("  simulated: %s\n", s.c_str());
+      for (const auto& s : simulated->not_simulated) std::printf("  not simulated: %s\n", s.c_str());
+      for (const auto& s : simulated->kept) std::printf("  kept: %s\n", s.c_str());
+    } else if (simulation && !result.effects.empty()) {
+      std::printf("simulated   none: no effect found that the DEM can carry (attained_depth, spatial_strength)\n");
+    }
     return 0;
   });
 }

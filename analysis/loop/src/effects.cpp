@@ -392,14 +392,19 @@ double face_adhesion_kN_per_cm(double adhesion_kPa, double depth_cm, double rake
   return adhesion_kPa * units::cm_to_m(depth_cm) * std::cos(rake_rad) / std::sin(rake_rad) / 100.0;
 }
 
-double evaluate(const Baseline& baseline, const Dataset& data, std::size_t run, std::span<const double> calibration,
-                const std::vector<AppliedEffect>& effects) {
-  const Run& r = data.runs[run];
+Plan plan_for(const Dataset& data, std::size_t run, const std::vector<AppliedEffect>& effects) {
   Plan plan;
-  plan.working_depth_cm = r.treatment.depth_cm;
+  plan.working_depth_cm = data.runs[run].treatment.depth_cm;
   for (int stage = 0; stage <= 5; ++stage)
     for (const auto& e : effects)
       if (e.effect->stage() == stage) e.effect->apply(run, e.values, plan);
+  return plan;
+}
+
+double evaluate(const Baseline& baseline, const Dataset& data, std::size_t run, std::span<const double> calibration,
+                const std::vector<AppliedEffect>& effects) {
+  const Run& r = data.runs[run];
+  const Plan plan = plan_for(data, run, effects);
 
   const double adhesion_in_model = baseline.represents_adhesion() ? plan.adhesion_kPa : 0.0;
   auto draft = [&](double depth_cm, double ratio) {

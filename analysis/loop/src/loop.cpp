@@ -322,6 +322,21 @@ std::vector<double> residuals(const Dataset& data, const std::vector<double>& pr
   return residuals_of(data, predicted);
 }
 
+std::vector<Plan> final_plans(const LoopResult& result, const Dataset& data, const Baseline& baseline) {
+  const auto library = effect_library(data, baseline);
+  std::vector<AppliedEffect> applied;
+  for (const auto& [name, params] : result.after.effects)
+    for (const auto& e : library)
+      if (e->name() == name) {
+        AppliedEffect a{e.get(), {}};
+        for (const auto& p : params) a.values.push_back(p.value);
+        applied.push_back(std::move(a));
+      }
+  std::vector<Plan> out;
+  for (std::size_t i = 0; i < data.runs.size(); ++i) out.push_back(plan_for(data, i, applied));
+  return out;
+}
+
 std::vector<ResidualCell> residual_table(const Dataset& data, const std::vector<double>& residuals_kN_per_cm) {
   std::map<std::tuple<double, double, double>, std::vector<double>> cells;
   for (std::size_t i = 0; i < data.runs.size(); ++i) {

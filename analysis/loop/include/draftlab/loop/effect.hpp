@@ -61,6 +61,10 @@ struct AppliedEffect {
   std::vector<double> values;
 };
 
+// How one run is evaluated under these effects (in their physical order): what a model that
+// can carry the effects itself (the DEM, re-simulated) is given instead of the table's terms.
+Plan plan_for(const Dataset& data, std::size_t run, const std::vector<AppliedEffect>& effects);
+
 // The specific draft (kN/cm) of one run under the baseline with its calibration and the
 // effects. A layer splits the depth integral of the draft: with F(d, s) the baseline's draft
 // at working depth d in soil of strength ratio s, a layer at z with ratio k gives

@@ -130,6 +130,10 @@ LoopResult run_loop(const Dataset& data, const Baseline& baseline, const LoopOpt
 // residual structure at each stage and every run's predictions and residuals.
 std::string to_json(const LoopResult& result, const Dataset& data);
 
+// Each run's plan under the final model's effects as fitted (effect.hpp), for re-running a
+// model that can carry the effects itself (the DEM).
+std::vector<Plan> final_plans(const LoopResult& result, const Dataset& data, const Baseline& baseline);
+
 // residual = measured - predicted, per run.
 std::vector<double> residuals(const Dataset& data, const std::vector<double>& predicted);
 // The residuals' mean per treatment cell (speed, rake, depth), sorted by them.

@@ -296,6 +296,36 @@ TEST(Loop, FindsADriftZeroedEachDayAtTwoSizes) {
   }
 }
 
+TEST(Loop, ADeclaredSessionColumnSetsWhereTheDriftRestarts) {
+  // Two sessions a day (the logger restarted at noon): a `session` column says so, and the
+  // drift restarts at each session's first run, not at each date.
+  auto design = five_depths();
+  testing::one_block_a_day(design, 10.0);  // 40 runs from 08:00 to 14:30
+  std::string csv;
+  const auto base = testing::measured_csv(design, [](const DesignRun& r) {
+    const double into = r.hours_into_session >= 4.0 ? r.hours_into_session - 4.0 : r.hours_into_session;
+    return testing::specific(model, r.treatment, field_soil()) + 0.04 * into;
+  }, noisy());
+  // Append the session column: block (the day) and morning or afternoon.
+  std::size_t at = 0, line = 0;
+  while (at < base.size()) {
+    const auto end = base.find('\n', at);
+    std::string row = base.substr(at, end - at);
+    if (line == 0) row += ",session";
+    else row += "," + std::to_string(design[line - 1].treatment.block) + (design[line - 1].hours_into_session >= 4.0 ? "pm" : "am");
+    csv += row + "\n";
+    at = end + 1;
+    ++line;
+  }
+  const auto data = parse_measured(csv, "sessions.csv");
+  EXPECT_EQ(data.session_source, "session column");
+  auto m = std::make_shared<testing::WedgeTestModel>();
+  const auto result = run_loop(data, *model_baseline(m, declared_soil(), data));
+  print(result);
+  expect_only(result, "session_drift");
+  expect_within_uncertainty(result, "drift_kN_per_cm_per_hour", 0.04);
+}
+
 TEST(Loop, PureNoiseOverSeveralDaysAddsNothing) {
   auto design = five_depths();
   testing::one_block_a_day(design);

@@ -404,4 +404,57 @@ TEST(Loop, KFoldWithoutBlocks) {
 }
 
 }  // namespace
+// The power table (bench/loop/power.sh runs it; not part of the suite): for each effect, the
+// smallest size the loop names alone in all three noise draws (sigma 0.02 kN/cm, two 8 sigma
+// outliers, the 160-run five-depth design), with the effect's RMS share of the prediction.
+TEST(LoopPower, DISABLED_SmallestEffectFoundAtAGivenNoise) {
+  struct Kind {
+    std::string effect;
+    std::vector<double> sizes;
+    std::function<double(const DesignRun&, double)> truth;
+    bool days = false;
+  };
+  auto base = [](const DesignRun& r) { return testing::specific(model, r.treatment, field_soil()); };
+  const std::vector<Kind> kinds = {
+      {"attained_depth", {0.1, 0.25, 0.5, 1.0, 2.0},
+       [](const DesignRun& r, double) { return testing::specific(model, r.treatment, field_soil(), r.attained_depth_cm); }},
+      {"soil_layer", {1.01, 1.02, 1.05, 1.1}, [](const DesignRun& r, double k) { return layered(25.0, k)(r); }},
+      {"spatial_strength", {0.0025, 0.005, 0.01, 0.02},
+       [](const DesignRun& r, double g) {
+         return testing::specific(model, r.treatment, testing::scaled(field_soil(), 1.0 + g * (r.treatment.block - 2.5)));
+       }},
+      {"tool_adhesion", {5.0, 10.0, 15.0, 20.0},
+       [](const DesignRun& r, double a) {
+         Soil s = field_soil();
+         s.adhesion_kPa = a;
+         return testing::specific(model, r.treatment, s);
+       }},
+      {"instrument_drift", {0.00005, 0.0001, 0.0002, 0.0004},
+       [base](const DesignRun& r, double k) { return base(r) + k * (r.run_order - 1); }},
+      {"session_drift", {0.005, 0.0075, 0.01, 0.02},
+       [base](const DesignRun& r, double k) { return base(r) + k * r.hours_into_session; }, true},
+  };
+  std::printf("effect,size,found_of_3,rms_effect_kN_per_cm,rms_over_sigma\n");
+  for (const auto& kind : kinds)
+    for (double size : kind.sizes) {
+      auto design = five_depths();
+      if (kind.effect == "attained_depth")
+        for (auto& r : design)
+          if (r.treatment.rake_deg >= 60 && r.treatment.depth_cm >= 20) r.attained_depth_cm = r.treatment.depth_cm - size;
+      if (kind.days) testing::one_block_a_day(design);
+      double ss = 0.0;
+      for (const auto& r : design) ss += std::pow(kind.truth(r, size) - base(r), 2);
+      const double rms = std::sqrt(ss / static_cast<double>(design.size()));
+      int found = 0;
+      for (unsigned seed : {7u, 8u, 9u}) {
+        auto noise = noisy();
+        noise.seed = seed;
+        const auto o = run(design, [&](const DesignRun& r) { return kind.truth(r, size); }, noise);
+        found += o.result.effects.size() == 1 && o.result.effects[0].name == kind.effect;
+      }
+      std::printf("%s,%g,%d,%.4f,%.2f\n", kind.effect.c_str(), size, found, rms, rms / kSigma);
+      std::fflush(stdout);
+    }
+}
+
 }  // namespace draftlab::loop

@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 
 #include "draftlab/core/units.hpp"
@@ -24,7 +25,11 @@ class AttainedDepth final : public Effect {
                            [](const Run& r) { return *r.attained_depth_cm == r.treatment.depth_cm; })) {
       reason_ = "every run reached its nominal depth";
     }
-    parameters_ = {{"shortfall_fraction", "", 0.0, 2.0, 0.5, {1.0}}};
+    // 0 <= f <= 1: the tine ran between the nominal depth and the attained depth measured,
+    // never deeper than nominal; f in (1, 2] is fitted only to tell a misfit that wants more.
+    parameters_ = {{"shortfall_fraction", "", 0.0, 1.0, 0.5, {1.0}}};
+    parameters_[0].wide_upper = 2.0;
+    parameters_[0].wide_starts = {1.5};
   }
   std::string name() const override { return "attained_depth"; }
   std::string meaning() const override {
@@ -57,13 +62,20 @@ class SoilLayer final : public Effect {
   explicit SoilLayer(const Dataset& data) {
     const auto depths = distinct_depths(data);
     if (depths.size() < 2) reason_ = "one depth level only: a layer cannot be told from the soil's strength";
-    const double lo = depths.front() * 0.2, hi = depths.back();
+    // A layer the data can see lies inside the tested depths, and is stronger or denser below
+    // (a pan, a compacted subsoil): a weaker soil below a stronger one is not a soil the
+    // vocabulary knows, so a ratio below 1 and a layer above the shallowest depth are only
+    // fitted to tell that the misfit wants one.
+    const double lo = depths.front(), hi = depths.back();
     std::vector<double> mids;
     for (std::size_t i = 1; i < depths.size(); ++i) mids.push_back(0.5 * (depths[i - 1] + depths[i]));
     const double first = mids.empty() ? 0.5 * (lo + hi) : mids.back();
     if (!mids.empty()) mids.pop_back();
     parameters_ = {{"depth_cm", "cm", lo, hi, first, mids, std::numeric_limits<double>::quiet_NaN()},
-                   {"strength_ratio", "", 0.2, 5.0, 1.5, {0.67}, 1.0}};
+                   {"strength_ratio", "", 1.0, 5.0, 1.5, {}, 1.0}};
+    parameters_[0].wide_lower = depths.front() * 0.2;
+    parameters_[1].wide_lower = 0.2;
+    parameters_[1].wide_starts = {0.67};
   }
   std::string name() const override { return "soil_layer"; }
   std::string meaning() const override {
@@ -154,7 +166,11 @@ class SpatialStrength final : public Effect {
 class ToolAdhesion final : public Effect {
  public:
   explicit ToolAdhesion(const Baseline& baseline) : represented_(baseline.represents_adhesion()) {
+    // Adhesion pulls the soil along the face: >= 0. A negative value is fitted only to tell
+    // that the misfit wants one.
     parameters_ = {{"adhesion_kPa", "kPa", 0.0, 200.0, 5.0, {}}};
+    parameters_[0].wide_lower = -200.0;
+    parameters_[0].wide_starts = {-5.0};
   }
   std::string name() const override { return "tool_adhesion"; }
   std::string meaning() const override { return "soil-steel adhesion on the tool face (wet, sticky soil)"; }
@@ -184,7 +200,10 @@ class SpeedInertia final : public Effect {
     std::set<double> speeds;
     for (const auto& r : data.runs) speeds.insert(r.treatment.speed_kph);
     if (speeds.size() < 2) reason_ = "one speed only: an inertia term cannot be told from the soil's strength";
+    // Accelerating soil costs force: f >= 0 (a draft that falls with speed is another cause).
     parameters_ = {{"inertia_factor", "", 0.0, 1000.0, 10.0, {}}};
+    parameters_[0].wide_lower = -1000.0;
+    parameters_[0].wide_starts = {-10.0};
   }
   std::string name() const override { return "speed_inertia"; }
   std::string meaning() const override {
@@ -272,10 +291,86 @@ class InstrumentDrift final : public Effect {
   std::vector<ParameterSpec> parameters_;
 };
 
+// The dynamometer is zeroed at the start of each session (each day, or each time the logger is
+// started), so its drift restarts there: an offset r t + q t^2 in the time t since the
+// session's first run (hours from started_at_utc, else runs from run_order), q letting it bend
+// (a warm-up that levels off, or one that speeds up).
+class SessionDrift final : public Effect {
+ public:
+  explicit SessionDrift(const Dataset& data) : source_(data.session_source) {
+    if (!data.has_sessions()) {
+      reason_ = "needs each run's session: a session column or started_at_utc";
+    } else if (data.has_start_times()) {
+      unit_ = "hour";
+    } else if (data.has_run_order()) {
+      unit_ = "run";
+    } else {
+      reason_ = "needs started_at_utc or run_order to time the runs within a session";
+    }
+    std::map<std::string, double> first;
+    std::vector<double> t(data.runs.size(), 0.0);
+    auto time_of = [&](const Run& r) {
+      return unit_ == "hour" ? *r.started_at_s / 3600.0 : unit_ == "run" ? *r.run_order : 0.0;
+    };
+    if (!reason_) {
+      for (const auto& r : data.runs) {
+        auto [it, fresh] = first.try_emplace(*r.session, time_of(r));
+        if (!fresh) it->second = std::min(it->second, time_of(r));
+      }
+      for (std::size_t i = 0; i < t.size(); ++i) t[i] = time_of(data.runs[i]) - first.at(*data.runs[i].session);
+    }
+    double t_max = 0.0, f_max = 0.0;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      t_max = std::max(t_max, t[i]);
+      f_max = std::max(f_max, std::abs(data.runs[i].measured_kN_per_cm));
+    }
+    time_ = t;
+    sessions_ = first.size();
+    if (!reason_ && sessions_ < 2) reason_ = "one session only: the same as instrument_drift";
+    else if (!reason_ && t_max == 0.0) reason_ = "every run starts its session";
+    // Over a session the drift is bounded by the largest draft measured.
+    const double span = t_max > 0.0 ? t_max : 1.0, bound = std::max(f_max, 1e-6);
+    const std::string u = unit_.empty() ? "run" : unit_;
+    parameters_ = {{"drift_kN_per_cm_per_" + u, "kN/cm", -bound / span, bound / span, 0.0, {}},
+                   {"curvature_kN_per_cm_per_" + u + "2", "kN/cm", -bound / (span * span), bound / (span * span), 0.0, {}}};
+  }
+  std::string name() const override { return "session_drift"; }
+  std::string meaning() const override {
+    return "the dynamometer's zero drifts within each session and is zeroed again at the next (temperature, "
+           "warm-up of the load cell and its amplifier), so the offset restarts each day or session";
+  }
+  std::string signature() const override {
+    return "residuals that rise (or fall) within each session and start again at zero in the next, the same for "
+           "every treatment (additive): a saw-tooth in time";
+  }
+  std::string extension() const override {
+    return "any model: an offset r t + q t^2 in the time since the session's first run added to the "
+           "measured-side prediction; the instrument, not the soil, so the DEM scenario is unchanged";
+  }
+  std::optional<std::string> not_applicable() const override { return reason_; }
+  const std::vector<ParameterSpec>& parameters() const override { return parameters_; }
+  std::vector<std::pair<std::string, std::string>> notes() const override {
+    return {{"session", source_ + " (" + std::to_string(sessions_) + " sessions)"},
+            {"time", unit_ == "hour" ? "hours since the session's first run" : "runs since the session's first run"}};
+  }
+  int stage() const override { return 5; }
+  void apply(std::size_t run, std::span<const double> v, Plan& plan) const override {
+    plan.added_kN_per_cm += v[0] * time_[run] + v[1] * time_[run] * time_[run];
+  }
+
+ private:
+  std::string source_, unit_;
+  std::vector<double> time_;
+  std::size_t sessions_ = 0;
+  std::optional<std::string> reason_;
+  std::vector<ParameterSpec> parameters_;
+};
+
 }  // namespace
 
 std::vector<std::string> effect_names() {
-  return {"attained_depth", "soil_layer", "spatial_strength", "tool_adhesion", "speed_inertia", "instrument_drift"};
+  return {"attained_depth", "soil_layer",      "spatial_strength", "tool_adhesion",
+          "speed_inertia",  "instrument_drift", "session_drift"};
 }
 
 std::vector<std::unique_ptr<Effect>> effect_library(const Dataset& data, const Baseline& baseline) {
@@ -286,6 +381,7 @@ std::vector<std::unique_ptr<Effect>> effect_library(const Dataset& data, const B
   out.push_back(std::make_unique<ToolAdhesion>(baseline));
   out.push_back(std::make_unique<SpeedInertia>(data, baseline));
   out.push_back(std::make_unique<InstrumentDrift>(data));
+  out.push_back(std::make_unique<SessionDrift>(data));
   return out;
 }
 
@@ -296,14 +392,19 @@ double face_adhesion_kN_per_cm(double adhesion_kPa, double depth_cm, double rake
   return adhesion_kPa * units::cm_to_m(depth_cm) * std::cos(rake_rad) / std::sin(rake_rad) / 100.0;
 }
 
-double evaluate(const Baseline& baseline, const Dataset& data, std::size_t run, std::span<const double> calibration,
-                const std::vector<AppliedEffect>& effects) {
-  const Run& r = data.runs[run];
+Plan plan_for(const Dataset& data, std::size_t run, const std::vector<AppliedEffect>& effects) {
   Plan plan;
-  plan.working_depth_cm = r.treatment.depth_cm;
+  plan.working_depth_cm = data.runs[run].treatment.depth_cm;
   for (int stage = 0; stage <= 5; ++stage)
     for (const auto& e : effects)
       if (e.effect->stage() == stage) e.effect->apply(run, e.values, plan);
+  return plan;
+}
+
+double evaluate(const Baseline& baseline, const Dataset& data, std::size_t run, std::span<const double> calibration,
+                const std::vector<AppliedEffect>& effects) {
+  const Run& r = data.runs[run];
+  const Plan plan = plan_for(data, run, effects);
 
   const double adhesion_in_model = baseline.represents_adhesion() ? plan.adhesion_kPa : 0.0;
   auto draft = [&](double depth_cm, double ratio) {

@@ -21,6 +21,9 @@ struct Run {
   std::optional<double> attained_depth_cm;
   std::optional<double> run_order;     // 1, 2, ... in the order the runs were made
   std::optional<double> started_at_s;  // seconds since the epoch, from started_at_utc
+  // The instrument's session (zeroed at its start): a `session` column, else the UTC date of
+  // started_at_utc.
+  std::optional<std::string> session;
   std::map<std::string, double> columns;  // every other numeric column, by name
   long line = 0;                           // in the file, for messages
 };
@@ -37,6 +40,8 @@ struct Dataset {
   bool has_run_order() const;
   bool has_start_times() const;
   bool has_predictions() const;  // every run has predicted_kN_per_cm
+  bool has_sessions() const;     // every run has a session
+  std::string session_source;    // "session column" or "date of started_at_utc"
   std::vector<int> blocks() const;  // distinct, sorted; {0} for a design without blocks
   // The value of a covariate for run i (throws std::out_of_range for an unknown name).
   double covariate(std::size_t run, const std::string& name) const;
@@ -54,8 +59,9 @@ Dataset parse_measured(const std::string& text, const std::string& file_name);
 void join_attained_depths(Dataset& data, const csv::Table& side);
 
 // Predictions from a file with the treatment columns and predicted_kN_per_cm, joined onto
-// the runs by treatment key (with block when the file has one, else ignoring it). A run
-// without a prediction is an InputError naming the measured file's line.
+// the runs by the one join rule (stats/prediction_table.hpp: the run's block wins, a row
+// without a block holds for every block). A run without a prediction is an InputError naming
+// the measured file's line.
 void join_predictions(Dataset& data, const csv::Table& predicted);
 
 // "2026-03-14T09:30:00Z" (fractional seconds and a +hh:mm offset allowed) -> epoch seconds.

@@ -50,7 +50,8 @@ class Effect {
 
 // The library, each effect bound to the dataset it will be fitted to (time origins, position
 // references and bounds come from the data). Names: attained_depth, soil_layer,
-// spatial_strength, tool_adhesion, speed_inertia, instrument_drift.
+// spatial_strength, tool_adhesion, speed_inertia, instrument_drift (the whole campaign's),
+// session_drift (zeroed at each session or day).
 std::vector<std::unique_ptr<Effect>> effect_library(const Dataset& data, const Baseline& baseline);
 std::vector<std::string> effect_names();
 
@@ -59,6 +60,10 @@ struct AppliedEffect {
   const Effect* effect = nullptr;
   std::vector<double> values;
 };
+
+// How one run is evaluated under these effects (in their physical order): what a model that
+// can carry the effects itself (the DEM, re-simulated) is given instead of the table's terms.
+Plan plan_for(const Dataset& data, std::size_t run, const std::vector<AppliedEffect>& effects);
 
 // The specific draft (kN/cm) of one run under the baseline with its calibration and the
 // effects. A layer splits the depth integral of the draft: with F(d, s) the baseline's draft

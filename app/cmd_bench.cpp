@@ -7,6 +7,7 @@
 
 #include "command.hpp"
 #include "draftlab/core/error.hpp"
+#include "draftlab/core/file.hpp"
 #include "draftlab/dem_bed/bench_bed.hpp"
 
 namespace draftlab::app {
@@ -66,9 +67,7 @@ int cmd_bench(const QStringList& all_args) {
     o["contacts"] = static_cast<qint64>(r.contacts);
     const QByteArray json = QJsonDocument(o).toJson(QJsonDocument::Indented);
     if (p.isSet("json")) {
-      std::ofstream out(to_std(p.value("json")), std::ios::binary);
-      out.write(json.constData(), json.size());
-      if (!out) throw std::runtime_error("cannot write " + to_std(p.value("json")));
+      write_file_replacing(to_std(p.value("json")), std::string_view(json.constData(), static_cast<std::size_t>(json.size())));
     }
     std::printf("%s", json.constData());
     return 0;

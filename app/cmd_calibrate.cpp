@@ -6,6 +6,7 @@
 
 #include "command.hpp"
 #include "draftlab/core/error.hpp"
+#include "draftlab/core/file.hpp"
 #include "draftlab/scenario/cache.hpp"
 #include "draftlab/scenario/calibration.hpp"
 #include "draftlab/scenario/repose.hpp"
@@ -132,9 +133,7 @@ int cmd_calibrate(const QStringList& args) {
       cal.method = "grid";
       cal.simulations = static_cast<int>(rows.size());
       if (p.isSet("grid-out")) {
-        std::ofstream g(to_std(p.value("grid-out")), std::ios::trunc);
-        g << csv;
-        if (!g.flush()) throw std::runtime_error("cannot write " + to_std(p.value("grid-out")));
+        write_file_replacing(to_std(p.value("grid-out")), csv);
       }
     } else {
       scenario::CalibrationSearch s;

@@ -1,12 +1,14 @@
 #include <cstdio>
 #include <fstream>
 #include <set>
+#include <sstream>
 
 #include "cmd_runs.hpp"
 #include "command.hpp"
 #include "draftlab/core/csv.hpp"
 #include "draftlab/core/error.hpp"
-#include "draftlab/store/time.hpp"
+#include "draftlab/core/file.hpp"
+#include "draftlab/core/time.hpp"
 
 namespace draftlab::app {
 
@@ -40,7 +42,7 @@ void write_dataset(std::ostream& out, const store::Store& store, const std::vect
     const auto& i = s.run.info;
     out << *i.block << "," << number_field(*i.speed_kph) << "," << number_field(*i.rake_deg) << ","
         << number_field(*i.depth_cm) << "," << number_field(i.width_cm) << "," << i.replicate << ","
-        << number_field(*s.specific_draft_kN_per_cm) << "," << store::format_utc(i.started_at_s);
+        << number_field(*s.specific_draft_kN_per_cm) << "," << format_utc(i.started_at_s);
     for (const auto& e : extras) {
       std::string value;
       for (const auto& [name, v] : i.extras)
@@ -60,12 +62,12 @@ void write_readings(std::ostream& out, const store::Store& store, const std::vec
       out << " block=" << *i.block << " speed_kph=" << number_field(*i.speed_kph)
           << " rake_deg=" << number_field(*i.rake_deg) << " depth_cm=" << number_field(*i.depth_cm)
           << " width_cm=" << number_field(i.width_cm);
-    out << " started_at_utc=" << store::format_utc(i.started_at_s) << "\n";
+    out << " started_at_utc=" << format_utc(i.started_at_s) << "\n";
   }
   out << "run,sequence,received_at_utc,kN,mode\n";
   for (const auto& s : summaries)
     for (const auto& r : store.readings(s.run.id))
-      out << s.run.id << "," << r.sequence << "," << store::format_utc(r.received_at_s) << ","
+      out << s.run.id << "," << r.sequence << "," << format_utc(r.received_at_s) << ","
           << number_field(r.kN) << "," << r.mode << "\n";
 }
 
@@ -96,13 +98,12 @@ int cmd_export(const QStringList& args) {
           missing += "\n  run " + std::to_string(s.run.id) + " (" + s.run.info.source + "): " + s.problem;
       if (!missing.empty()) throw std::runtime_error("no specific draft for" + missing);
     }
-    std::ofstream out(path, std::ios::binary);
-    if (!out) throw InputError({path, std::nullopt, "--csv"}, "cannot create the file");
+    std::ostringstream out;
     if (p.isSet("readings"))
       write_readings(out, store, summaries);
     else
       write_dataset(out, store, summaries, options);
-    if (!out.flush()) throw std::runtime_error("cannot write " + path);
+    write_file_replacing(path, out.str(), "--csv");
     std::printf("wrote %s\n", path.c_str());
     return 0;
   });

@@ -6,27 +6,16 @@
 #include "command.hpp"
 #include "draftlab/core/csv.hpp"
 #include "draftlab/core/error.hpp"
+#include "draftlab/core/file.hpp"
 #include "draftlab/loop/html.hpp"
 #include "draftlab/loop/loop.hpp"
-#include "draftlab/report/gui.hpp"
 #include "draftlab/models/registry.hpp"
 #include "draftlab/models/soil_file.hpp"
+#include "draftlab/report/gui.hpp"
 
 namespace draftlab::app {
 
 namespace {
-
-// Writes beside the target and renames over it, so a failed run leaves an old file as it was.
-void write_atomically(const std::string& path, const std::string& text, const std::string& option) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw InputError({path, std::nullopt, option}, "cannot write the file");
-    out << text;
-    if (!out.flush()) throw std::runtime_error("cannot write " + tmp);
-  }
-  std::filesystem::rename(tmp, path);
-}
 
 std::vector<std::string> split_list(const std::string& s) {
   std::vector<std::string> out;
@@ -121,7 +110,7 @@ int cmd_loop(const QStringList& args) {
           throw InputError({"", std::nullopt, "--effects"}, "unknown effect '" + e + "'");
     }
     const auto result = loop::run_loop(data, *baseline, options);
-    write_atomically(json_path, loop::to_json(result, data), "--json");
+    write_file_replacing(json_path, loop::to_json(result, data), "--json");
     if (p.isSet("html")) {
       const report::GuiSession gui;
       loop::write_html(result, data, to_std(p.value("html")));

@@ -4,6 +4,7 @@
 
 #include "command.hpp"
 #include "draftlab/core/error.hpp"
+#include "draftlab/core/file.hpp"
 #include "draftlab/plan/plan.hpp"
 
 namespace draftlab::app {
@@ -63,10 +64,7 @@ int cmd_plan(const QStringList& args) {
       seed = std::random_device{}();
     }
     const auto rows = plan::make_plan(l, seed);
-    std::ofstream f(out, std::ios::binary);
-    if (!f) throw InputError({out, std::nullopt, "--out"}, "cannot create the file");
-    f << plan::to_csv(rows, seed);
-    if (!f.flush()) throw std::runtime_error("cannot write " + out);
+    write_file_replacing(out, plan::to_csv(rows, seed), "--out");
     std::printf("%zu runs written to %s (seed %llu)\n", rows.size(), out.c_str(), static_cast<unsigned long long>(seed));
     return 0;
   });

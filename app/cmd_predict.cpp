@@ -9,6 +9,7 @@
 #include "command.hpp"
 #include "draftlab/core/csv.hpp"
 #include "draftlab/core/error.hpp"
+#include "draftlab/core/file.hpp"
 #include "draftlab/core/units.hpp"
 #include "draftlab/models/predict_table.hpp"
 #include "draftlab/models/registry.hpp"
@@ -140,10 +141,7 @@ int cmd_predict(const QStringList& args) {
     if (out_path == "-") {
       std::fputs(text.str().c_str(), stdout);
     } else {
-      std::ofstream out(out_path, std::ios::binary | std::ios::trunc);
-      if (!out) throw std::runtime_error("cannot write " + out_path);
-      out << text.str();
-      if (!out.flush()) throw std::runtime_error("cannot write " + out_path);
+      write_file_replacing(out_path, text.str());
     }
     if (p.isSet("score-against"))
       print_score(out_path == "-" ? stderr : stdout, model->name(), table, to_std(p.value("score-against")),

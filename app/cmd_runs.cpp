@@ -5,7 +5,7 @@
 
 #include "command.hpp"
 #include "draftlab/core/error.hpp"
-#include "draftlab/store/time.hpp"
+#include "draftlab/core/time.hpp"
 
 namespace draftlab::app {
 
@@ -93,7 +93,7 @@ int cmd_runs(const QStringList& args) {
       std::printf("%-4lld %-7s %5s %5s %5s %5s %5g %-24s %6zu %6zu %8s %7s %8s %8s %8s %s\n",
                   static_cast<long long>(s.run.id), i.kind.c_str(), i.block ? std::to_string(*i.block).c_str() : "-",
                   opt(i.speed_kph).c_str(), opt(i.rake_deg).c_str(), opt(i.depth_cm).c_str(), i.width_cm,
-                  store::format_utc(i.started_at_s).c_str(), s.count, s.rejected, opt(s.median_kN).c_str(),
+                  format_utc(i.started_at_s).c_str(), s.count, s.rejected, opt(s.median_kN).c_str(),
                   opt(s.iqr_kN).c_str(), i.kind == "rolling" ? "" : rolling.c_str(), opt(s.net_draft_kN).c_str(),
                   opt(s.specific_draft_kN_per_cm).c_str(), s.problem.c_str());
     }

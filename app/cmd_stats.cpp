@@ -3,6 +3,7 @@
 
 #include "command.hpp"
 #include "draftlab/core/csv.hpp"
+#include "draftlab/core/file.hpp"
 #include "draftlab/stats/measured.hpp"
 
 namespace draftlab::app {
@@ -33,9 +34,7 @@ int cmd_stats(const QStringList& args) {
     const auto analysis = stats::analyse_measured(data, terms);
     if (p.isSet("json")) {
       const std::string path = to_std(p.value("json"));
-      std::ofstream out(path, std::ios::binary);
-      out << stats::to_json(analysis);
-      if (!out.flush()) throw std::runtime_error("cannot write " + path);
+      write_file_replacing(path, stats::to_json(analysis));
     }
     std::fputs(stats::to_text(analysis).c_str(), stdout);
     return 0;

@@ -12,6 +12,7 @@
 #include "draftlab/compare/report_page.hpp"
 #include "draftlab/core/csv.hpp"
 #include "draftlab/core/error.hpp"
+#include "draftlab/core/file.hpp"
 #include "draftlab/core/units.hpp"
 #include "draftlab/loop/html.hpp"
 #include "draftlab/loop/loop.hpp"
@@ -27,11 +28,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-void write_text(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << text;
-  if (!out.flush()) throw std::runtime_error("cannot write " + path.string());
-}
+void write_text(const fs::path& path, const std::string& text) { write_file_replacing(path, text); }
 
 std::vector<double> column_values(const csv::Table& table, const std::string& column) {
   const auto c = table.require_column(column);

@@ -1,3 +1,3 @@
 draftlab_library(core
-  SOURCES src/treatment.cpp src/error.cpp src/csv.cpp
+  SOURCES src/treatment.cpp src/error.cpp src/csv.cpp src/time.cpp src/file.cpp
   DEPS Boost::headers)

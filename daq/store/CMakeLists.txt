@@ -1,3 +1,3 @@
 draftlab_library(store
-  SOURCES src/store.cpp src/schema.cpp src/time.cpp
+  SOURCES src/store.cpp src/schema.cpp
   DEPS draftlab::core SQLite::SQLite3)

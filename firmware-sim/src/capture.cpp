@@ -6,10 +6,11 @@
 #include <fstream>
 
 #include "draftlab/core/csv.hpp"
+#include "draftlab/core/file.hpp"
+#include "draftlab/core/time.hpp"
 #include "draftlab/firmware/generate.hpp"
 #include "draftlab/firmware/sink.hpp"
 #include "draftlab/msi/reading.hpp"
-#include "draftlab/store/time.hpp"
 
 namespace draftlab::firmware {
 
@@ -29,11 +30,7 @@ std::string join(std::initializer_list<std::string> fields) {
   return out;
 }
 
-void write_text(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  if (!out) throw std::runtime_error("cannot write " + path.string());
-}
+void write_text(const std::filesystem::path& path, const std::string& text) { write_file_replacing(path, text); }
 
 }  // namespace
 
@@ -73,14 +70,14 @@ std::string write_capture(const Profile& profile, const std::string& directory) 
     std::string times = "offset,received_at_utc\n";
     std::uint64_t offset = 0;
     for (const auto& c : rendered.chunks) {
-      times += join({std::to_string(offset), store::format_utc(c.at_s)}) + "\n";
+      times += join({std::to_string(offset), format_utc(c.at_s)}) + "\n";
       offset += c.bytes.size();
     }
     write_text(fs::path(directory) / (std::string(stem) + ".times.csv"), times);
     std::string lines = "line,sent_at_utc,end_offset,kind,kN\n";
     std::size_t valid = 0, garbage = 0, frozen = 0;
     for (const auto& l : rendered.lines) {
-      lines += join({std::to_string(l.line), store::format_utc(l.sent_at_s), std::to_string(l.end_offset),
+      lines += join({std::to_string(l.line), format_utc(l.sent_at_s), std::to_string(l.end_offset),
                      to_string(l.kind), l.kind == TruthLine::Kind::garbage ? "" : number_field(l.kN)}) +
                "\n";
       valid += l.kind == TruthLine::Kind::valid;
@@ -93,7 +90,7 @@ std::string write_capture(const Profile& profile, const std::string& directory) 
     manifest += join({cap, run.kind, rolling || !run.block ? "" : std::to_string(*run.block),
                       rolling ? "" : number_field(run.speed_kph), rolling ? "" : number_field(run.rake_deg),
                       rolling ? "" : number_field(run.depth_cm), number_field(run.width_cm),
-                      std::to_string(run.replicate), store::format_utc(rendered.started_at_s), profile.format,
+                      std::to_string(run.replicate), format_utc(rendered.started_at_s), profile.format,
                       std::string(msi::to_string(profile.unit)), csv::escape(run.note)});
     for (const auto& e : extras) {
       std::string value;

@@ -11,8 +11,8 @@
 #include <sstream>
 
 #include "draftlab/core/error.hpp"
+#include "draftlab/core/time.hpp"
 #include "draftlab/msi/format.hpp"
-#include "draftlab/store/time.hpp"
 
 namespace draftlab::firmware {
 
@@ -83,7 +83,7 @@ class Fields {
   }
   double utc(const char* key, double fallback) {
     if (!has(key)) return fallback;
-    auto t = store::parse_utc(text(key, ""));
+    auto t = parse_utc(text(key, ""));
     if (!t) fail(at(key), "must be an ISO 8601 UTC time such as 2026-03-01T08:00:00Z");
     return *t;
   }

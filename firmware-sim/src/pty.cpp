@@ -12,8 +12,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "draftlab/core/time.hpp"
 #include "draftlab/firmware/generate.hpp"
-#include "draftlab/store/time.hpp"
 
 namespace draftlab::firmware {
 
@@ -71,7 +71,7 @@ class TruthWriter {
     char kN[32] = "";
     if (l.kind != TruthLine::Kind::garbage) std::snprintf(kN, sizeof kN, "%.9g", l.kN);
     std::fprintf(file_, "%llu,%zu,%llu,%s,%.6f,%s,%s\n", static_cast<unsigned long long>(seq_), run + 1,
-                 static_cast<unsigned long long>(l.line), store::format_utc(sent_at_s).c_str(), sent_at_s,
+                 static_cast<unsigned long long>(l.line), format_utc(sent_at_s).c_str(), sent_at_s,
                  to_string(l.kind), kN);
     std::fflush(file_);  // a test reads it while the simulator runs
   }

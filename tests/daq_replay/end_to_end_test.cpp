@@ -10,10 +10,10 @@
 #include <map>
 
 #include "draftlab/core/csv.hpp"
+#include "draftlab/core/time.hpp"
 #include "draftlab/runs/robust.hpp"
 #include "draftlab/runs/summary.hpp"
 #include "draftlab/store/store.hpp"
-#include "draftlab/store/time.hpp"
 #include "helpers.hpp"
 #include "run_process.hpp"
 
@@ -204,7 +204,7 @@ TEST(ReplayEndToEnd, ReadingsExportHasEveryReadingWithUtcTimes) {
   std::size_t stored = 0;
   for (const auto& run : s.runs()) stored += s.readings(run.id).size();
   EXPECT_EQ(t.rows.size(), stored);
-  for (std::size_t i = 0; i < t.rows.size(); ++i) ASSERT_TRUE(store::parse_utc(t.cell(i, 2))) << t.cell(i, 2);
+  for (std::size_t i = 0; i < t.rows.size(); ++i) ASSERT_TRUE(parse_utc(t.cell(i, 2))) << t.cell(i, 2);
   EXPECT_EQ(t.cell(0, 4), "gross");
 }
 

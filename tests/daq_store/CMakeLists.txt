@@ -1,1 +1,1 @@
-draftlab_test(daq_store SOURCES store_test.cpp time_test.cpp DEPS draftlab::store SQLite::SQLite3)
+draftlab_test(daq_store SOURCES store_test.cpp DEPS draftlab::store SQLite::SQLite3)

@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 #include "draftlab/core/csv.hpp"
-#include "draftlab/store/time.hpp"
+#include "draftlab/core/time.hpp"
 #include "run_process.hpp"
 
 namespace draftlab::testing {
@@ -69,7 +69,7 @@ std::vector<StoredReading> export_readings(const fs::path& db) {
              at = table.require_column("received_at_utc"), kN = table.require_column("kN");
   std::vector<StoredReading> rows;
   for (std::size_t i = 0; i < table.rows.size(); ++i) {
-    const auto t = store::parse_utc(table.cell(i, at));
+    const auto t = parse_utc(table.cell(i, at));
     if (!t) throw std::runtime_error("bad received_at_utc in export: " + table.cell(i, at));
     rows.push_back({table.integer(i, run), table.integer(i, seq), *t, table.number(i, kN)});
   }

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "draftlab/core/error.hpp"
+#include "draftlab/core/time.hpp"
 
 namespace draftlab::loop {
 
@@ -24,40 +25,7 @@ bool is_number(const std::string& s) {
   return end && *end == '\0' && std::isfinite(v);
 }
 
-// Days from 1970-01-01 to a civil date (proleptic Gregorian), after Hinnant's derivation.
-long days_from_civil(long y, unsigned m, unsigned d) {
-  y -= m <= 2;
-  const long era = (y >= 0 ? y : y - 399) / 400;
-  const unsigned yoe = static_cast<unsigned>(y - era * 400);
-  const unsigned doy = (153 * (m + (m > 2 ? -3 : 9)) + 2) / 5 + d - 1;
-  const unsigned doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
-  return era * 146097 + static_cast<long>(doe) - 719468;
-}
-
 }  // namespace
-
-std::optional<double> parse_utc(const std::string& text) {
-  int y = 0, mo = 0, d = 0, h = 0, mi = 0, consumed = 0;
-  double s = 0.0;
-  if (std::sscanf(text.c_str(), "%4d-%2d-%2dT%2d:%2d:%lf%n", &y, &mo, &d, &h, &mi, &s, &consumed) != 6)
-    return std::nullopt;
-  if (mo < 1 || mo > 12 || d < 1 || d > 31 || h > 23 || mi > 59 || s < 0.0 || s >= 61.0) return std::nullopt;
-  const std::string zone = text.substr(static_cast<std::size_t>(consumed));
-  double offset_s = 0.0;
-  if (zone == "Z" || zone == "z") {
-    offset_s = 0.0;
-  } else {
-    int oh = 0, om = 0;
-    char sign = 0;
-    if (std::sscanf(zone.c_str(), "%c%2d:%2d", &sign, &oh, &om) != 3 || (sign != '+' && sign != '-') ||
-        zone.size() != 6)
-      return std::nullopt;
-    offset_s = (sign == '+' ? 1.0 : -1.0) * (oh * 3600.0 + om * 60.0);
-  }
-  const double day_s = 86400.0 * static_cast<double>(days_from_civil(y, static_cast<unsigned>(mo),
-                                                                     static_cast<unsigned>(d)));
-  return day_s + h * 3600.0 + mi * 60.0 + s - offset_s;
-}
 
 bool Dataset::has_attained_depth() const {
   return !runs.empty() && std::all_of(runs.begin(), runs.end(), [](const Run& r) { return r.attained_depth_cm; });
@@ -147,8 +115,7 @@ Dataset from_table(const csv::Table& table) {
     if (started && !table.cell(r, *started).empty()) {
       run.started_at_s = parse_utc(table.cell(r, *started));
       if (!run.started_at_s)
-        throw InputError(table.where(r, *started),
-                         "'" + table.cell(r, *started) + "' is not an ISO 8601 UTC time (2026-03-14T09:30:00Z)");
+        throw InputError(table.where(r, *started), utc_refusal(table.cell(r, *started)));
       run.treatment.run_time_s = run.started_at_s;
     }
     if (run.attained_depth_cm && (*run.attained_depth_cm <= 0.0 || *run.attained_depth_cm > 2.0 * run.treatment.depth_cm))

@@ -4,6 +4,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "draftlab/core/file.hpp"
+
 namespace draftlab::report {
 
 std::string escape_html(std::string_view text) {
@@ -59,12 +61,7 @@ std::string base64(std::string_view bytes) {
   return out;
 }
 
-void write_file(const std::filesystem::path& path, std::string_view bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  out.close();
-  if (!out) throw std::runtime_error("cannot write " + path.string());
-}
+void write_file(const std::filesystem::path& path, std::string_view bytes) { write_file_replacing(path, bytes); }
 
 Page::Page(std::string title) : title_(std::move(title)) {}
 

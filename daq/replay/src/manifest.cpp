@@ -8,9 +8,9 @@
 
 #include "draftlab/core/csv.hpp"
 #include "draftlab/core/error.hpp"
+#include "draftlab/core/time.hpp"
 #include "draftlab/core/treatment.hpp"
 #include "draftlab/msi/format.hpp"
-#include "draftlab/store/time.hpp"
 
 namespace draftlab::replay {
 
@@ -76,8 +76,8 @@ void check_sidecar(const std::string& path, std::uintmax_t capture_size) {
     if (o <= last_offset) throw InputError(t.where(r, off), "offsets must increase");
     if (static_cast<std::uintmax_t>(o) >= capture_size && capture_size > 0)
       throw InputError(t.where(r, off), "offset lies beyond the capture's " + std::to_string(capture_size) + " bytes");
-    auto when = store::parse_utc(t.cell(r, at));
-    if (!when) throw InputError(t.where(r, at), "'" + t.cell(r, at) + "' is not an ISO 8601 UTC time");
+    auto when = parse_utc(t.cell(r, at));
+    if (!when) throw InputError(t.where(r, at), utc_refusal(t.cell(r, at)));
     if (*when < last_at) throw InputError(t.where(r, at), "arrival times must not go back");
     last_offset = o;
     last_at = *when;
@@ -176,8 +176,8 @@ Manifest read_manifest(const std::string& path, const std::string& default_forma
       row.unit = *u;
     }
     if (!text("started_at_utc").empty()) {
-      auto t = store::parse_utc(text("started_at_utc"));
-      if (!t) throw InputError(where("started_at_utc"), "'" + text("started_at_utc") + "' is not an ISO 8601 UTC time (…Z)");
+      auto t = parse_utc(text("started_at_utc"));
+      if (!t) throw InputError(where("started_at_utc"), utc_refusal(text("started_at_utc")));
       info.started_at_s = *t;
       row.has_start_time = true;
     }
@@ -186,7 +186,7 @@ Manifest read_manifest(const std::string& path, const std::string& default_forma
       if (!row.has_start_time) {
         auto side = csv::read_file(row.sidecar_path);
         if (!side.rows.empty()) {
-          info.started_at_s = *store::parse_utc(side.cell(0, side.require_column("received_at_utc")));
+          info.started_at_s = *parse_utc(side.cell(0, side.require_column("received_at_utc")));
           row.has_start_time = true;
         }
       }
@@ -218,7 +218,7 @@ std::vector<TimedBytes> load_capture(const ManifestRow& row, double nominal_rate
     for (std::size_t r = 0; r < t.rows.size(); ++r) {
       const auto from = static_cast<std::size_t>(t.integer(r, off));
       const auto to = r + 1 < t.rows.size() ? static_cast<std::size_t>(t.integer(r + 1, off)) : bytes.size();
-      out.push_back({*store::parse_utc(t.cell(r, at)), bytes.substr(from, to - from)});
+      out.push_back({*parse_utc(t.cell(r, at)), bytes.substr(from, to - from)});
     }
     return out;
   }

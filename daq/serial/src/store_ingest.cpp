@@ -4,7 +4,7 @@
 #include <type_traits>
 #include <variant>
 
-#include "draftlab/store/time.hpp"
+#include "draftlab/core/time.hpp"
 
 namespace draftlab::serial {
 
@@ -58,7 +58,7 @@ void StoreIngest::reopened(SystemTime at) {
 }
 
 void StoreIngest::record(const WatchdogEvent& event, SystemTime at, SystemTime since) {
-  std::string detail = event.detail + "; since " + store::format_utc(epoch_seconds(since));
+  std::string detail = event.detail + "; since " + format_utc(epoch_seconds(since));
   if (!run_) {
     std::fprintf(stderr, "draftlab log: between runs: %s: %s\n", event_name(event.kind), detail.c_str());
     return;

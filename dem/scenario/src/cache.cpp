@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "draftlab/core/file.hpp"
+
 namespace draftlab::scenario {
 
 std::string cache_key(const std::map<std::string, std::string>& parts) {
@@ -76,17 +78,6 @@ void PredictionCache::store(const std::string& key, const std::map<std::string, 
   std::string text = key + "--\n";
   for (const auto& [name, v] : values) text += name + "=" + key_number(v) + "\n";
   write_file_replacing(entry_path(key), text);
-}
-
-void write_file_replacing(const std::filesystem::path& file, const std::string& text) {
-  auto tmp = file;
-  tmp += ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc | std::ios::binary);
-    out << text;
-    if (!out.flush()) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  std::filesystem::rename(tmp, file);
 }
 
 }  // namespace draftlab::scenario

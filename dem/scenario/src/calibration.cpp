@@ -8,6 +8,7 @@
 
 #include "draftlab/core/csv.hpp"
 #include "draftlab/core/error.hpp"
+#include "draftlab/core/file.hpp"
 #include "draftlab/scenario/cache.hpp"
 #include "draftlab/scenario/optimiser.hpp"
 

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "draftlab/core/error.hpp"
+#include "draftlab/core/file.hpp"
 #include "draftlab/core/units.hpp"
 #include "draftlab/dem/io/vtk.hpp"
 #include "draftlab/scenario/cache.hpp"

@@ -58,8 +58,4 @@ void join_attained_depths(Dataset& data, const csv::Table& side);
 // without a prediction is an InputError naming the measured file's line.
 void join_predictions(Dataset& data, const csv::Table& predicted);
 
-// "2026-03-14T09:30:00Z" (fractional seconds and a +hh:mm offset allowed) -> epoch seconds.
-// std::nullopt when the text is not such a time.
-std::optional<double> parse_utc(const std::string& text);
-
 }  // namespace draftlab::loop

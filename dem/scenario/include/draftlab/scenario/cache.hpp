@@ -2,8 +2,8 @@
 // The prediction cache: one small file per result in a folder, named by a hash of the full key
 // (treatment, every parameter, fidelity, engine version, model source) and holding the key itself, so that a
 // rerun reuses what was computed, an interrupted run resumes where it stopped, and a changed
-// parameter (a different key) is never served an old result. Files are written to a temporary
-// name and renamed, so a run killed mid-write leaves no half entry.
+// parameter (a different key) is never served an old result. Entries are written with core's
+// write_file_replacing, so a run killed mid-write leaves no half entry.
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -23,10 +23,6 @@ std::string model_source_id();
 
 // FNV-1a 64-bit hash as 16 hex digits (Fowler, Noll, Vo; used only to name files).
 std::string fnv1a_hex(const std::string& text);
-
-// Writes `text` beside `file` and renames it over the file, so a run killed mid-write leaves the
-// old file (or none), never half of the new one. std::runtime_error when it cannot be written.
-void write_file_replacing(const std::filesystem::path& file, const std::string& text);
 
 class PredictionCache {
  public:

@@ -85,7 +85,7 @@ Predictor predictions_from_model(const std::string& name, const Soil& soil) {
 // The whole run's median so far (daq/runs), as the status line and summary show it.
 std::optional<double> median_of(const std::vector<double>& values) {
   if (values.empty()) return std::nullopt;
-  return runs::median(values);
+  return median(values);
 }
 
 std::string median_text(const std::vector<double>& values) {

@@ -73,7 +73,7 @@ double truth_median(const fs::path& truth_csv) {
   for (std::size_t r = 0; r < t.rows.size(); ++r)
     if (t.cell(r, t.require_column("kind")) == "valid" && t.integer(r, t.require_column("line")) > 1)
       kN.push_back(t.number(r, t.require_column("kN")));
-  return runs::median(kN);
+  return median(kN);
 }
 
 std::string replay(const fs::path& db, const fs::path& manifest, std::vector<std::string> extra = {}) {

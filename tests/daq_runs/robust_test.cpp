@@ -5,20 +5,6 @@
 
 using namespace draftlab::runs;
 
-TEST(Robust, ThesisRollingResistanceSampleHasMedian107) {
-  // Thesis Table 5.2: seven rolling-resistance readings, median 1.07 kN.
-  auto t = draftlab::csv::read_file(std::string(DRAFTLAB_SOURCE_DIR) + "/data/thesis/thesis_rolling_resistance_kN.csv");
-  std::vector<double> kN;
-  for (std::size_t r = 0; r < t.rows.size(); ++r) kN.push_back(t.number(r, t.require_column("rolling_resistance_kN")));
-  ASSERT_EQ(kN.size(), 7u);
-  EXPECT_DOUBLE_EQ(median(kN), 1.07);
-}
-
-TEST(Robust, MedianOfAnEvenCountIsTheMeanOfTheMiddleTwo) {
-  EXPECT_DOUBLE_EQ(median({4, 1, 3, 2}), 2.5);
-  EXPECT_THROW(median({}), std::invalid_argument);
-}
-
 TEST(Robust, QuartilesAreType7) {
   // R: quantile(1:9, c(.25,.75)) = 3, 7; quantile(1:4, c(.25,.75)) = 1.75, 3.25 (type 7, R's default).
   EXPECT_DOUBLE_EQ(quantile({1, 2, 3, 4, 5, 6, 7, 8, 9}, 0.25), 3.0);

@@ -7,15 +7,11 @@
 #include <set>
 #include <tuple>
 
+#include "draftlab/report/number.hpp"
+
 namespace draftlab::compare {
 
 namespace {
-
-std::string format(const char* fmt, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, fmt, v);
-  return buf;
-}
 
 // "speed 3 km/h, rake 30 deg, depth 15 cm" (+ block, width when they matter).
 std::string describe_levels(const Treatment& t) {
@@ -23,7 +19,7 @@ std::string describe_levels(const Treatment& t) {
   std::snprintf(buf, sizeof buf, "speed %g km/h, rake %g deg, depth %g cm", t.speed_kph, t.rake_deg,
                 t.depth_cm);
   std::string s = buf;
-  if (t.width_cm != 5.0) s += ", width " + format("%g", t.width_cm) + " cm";
+  if (t.width_cm != 5.0) s += ", width " + report::significant(t.width_cm) + " cm";
   if (t.block != 0) s = "block " + std::to_string(t.block) + ", " + s;
   return s;
 }
@@ -131,7 +127,7 @@ std::optional<double> predicted_for(const Predictions& predictions, const Treatm
 
 std::string prediction_text(const Predictions& predictions, const Treatment& treatment) {
   const auto v = predicted_for(predictions, treatment);
-  return v ? format("predicted %.3f kN/cm", *v) : "no prediction for this treatment";
+  return v ? "predicted " + report::fixed(*v, 3) + " kN/cm" : "no prediction for this treatment";
 }
 
 double difference_kN_per_cm(double measured_kN_per_cm, double predicted_kN_per_cm) {
@@ -144,12 +140,12 @@ std::optional<double> difference_percent(double measured_kN_per_cm, double predi
 }
 
 std::string run_difference_text(double measured_kN_per_cm, std::optional<double> predicted_kN_per_cm) {
-  std::string s = format("measured %.3f kN/cm, ", measured_kN_per_cm);
+  std::string s = "measured " + report::fixed(measured_kN_per_cm, 3) + " kN/cm, ";
   if (!predicted_kN_per_cm) return s + "no prediction for this treatment";
-  s += format("predicted %.3f kN/cm, ", *predicted_kN_per_cm);
-  s += format("difference %+.3f kN/cm", difference_kN_per_cm(measured_kN_per_cm, *predicted_kN_per_cm));
+  s += "predicted " + report::fixed(*predicted_kN_per_cm, 3) + " kN/cm, ";
+  s += "difference " + report::signed_fixed(difference_kN_per_cm(measured_kN_per_cm, *predicted_kN_per_cm), 3) + " kN/cm";
   if (const auto pct = difference_percent(measured_kN_per_cm, *predicted_kN_per_cm))
-    s += format(" (%+.1f %%)", *pct);
+    s += " (" + report::signed_fixed(*pct, 1) + " %)";
   return s;
 }
 

@@ -7,6 +7,8 @@
 #include <map>
 #include <set>
 
+#include "draftlab/report/number.hpp"
+
 namespace draftlab::compare {
 
 namespace {
@@ -19,11 +21,7 @@ using report::Stroke;
 
 const char* kDraftLabel = "Specific draft (kN/cm)";
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
+std::string num(double v) { return report::significant(v); }
 
 // "3" -> "3", "2.5" -> "2p5": file names without dots.
 std::string file_num(double v) {
@@ -259,21 +257,14 @@ report::Table treatment_table(const std::vector<TreatmentSummary>& cells) {
               "Difference (kN/cm)",
               "Difference (%)"};
   t.numeric.assign(t.header.size(), true);
-  auto fixed = [](double v, const char* fmt) {
-    // A difference that is zero but for rounding in binary prints as 0, not -0.0000.
-    if (std::abs(v) < 1e-9) v = 0.0;
-    char buf[32];
-    std::snprintf(buf, sizeof buf, fmt, v);
-    return std::string(buf);
-  };
   for (std::size_t i = 0; i < cells.size(); ++i) {
     const auto& c = cells[i];
     t.rows.push_back({num(c.treatment.speed_kph), num(c.treatment.rake_deg), num(c.treatment.depth_cm),
                       num(c.treatment.width_cm), std::to_string(c.runs),
-                      fixed(c.measured_mean_kN_per_cm, "%.4f"),
-                      c.measured_sd_kN_per_cm ? fixed(*c.measured_sd_kN_per_cm, "%.4f") : "",
-                      fixed(c.predicted_kN_per_cm, "%.4f"), fixed(c.difference_kN_per_cm, "%+.4f"),
-                      c.difference_percent ? fixed(*c.difference_percent, "%+.1f") : "n/a"});
+                      report::fixed(c.measured_mean_kN_per_cm, 4),
+                      c.measured_sd_kN_per_cm ? report::fixed(*c.measured_sd_kN_per_cm, 4) : "",
+                      report::fixed(c.predicted_kN_per_cm, 4), report::signed_fixed(c.difference_kN_per_cm, 4),
+                      c.difference_percent ? report::signed_fixed(*c.difference_percent, 1) : "n/a"});
     if (c.difference_percent && std::abs(*c.difference_percent) >= 10.0) t.flagged.push_back(i);
   }
   t.note =

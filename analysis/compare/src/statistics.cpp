@@ -6,19 +6,14 @@
 #include <map>
 #include <set>
 
+#include "draftlab/report/number.hpp"
 #include "draftlab/stats/replicate_noise.hpp"
 
 namespace draftlab::compare {
 
 namespace {
 
-std::string fixed(double v, int decimals) {
-  if (!std::isfinite(v)) return "n/a";
-  if (std::abs(v) < 0.5 * std::pow(10.0, -decimals)) v = 0.0;  // no "-0.000"
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
+using report::fixed;
 
 std::string fixed(const std::optional<double>& v, int decimals) { return v ? fixed(*v, decimals) : ""; }
 
@@ -30,17 +25,9 @@ std::string p_text(const std::optional<double>& p) {
 }
 
 // Small probabilities keep their size: 6.24e-05, not "< 0.001".
-std::string scientific(double p) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", p);
-  return buf;
-}
+std::string scientific(double p) { return report::significant(p, 3); }
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
+std::string num(double v) { return report::significant(v); }
 
 std::vector<Trend> trends(const std::vector<TreatmentSummary>& cells,
                           const std::function<double(const Treatment&)>& panel,

@@ -6,20 +6,13 @@
 #include <limits>
 #include <stdexcept>
 
+#include "draftlab/core/median.hpp"
+
 namespace draftlab::loop {
 
 namespace {
 
 constexpr double kHuber = 1.345;
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  const auto mid = v.begin() + static_cast<long>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  double m = *mid;
-  if (v.size() % 2 == 0) m = 0.5 * (m + *std::max_element(v.begin(), mid));
-  return m;
-}
 
 struct Evaluator {
   const FitProblem& problem;
@@ -146,6 +139,7 @@ LmState levenberg_marquardt(const Evaluator& ev, std::vector<double> theta, doub
 }  // namespace
 
 double robust_scale(std::span<const double> residuals) {
+  if (residuals.empty()) return 0.0;
   std::vector<double> v(residuals.begin(), residuals.end());
   const double m = median(v);
   for (double& x : v) x = std::abs(x - m);

@@ -5,21 +5,19 @@
 #include <map>
 
 #include "draftlab/report/html.hpp"
+#include "draftlab/report/number.hpp"
 #include "draftlab/report/plot.hpp"
 
 namespace draftlab::loop {
 
 namespace {
 
-std::string num(double v, const char* format = "%.4f") {
-  if (!std::isfinite(v)) return "-";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
-}
+using report::fixed;
+using report::signed_fixed;
+using report::significant;
 
 std::vector<std::string> metric_row(const std::string& label, const Metrics& m) {
-  return {label, num(m.rmse), num(m.mae), num(m.bias, "%+.4f"), num(m.r2), num(m.cv_rmse), num(m.cv_r2)};
+  return {label, fixed(m.rmse, 4), fixed(m.mae, 4), signed_fixed(m.bias, 4), fixed(m.r2, 4), fixed(m.cv_rmse, 4), fixed(m.cv_r2, 4)};
 }
 
 // Residuals of one stage against x, one series per block.
@@ -65,7 +63,7 @@ std::filesystem::path write_html(const LoopResult& r, const Dataset& data, const
   if (r.calibrated) {
     std::string text = "Calibration: " + r.calibration_meaning + ":";
     for (const auto& p : r.calibrated->calibration)
-      text += " " + p.name + " = " + num(p.value, "%.4g") + " ± " + num(p.standard_error, "%.2g") + " " + p.unit + ";";
+      text += " " + p.name + " = " + significant(p.value, 4) + " ± " + significant(p.standard_error, 2) + " " + p.unit + ";";
     page.paragraph(text);
   }
 
@@ -76,8 +74,8 @@ std::filesystem::path write_html(const LoopResult& r, const Dataset& data, const
   for (const auto& e : r.effects) {
     std::string params;
     for (const auto& p : e.parameters)
-      params += p.name + " = " + num(p.value, "%.4g") + " ± " + num(p.standard_error, "%.2g") + " " + p.unit + "; ";
-    added.rows.push_back({e.name, params, num(e.cv_rmse_before), num(e.cv_rmse_after), num(e.p, "%.3g")});
+      params += p.name + " = " + significant(p.value, 4) + " ± " + significant(p.standard_error, 2) + " " + p.unit + "; ";
+    added.rows.push_back({e.name, params, fixed(e.cv_rmse_before, 4), fixed(e.cv_rmse_after, 4), significant(e.p, 3)});
   }
   if (added.rows.empty()) added.note = "None: no effect lowered the cross-validated error enough to pay.";
   page.table(added);

@@ -9,17 +9,13 @@
 #include <map>
 
 #include "draftlab/core/error.hpp"
+#include "draftlab/report/number.hpp"
 #include "draftlab/loop/fit.hpp"
 
 namespace draftlab::loop {
 
 namespace {
 
-std::string fmt(const char* format, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
-}
 
 // All combinations of each parameter's starts (its initial value and its other starts).
 std::vector<std::vector<double>> start_grid(const std::vector<ParameterSpec>& specs) {
@@ -282,9 +278,10 @@ struct Candidate {
 };
 
 std::string pay_summary(const Candidate& c, double current_score) {
-  return "cross-validated error " + fmt("%.4g", current_score) + " -> " + fmt("%.4g", c.score) +
-         " kN/cm (robust), p = " + fmt("%.3g", c.p) + ", AICc change " + fmt("%+.3g", c.aicc - c.aicc_current) +
-         ", parameter " + fmt("%.3g", c.wald_z) + " se from no effect";
+  return "cross-validated error " + report::significant(current_score, 4) + " -> " + report::significant(c.score, 4) +
+         " kN/cm (robust), p = " + report::significant(c.p, 3) + ", AICc change " +
+         report::signed_significant(c.aicc - c.aicc_current, 3) +
+         ", parameter " + report::significant(c.wald_z, 3) + " se from no effect";
 }
 
 }  // namespace
@@ -441,7 +438,7 @@ LoopResult run_loop(const Dataset& data, const Baseline& baseline, const LoopOpt
         out.rejected.push_back({t->effect->name(),
                                 "confounded with " + others +
                                     " in this design: their fitted changes to the prediction correlate (r = " +
-                                    fmt("%.3f", r) + ") over the runs and both lower the error alike (" + pay_summary(*t, current_score) +
+                                    report::fixed(r, 3) + ") over the runs and both lower the error alike (" + pay_summary(*t, current_score) +
                                     "); the data cannot tell them apart, so neither is claimed"});
         remaining.erase(std::find(remaining.begin(), remaining.end(), t->effect));
       }

@@ -15,17 +15,6 @@ double quantile(std::vector<double> values, double p) {
   return values[lo] + (h - static_cast<double>(lo)) * (values[hi] - values[lo]);
 }
 
-double median(std::vector<double> values) {
-  if (values.empty()) throw std::invalid_argument("median of an empty sample");
-  const std::size_t n = values.size();
-  auto mid = values.begin() + static_cast<std::ptrdiff_t>(n / 2);
-  std::nth_element(values.begin(), mid, values.end());
-  const double upper = *mid;
-  if (n % 2) return upper;
-  const double lower = *std::max_element(values.begin(), mid);
-  return (lower + upper) / 2.0;
-}
-
 double interquartile_range(const std::vector<double>& values) {
   return quantile(values, 0.75) - quantile(values, 0.25);
 }

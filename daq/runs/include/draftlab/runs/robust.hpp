@@ -4,11 +4,11 @@
 #include <utility>
 #include <vector>
 
+#include "draftlab/core/median.hpp"
+
 namespace draftlab::runs {
 
-// The sample median (the mean of the two middle values for an even count). Throws
-// std::invalid_argument for an empty sample.
-double median(std::vector<double> values);
+// The median is core's (draftlab/core/median.hpp), included here for the runs' callers.
 // Quantile by linear interpolation between order statistics (Hyndman & Fan type 7, R's default).
 double quantile(std::vector<double> values, double p);
 // Interquartile range, type-7 quartiles.

@@ -24,6 +24,6 @@ add_executable(repose_profile repose_profile.cpp)
 target_link_libraries(repose_profile PRIVATE draftlab::scenario draftlab_warnings)
 
 # Whether a bed of the thesis preset's particles comes to rest at a given time step (the preset's
-# step: README, DEM scenarios).
+# step: docs/studies/2026-12-12-thesis-repose-heap-and-time-step.md).
 add_executable(settle_jitter settle_jitter.cpp)
 target_link_libraries(settle_jitter PRIVATE draftlab::scenario draftlab_warnings)

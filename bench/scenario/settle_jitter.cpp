@@ -3,8 +3,8 @@
 // Does a bed of the `thesis` preset's particles come to rest? Drops 1,500 particles (seed 5) into
 // an 80 x 80 mm box and prints, every 0.05 s for 0.6 s, the bodies' median and 90th-percentile
 // speed and mean spin. A settled bed's speeds fall towards zero; a step too large for the
-// particles' stiffest mode leaves them jittering at a steady level instead (README, DEM scenarios:
-// the time step of the `thesis` preset).
+// particles' stiffest mode leaves them jittering at a steady level instead
+// (docs/studies/2026-12-12-thesis-repose-heap-and-time-step.md).
 //
 //   settle_jitter [step_fraction=F] [spheres=1|3] [rolling=cdt|epsd2] [gamma=5] [mur=0.06]
 //       step_fraction: of the smallest sphere's Rayleigh step (default: the preset's);

@@ -1,6 +1,6 @@
 #pragma once
 // A simulation profile: what the dynamometer is pulled through, run by run, and how the link
-// misbehaves. Read from JSON (format in README, "Recorded streams and the store").
+// misbehaves. Read from JSON (format in docs/reference/formats.md, "Simulator profile").
 #include <cstdint>
 #include <optional>
 #include <string>

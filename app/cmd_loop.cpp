@@ -13,6 +13,7 @@
 #include "model_catalogue.hpp"
 #include "draftlab/core/csv.hpp"
 #include "draftlab/core/error.hpp"
+#include "draftlab/core/file.hpp"
 #include "draftlab/loop/html.hpp"
 #include "draftlab/loop/loop.hpp"
 #include "draftlab/report/gui.hpp"
@@ -23,18 +24,6 @@
 namespace draftlab::app {
 
 namespace {
-
-// Writes beside the target and renames over it, so a failed run leaves an old file as it was.
-void write_atomically(const std::string& path, const std::string& text, const std::string& option) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw InputError({path, std::nullopt, option}, "cannot write the file");
-    out << text;
-    if (!out.flush()) throw std::runtime_error("cannot write " + tmp);
-  }
-  std::filesystem::rename(tmp, path);
-}
 
 std::vector<std::string> split_list(const std::string& s) {
   std::vector<std::string> out;
@@ -287,7 +276,7 @@ int cmd_loop(const QStringList& args) {
       if (stop) return 0;  // --estimate-cost
       if (simulated) json = with_simulated(json, *simulated);
     }
-    write_atomically(json_path, json, "--json");
+    write_file_replacing(json_path, json, "--json");
     if (p.isSet("html")) {
       const report::GuiSession gui;
       loop::write_html(result, data, to_std(p.value("html")));

@@ -5,6 +5,7 @@
 #include "command.hpp"
 #include "draftlab/core/csv.hpp"
 #include "draftlab/core/error.hpp"
+#include "draftlab/core/file.hpp"
 #include "draftlab/plan/plan.hpp"
 
 namespace draftlab::app {
@@ -59,9 +60,7 @@ int cmd_plan(const QStringList& args) {
       seed = std::random_device{}();
     }
     const auto rows = plan::make_plan(l, seed);
-    std::ofstream f = open_output(out, "out");
-    f << plan::to_csv(rows);
-    if (!f.flush()) throw std::runtime_error("cannot write " + out);
+    write_file_replacing(out, plan::to_csv(rows), "--out");
     auto list = [](const std::vector<double>& v) {
       std::string s = "[";
       for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + json_number(v[i]);

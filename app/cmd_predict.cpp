@@ -7,6 +7,7 @@
 #include "model_catalogue.hpp"
 #include "draftlab/core/csv.hpp"
 #include "draftlab/core/error.hpp"
+#include "draftlab/core/file.hpp"
 #include "draftlab/core/units.hpp"
 #include "draftlab/models/predict_table.hpp"
 #include "draftlab/stats/replicate_noise.hpp"
@@ -101,9 +102,7 @@ int cmd_predict(const QStringList& args) {
     if (out_path == "-") {
       std::fputs(text.str().c_str(), stdout);
     } else {
-      std::ofstream out = open_output(out_path, "out");
-      out << text.str();
-      if (!out.flush()) throw std::runtime_error("cannot write " + out_path);
+      write_file_replacing(out_path, text.str(), "--out");
     }
     if (p.isSet("score-against"))
       print_score(out_path == "-" ? stderr : stdout, model->name(), table, to_std(p.value("score-against")),

@@ -11,10 +11,10 @@
 #include <map>
 
 #include "draftlab/core/csv.hpp"
+#include "draftlab/core/time.hpp"
 #include "draftlab/runs/robust.hpp"
 #include "draftlab/runs/summary.hpp"
 #include "draftlab/store/store.hpp"
-#include "draftlab/store/time.hpp"
 #include "helpers.hpp"
 #include "run_process.hpp"
 
@@ -74,7 +74,7 @@ double truth_median(const fs::path& truth_csv) {
   for (std::size_t r = 0; r < t.rows.size(); ++r)
     if (t.cell(r, t.require_column("kind")) == "valid" && t.integer(r, t.require_column("line")) > 1)
       kN.push_back(t.number(r, t.require_column("kN")));
-  return runs::median(kN);
+  return median(kN);
 }
 
 std::string replay(const fs::path& db, const fs::path& manifest, std::vector<std::string> extra = {}) {
@@ -206,7 +206,7 @@ TEST(ReplayEndToEnd, ReadingsExportHasEveryReadingWithUtcTimes) {
   std::size_t stored = 0;
   for (const auto& run : s.runs()) stored += s.readings(run.id).size();
   EXPECT_EQ(t.rows.size(), stored);
-  for (std::size_t i = 0; i < t.rows.size(); ++i) ASSERT_TRUE(store::parse_utc(t.cell(i, 2))) << t.cell(i, 2);
+  for (std::size_t i = 0; i < t.rows.size(); ++i) ASSERT_TRUE(parse_utc(t.cell(i, 2))) << t.cell(i, 2);
   EXPECT_EQ(t.cell(0, 4), "gross");
 }
 

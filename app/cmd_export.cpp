@@ -85,7 +85,7 @@ std::string runs_json(const std::vector<runs::RunSummary>& summaries, const std:
                     {"rake_deg", json_opt(i.rake_deg)},
                     {"depth_cm", json_opt(i.depth_cm)},
                     {"width_cm", json_number(i.width_cm)},
-                    {"started_at_utc", json_quote(store::format_utc(i.started_at_s))},
+                    {"started_at_utc", json_quote(format_utc(i.started_at_s))},
                     {"readings", std::to_string(s.count)},
                     {"lines_rejected", std::to_string(s.rejected)},
                     {"median_kN", json_opt(s.median_kN)}};

@@ -15,7 +15,7 @@
 #include "draftlab/report/gui.hpp"
 #include "draftlab/report/html.hpp"
 #include "draftlab/report/plot.hpp"
-#include "draftlab/store/time.hpp"
+#include "draftlab/core/time.hpp"
 
 namespace draftlab::app {
 
@@ -213,7 +213,7 @@ int cmd_show(const QStringList& args) {
     const auto marks = marked_events(store.events(run.id), run.info.started_at_s, last_s);
 
     std::printf("%s\n", trace->title.c_str());
-    std::printf("  started %s, %s s of readings; format %s, source %s\n", store::format_utc(run.info.started_at_s).c_str(),
+    std::printf("  started %s, %s s of readings; format %s, source %s\n", format_utc(run.info.started_at_s).c_str(),
                 number(last_s, "%.1f").c_str(), run.info.format.c_str(), run.info.source.c_str());
     std::printf("  %zu readings stored, %zu used, %zu lines rejected; median %s kN, IQR %s kN\n", summary->stored,
                 summary->count, summary->rejected, number(summary->median_kN).c_str(), number(summary->iqr_kN).c_str());

@@ -7,6 +7,7 @@
 
 #include "command.hpp"
 #include "draftlab/core/error.hpp"
+#include "draftlab/core/file.hpp"
 #include "draftlab/scenario/cache.hpp"
 #include "draftlab/scenario/calibration.hpp"
 #include "draftlab/scenario/soil_lab_report.hpp"
@@ -38,7 +39,7 @@ std::vector<double> stress_list(const QCommandLineParser& p, const QString& opti
 }
 
 void write_json_file(const std::string& path, const std::string& json) {
-  scenario::write_file_replacing(path, json);
+  write_file_replacing(path, json);
 }
 
 namespace {

@@ -14,7 +14,7 @@
 #include <random>
 
 #include "draftlab/store/store.hpp"
-#include "draftlab/store/time.hpp"
+#include "draftlab/core/time.hpp"
 #include "live_support.hpp"
 #include "run_process.hpp"
 
@@ -355,7 +355,7 @@ TEST(LiveLogging, AReplayOfTheLiveCaptureStoresWhatTheLiveRunStored) {
   const auto run = live.runs()[0].id;
   std::string bytes, sidecar = "offset,received_at_utc\n";
   for (const auto& c : live.raw(run)) {
-    sidecar += std::to_string(c.offset) + "," + draftlab::store::format_utc(c.received_at_s) + "\n";
+    sidecar += std::to_string(c.offset) + "," + draftlab::format_utc(c.received_at_s) + "\n";
     bytes += c.bytes;
   }
   write_file(dir / "live.cap", bytes);

@@ -27,17 +27,7 @@ bool is_number(const std::string& s) {
   return end && *end == '\0' && std::isfinite(v);
 }
 
-// Days from 1970-01-01 to a civil date (proleptic Gregorian), after Hinnant's derivation.
-long days_from_civil(long y, unsigned m, unsigned d) {
-  y -= m <= 2;
-  const long era = (y >= 0 ? y : y - 399) / 400;
-  const unsigned yoe = static_cast<unsigned>(y - era * 400);
-  const unsigned doy = (153 * (m + (m > 2 ? -3 : 9)) + 2) / 5 + d - 1;
-  const unsigned doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
-  return era * 146097 + static_cast<long>(doe) - 719468;
-}
-
-// The civil date of a day number since 1970-01-01 (the inverse of days_from_civil, after Hinnant).
+// The civil date of a day number since 1970-01-01 (after Hinnant's derivation).
 std::string civil_from_days(long z) {
   z += 719468;
   const long era = (z >= 0 ? z : z - 146096) / 146097;

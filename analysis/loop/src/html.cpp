@@ -92,8 +92,8 @@ std::filesystem::path write_html(const LoopResult& r, const Dataset& data, const
     cells.caption = "Residual (measured - predicted) per treatment, kN/cm";
     cells.header = {"speed km/h", "rake deg", "depth cm", "runs", "mean", "sd"};
     for (const auto& c : r.unexplained->residuals)
-      cells.rows.push_back({num(c.speed_kph, "%g"), num(c.rake_deg, "%g"), num(c.depth_cm, "%g"),
-                            std::to_string(c.runs), num(c.mean_kN_per_cm, "%+.4f"), num(c.sd_kN_per_cm, "%.4f")});
+      cells.rows.push_back({significant(c.speed_kph), significant(c.rake_deg), significant(c.depth_cm),
+                            std::to_string(c.runs), signed_fixed(c.mean_kN_per_cm, 4), fixed(c.sd_kN_per_cm, 4)});
     page.table(cells);
   }
 

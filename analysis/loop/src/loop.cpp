@@ -299,8 +299,8 @@ std::string outside_range(const Candidate& c) {
       const ParameterSpec* spec = nullptr;
       if (name == c.effect->name() && j < c.effect->parameters().size()) spec = &c.effect->parameters()[j];
       if (!spec || spec->plausible(params[j].value)) continue;
-      out += (out.empty() ? "" : ", ") + name + "." + params[j].name + " = " + fmt("%.4g", params[j].value) +
-             " outside [" + fmt("%g", spec->lower) + ", " + fmt("%g", spec->upper) + "]";
+      out += (out.empty() ? "" : ", ") + name + "." + params[j].name + " = " + report::significant(params[j].value, 4) +
+             " outside [" + report::significant(spec->lower) + ", " + report::significant(spec->upper) + "]";
     }
   }
   return out;
@@ -496,7 +496,7 @@ LoopResult run_loop(const Dataset& data, const Baseline& baseline, const LoopOpt
       u.reason = "residual structure not explained by the vocabulary: the best candidate, " + u.closest_effect +
                  ", would need " + u.needs + " (" + pay_summary(*implausible, current_score) +
                  "); within what a soil or an instrument can have, the best candidate lowers the error only to " +
-                 fmt("%.4g", best_plausible_score) + " kN/cm, so no effect is named";
+                 report::significant(best_plausible_score, 4) + " kN/cm, so no effect is named";
       u.residuals = residual_table(data, residuals_of(data, current.predicted));
       out.rejected.push_back({u.closest_effect, "needs " + u.needs});
       out.unexplained = std::move(u);

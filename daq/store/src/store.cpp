@@ -16,7 +16,7 @@
 #include <variant>
 
 #include "draftlab/core/error.hpp"
-#include "draftlab/store/time.hpp"
+#include "draftlab/core/time.hpp"
 #include "sqlite.hpp"
 
 namespace draftlab::store {

@@ -36,6 +36,12 @@ struct Temporary {
 }  // namespace
 
 void write_file_replacing(const std::filesystem::path& file, std::string_view bytes, const std::string& field) {
+  // A folder named as the file is the user's mistake, found before anything is written.
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) {
+    if (!field.empty()) throw InputError({file.string(), std::nullopt, field}, "is a folder: give a file name");
+    throw std::runtime_error("cannot write " + file.string() + ": it is a folder");
+  }
   // The process id keeps two writers of one file (two runs sharing a cache) off each other's temporary.
   Temporary tmp{file};
   tmp.path += ".tmp." + std::to_string(::getpid());

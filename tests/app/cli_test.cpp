@@ -111,7 +111,7 @@ TEST(Cli, NonFiniteAndOutOfRangeOptionsAreBadInputNamingTheOption) {
       {{"runs", "--db", dir + "/none.db", "--rolling-kN", "5000"}, "--rolling-kN"},
       {{"runs", "--db", dir + "/none.db", "--filter-window", "nan"}, "--filter-window"},
       {{"replay", "--db", dir + "/none.db", "--manifest", "m.csv", "--nominal-hz", "nan"}, "--nominal-hz"},
-      {{"replay", "--db", dir + "/none.db", "--manifest", "m.csv", "--frozen-after-s", "inf"}, "--frozen-after-s"},
+      {{"replay", "--db", dir + "/none.db", "--manifest", "m.csv", "--frozen-s", "inf"}, "--frozen-s"},
       {{"plan", "--out", dir + "/p.csv", "--width-cm", "inf"}, "--width-cm"},
       {{"plan", "--out", dir + "/p.csv", "--blocks", "2.5"}, "--blocks"},
       {{"plan", "--out", dir + "/p.csv", "--depths", "15,nan"}, "--depths"},

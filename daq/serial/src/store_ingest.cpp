@@ -33,11 +33,8 @@ void StoreIngest::end_run(SystemTime at) {
   run_.reset();
 }
 
-void StoreIngest::attach_run(store::Id run) {
-  run_ = run;
-  run_kN_.clear();
-  run_rejected_ = 0;
-}
+StoreIngest::StoreIngest(store::Store& store, IntoRun into, std::unique_ptr<msi::LineFormat> format)
+    : store_(store), session_(0), parser_(std::move(format)), run_(into.run) {}
 
 void StoreIngest::finish(SystemTime at) {
   if (auto o = parser_.finish()) store_outcome(std::move(*o), epoch_seconds(at));

@@ -21,9 +21,8 @@ SystemTime system_at(double epoch_s) {
 
 RecordedStream::RecordedStream(store::Store& store, store::Id run, std::unique_ptr<msi::LineFormat> format,
                                WatchdogConfig config, Millis tick)
-    : store_(store), run_(run), ingest_(store, 0, std::move(format)), watchdog_(config), tick_(tick) {
-  ingest_.attach_run(run);
-}
+    : store_(store), run_(run), ingest_(store, StoreIngest::IntoRun{run}, std::move(format)), watchdog_(config),
+      tick_(tick) {}
 
 void RecordedStream::publish(const std::vector<WatchdogEvent>& events) {
   for (const auto& e : events) ingest_.record(e, system_at(epoch_of(e.at)), system_at(epoch_of(e.since)));

@@ -21,7 +21,14 @@ double epoch_seconds(SystemTime t);
 
 class StoreIngest : public Ingest {
  public:
+  // A live session's ingest: commits what the caller wrote first, and holds writes when the disk is full.
   StoreIngest(store::Store& store, store::Id session, std::unique_ptr<msi::LineFormat> format);
+  // Stores into a run opened elsewhere (a replay's, inside its one transaction): commits nothing
+  // and holds nothing, so the caller's transaction stays all or nothing.
+  struct IntoRun {
+    store::Id run;
+  };
+  StoreIngest(store::Store& store, IntoRun into, std::unique_ptr<msi::LineFormat> format);
 
   // How long the disk may stay full before logging ends (default 300 s).
   void set_disk_outage_limit(std::chrono::duration<double> limit) { outage_limit_ = limit; }
@@ -29,8 +36,6 @@ class StoreIngest : public Ingest {
   // Opens a run and commits it, so even a run killed at once exists.
   store::Id begin_run(const store::RunInfo& info);
   void end_run(SystemTime at);
-  // Stores into a run opened elsewhere (a replay's, inside its one transaction); no commit.
-  void attach_run(store::Id run);
   // The end of a recorded stream: a pending fragment becomes a rejected line.
   void finish(SystemTime at);
   const msi::Counts& counts() const { return parser_.counts(); }

@@ -13,7 +13,7 @@ draftlab_test(scenario_sim
   PROPERTIES RESOURCE_LOCK dem_bed_or_realtime ENVIRONMENT OMP_WAIT_POLICY=passive)
 # The command line: bad input exits 2 before any simulation starts.
 draftlab_test(cli_dem
-  SOURCES cli_dem_test.cpp
+  SOURCES cli_dem_test.cpp cli_soil_lab_test.cpp
   DEPS draftlab_testing)
 # The virtual soil lab (platen bed, shear box, triaxial cell, cone) on small samples of `fast`
 # particles: seconds each, both cores, one at a time with the other simulations.

@@ -61,18 +61,20 @@ class SampleCopies {
 };
 
 // A wall driven along its inward normal to hold a stress: in at up to v_max while the stress is
-// below the target, out while above, proportionally within 20 % of it. The stress is a running
-// mean over about half a millisecond (one step's force jumps as contacts open and close).
+// below the target, out while above, proportionally within 50 % of it. The stress is a running
+// mean over 2 ms (one step's force jumps as contacts open and close). A stiffer loop (20 %, 0.5 ms,
+// v_max the shear speed) set the whole shear box rattling: the lower half's mean velocity swung by
+// the ring's speed either way.
 struct Servo {
   int surface = -1;
   dem::Vec3 inward;  // unit
   double stress_kPa = 0;
   void measure(const dem::System& s, double area_m2) {
     const double now = -s.surface_load(surface).force.dot(inward) / area_m2 / 1000;
-    stress_kPa += std::min(1.0, s.time_step_s() / 5e-4) * (now - stress_kPa);
+    stress_kPa += std::min(1.0, s.time_step_s() / 2e-3) * (now - stress_kPa);
   }
   void drive(dem::System& s, double target_kPa, double v_max, const dem::Vec3& extra = dem::Vec3::Zero()) {
-    const double e = (target_kPa - stress_kPa) / std::max(target_kPa, 0.1) / 0.2;
+    const double e = (target_kPa - stress_kPa) / std::max(target_kPa, 0.1) / 0.5;
     s.set_motion(surface, {.velocity = inward * (v_max * std::clamp(e, -1.0, 1.0)) + extra});
   }
 };
@@ -249,7 +251,7 @@ ShearResult run_shear_test(const LabSetup& setup, const std::vector<double>& nor
   out.sphere_steps = prepared.sphere_steps;
   const SampleCopies copies(prepared.system);
   const double v = g.shear_speed_m_per_s;
-  const double v_servo = std::max(v, setup.preparation.platen_speed_m_per_s);
+  const double v_servo = 0.5 * v;  // above the dilation rate (v tan psi)
   const int samples = 60;
   for (double target : normal_stresses_kPa) {
     dem::System s = copies.copy(setup.threads);
@@ -287,16 +289,20 @@ ShearResult run_shear_test(const LabSetup& setup, const std::vector<double>& nor
       curve.shear_kPa.push_back(-fx / per_sample / area / 1000);
       curve.normal_kPa.push_back((fz / per_sample + above) / area / 1000);
     }
-    // Peak of the three-point running mean; residual over the last quarter.
-    std::size_t at = 0;
+    // Peak of the running mean over a tenth of the travel (one sample's force still rattles with
+    // the few force chains a box of ten grains holds); residual over the last quarter.
+    const std::size_t w = 3;
+    std::size_t at = w;
     double best = -1e300;
-    for (std::size_t i = 1; i + 1 < curve.shear_kPa.size(); ++i) {
-      const double m = (curve.shear_kPa[i - 1] + curve.shear_kPa[i] + curve.shear_kPa[i + 1]) / 3;
+    for (std::size_t i = w; i + w < curve.shear_kPa.size(); ++i) {
+      double m = 0;
+      for (std::size_t k = i - w; k <= i + w; ++k) m += curve.shear_kPa[k] / (2 * w + 1);
       if (m > best) best = m, at = i;
     }
     curve.peak_shear_kPa = best;
     curve.peak_displacement_mm = curve.displacement_mm[at];
-    curve.normal_stress_kPa = (curve.normal_kPa[at - 1] + curve.normal_kPa[at] + curve.normal_kPa[at + 1]) / 3;
+    curve.normal_stress_kPa = 0;
+    for (std::size_t k = at - w; k <= at + w; ++k) curve.normal_stress_kPa += curve.normal_kPa[k] / (2 * w + 1);
     const std::size_t from = curve.shear_kPa.size() * 3 / 4;
     std::vector<double> tail(curve.shear_kPa.begin() + static_cast<long>(from), curve.shear_kPa.end());
     curve.residual_shear_kPa = mean_of(tail);
@@ -332,7 +338,7 @@ TriaxialResult run_triaxial_test(const LabSetup& setup, const std::vector<double
   out.side_m = side;
   out.sphere_steps = prepared.sphere_steps;
   const SampleCopies copies(prepared.system);
-  const double v_servo = std::max(g.triaxial_speed_m_per_s, setup.preparation.platen_speed_m_per_s);
+  const double v_servo = 0.5 * g.triaxial_speed_m_per_s;
   for (double sigma3 : confining_kPa) {
     dem::System s = copies.copy(setup.threads);
     const double M = mass_kg(s);

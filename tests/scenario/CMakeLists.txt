@@ -15,9 +15,9 @@ draftlab_test(scenario_sim
 draftlab_test(cli_dem
   SOURCES cli_dem_test.cpp cli_soil_lab_test.cpp
   DEPS draftlab_testing)
-# The virtual soil lab (platen bed, shear box, triaxial cell, cone) on small samples of `fast`
-# particles: seconds each, both cores, one at a time with the other simulations.
+# The virtual soil lab (the platen bed; calibrate soil against soiltest) on small samples of
+# `fast` particles: seconds of CPU each, one at a time with the other simulations.
 draftlab_test(soil_lab_sim
-  SOURCES platen_bed_sim_test.cpp
+  SOURCES platen_bed_sim_test.cpp cli_soil_lab_sim_test.cpp
   DEPS draftlab::scenario draftlab_testing
   PROPERTIES RESOURCE_LOCK dem_bed_or_realtime ENVIRONMENT OMP_WAIT_POLICY=passive)

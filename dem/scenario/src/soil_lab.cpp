@@ -134,7 +134,7 @@ LabGeometry lab_geometry(const std::string& name) {
     g.shear_length_d = 8;
     g.shear_half_height_d = 2.5;
     g.triaxial_side_d = 6;
-    g.triaxial_strain = 0.1;
+    g.triaxial_strain = 0.2;
     g.cone_container_diameters = 4;
     g.cone_bed_depth_d = 10;
     g.cone_speed_m_per_s = 0.1;
@@ -260,7 +260,7 @@ ShearResult run_shear_test(const LabSetup& setup, const std::vector<double>& nor
     // Consolidated to the normal stress: until within 3 % of it for 0.03 s (at most 1 s).
     double within = 0;
     for (double t = 0; t < 1.0 && within < 0.03; t += s.time_step_s()) {
-      platen.drive(s, target, v_servo);
+      platen.drive(s, target, setup.preparation.platen_speed_m_per_s);
       s.step();
       out.sphere_steps += static_cast<long>(s.sphere_count());
       platen.measure(s, L * L);
@@ -364,8 +364,8 @@ TriaxialResult run_triaxial_test(const LabSetup& setup, const std::vector<double
     // Isotropic consolidation to sigma3 (every wall within 3 % for 0.03 s, at most 1 s).
     double within = 0;
     for (double t = 0; t < 1.0 && within < 0.03; t += s.time_step_s()) {
-      for (Servo& w : sides) w.drive(s, sigma3, v_servo);
-      top.drive(s, sigma3, v_servo);
+      for (Servo& w : sides) w.drive(s, sigma3, setup.preparation.platen_speed_m_per_s);
+      top.drive(s, sigma3, setup.preparation.platen_speed_m_per_s);
       s.step();
       out.sphere_steps += static_cast<long>(s.sphere_count());
       measure();

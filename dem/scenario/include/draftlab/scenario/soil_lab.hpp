@@ -29,11 +29,11 @@ struct LabGeometry {
   // Shear box: square, two halves of equal height; sheared to this fraction of its length.
   double shear_length_d = 10;
   double shear_half_height_d = 3;
-  double shear_travel_fraction = 0.15;
+  double shear_travel_fraction = 0.3;
   double shear_speed_m_per_s = 0.05;
   // Triaxial: a cube, compressed to this axial strain at this platen speed.
   double triaxial_side_d = 8;
-  double triaxial_strain = 0.12;
+  double triaxial_strain = 0.25;
   double triaxial_speed_m_per_s = 0.05;
   // Cone: base diameter in particle diameters (0: the ASAE S313 12.83 mm cone as the thesis used),
   // container width in cone diameters (ASAE-type practice: >= 10), bed depth in particle diameters.

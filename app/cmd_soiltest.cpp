@@ -69,6 +69,7 @@ int cmd_soiltest(const QStringList& args) {
   p.addOption({"asae-cone", "cone: the ASAE S313 12.83 mm cone the thesis used"});
   p.addOption({"container-width-mm", "cone: container width (default 10 cone diameters)", "mm"});
   p.addOption({"shear-speed", "shear: the ring's speed (default 0.05 m/s)", "m_per_s"});
+  p.addOption({"triaxial-speed", "triaxial: the platen's speed (default 0.05 m/s)", "m_per_s"});
   p.addOption({"seed", "the samples' factory seed (default: the calibration's)", "n"});
   p.addOption({"threads", "OpenMP threads (0: the default)", "n", "0"});
   QStringList rest = args;
@@ -107,6 +108,11 @@ int cmd_soiltest(const QStringList& args) {
     scenario::LabSetup setup = scenario::lab_setup_from(cal, fidelity);
     setup.threads = static_cast<int>(number_value(p, "threads"));
     if (p.isSet("asae-cone")) setup.geometry.cone_diameter_d = 0;
+    if (p.isSet("triaxial-speed")) {
+      const double v = number_value(p, "triaxial-speed");
+      if (!(v > 0 && v < 10)) throw InputError({.field = "--triaxial-speed"}, "must lie in (0, 10) m/s");
+      setup.geometry.triaxial_speed_m_per_s = v;
+    }
     if (p.isSet("shear-speed")) {
       const double v = number_value(p, "shear-speed");
       if (!(v > 0 && v < 10)) throw InputError({.field = "--shear-speed"}, "must lie in (0, 10) m/s");

@@ -222,9 +222,11 @@ PreparedSample prepare_sample(const Fidelity& f, const ContactParameters& p, con
     run_s(0.05);
     if (t >= 0.1 && s.kinetic_energy_J() / static_cast<double>(s.body_count()) < 1e-4 * unit) break;
   }
+  // Out of the container, or still flying far above the bed (a shot-in particle can bounce high; the
+  // platen would start above it and spend seconds coming down).
   s.remove_bodies([&](const dem::BodyState& b) {
     return b.position.x() < 0 || b.position.x() > c.length_m || b.position.y() < 0 || b.position.y() > c.width_m ||
-           b.position.z() < 0;
+           b.position.z() < 0 || b.position.z() > 1.6 * c.sample_height_m;
   });
   out.platen = s.add_plane({{c.length_m / 2, c.width_m / 2, highest_top_m(s) + 0.1 * rb}, {0, 0, -1}}, out.wall, {},
                            "platen");

@@ -31,8 +31,10 @@ scenario::DemModelOptions dem_options(const QCommandLineParser& p) {
   o.cache_dir = to_std(p.value("cache"));
   if (p.isSet("vtk")) o.vtk_dir = to_std(p.value("vtk"));
   if (p.isSet("tine-stl")) o.tine_stl = to_std(p.value("tine-stl"));
+  if (p.isSet("beds")) o.beds = static_cast<int>(number_value(p, "beds"));
   o.threads = static_cast<int>(number_value(p, "threads"));
   o.progress = isatty(fileno(stderr)) ? stderr : nullptr;
+  o.notes = stderr;
   o.engine_version = DRAFTLAB_VERSION;
   return o;
 }
@@ -90,8 +92,12 @@ int cmd_predict(const QStringList& args) {
                "file"});
   p.addOption({"cache", "dem: folder of cached beds and results (a rerun resumes from it)", "dir", "dem-cache"});
   p.addOption({"vtk", "dem: write ParaView frames of each treatment under this folder", "dir"});
-  p.addOption({"tine-stl", "dem: any tine as STL (tip at the origin, travel +x, z up)", "file"});
+  p.addOption({"tine-stl",
+               "dem: any tine as a closed STL surface in metres (tip at the origin, travel +x, z up, "
+               "mid-plane y = 0)",
+               "file"});
   p.addOption({"threads", "dem: OpenMP threads (0: the default)", "n", "0"});
+  p.addOption({"beds", "dem: beds per treatment, the draft their mean (default: the preset's; fast 2)", "n"});
   int status = 0;
   if (!parse_or_exit(
           p, args,
@@ -133,6 +139,8 @@ int cmd_predict(const QStringList& args) {
       dem->expect(static_cast<int>(distinct.size()));
     }
     const auto rows = models::predict_table(*model, treatments, soil);
+    if (const auto* dem = dynamic_cast<const scenario::DemDraftModel*>(model.get()))
+      std::fprintf(stderr, "%s[dem] %s\n", isatty(fileno(stderr)) ? "\r\x1b[K" : "", dem->summary().c_str());
 
     // Everything is computed before the output is touched, so bad input leaves it as it was.
     std::ostringstream text;

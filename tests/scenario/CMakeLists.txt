@@ -1,6 +1,6 @@
 draftlab_test(scenario
   SOURCES steady_state_test.cpp heap_angle_test.cpp tine_test.cpp factory_test.cpp cache_test.cpp
-          optimiser_test.cpp calibration_file_test.cpp model_source_id_test.cpp
+          optimiser_test.cpp calibration_file_test.cpp model_source_id_test.cpp pass_plan_test.cpp
   DEPS draftlab::scenario draftlab_testing)
 target_compile_definitions(test_scenario PRIVATE DRAFTLAB_CMAKE="${CMAKE_COMMAND}")
 # The simulations at `fast` fidelity. They share one bed checkpoint and use both cores, so they

@@ -42,12 +42,14 @@ TEST(CliDemSim, PredictWritesTheLibrarysDraftAndARerunIsServedFromTheCache) {
   const auto sheet = scratch("sheet.csv", "block,speed_kph,rake_deg,depth_cm\n1,5,45,25\n2,5,45,25\n");
   const auto out = (kScratch / "dem.csv").string();
   const std::vector<std::string> args = {"predict", "--model", "dem", "--treatments", sheet,
-                                         "--out", out, "--cache", kCache.string()};
+                                         "--out", out, "--cache", kCache.string(), "--beds", "1"};
   const auto first = run_process(DRAFTLAB_EXE, args);
   ASSERT_EQ(first.exit_status, 0) << first.err;
   const std::string written = slurp_file(out);
   EXPECT_NE(written.find("predicted_low_kN"), std::string::npos) << written;   // the interval
-  EXPECT_NE(written.find("window_begin_s"), std::string::npos) << written;     // the steady window
+  EXPECT_NE(written.find("window_begin_s"), std::string::npos) << written;     // the measuring stretch
+  EXPECT_NE(written.find("shank_kN"), std::string::npos) << written;           // the shank's share
+  EXPECT_NE(first.err.find("done in"), std::string::npos) << first.err;        // the study's summary
   const double cli_kN = column_value(out, "predicted_kN", 0);
   EXPECT_EQ(column_value(out, "predicted_kN", 1), cli_kN);
   // The same simulation in the library, as the soil bin tests ran it (engine version "test", so
@@ -59,6 +61,7 @@ TEST(CliDemSim, PredictWritesTheLibrarysDraftAndARerunIsServedFromTheCache) {
   draftlab::scenario::DemModelOptions o;
   o.cache_dir = kCache;
   o.engine_version = "test";
+  o.beds = 1;
   draftlab::Treatment t;
   t.speed_kph = 5, t.rake_deg = 45, t.depth_cm = 25;
   const auto library = draftlab::scenario::DemDraftModel(o).predict(t, {});

@@ -2,6 +2,7 @@
 // simulation starts, and the output file is left as it was.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -110,4 +111,52 @@ TEST(CliDem, ListModelsShowsTheDemAvailable) {
   const auto at = r.out.find("dem ");
   ASSERT_NE(at, std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("not available", at), std::string::npos) << r.out;
+}
+
+namespace {
+
+// An axis-aligned box as ASCII STL, outward counter-clockwise facets; `drop` facets left out at the
+// end (an open surface); every coordinate times `scale`.
+std::string box_stl(double scale, int drop) {
+  const double lo[3] = {-0.012, -0.025, 0}, hi[3] = {0, 0.025, 0.5};
+  auto corner = [&](int k) {
+    std::ostringstream v;
+    v << (k & 1 ? hi[0] : lo[0]) * scale << ' ' << (k & 2 ? hi[1] : lo[1]) * scale << ' '
+      << (k & 4 ? hi[2] : lo[2]) * scale;
+    return v.str();
+  };
+  const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  std::ostringstream s;
+  s << "solid box\n";
+  int written = 0;
+  for (const auto& f : faces)
+    for (const auto& tri : {std::array<int, 3>{f[0], f[1], f[2]}, std::array<int, 3>{f[0], f[2], f[3]}}) {
+      if (written++ >= 12 - drop) continue;
+      s << " facet normal 0 0 0\n  outer loop\n";
+      for (int k : tri) s << "   vertex " << corner(k) << "\n";
+      s << "  endloop\n endfacet\n";
+    }
+  s << "endsolid box\n";
+  return s.str();
+}
+
+}  // namespace
+
+TEST(CliDem, TineStlNotClosedOrNotInMetresIsBadInput) {
+  // Refused when the model is made, before any bed: file and --tine-stl named, and what is wrong.
+  const auto t = scratch("stl_ok.csv", "block,speed_kph,rake_deg,depth_cm\n1,3,45,15\n");
+  auto refused = [&](const std::string& name, const std::string& stl, const std::string& what) {
+    const auto file = scratch(name, stl);
+    const auto out = scratch("out_" + name + ".csv", "keep me\n");
+    const auto r = run_process(DRAFTLAB_EXE, {"predict", "--model", "dem", "--treatments", t, "--out", out,
+                                              "--tine-stl", file, "--cache",
+                                              std::string(DRAFTLAB_BINARY_DIR) + "/test_scratch/cli_dem/cache"});
+    EXPECT_EQ(r.exit_status, 2) << r.err;
+    EXPECT_NE(r.err.find(name), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("--tine-stl"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(what), std::string::npos) << r.err;
+    EXPECT_EQ(slurp_file(out), "keep me\n");
+  };
+  refused("open.stl", box_stl(1, 1), "3 open edges");  // a facet missing: a hole of three edges
+  refused("millimetres.stl", box_stl(1000, 0), "millimetres");
 }

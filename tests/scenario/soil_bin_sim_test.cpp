@@ -16,6 +16,7 @@ namespace {
 
 const std::filesystem::path kCache = std::filesystem::path(DRAFTLAB_BINARY_DIR) / "test_scratch" / "dem_cache";
 
+// One bed per treatment (the preset's two would double every pass here).
 DemDraftModel model(std::optional<std::filesystem::path> calibration = std::nullopt,
                     const std::filesystem::path& cache_dir = kCache) {
   DemModelOptions o;
@@ -23,6 +24,7 @@ DemDraftModel model(std::optional<std::filesystem::path> calibration = std::null
   o.cache_dir = cache_dir;
   o.calibration = calibration;
   o.engine_version = "test";
+  o.beds = 1;
   return DemDraftModel(o);
 }
 
@@ -51,6 +53,21 @@ Fidelity small_rate_filled_bin() {
   f.bed_height_m = 0.1;
   f.fill_rate_per_s = 1500;
   f.fill_velocity_m_per_s = 5;
+  f.symmetric_half = false;  // 0.1 m wide as it stands
+  return f;
+}
+
+// A small tillage bin of the `fast` preset's particles: 0.6 m long, 0.3 m wide (the half 0.15 m
+// simulated), the bed 0.2 m deep, filled at `fast`'s rate per m2 of plate (12,000/s per 1.2 x 0.2 m).
+// For the symmetry and standing-tine checks, at a few seconds of CPU a bed.
+Fidelity small_tillage_bin(bool half) {
+  Fidelity f = fidelity_preset("fast");
+  f.bin_length_m = 0.6;
+  f.bin_width_m = 0.3;
+  f.bin_height_m = 0.3;
+  f.bed_height_m = 0.2;
+  f.symmetric_half = half;
+  f.fill_rate_per_s = 12000 / (1.2 * 0.2) * f.bin_length_m * simulated_width_m(f);
   return f;
 }
 
@@ -152,10 +169,12 @@ TEST(SoilBin, KilledBedResumesFromItsSaveAsTheBedMadeInOneGo) {
 TEST(SoilBin, TineStandingStillFeelsNoNetTravelForce) {
   // A tine standing in a settled bed: the soil is filled and settled around it (a slot cut into
   // a settled bed leaves it touching nothing: the cohesive soil stands the slot's walls, which
-  // would make "no force" true for want of contact).
-  const Fidelity f = fidelity_preset("fast");
-  const Bed bed = bed_from_cache(kCache, f, {});
-  const StandingTineRun st = stand_tine_in_bed(f, {}, treatment(5, 45, 25), bed.info.surface_z_m, 0.15);
+  // would make "no force" true for want of contact). In the small bin, rake 45 at 10 cm; the
+  // moving tine for comparison on a bed of the same bin at 3 km/h.
+  const Fidelity f = small_tillage_bin(true);
+  Bed bed = make_bed(f, {});
+  const Treatment t = treatment(3, 45, 10);
+  const StandingTineRun st = stand_tine_in_bed(f, {}, t, bed.info.surface_z_m, 0.15);
   const ForceSeries& s = st.run.forces;
   double net = 0, front = 0, back = 0, vertical = 0;
   const std::size_t half = s.draft_N.size() / 2;
@@ -166,42 +185,60 @@ TEST(SoilBin, TineStandingStillFeelsNoNetTravelForce) {
     back += s.draft_back_N[i] / n;
     vertical += s.vertical_N[i] / n;
   }
-  const double moving_N = 1000 * draft_kN(model(), 5, 45, 25);
-  // The weight of the soil column over the blade (5 cm wide, 10 cm horizontal run at rake 45,
-  // from the surface to the blade's mid-depth, 20 cm), at the bed's bulk density.
-  const double column_N = bed.info.bulk_density_kg_per_m3 * 9.81 * 0.05 * 0.10 * (st.depth_cm / 100 - 0.05);
+  const TineRun moving = run_tine(bed, f, t);
+  const double moving_N = moving.stretch.mean_N;
   std::printf("standing at %.1f cm: net travel %.2f N (front faces %.2f, back faces %.2f), vertical %.2f N, %d "
-              "contacts, soil column over the blade %.1f N; moving: %.1f N\n",
-              st.depth_cm, net, front, back, vertical, st.run.contacts_at_end, column_N, moving_N);
-  // The soil touches it: of the ~37 particles a layer of 25 mm spheres lays against its ~0.036 m2
-  // immersed faces (2-D packing fraction 0.5 / (pi R^2)), at least a quarter.
-  EXPECT_GT(st.run.contacts_at_end, 10);
+              "contacts (the half); moving: %.1f N (%d contacts)\n",
+              st.depth_cm, net, front, back, vertical, st.run.contacts_at_end, moving_N, moving.contacts_at_end);
+  // The soil touches it (a slot would leave it touching none).
+  EXPECT_GE(st.run.contacts_at_end, 2);
   // The soil that settled onto the working face (it looks forward and up) rests on it: the
-  // face is pushed back. (The blade's vertical load is printed, not asserted: in a bed shot in
-  // at 20 m/s, as the preset fills, the soil rammed under the blade holds stresses the column's
-  // weight does not set: +6.7 N, upwards, against -37.8 N in the bed once let fall at once.)
+  // face is pushed back.
   EXPECT_GT(front, 0.0);
   // Rankine: the earth pressure at rest on a face is K0 / Kp = (1 - sin phi)^2 / (1 + sin phi)
   // = 0.29 of the passive pressure a moving tine meets (phi = atan 0.4, the static friction);
   // a standing tine feels at most that, unbalanced, on one side.
+  EXPECT_GT(moving_N, 0.0);
   EXPECT_LT(std::abs(net), 0.29 * moving_N);
 }
 
-TEST(SoilBin, DraftRisesWithDepthAtEveryRake) {
-  // Passive earth pressure grows with depth (Rankine; McKyes 1985: draft ~ gamma d^2 N_gamma).
-  // At 5 km/h (the shorter passes).
-  const DemDraftModel m = model();
-  for (double rake : {30.0, 45.0, 60.0, 75.0}) {
-    const double d15 = draft_kN(m, 5, rake, 15), d25 = draft_kN(m, 5, rake, 25), d40 = draft_kN(m, 5, rake, 40);
-    EXPECT_GT(d25, d15) << rake;
-    EXPECT_GT(d40, d25) << rake;
-  }
+TEST(SoilBin, SymmetricHalfBinAgreesWithTheFullBin) {
+  // The same small treatment (3 km/h, rake 45, 10 cm) in the small bin simulated whole and as the
+  // half y >= 0 with a frictionless symmetry wall at the tine's mid-plane, three beds each: the
+  // means differ by less than twice the standard error of their difference from the bed-to-bed
+  // scatter (a two-sample comparison; a mirror image pushes back normal to the plane, so the
+  // wall is exact but for the particles' layering against it).
+  auto beds = [](bool half) {
+    std::vector<double> d;
+    for (int seed = 0; seed < 3; ++seed) {
+      Fidelity f = small_tillage_bin(half);
+      f.bed_seed = seed;
+      Bed bed = make_bed(f, {});
+      d.push_back(run_tine(bed, f, treatment(3, 45, 10)).stretch.mean_N);
+    }
+    return d;
+  };
+  auto mean_var = [](const std::vector<double>& d) {
+    double m = 0, v = 0;
+    for (double x : d) m += x / static_cast<double>(d.size());
+    for (double x : d) v += (x - m) * (x - m) / static_cast<double>(d.size() - 1);
+    return std::make_pair(m, v);
+  };
+  const auto half = beds(true), full = beds(false);
+  const auto [mh, vh] = mean_var(half);
+  const auto [mf, vf] = mean_var(full);
+  const double se = std::sqrt(vh / 3 + vf / 3);
+  std::printf("half bin: %.1f %.1f %.1f N (mean %.1f); full bin: %.1f %.1f %.1f N (mean %.1f); se of the "
+              "difference %.1f N\n",
+              half[0], half[1], half[2], mh, full[0], full[1], full[2], mf, se);
+  EXPECT_GT(mh, 0.0);
+  EXPECT_LT(std::abs(mh - mf), 2 * se);
 }
 
 TEST(SoilBin, FasterIsHigherAtFortyCentimetres) {
   // The soil ahead is accelerated to the tine's speed: an inertial term ~ rho v^2 (Godwin &
-  // O'Dogherty 2007) adds to the draft at 5 km/h over 3 km/h. Rake 45 (the 5 km/h pass is the
-  // depth test's, from the cache).
+  // O'Dogherty 2007) adds to the draft at 5 km/h over 3 km/h. Rake 45. (Draft against depth at
+  // every rake, and rake 75 against 45 at 40 cm: bench/scenario/tine_trends.sh, 12+ passes.)
   const DemDraftModel m = model();
   EXPECT_GT(draft_kN(m, 5, 45, 40), draft_kN(m, 3, 45, 40));
 }

@@ -1,5 +1,6 @@
 #include "draftlab/scenario/dem_model.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -14,10 +15,15 @@ namespace draftlab::scenario {
 struct DemDraftModel::State {
   int expected = 0;
   int started = 0;
+  int finished = 0;
   std::set<std::string> seen;
   DemModelStats stats;
   std::optional<dem::TriangleMesh> stl;
   std::string stl_hash;
+  std::chrono::steady_clock::time_point study_start = std::chrono::steady_clock::now();
+  bool any = false;
+  double passes_done = 0;  // passes finished (whole ones), for the ETA
+  int cached_first = 0;    // distinct treatments found in the cache
 };
 
 namespace {
@@ -26,6 +32,15 @@ std::string rakes_text(const std::set<double>& rakes) {
   std::ostringstream s;
   for (double r : rakes) s << (s.tellp() > 0 ? ", " : "") << key_number(r);
   return s.str();
+}
+
+std::string duration_text(double s) {
+  std::ostringstream o;
+  const long t = std::lround(s);
+  if (t >= 3600) o << t / 3600 << " h " << (t % 3600) / 60 << " min";
+  else if (t >= 60) o << t / 60 << " min " << t % 60 << " s";
+  else o << t << " s";
+  return o.str();
 }
 
 std::string file_hash(const std::filesystem::path& p) {
@@ -39,12 +54,18 @@ std::string file_hash(const std::filesystem::path& p) {
 
 DemDraftModel::DemDraftModel(DemModelOptions options)
     : options_(std::move(options)), fidelity_(fidelity_preset(options_.fidelity)), state_(std::make_unique<State>()) {
+  if (options_.beds) {
+    if (*options_.beds < 1 || *options_.beds > 100)
+      throw InputError({.field = "--beds"}, "beds must be 1 to 100, got " + std::to_string(*options_.beds));
+    fidelity_.beds = *options_.beds;
+  }
   if (options_.calibration) {
     const Calibration c = read_calibration(*options_.calibration);
     contact_ = c.contact;
   }
   if (options_.tine_stl) {
     state_->stl = dem::read_stl(*options_.tine_stl);
+    require_closed_tine_in_metres(state_->stl->vertices, state_->stl->triangles, options_.tine_stl->string());
     state_->stl_hash = file_hash(*options_.tine_stl);
   }
 }
@@ -54,6 +75,17 @@ DemDraftModel::~DemDraftModel() = default;
 void DemDraftModel::expect(int treatments) const { state_->expected = treatments; }
 
 DemModelStats DemDraftModel::stats() const { return state_->stats; }
+
+std::string DemDraftModel::summary() const {
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - state_->study_start).count();
+  std::ostringstream o;
+  o << state_->finished << " treatments (" << fidelity_.beds << (fidelity_.beds == 1 ? " bed" : " beds")
+    << " each): " << state_->stats.computed << " simulated, " << state_->stats.reused << " cached; done in "
+    << duration_text(elapsed) << " (making beds " << duration_text(state_->stats.bed_wall_s) << ", passes "
+    << duration_text(state_->stats.pass_wall_s) << ")";
+  return o.str();
+}
 
 DraftPrediction DemDraftModel::predict(const Treatment& t, const Soil&) const {
   if (!state_->stl && !options_.rakes_deg.count(t.rake_deg))
@@ -86,7 +118,9 @@ DraftPrediction DemDraftModel::predict(const Treatment& t, const Soil&) const {
                                      {"engine", options_.engine_version},
                                      {"model_source", model_source_id()}});
   PredictionCache cache(options_.cache_dir);
-  if (state_->seen.insert(key).second) ++state_->started;
+  if (!state_->any) state_->study_start = std::chrono::steady_clock::now(), state_->any = true;
+  const bool first_time = state_->seen.insert(key).second;
+  if (first_time) ++state_->started;
   // (Built with a stream: GCC 12 -O3 warns falsely on literal + std::string chains, -Wrestrict.)
   std::ostringstream label_text;
   label_text << "[dem " << state_->started;
@@ -95,55 +129,152 @@ DraftPrediction DemDraftModel::predict(const Treatment& t, const Soil&) const {
              << key_number(t.working_depth_cm()) << " cm";
   const std::string label = label_text.str();
   std::optional<std::map<std::string, double>> v = cache.find(key);
+  if (v && options_.vtk_dir) {
+    // Frames are asked for, and a cached result has none: simulate it again (same result).
+    if (options_.notes)
+      std::fprintf(options_.notes, "%s: cached, simulated again to write its --vtk frames\n", label.c_str());
+    v.reset();
+  }
+  const int beds = std::max(1, fidelity_.beds);
   if (v) {
     ++state_->stats.reused;
-    if (options_.progress) std::fprintf(options_.progress, "\r%s: cached\x1b[K\n", label.c_str());
+    if (first_time) ++state_->cached_first;
   } else {
+    const auto t_treatment = std::chrono::steady_clock::now();
+    int bed_index = 0;
+    auto pass_start = std::chrono::steady_clock::now();
+    std::string last_stage;
+    auto stage_start = pass_start;
     Progress bar;
     if (options_.progress)
       bar = [&](const std::string& stage, double f) {
-        const int w = 30, n = static_cast<int>(f * w);
-        std::fprintf(options_.progress, "\r%s: %-6s [%s%s] %3d%%\x1b[K", label.c_str(), stage.c_str(),
-                     std::string(static_cast<std::size_t>(n), '#').c_str(),
-                     std::string(static_cast<std::size_t>(w - n), '.').c_str(), static_cast<int>(f * 100));
+        const auto now = std::chrono::steady_clock::now();
+        const double elapsed = std::chrono::duration<double>(now - state_->study_start).count();
+        if (stage != last_stage) last_stage = stage, stage_start = now;
+        std::ostringstream line;
+        line << "\r" << label << ": bed " << bed_index + 1 << "/" << beds << " " << stage << " "
+             << static_cast<int>(f * 100) << " %, elapsed " << duration_text(elapsed);
+        // ETA from the passes made so far (the beds are made once, at the study's start).
+        if (stage == "tine" && state_->expected > 0) {
+          const double done = state_->passes_done + f;
+          const double total = static_cast<double>(state_->expected - state_->cached_first) * beds;
+          if (done > 0.05) {
+            const double per_pass =
+                (state_->stats.pass_wall_s +
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - pass_start).count()) /
+                done;
+            line << ", ETA " << duration_text(per_pass * std::max(0.0, total - done));
+          }
+        } else if (f > 0.02) {
+          const double in_stage = std::chrono::duration<double>(now - stage_start).count();
+          line << ", " << stage << " done in about " << duration_text(in_stage * (1 - f) / f) << " more";
+        }
+        line << "\x1b[K";
+        std::fputs(line.str().c_str(), options_.progress);
         std::fflush(options_.progress);
       };
-    Bed bed = bed_from_cache(options_.cache_dir, fidelity_, contact_, options_.threads, bar);
-    TineRunOptions o;
-    o.threads = options_.threads;
-    o.progress = bar;
-    o.stl_tine = state_->stl;
-    o.steady.drift_fraction = fidelity_.steady_drift_fraction;
-    if (options_.vtk_dir) {
-      std::ostringstream folder;
-      folder << "v" << key_number(t.speed_kph) << "_r" << key_number(t.rake_deg) << "_d"
-             << key_number(t.working_depth_cm());
-      o.vtk_dir = *options_.vtk_dir / folder.str();
+    std::vector<TineRun> runs;
+    std::vector<BedInfo> infos;
+    double bed_wall = 0, pass_wall = 0;
+    for (bed_index = 0; bed_index < beds; ++bed_index) {
+      Fidelity fb = fidelity_;
+      fb.bed_seed = bed_index;
+      Bed bed = bed_from_cache(options_.cache_dir, fb, contact_, options_.threads, bar);
+      bed_wall += bed.info.wall_s;
+      state_->stats.bed_wall_s += bed.info.wall_s;
+      pass_start = std::chrono::steady_clock::now();
+      TineRunOptions o;
+      o.threads = options_.threads;
+      o.progress = bar;
+      o.stl_tine = state_->stl;
+      o.steady.drift_fraction = fidelity_.steady_drift_fraction;
+      if (options_.vtk_dir) {
+        std::ostringstream folder;
+        folder << "v" << key_number(t.speed_kph) << "_r" << key_number(t.rake_deg) << "_d"
+               << key_number(t.working_depth_cm());
+        if (beds > 1) folder << "_bed" << bed_index;
+        o.vtk_dir = *options_.vtk_dir / folder.str();
+      }
+      runs.push_back(run_tine(bed, fidelity_, t, o));
+      infos.push_back(bed.info);
+      pass_wall += runs.back().wall_s;
+      state_->stats.pass_wall_s += runs.back().wall_s;
+      state_->passes_done += 1;
     }
-    const TineRun run = run_tine(bed, fidelity_, t, o);
-    if (options_.progress) std::fprintf(options_.progress, "\r%s: done in %.0f s\x1b[K\n", label.c_str(), run.wall_s);
-    if (!run.steady.window)
-      throw std::runtime_error("DEM draft for " + describe(t) + " reached no steady state: " + run.steady.reason);
-    const SteadyWindow& w = *run.steady.window;
-    v = std::map<std::string, double>{{"draft_kN", units::N_to_kN(w.mean)},
-                                      {"ci_low_kN", units::N_to_kN(w.ci_low)},
-                                      {"ci_high_kN", units::N_to_kN(w.ci_high)},
-                                      {"window_begin_s", w.t_begin_s},
-                                      {"window_end_s", w.t_end_s},
-                                      {"vertical_kN", units::N_to_kN(run.mean_vertical_N)},
-                                      {"lateral_kN", units::N_to_kN(run.mean_lateral_N)},
-                                      {"bed_bulk_density_kg_per_m3", bed.info.bulk_density_kg_per_m3},
-                                      {"bed_particles", static_cast<double>(bed.info.particles)},
-                                      {"wall_s", run.wall_s}};
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_treatment).count();
+    if (options_.progress)
+      std::fprintf(options_.progress, "\r%s: done in %s (beds %s, passes %s)\x1b[K", label.c_str(),
+                   duration_text(wall).c_str(), duration_text(bed_wall).c_str(), duration_text(pass_wall).c_str());
+    // The figure is the fixed stretch's mean; a stretch whose last third still differs from its
+    // first by more than the preset's allowance is not a steady draft, and no number is made.
+    double mean = 0, half_width_sq = 0, lo = 1e300, hi = -1e300, shank = 0, blade = 0, vertical = 0, lateral = 0,
+           drift = 0, density = 0, particles = 0, check = 0, t_begin = 0, t_end = 0;
+    int found = 0;
+    const double n = static_cast<double>(runs.size());
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      const MeasuredStretch& m = runs[i].stretch;
+      if (m.samples < 20)
+        throw std::runtime_error("DEM draft for " + describe(t) + ": its measuring stretch holds " +
+                                 std::to_string(m.samples) + " force samples (at least 20 needed)");
+      if (std::abs(m.drift_fraction) > fidelity_.steady_drift_fraction)
+        throw std::runtime_error("DEM draft for " + describe(t) + " is not steady over its measuring stretch (bed " +
+                                 std::to_string(i) + "): its last third differs from its first by " +
+                                 std::to_string(100 * m.drift_fraction) + " %, more than the " + fidelity_.name +
+                                 " preset's " + std::to_string(100 * fidelity_.steady_drift_fraction) + " %");
+      mean += m.mean_N / n;
+      half_width_sq += std::pow((m.ci_high_N - m.ci_low_N) / 2, 2);
+      lo = std::min(lo, m.mean_N);
+      hi = std::max(hi, m.mean_N);
+      for (std::size_t k = 0; k < runs[i].forces.part_names.size(); ++k) {
+        if (runs[i].forces.part_names[k] == "shank") shank += m.part_mean_N[k] / n;
+        if (runs[i].forces.part_names[k] == "blade") blade += m.part_mean_N[k] / n;
+      }
+      vertical += m.vertical_N / n;
+      lateral += m.lateral_N / n;
+      drift = std::max(drift, std::abs(m.drift_fraction));
+      density += infos[i].bulk_density_kg_per_m3 / n;
+      particles += static_cast<double>(infos[i].particles) / n;
+      t_begin += m.t_begin_s / n;
+      t_end += m.t_end_s / n;
+      if (runs[i].steady.window) check += runs[i].steady.window->mean, ++found;
+    }
+    double sd = 0;
+    for (const TineRun& r : runs) sd += runs.size() > 1 ? std::pow(r.stretch.mean_N - mean, 2) / (n - 1) : 0.0;
+    sd = std::sqrt(sd);
+    const double half_width = std::sqrt(half_width_sq) / n;  // of the mean of independent passes
+    v = std::map<std::string, double>{{"draft_kN", units::N_to_kN(mean)},
+                                      {"ci_low_kN", units::N_to_kN(mean - half_width)},
+                                      {"ci_high_kN", units::N_to_kN(mean + half_width)},
+                                      {"beds", n},
+                                      {"bed_sd_kN", units::N_to_kN(sd)},
+                                      {"bed_min_kN", units::N_to_kN(lo)},
+                                      {"bed_max_kN", units::N_to_kN(hi)},
+                                      {"blade_kN", units::N_to_kN(blade)},
+                                      {"shank_kN", units::N_to_kN(shank)},
+                                      {"stretch_drift_fraction", drift},
+                                      {"measure_from_m", runs.front().stretch.from_m},
+                                      {"measure_to_m", runs.front().stretch.to_m},
+                                      {"steady_check_beds", found},
+                                      {"steady_check_kN", found ? units::N_to_kN(check / found) : 0.0},
+                                      {"window_begin_s", t_begin},
+                                      {"window_end_s", t_end},
+                                      {"vertical_kN", units::N_to_kN(vertical)},
+                                      {"lateral_kN", units::N_to_kN(lateral)},
+                                      {"bed_bulk_density_kg_per_m3", density},
+                                      {"bed_particles", particles},
+                                      {"wall_s", wall}};
     cache.store(key, *v);
     ++state_->stats.computed;
   }
+  if (first_time) ++state_->finished;
   DraftPrediction p;
   p.draft_kN = v->at("draft_kN");
   p.draft_ci_low_kN = v->at("ci_low_kN");
   p.draft_ci_high_kN = v->at("ci_high_kN");
   for (const char* k : {"window_begin_s", "window_end_s", "vertical_kN", "lateral_kN", "bed_bulk_density_kg_per_m3",
-                        "bed_particles"})
+                        "bed_particles", "beds", "bed_sd_kN", "bed_min_kN", "bed_max_kN", "blade_kN", "shank_kN",
+                        "stretch_drift_fraction", "measure_from_m", "measure_to_m", "steady_check_beds",
+                        "steady_check_kN"})
     p.details[k] = v->at(k);
   return p;
 }

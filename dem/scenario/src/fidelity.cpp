@@ -29,10 +29,24 @@ Fidelity fidelity_preset(const std::string& name) {
     f.bin_height_m = 0.6;
     f.settle_time_s = 0.5;
     f.relax_time_s = 0.1;
-    // Three times the thesis's 400 mm: in 400 mm a 25 or 40 cm deep tine never reached a steady
-    // draft; in 800 mm a 40 cm one at 5 km/h still drifted (> 5 % across the window) at rakes 30
-    // and 60, in 1000 mm at rake 75 (README, DEM scenarios).
-    f.bin_length_m = 1.2;
+    // In 400 mm a 25 or 40 cm deep tine never reached a steady draft; in 800 mm a 40 cm one at 5
+    // km/h still drifted (> 5 % across the window) at rakes 30 and 60, in 1000 mm at rake 75
+    // (README, DEM scenarios). The raked blade over the whole depth reaches back depth x cot(rake)
+    // from the tip (0.69 m at rake 30, 40 cm), and the pass starts with all of it in the bin: 1.6 m
+    // leaves that tine 0.52 m of travel.
+    f.bin_length_m = 1.6;
+    // 0.4 m wide, of which the half y >= 0 is simulated (the same particles per metre as the
+    // 0.2 m bin before): with walls of friction 0.4 the 0.2 m bin's walls carried 12-32 % of the
+    // draft (0.2 against 0.4 m: 2.52 against 1.71 kN at 40 cm; README, DEM scenarios).
+    f.bin_width_m = 0.4;
+    f.symmetric_half = true;
+    f.frictionless_walls = true;
+    f.beds = 2;
+    f.tine_start_whole_tool = true;
+    // The second half of the travel, less the last 5 %: the draft rose along the first half of
+    // every pass in the convergence study (README, DEM scenarios).
+    f.measure_from_fraction = 0.5;
+    f.measure_to_fraction = 0.95;
     // Stop 12 cm + half a working depth short of the far wall (a 40 cm tine stopping 12 cm
     // short jammed the soil ahead against it).
     f.tine_stop_per_depth = 0.5;
@@ -105,6 +119,8 @@ Fidelity fidelity_preset(const std::string& name) {
   throw InputError({.field = "--fidelity"}, "unknown fidelity '" + name + "' (known: fast, thesis)");
 }
 
+double simulated_width_m(const Fidelity& f) { return f.symmetric_half ? f.bin_width_m / 2 : f.bin_width_m; }
+
 std::string describe_bed(const Fidelity& f) {
   std::ostringstream o;
   auto n = [&](const char* k, double v) { o << k << "=" << key_number(v) << ";"; };
@@ -125,6 +141,9 @@ std::string describe_bed(const Fidelity& f) {
   if (f.fill_solid_fraction != 0.58) n("fill_solid_fraction", f.fill_solid_fraction);
   n("settle_time_s", f.settle_time_s);
   n("relax_time_s", f.relax_time_s);
+  n("bed_seed", f.bed_seed);
+  n("frictionless_walls", f.frictionless_walls);
+  n("symmetric_half", f.symmetric_half);
   return o.str();
 }
 
@@ -133,8 +152,14 @@ std::string describe(const Fidelity& f) {
   auto n = [&](const char* k, double v) { o << k << "=" << key_number(v) << ";"; };
   // The bed's fields first, in describe_bed's order, so the text (and every cache key) is as before.
   o << "name=" << f.name << ";" << describe_bed(f);
+  n("beds", f.beds);
   n("tine_thickness_m", f.tine_thickness_m);
+  n("tine_blade_height_m", f.tine_blade_height_m);
+  n("tine_shank_height_m", f.tine_shank_height_m);
   n("tine_start_x_m", f.tine_start_x_m);
+  n("tine_start_whole_tool", f.tine_start_whole_tool);
+  n("measure_from_fraction", f.measure_from_fraction);
+  n("measure_to_fraction", f.measure_to_fraction);
   n("tine_stop_before_end_m", f.tine_stop_before_end_m);
   n("tine_stop_per_depth", f.tine_stop_per_depth);
   n("force_sample_interval_s", f.force_sample_interval_s);

@@ -48,8 +48,8 @@ void run_for(dem::System& s, double seconds, long& sphere_steps, const Progress&
 }
 
 double core_bulk_density(const dem::System& s, const Fidelity& f, double surface_z) {
-  const double x0 = 0.25 * f.bin_length_m, x1 = 0.75 * f.bin_length_m, y0 = 0.25 * f.bin_width_m,
-               y1 = 0.75 * f.bin_width_m, z0 = 0.1 * surface_z, z1 = surface_z - 2 * f.particle_radius_m * max_scale(f);
+  const double W = simulated_width_m(f);
+  const double x0 = 0.25 * f.bin_length_m, x1 = 0.75 * f.bin_length_m, y0 = 0.25 * W, y1 = 0.75 * W, z0 = 0.1 * surface_z, z1 = surface_z - 2 * f.particle_radius_m * max_scale(f);
   double mass = 0;
   for (const dem::BodyState& b : s.bodies())
     if (b.position.x() >= x0 && b.position.x() < x1 && b.position.y() >= y0 && b.position.y() < y1 &&
@@ -64,20 +64,38 @@ double own_radius_m(const Fidelity& f, const dem::BodyState& b) {
   return bounding_radius_m(f, f.particle_radius_m) * std::cbrt(b.mass_kg / unit_mass_kg);
 }
 
-// A tine put into the bin: its mesh in the bin's frame and the test for a particle it overlaps.
+// A tine put into the bin: its mesh in the bin's frame, the part of each triangle, and the test for a
+// particle it overlaps.
 struct PlacedTine {
   dem::TriangleMesh mesh;
+  std::vector<int> part_of;  // per triangle, into part_names
+  std::vector<std::string> part_names;
   std::function<bool(const dem::BodyState&)> overlaps;
+  double rear_reach_m = 0;
 };
 
+// The tine's surface in its own frame: the parametric one, or the STL split into parts.
+Triangles tine_surface(const Fidelity& f, const Treatment& t, const std::optional<dem::TriangleMesh>& stl,
+                       double depth_m) {
+  if (stl) return stl_tine_parts(*stl, depth_m, f.symmetric_half);
+  return make_tine(tine_for(t, f));  // make_tine checks rake_deg
+}
+
 PlacedTine place_tine(const Fidelity& f, const Treatment& t, const std::optional<dem::TriangleMesh>& stl,
-                      double lead_x_m, double tip_z_m) {
-  const TineGeometry g = tine_for(t, f);
-  PlacedTine placed{stl ? *stl : to_mesh(make_tine(g)), {}};  // make_tine checks rake_deg
+                      double lead_x_m, double tip_z_m, double depth_m) {
+  const Triangles surface = tine_surface(f, t, stl, depth_m);
+  PlacedTine placed{to_mesh(surface), {}, {}, {}, rear_reach_in_soil_m(surface, depth_m)};
+  for (std::size_t i = 0; i < surface.triangles.size(); ++i) {
+    const std::string name = i < surface.part.size() && !surface.part[i].empty() ? surface.part[i] : "tine";
+    const auto it = std::find(placed.part_names.begin(), placed.part_names.end(), name);
+    placed.part_of.push_back(static_cast<int>(it - placed.part_names.begin()));
+    if (it == placed.part_names.end()) placed.part_names.push_back(name);
+  }
   double min_z = 1e300, max_x = -1e300;
   for (const auto& v : placed.mesh.vertices) min_z = std::min(min_z, v.z()), max_x = std::max(max_x, v.x());
-  // The lowest point at the tip's height, the leading point at lead_x_m.
-  const dem::Vec3 shift(lead_x_m - max_x, f.bin_width_m / 2, tip_z_m - min_z);
+  // The lowest point at the tip's height, the leading point at lead_x_m, the mid-plane on the bin's
+  // (the symmetry wall y = 0 for the half).
+  const dem::Vec3 shift(lead_x_m - max_x, f.symmetric_half ? 0.0 : f.bin_width_m / 2, tip_z_m - min_z);
   placed.mesh.translate(shift);
   if (stl) {
     placed.overlaps = [&f, mesh = placed.mesh](const dem::BodyState& b) {
@@ -90,7 +108,7 @@ PlacedTine place_tine(const Fidelity& f, const Treatment& t, const std::optional
       return false;
     };
   } else {
-    placed.overlaps = [&f, g, shift](const dem::BodyState& b) {
+    placed.overlaps = [&f, g = tine_for(t, f), shift](const dem::BodyState& b) {
       return tine_distance_m(g, b.position - shift) < own_radius_m(f, b);
     };
   }
@@ -108,41 +126,89 @@ std::vector<int> facing_of(const dem::TriangleMesh& mesh) {
   return facing;
 }
 
+// The draft over the samples whose travel lies in [from_m, to_m] (all samples when none is given).
+MeasuredStretch measure_stretch(const ForceSeries& s, std::optional<std::pair<double, double>> range) {
+  MeasuredStretch m;
+  std::vector<double> draft;
+  std::vector<std::size_t> at;
+  for (std::size_t i = 0; i < s.t_s.size(); ++i)
+    if (!range || (s.travel_m[i] >= range->first && s.travel_m[i] <= range->second)) at.push_back(i);
+  if (range) m.from_m = range->first, m.to_m = range->second;
+  m.samples = at.size();
+  m.part_mean_N.assign(s.part_names.size(), 0.0);
+  if (at.empty()) return m;
+  for (std::size_t i : at) draft.push_back(s.draft_N[i]);
+  m.t_begin_s = s.t_s[at.front()];
+  m.t_end_s = s.t_s[at.back()];
+  const double n = static_cast<double>(at.size());
+  for (std::size_t i : at) {
+    m.vertical_N += s.vertical_N[i] / n;
+    m.lateral_N += s.lateral_N[i] / n;
+    for (std::size_t k = 0; k < s.part_names.size(); ++k) m.part_mean_N[k] += s.part_draft_N[k][i] / n;
+  }
+  if (draft.size() >= 20) {
+    const MeanInterval ci = batch_means_interval(draft, 10, 0.95);
+    m.mean_N = ci.mean, m.ci_low_N = ci.low, m.ci_high_N = ci.high, m.std_error_N = ci.std_error;
+  } else {
+    for (double d : draft) m.mean_N += d / n;
+    m.ci_low_N = m.ci_high_N = m.mean_N;
+  }
+  const std::size_t third = draft.size() / 3;
+  if (third > 0 && m.mean_N != 0) {
+    double first = 0, last = 0;
+    for (std::size_t i = 0; i < third; ++i) first += draft[i], last += draft[draft.size() - 1 - i];
+    m.drift_fraction = (last - first) / static_cast<double>(third) / m.mean_N;
+  }
+  return m;
+}
+
 // Steps the system for duration_s and records the forces on the tine every
 // force_sample_interval_s (the mean over the interval, not the last step's value, so the series
-// is not aliased); then the steady window of the draft and the means over it.
-void record_forces(dem::System& s, int tine, const Fidelity& f, double duration_s,
+// is not aliased), scaled to the whole tine (twice the half's with the symmetric half); then the
+// draft over the measuring stretch, the steady window of the draft and the means over it.
+void record_forces(dem::System& s, int tine, const PlacedTine& placed, const Fidelity& f, double duration_s,
+                   double speed_m_per_s, std::optional<std::pair<double, double>> stretch,
                    const std::optional<std::filesystem::path>& vtk_dir, const SteadyStateOptions& steady,
                    const Progress& progress, TineRun& run) {
   const std::vector<int> facing = facing_of(*s.mesh(tine));
+  const double whole = f.symmetric_half ? 2.0 : 1.0;
   const long steps = static_cast<long>(std::ceil(duration_s / s.time_step_s()));
   const long per_sample = std::max(1L, static_cast<long>(std::lround(f.force_sample_interval_s / s.time_step_s())));
   std::optional<dem::io::FrameWriter> frames;
   if (vtk_dir) frames.emplace(*vtk_dir);
   const long per_frame = std::max(1L, static_cast<long>(std::lround(0.02 / s.time_step_s())));
   const double t_start = s.time_s();
+  const std::size_t parts = placed.part_names.size();
+  run.forces.part_names = placed.part_names;
+  run.forces.part_draft_N.assign(parts, {});
   dem::Vec3 sum = dem::Vec3::Zero();
   double front_fx = 0, back_fx = 0;
+  std::vector<double> part_fx(parts, 0.0);
   long in_sample = 0;
   for (long k = 1; k <= steps; ++k) {
     s.step();
     const dem::SurfaceLoad& load = s.surface_load(tine);
     sum += load.force;
     for (std::size_t i = 0; i < load.triangle_force.size() && i < facing.size(); ++i) {
-      if (facing[i] > 0) front_fx += load.triangle_force[i].x();
-      if (facing[i] < 0) back_fx += load.triangle_force[i].x();
+      const double fx = load.triangle_force[i].x();
+      if (facing[i] > 0) front_fx += fx;
+      if (facing[i] < 0) back_fx += fx;
+      part_fx[static_cast<std::size_t>(placed.part_of[i])] += fx;
     }
     run.max_overlap_ratio = std::max(run.max_overlap_ratio, s.max_overlap_ratio());
     if (++in_sample == per_sample) {
       const double n = static_cast<double>(in_sample);
       run.forces.t_s.push_back(s.time_s() - t_start);
-      run.forces.draft_N.push_back(-sum.x() / n);
+      run.forces.travel_m.push_back(speed_m_per_s * (s.time_s() - t_start));
+      run.forces.draft_N.push_back(-whole * sum.x() / n);
       run.forces.lateral_N.push_back(sum.y() / n);
-      run.forces.vertical_N.push_back(sum.z() / n);
-      run.forces.draft_front_N.push_back(-front_fx / n);
-      run.forces.draft_back_N.push_back(-back_fx / n);
+      run.forces.vertical_N.push_back(whole * sum.z() / n);
+      run.forces.draft_front_N.push_back(-whole * front_fx / n);
+      run.forces.draft_back_N.push_back(-whole * back_fx / n);
+      for (std::size_t p = 0; p < parts; ++p) run.forces.part_draft_N[p].push_back(-whole * part_fx[p] / n);
       sum.setZero();
       front_fx = back_fx = 0;
+      std::fill(part_fx.begin(), part_fx.end(), 0.0);
       in_sample = 0;
     }
     if (frames && k % per_frame == 0) frames->write(s);
@@ -150,6 +216,7 @@ void record_forces(dem::System& s, int tine, const Fidelity& f, double duration_
   }
   run.sphere_steps = steps * static_cast<long>(s.sphere_count());
   run.contacts_at_end = s.surface_load(tine).contacts;
+  run.stretch = measure_stretch(run.forces, stretch);
   run.steady = find_steady_window(run.forces.t_s, run.forces.draft_N, steady);
   std::size_t b = 0, e = run.forces.t_s.size();
   if (run.steady.window) b = run.steady.window->begin, e = run.steady.window->end;
@@ -219,6 +286,30 @@ std::optional<std::pair<SavedBed, dem::System>> read_saved_bed(const std::filesy
   }
 }
 
+// The bin: a floor of steel (the soil-steel interaction, so the bed does not slide on it) and the
+// four walls, of steel or, with frictionless walls, of a "wall" material whose interaction with the
+// soil has no friction, rolling resistance or adhesion (restitution as the soil's).
+void add_bin_walls(dem::System& s, const Fidelity& f, const ContactParameters& p, int steel) {
+  int wall = steel;
+  if (f.frictionless_walls) {
+    wall = s.add_material({"wall", steel_material().shear_modulus_Pa, steel_material().poisson_ratio,
+                           steel_material().density_kg_per_m3});
+    dem::Interaction smooth;
+    smooth.restitution = p.restitution;
+    smooth.static_friction = 0;
+    smooth.rolling_friction = 0;
+    smooth.cohesion = dem::Cohesion::none;
+    for (int other = 0; other < wall; ++other) s.set_interaction(other, wall, smooth);
+    s.set_interaction(wall, wall, smooth);
+  }
+  const double L = f.bin_length_m, W = simulated_width_m(f);
+  s.add_plane({{0, 0, 0}, {0, 0, 1}}, steel, {}, "floor");
+  s.add_plane({{0, 0, 0}, {1, 0, 0}}, wall, {}, "wall_lead");
+  s.add_plane({{L, 0, 0}, {-1, 0, 0}}, wall, {}, "wall_far");
+  s.add_plane({{0, 0, 0}, {0, 1, 0}}, wall, {}, f.symmetric_half ? "symmetry" : "wall_side_0");
+  s.add_plane({{0, W, 0}, {0, -1, 0}}, wall, {}, "wall_side_1");
+}
+
 // The bed; with a standing tine, the tine is in the bin from the start and the soil is filled,
 // settled, skimmed and relaxed around it (the particles the loose fill put where it stands go).
 Bed make_bed_around(const Fidelity& f, const ContactParameters& p, int threads, const Progress& progress,
@@ -228,27 +319,28 @@ Bed make_bed_around(const Fidelity& f, const ContactParameters& p, int threads, 
   SoilIds ids;
   Bed bed{make_soil_system(p, f, R, ids, threads), {}, ids.soil, ids.steel};
   dem::System& s = bed.system;
-  s.add_box({0, 0, 0}, {f.bin_length_m, f.bin_width_m, f.bin_height_m}, ids.steel, true);
+  const double W = simulated_width_m(f);
+  add_bin_walls(s, f, p, ids.steel);
   if (standing) *standing_id = s.add_mesh(standing->mesh, ids.steel, {}, "tine");
 
   const double rb = bounding_radius_m(f, R) * max_scale(f);
-  const double plan = f.bin_length_m * f.bin_width_m;
+  const double plan = f.bin_length_m * W;
   const long count = planned_bed_particles(f);
   FactorySpec fs;
   fs.count = count;
   fs.size = f.size;
   fs.bounding_radius_m = bounding_radius_m(f, R);
-  fs.seed = 20250101;
+  fs.seed = 20250101 + 7919 * static_cast<std::uint64_t>(f.bed_seed);
   if (f.fill_rate_per_s > 0) {
     // Thesis: a plate on top of the bin, particles at a rate with a downward velocity.
-    fs.region = {{rb, rb, f.bin_height_m - rb}, {f.bin_length_m - rb, f.bin_width_m - rb, f.bin_height_m - rb}};
+    fs.region = {{rb, rb, f.bin_height_m - rb}, {f.bin_length_m - rb, W - rb, f.bin_height_m - rb}};
     fs.rate_per_s = f.fill_rate_per_s;
     fs.velocity = {0, 0, -f.fill_velocity_m_per_s};
   } else {
     // All at once in a column over the bin (its walls are planes, so they hold the column),
     // loose enough for random placement to find room (solid fraction ~0.25).
     const double top = count * mean_particle_volume_m3(f) / (plan * 0.25);
-    fs.region = {{rb, rb, rb}, {f.bin_length_m - rb, f.bin_width_m - rb, std::max(top, f.bin_height_m)}};
+    fs.region = {{rb, rb, rb}, {f.bin_length_m - rb, W - rb, std::max(top, f.bin_height_m)}};
     fs.attempts = 100;
   }
   ParticleFactory factory(fs);
@@ -329,8 +421,8 @@ double bed_top_m(const dem::System& s, const Fidelity& f) {
   const auto pos = s.sphere_positions();
   const auto rad = s.sphere_radii();
   for (std::size_t i = 0; i < pos.size(); ++i)
-    if (pos[i].x() > 0.2 * f.bin_length_m && pos[i].x() < 0.8 * f.bin_length_m && pos[i].y() > 0.2 * f.bin_width_m &&
-        pos[i].y() < 0.8 * f.bin_width_m)
+    if (pos[i].x() > 0.2 * f.bin_length_m && pos[i].x() < 0.8 * f.bin_length_m &&
+        pos[i].y() > 0.2 * simulated_width_m(f) && pos[i].y() < 0.8 * simulated_width_m(f))
       tops.push_back(pos[i].z() + rad[i]);
   if (tops.empty()) return 0;
   std::sort(tops.begin(), tops.end());
@@ -350,7 +442,7 @@ void remove_saved_bed(const std::filesystem::path& stem) {
 
 Bed bed_from_cache(const std::filesystem::path& dir, const Fidelity& f, const ContactParameters& p, int threads,
                    const Progress& progress, double save_every_s) {
-  const std::string key = cache_key({{"bed", describe_bed(f)}, {"contact", contact_text(p)}, {"version", "bed/2"},
+  const std::string key = cache_key({{"bed", describe_bed(f)}, {"contact", contact_text(p)}, {"version", "bed/3"},
                                      {"model_source", model_source_id()}});
   const std::filesystem::path ckpt = dir / ("bed_" + fnv1a_hex(key) + ".dlckpt");
   PredictionCache info_cache(dir);
@@ -394,15 +486,83 @@ dem::TriangleMesh to_mesh(const Triangles& t) {
 }
 
 TineGeometry tine_for(const Treatment& t, const Fidelity& f) {
-  TineGeometry g;
-  g.width_m = units::cm_to_m(t.width_cm);
-  g.rake_deg = t.rake_deg;
-  g.thickness_m = f.tine_thickness_m;
-  const double blade_height = 0.10;
-  g.blade_length_m = blade_height / std::sin(t.rake_deg * std::numbers::pi / 180);
-  // From the blade's top (depth - 10 cm below the surface) to 10 cm above the surface.
-  g.shank_height_m = std::max(0.05, units::cm_to_m(t.working_depth_cm()));
+  TineGeometry g = thesis_tine(t.rake_deg, units::cm_to_m(t.width_cm), f.tine_blade_height_m, f.tine_shank_height_m,
+                               f.tine_thickness_m);
+  g.half = f.symmetric_half;
   return g;
+}
+
+namespace {
+
+// The part of each triangle on the side n . x >= c (Sutherland-Hodgman, fanned back into triangles),
+// with `part` (when given) as the kept pieces' part name.
+void clip_into(const Triangles& t, const Eigen::Vector3d& n, double c, const std::string* part, Triangles& out) {
+  for (std::size_t i = 0; i < t.triangles.size(); ++i) {
+    std::vector<Eigen::Vector3d> poly;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const Eigen::Vector3d& a = t.vertices[static_cast<std::size_t>(t.triangles[i][k])];
+      const Eigen::Vector3d& b = t.vertices[static_cast<std::size_t>(t.triangles[i][(k + 1) % 3])];
+      const double da = n.dot(a) - c, db = n.dot(b) - c;
+      if (da >= 0) poly.push_back(a);
+      if ((da >= 0) != (db >= 0)) {
+        const Eigen::Vector3d x = a + (b - a) * (da / (da - db));
+        poly.push_back(x - n * (n.dot(x) - c));  // onto the plane, so no rounding leaves it outside
+      }
+    }
+    if (poly.size() < 3) continue;
+    const int base = static_cast<int>(out.vertices.size());
+    out.vertices.insert(out.vertices.end(), poly.begin(), poly.end());
+    for (std::size_t k = 1; k + 1 < poly.size(); ++k) {
+      if ((poly[k] - poly[0]).cross(poly[k + 1] - poly[0]).norm() < 1e-18) continue;  // a sliver on the plane
+      out.triangles.push_back({base, base + static_cast<int>(k), base + static_cast<int>(k) + 1});
+      out.part.push_back(part ? *part : (i < t.part.size() ? t.part[i] : std::string()));
+    }
+  }
+}
+
+}  // namespace
+
+Triangles cut_at_mid_plane(const Triangles& t) {
+  Triangles out;
+  clip_into(t, Eigen::Vector3d(0, 1, 0), 0.0, nullptr, out);
+  return out;
+}
+
+Triangles stl_tine_parts(const dem::TriangleMesh& stl, double depth_m, bool half) {
+  const Triangles t{stl.vertices, stl.triangles, {}};
+  double min_z = 1e300;
+  for (const auto& v : t.vertices) min_z = std::min(min_z, v.z());
+  // Split at the soil's surface: below it the blade, above it the shank.
+  Triangles parts;
+  const std::string blade = "blade", shank = "shank";
+  clip_into(t, Eigen::Vector3d(0, 0, -1), -(min_z + depth_m), &blade, parts);
+  clip_into(t, Eigen::Vector3d(0, 0, 1), min_z + depth_m, &shank, parts);
+  return half ? cut_at_mid_plane(parts) : parts;
+}
+
+double rear_reach_in_soil_m(const Triangles& t, double depth_m) {
+  double min_z = 1e300, max_x = -1e300;
+  for (const auto& v : t.vertices) min_z = std::min(min_z, v.z()), max_x = std::max(max_x, v.x());
+  const double level = min_z + depth_m;
+  double rear = max_x;
+  for (const auto& tri : t.triangles)
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d& a = t.vertices[static_cast<std::size_t>(tri[static_cast<std::size_t>(k)])];
+      const Eigen::Vector3d& b = t.vertices[static_cast<std::size_t>(tri[static_cast<std::size_t>((k + 1) % 3)])];
+      if (a.z() <= level) rear = std::min(rear, a.x());
+      if ((a.z() < level) != (b.z() < level)) rear = std::min(rear, a.x() + (b.x() - a.x()) * (level - a.z()) / (b.z() - a.z()));
+    }
+  return max_x - rear;
+}
+
+PassPlan pass_plan(const Fidelity& f, double depth_m, double rear_reach_m) {
+  PassPlan p;
+  p.lead_start_x_m = f.tine_start_x_m + (f.tine_start_whole_tool ? rear_reach_m : 0.0);
+  p.lead_end_x_m = f.bin_length_m - stop_before_end_m(f, depth_m);
+  p.travel_m = p.lead_end_x_m - p.lead_start_x_m;
+  p.measure_from_m = f.measure_from_fraction * p.travel_m;
+  p.measure_to_m = f.measure_to_fraction * p.travel_m;
+  return p;
 }
 
 TineRun run_tine(Bed& bed, const Fidelity& f, const Treatment& t, const TineRunOptions& o) {
@@ -417,16 +577,25 @@ TineRun run_tine(Bed& bed, const Fidelity& f, const Treatment& t, const TineRunO
                                                 " cm is beyond the bin: the " + f.name + " bed allows up to " +
                                                 std::to_string(units::m_to_cm(max_depth_m)) + " cm");
   if (o.move && !(t.speed_kph > 0)) throw InputError({.field = "speed_kph"}, "the tine needs a speed > 0");
-  PlacedTine placed = place_tine(f, t, o.stl_tine, f.tine_start_x_m, bed.info.surface_z_m - depth_m);
+  const double reach = rear_reach_in_soil_m(tine_surface(f, t, o.stl_tine, depth_m), depth_m);
+  const PassPlan plan = pass_plan(f, depth_m, reach);
+  if (o.move && !(plan.travel_m > 0))
+    throw InputError({.field = "depth_cm"}, "the " + f.name + " bin (" + std::to_string(f.bin_length_m) +
+                                                " m) is too short for this tine at " +
+                                                std::to_string(t.working_depth_cm()) + " cm: it reaches " +
+                                                std::to_string(reach) + " m back from its tip in the soil");
+  PlacedTine placed = place_tine(f, t, o.stl_tine, plan.lead_start_x_m, bed.info.surface_z_m - depth_m, depth_m);
   TineRun run;
   // The slot the tine is put into: the particles it would overlap go, and no more.
   const std::size_t before = s.body_count();
   s.remove_bodies(placed.overlaps);
   run.removed_for_slot = static_cast<long>(before - s.body_count());
   const double v = o.move ? units::kph_to_m_per_s(t.speed_kph) : 0.0;
-  const int tine = s.add_mesh(std::move(placed.mesh), bed.steel, {.velocity = dem::Vec3(v, 0, 0)}, "tine");
-  const double travel = pass_length_m(f, depth_m);
-  record_forces(s, tine, f, o.duration_s.value_or(o.move ? travel / v : 0.2), o.vtk_dir, o.steady, o.progress, run);
+  const int tine = s.add_mesh(placed.mesh, bed.steel, {.velocity = dem::Vec3(v, 0, 0)}, "tine");
+  std::optional<std::pair<double, double>> stretch;
+  if (o.move) stretch = std::make_pair(plan.measure_from_m, plan.measure_to_m);
+  record_forces(s, tine, placed, f, o.duration_s.value_or(o.move ? plan.travel_m / v : 0.2), v, stretch, o.vtk_dir,
+                o.steady, o.progress, run);
   run.wall_s = seconds_since(t0);
   return run;
 }
@@ -436,10 +605,8 @@ StandingTineRun stand_tine_in_bed(const Fidelity& f, const ContactParameters& p,
   const auto t0 = std::chrono::steady_clock::now();
   const double depth_m = units::cm_to_m(t.working_depth_cm());
   // In the bin's middle, away from its end walls.
-  const TineGeometry g = tine_for(t, f);
-  const PlacedTine placed =
-      place_tine(f, t, std::nullopt, f.bin_length_m / 2 + g.blade_length_m * std::cos(g.rake_deg * std::numbers::pi / 180) / 2,
-                 surface_z_m - depth_m);
+  const double reach = rear_reach_in_soil_m(make_tine(tine_for(t, f)), depth_m);
+  const PlacedTine placed = place_tine(f, t, std::nullopt, f.bin_length_m / 2 + reach / 2, surface_z_m - depth_m, depth_m);
   double tip_z = 1e300;
   for (const auto& v : placed.mesh.vertices) tip_z = std::min(tip_z, v.z());
   int tine = -1;
@@ -447,7 +614,7 @@ StandingTineRun stand_tine_in_bed(const Fidelity& f, const ContactParameters& p,
   Bed bed = make_bed_around(f, p, threads, {}, &placed, &tine);
   out.bed = bed.info;
   out.depth_cm = units::m_to_cm(bed.info.surface_z_m - tip_z);
-  record_forces(bed.system, tine, f, duration_s, std::nullopt, {}, {}, out.run);
+  record_forces(bed.system, tine, placed, f, duration_s, 0.0, std::nullopt, std::nullopt, {}, {}, out.run);
   out.run.wall_s = seconds_since(t0);
   return out;
 }
@@ -456,8 +623,8 @@ double stop_before_end_m(const Fidelity& f, double depth_m) {
   return f.tine_stop_before_end_m + f.tine_stop_per_depth * depth_m;
 }
 
-double pass_length_m(const Fidelity& f, double depth_m) {
-  return f.bin_length_m - stop_before_end_m(f, depth_m) - f.tine_start_x_m;
+double pass_length_m(const Fidelity& f, double depth_m, double rear_reach_m) {
+  return pass_plan(f, depth_m, rear_reach_m).travel_m;
 }
 
 double mean_particle_volume_m3(const Fidelity& f) { return particle_volume_m3(f) * mean_scale_cubed(f); }

@@ -1,7 +1,9 @@
 #pragma once
 // The DEM tine scenario as a DraftModel, for `draftlab predict --model dem`: each treatment's
-// draft is the mean over the steady-state window of a tine drawn through the (cached) bed, with
-// its confidence interval; results are cached by treatment and every parameter, so a rerun or an
+// draft is the mean over the pass's fixed measuring stretch of a tine drawn through each of the
+// preset's beds (made once per soil and cached), averaged over the beds, with their spread and the
+// shank's share; results are cached by treatment and every input that shapes them (preset, bin,
+// tine geometry or the STL's bytes, contact parameters, engine source), so a rerun or an
 // interrupted run resumes.
 #include <cstdio>
 #include <filesystem>
@@ -19,7 +21,7 @@ namespace draftlab::scenario {
 
 // Bumped when a change to the scenarios or the engine changes results, so old cache entries
 // are not served.
-inline constexpr const char* kScenarioVersion = "scenario/1";
+inline constexpr const char* kScenarioVersion = "scenario/2";
 
 struct DemModelOptions {
   std::string fidelity = "fast";
@@ -28,8 +30,10 @@ struct DemModelOptions {
   std::optional<std::filesystem::path> vtk_dir;      // one subfolder of frames per treatment
   std::optional<std::filesystem::path> tine_stl;     // any tine instead of the parametric one
   std::set<double> rakes_deg = {30, 45, 60, 75};     // the thesis's tines (thesis 4.2.1)
+  std::optional<int> beds;                           // beds per treatment (default: the preset's)
   int threads = 0;
-  std::FILE* progress = nullptr;                     // a progress bar goes here when set
+  std::FILE* progress = nullptr;                     // the study's progress line goes here when set
+  std::FILE* notes = nullptr;                        // notes (a cached result re-simulated for --vtk)
   std::string engine_version = "unknown";
 };
 
@@ -37,6 +41,8 @@ struct DemModelOptions {
 struct DemModelStats {
   int computed = 0;
   int reused = 0;
+  double bed_wall_s = 0;   // making beds (0 when they came from the cache)
+  double pass_wall_s = 0;  // the tine's passes
 };
 
 class DemDraftModel : public DraftModel {
@@ -51,6 +57,8 @@ class DemDraftModel : public DraftModel {
   // For the progress bar: how many distinct treatments the run will ask for.
   void expect(int treatments) const;
   DemModelStats stats() const;
+  // "24 treatments: 20 simulated, 4 cached; done in 1234 s (beds 130 s, passes 1104 s)".
+  std::string summary() const;
   const ContactParameters& contact() const { return contact_; }
 
  private:

@@ -39,9 +39,32 @@ struct Fidelity {
   double fill_solid_fraction = 0.58;
   double settle_time_s = 0.5;        // after the fill, before skimming
   double relax_time_s = 0.1;         // after skimming
-  // Tine run.
+  // Which bed of a soil (0, 1, ...): beds of one soil differ only in the factory's random seed.
+  int bed_seed = 0;
+  // The bin's walls. With frictionless walls the side, leading and far walls hold the soil with
+  // no friction, rolling resistance or adhesion (the floor keeps the soil-steel interaction), so
+  // they carry no shear and shape the answer less. With the symmetric half, only the half y >= 0
+  // of a bin bin_width_m wide is simulated: the tine's mid-plane is a frictionless wall (the
+  // standard DEM symmetry approximation: a mirror image would push back exactly normal to it),
+  // the tine is cut there, and every force but the lateral is twice the half's.
+  bool frictionless_walls = false;
+  bool symmetric_half = false;
+  // Beds per soil that every treatment is run on; the draft is their mean, with their spread.
+  int beds = 1;
+  // Tine run. The tine (thesis_tine): a raked blade of tine_blade_height_m (vertical) and a vertical
+  // shank of tine_shank_height_m above it.
   double tine_thickness_m = 0.012;
-  double tine_start_x_m = 0.07;       // tine tip's start, from the bin's leading wall
+  double tine_blade_height_m = 0.5;  // over the deepest depth (40 cm) and the soil heaped on it
+  double tine_shank_height_m = 0.15;
+  // Where the pass starts, from the bin's leading wall: the tine's tip (tine_start_whole_tool
+  // false) or, with it true, where the working face leaves the soil's surface, so that the whole
+  // tool in the soil is in the bin from the start.
+  double tine_start_x_m = 0.07;
+  bool tine_start_whole_tool = false;
+  // The draft is the mean over a fixed stretch of the pass's travel, from measure_from to
+  // measure_to (fractions of the travel); the steady-state detector's window is reported as a check.
+  double measure_from_fraction = 0.0;
+  double measure_to_fraction = 1.0;
   // The pass stops tine_stop_before_end_m + tine_stop_per_depth x depth short of the far wall:
   // nearer, the soil ahead jams against it.
   double tine_stop_before_end_m = 0.12;
@@ -69,6 +92,9 @@ struct Fidelity {
   // scatters with where the particles happened to fall.
   int repose_repeats = 1;
 };
+
+// The width of bin simulated: half of bin_width_m with the symmetric half.
+double simulated_width_m(const Fidelity& f);
 
 // Throws InputError (field "--fidelity") for an unknown name.
 Fidelity fidelity_preset(const std::string& name);

@@ -75,12 +75,35 @@ Bed bed_from_cache(const std::filesystem::path& dir, const Fidelity& f, const Co
                    const Progress& progress = {}, double save_every_s = 600);
 
 // The tine: from the parametric geometry, or any STL in the tine's frame (tip at the origin,
-// travel +x, z up).
+// travel +x, z up, mid-plane y = 0).
 dem::TriangleMesh to_mesh(const Triangles& t);
-// The parametric tine of a treatment: width from the treatment, the preset's thickness, a blade
-// of 10 cm vertical height (an assumption: the thesis gives width and rake only) and a shank
-// reaching 10 cm above the bin.
+// The parametric tine of a treatment (thesis_tine): width and rake from the treatment, the
+// preset's thickness, blade height and shank; cut at its mid-plane for the symmetric half.
 TineGeometry tine_for(const Treatment& t, const Fidelity& f);
+
+// A tine read from STL with its parts: the triangles whose centre lies more than `depth_m` above the
+// mesh's lowest point are the "shank" (above the soil's surface), the others the "blade". With
+// `half`, the surface is cut at its mid-plane y = 0 and the half y >= 0 kept (the cut face is not
+// closed: it lies on the symmetry wall, where no particle reaches).
+Triangles stl_tine_parts(const dem::TriangleMesh& stl, double depth_m, bool half);
+// The part y >= 0 of a surface, triangles crossing y = 0 clipped there.
+Triangles cut_at_mid_plane(const Triangles& t);
+
+// How far back from its leading point a tine reaches at the soil's surface: the rearmost point of
+// the surface at most depth_m above its lowest point (vertices and edge crossings of that height).
+double rear_reach_in_soil_m(const Triangles& t, double depth_m);
+
+// The pass of a tine at a depth: where its leading point starts and stops (x in the bin), the
+// travel, and the fixed stretch of the travel the draft is measured over (Fidelity::measure_*).
+struct PassPlan {
+  double lead_start_x_m = 0;
+  double lead_end_x_m = 0;
+  double travel_m = 0;
+  double measure_from_m = 0;  // of travel from the start
+  double measure_to_m = 0;
+};
+// rear_reach_m: rear_reach_in_soil_m of the tine (used when Fidelity::tine_start_whole_tool).
+PassPlan pass_plan(const Fidelity& f, double depth_m, double rear_reach_m);
 
 struct TineRunOptions {
   bool move = true;                                    // false: the tine stands in the bed
@@ -101,11 +124,30 @@ struct ForceSeries {
   // (+x: the working face, the shank's front) and backward. draft = front + back (+ the sides').
   std::vector<double> draft_front_N;
   std::vector<double> draft_back_N;
+  std::vector<double> travel_m;  // of the tine from its start, at each sample
+  // The draft per named part of the tine ("blade", "shank"), same samples.
+  std::vector<std::string> part_names;
+  std::vector<std::vector<double>> part_draft_N;
 };
 
+// The draft over the pass's fixed measuring stretch: mean and 95 % batch-means interval (10
+// batches), and how far its last third differs from its first (a fraction of the mean).
+struct MeasuredStretch {
+  double from_m = 0, to_m = 0;  // of travel
+  double t_begin_s = 0, t_end_s = 0;
+  double mean_N = 0, ci_low_N = 0, ci_high_N = 0, std_error_N = 0;
+  double drift_fraction = 0;
+  std::vector<double> part_mean_N;  // per ForceSeries::part_names
+  double vertical_N = 0, lateral_N = 0;
+  std::size_t samples = 0;
+};
+
+// Forces are the whole tine's: with the symmetric half, twice the simulated half's (the lateral is
+// the half's own, which the mirror image cancels).
 struct TineRun {
   ForceSeries forces;
-  SteadyStateResult steady;  // of the draft
+  MeasuredStretch stretch;   // the draft reported
+  SteadyStateResult steady;  // of the draft: the detector's window, a check on the stretch
   double mean_vertical_N = 0, mean_lateral_N = 0;  // over the steady window (or the whole run)
   long sphere_steps = 0;
   double wall_s = 0;
@@ -123,8 +165,8 @@ TineRun run_tine(Bed& bed, const Fidelity& f, const Treatment& t, const TineRunO
 // working depths, since the soil a deep tine pushes ahead reaches further forward.
 double stop_before_end_m(const Fidelity& f, double depth_m);
 
-// The tine's travel at a depth: from Fidelity::tine_start_x_m to where the pass stops.
-double pass_length_m(const Fidelity& f, double depth_m);
+// The tine's travel at a depth (pass_plan's travel).
+double pass_length_m(const Fidelity& f, double depth_m, double rear_reach_m = 0);
 
 // The at-rest state of a tine in soil: a bed filled, settled, skimmed and relaxed around a tine
 // that stands in it from the start (at the bin's middle, tip at surface_z_m less the treatment's

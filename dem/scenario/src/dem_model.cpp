@@ -103,6 +103,7 @@ DraftPrediction DemDraftModel::predict(const Treatment& t, const Soil&) const {
                                                 " bed allows up to " + key_number(std::floor(units::m_to_cm(max_depth_m))) +
                                                 " cm");
   if (!(t.speed_kph > 0)) throw InputError({.field = "speed_kph"}, "the tine needs a speed > 0");
+  treatment_pass_plan(fidelity_, t, state_->stl);  // a bin too short for the tine, before any bed
 
   const std::string key = cache_key({{"speed_kph", key_number(t.speed_kph)},
                                      {"rake_deg", key_number(t.rake_deg)},
@@ -239,7 +240,7 @@ DraftPrediction DemDraftModel::predict(const Treatment& t, const Soil&) const {
       if (runs[i].steady.window) check += runs[i].steady.window->mean, ++found;
     }
     double sd = 0;
-    for (const TineRun& r : runs) sd += runs.size() > 1 ? std::pow(r.stretch.mean_N - mean, 2) / (n - 1) : 0.0;
+    for (const TineRun& one : runs) sd += runs.size() > 1 ? std::pow(one.stretch.mean_N - mean, 2) / (n - 1) : 0.0;
     sd = std::sqrt(sd);
     const double half_width = std::sqrt(half_width_sq) / n;  // of the mean of independent passes
     v = std::map<std::string, double>{{"draft_kN", units::N_to_kN(mean)},

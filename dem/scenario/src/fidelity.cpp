@@ -17,11 +17,11 @@ Fidelity fidelity_preset(const std::string& name) {
     f.spheres_per_particle = 1;
     f.size = {.kind = SizeKind::uniform, .min_scale = 0.9, .max_scale = 1.1};
     // The thesis's fill (Tables 5.7, 5.8): a plate at the bin's top making particles at a rate,
-    // shot down at 20 m/s, at Table 5.7's 4000 per s per 400 x 200 mm of plate (here three times
-    // the plate). Let fall at once instead, the bed settled at 988 kg/m3; shot in, at 1177, nearer
-    // the field's 1322.5 (Table 5.1), with 8,594 particles against 7,214 and 34-52 % more draft
-    // (3 km/h, rake 45, 25 and 40 cm; README, DEM scenarios).
-    f.fill_rate_per_s = 12000;
+    // shot down at 20 m/s, at Table 5.7's 4000 per s per 400 x 200 mm of plate (here the simulated
+    // bin's 1.6 x 0.2 m: 16,000/s). Let fall at once instead, the bed settled at 988 kg/m3; shot in,
+    // at 1177, nearer the field's 1322.5 (Table 5.1), with 8,594 particles against 7,214 and 34-52 %
+    // more draft (3 km/h, rake 45, 25 and 40 cm, the 1.2 x 0.2 m bin; docs/studies bed fill).
+    f.fill_rate_per_s = 4000 / (0.4 * 0.2) * 1.6 * 0.2;
     f.fill_velocity_m_per_s = 20;
     f.fill_solid_fraction = 0.68;
     // The plate 10 cm above the skim height: at the bin's 0.5 m the shot-in fill piles up to the

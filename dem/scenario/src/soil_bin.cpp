@@ -565,6 +565,18 @@ PassPlan pass_plan(const Fidelity& f, double depth_m, double rear_reach_m) {
   return p;
 }
 
+PassPlan treatment_pass_plan(const Fidelity& f, const Treatment& t, const std::optional<dem::TriangleMesh>& stl) {
+  const double depth_m = units::cm_to_m(t.working_depth_cm());
+  const double reach = rear_reach_in_soil_m(tine_surface(f, t, stl, depth_m), depth_m);
+  const PassPlan plan = pass_plan(f, depth_m, reach);
+  if (!(plan.travel_m > 0))
+    throw InputError({.field = "depth_cm"}, "the " + f.name + " bin (" + std::to_string(f.bin_length_m) +
+                                                " m long) is too short for this tine at " +
+                                                std::to_string(t.working_depth_cm()) + " cm: it reaches " +
+                                                std::to_string(reach) + " m back from its tip in the soil");
+  return plan;
+}
+
 TineRun run_tine(Bed& bed, const Fidelity& f, const Treatment& t, const TineRunOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   dem::System& s = bed.system;
@@ -577,13 +589,7 @@ TineRun run_tine(Bed& bed, const Fidelity& f, const Treatment& t, const TineRunO
                                                 " cm is beyond the bin: the " + f.name + " bed allows up to " +
                                                 std::to_string(units::m_to_cm(max_depth_m)) + " cm");
   if (o.move && !(t.speed_kph > 0)) throw InputError({.field = "speed_kph"}, "the tine needs a speed > 0");
-  const double reach = rear_reach_in_soil_m(tine_surface(f, t, o.stl_tine, depth_m), depth_m);
-  const PassPlan plan = pass_plan(f, depth_m, reach);
-  if (o.move && !(plan.travel_m > 0))
-    throw InputError({.field = "depth_cm"}, "the " + f.name + " bin (" + std::to_string(f.bin_length_m) +
-                                                " m) is too short for this tine at " +
-                                                std::to_string(t.working_depth_cm()) + " cm: it reaches " +
-                                                std::to_string(reach) + " m back from its tip in the soil");
+  const PassPlan plan = treatment_pass_plan(f, t, o.stl_tine);
   PlacedTine placed = place_tine(f, t, o.stl_tine, plan.lead_start_x_m, bed.info.surface_z_m - depth_m, depth_m);
   TineRun run;
   // The slot the tine is put into: the particles it would overlap go, and no more.

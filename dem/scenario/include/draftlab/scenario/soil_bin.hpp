@@ -104,6 +104,9 @@ struct PassPlan {
 };
 // rear_reach_m: rear_reach_in_soil_m of the tine (used when Fidelity::tine_start_whole_tool).
 PassPlan pass_plan(const Fidelity& f, double depth_m, double rear_reach_m);
+// The pass of a treatment's tine (the parametric one, or the STL), checked before any simulation:
+// InputError (field depth_cm) when the bin leaves the tine no travel.
+PassPlan treatment_pass_plan(const Fidelity& f, const Treatment& t, const std::optional<dem::TriangleMesh>& stl);
 
 struct TineRunOptions {
   bool move = true;                                    // false: the tine stands in the bed

@@ -17,8 +17,9 @@
 // and the same four with a pass_ prefix to change them for the tine's pass only (the bed is made
 // with the others), to tell the bed's part from the pass's; pass_jkr_dashpot=overlap takes the
 // pass's JKR dashpots from the overlap (dem::Interaction::jkr_dashpot_from_overlap).
-// The pass starts 7 cm from the leading wall and stops 12 cm short of the far one (the preset's
-// rule), so a longer bin gives a longer pass.
+// The pass is the preset's (pass_plan: at `fast` the whole tool in the soil inside the bin at the
+// start, stopping 12 cm + half a depth short of the far wall), so a longer bin gives a longer pass;
+// the stretch_ columns are the preset's fixed measuring stretch, bed_seed picks another bed.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -79,7 +80,8 @@ int main(int argc, char** argv) {
             "speed_kph", "rake_deg", "depths_cm", "threads", "settle_s", "relax_s", "fill_rate_per_s",
             "fill_velocity_m_per_s", "fill_solid_fraction", "overlap_limit", "surface_energy_J_per_m2",
             "restitution", "static_friction", "rolling_friction", "pass_surface_energy_J_per_m2",
-            "pass_restitution", "pass_static_friction", "pass_rolling_friction", "pass_jkr_dashpot"});
+            "pass_restitution", "pass_static_friction", "pass_rolling_friction", "pass_jkr_dashpot", "bed_seed", "half",
+            "frictionless_walls"});
     if (!a.count("out")) throw std::invalid_argument("out=FILE is required");
     Fidelity f = fidelity_preset(a.count("preset") ? a.at("preset") : "fast");
     f.particle_radius_m = number(a, "radius_mm", f.particle_radius_m * 1000) / 1000;
@@ -94,6 +96,9 @@ int main(int argc, char** argv) {
     f.fill_velocity_m_per_s = number(a, "fill_velocity_m_per_s", f.fill_velocity_m_per_s);
     f.fill_solid_fraction = number(a, "fill_solid_fraction", f.fill_solid_fraction);
     f.overlap_limit = number(a, "overlap_limit", f.overlap_limit);
+    f.bed_seed = static_cast<int>(number(a, "bed_seed", f.bed_seed));
+    f.symmetric_half = number(a, "half", f.symmetric_half) != 0;
+    f.frictionless_walls = number(a, "frictionless_walls", f.frictionless_walls) != 0;
     f.name = f.name + "-variant";
     const int threads = static_cast<int>(number(a, "threads", 1));
     Treatment t;
@@ -147,7 +152,8 @@ int main(int argc, char** argv) {
                         "label,radius_mm,bin_length_m,bin_width_m,bed_height_m,speed_kph,rake_deg,depth_cm,"
                         "particles,spheres,surface_z_m,bulk_density_kg_per_m3,dt_s,pass_m,pass_s,steady,draft_kN,"
                         "ci_low_kN,ci_high_kN,window_begin_s,window_end_s,second_half_mean_kN,vertical_kN,"
-                        "removed_for_slot,bed_wall_s,bed_cpu_s,tine_wall_s,tine_cpu_s,threads,preset_hash,reason");
+                        "removed_for_slot,bed_wall_s,bed_cpu_s,tine_wall_s,tine_cpu_s,threads,preset_hash,reason,"
+                        "stretch_kN,stretch_ci_low_kN,stretch_ci_high_kN,stretch_drift,shank_kN");
     std::optional<std::ofstream> series;
     if (a.count("series")) {
       write_header_if_new(a.at("series"), "label,radius_mm,bin_length_m,bin_width_m,depth_cm,t_s,draft_kN");
@@ -176,7 +182,7 @@ int main(int argc, char** argv) {
         reason = std::string("aborted: ") + e.what();
       }
       const double tine_cpu = cpu_seconds() - c0;
-      const double pass_m = pass_length_m(f, units::cm_to_m(d));
+      const double pass_m = treatment_pass_plan(f, t, std::nullopt).travel_m;
       for (char& c : reason)
         if (c == ',' || c == '\n') c = ';';
       std::ofstream o(out, std::ios::app);
@@ -194,12 +200,19 @@ int main(int argc, char** argv) {
       }
       o << second_half_mean(run.forces) / 1000 << "," << run.mean_vertical_N / 1000 << "," << run.removed_for_slot
         << "," << bed_wall << "," << bed_cpu << "," << run.wall_s << "," << tine_cpu << "," << threads << ","
-        << preset_hash << "," << reason << "\n";
+        << preset_hash << "," << reason << "," << run.stretch.mean_N / 1000 << "," << run.stretch.ci_low_N / 1000
+        << "," << run.stretch.ci_high_N / 1000 << "," << run.stretch.drift_fraction << ",";
+      double shank = 0;
+      for (std::size_t k = 0; k < run.forces.part_names.size(); ++k)
+        if (run.forces.part_names[k] == "shank") shank = run.stretch.part_mean_N[k];
+      o << shank / 1000 << "\n";
       if (series)
         for (std::size_t i = 0; i < run.forces.t_s.size(); ++i)
           *series << label << "," << f.particle_radius_m * 1000 << "," << f.bin_length_m << "," << f.bin_width_m
                   << "," << d << "," << run.forces.t_s[i] << "," << run.forces.draft_N[i] / 1000 << "\n";
-      std::fprintf(stderr, "depth %.0f cm: %s %.3f kN, pass %.1f s wall %.1f s CPU %s\n", d,
+      std::fprintf(stderr, "depth %.0f cm: stretch %.3f kN [%.3f, %.3f] drift %.3f; detector %s %.3f kN, pass %.1f s wall %.1f s CPU %s\n", d,
+                   run.stretch.mean_N / 1000, run.stretch.ci_low_N / 1000, run.stretch.ci_high_N / 1000,
+                   run.stretch.drift_fraction,
                    run.steady.window ? "steady" : "NO steady state,",
                    run.steady.window ? run.steady.window->mean / 1000 : second_half_mean(run.forces) / 1000,
                    run.wall_s, tine_cpu, reason.c_str());

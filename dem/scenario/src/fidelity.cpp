@@ -18,10 +18,10 @@ Fidelity fidelity_preset(const std::string& name) {
     f.size = {.kind = SizeKind::uniform, .min_scale = 0.9, .max_scale = 1.1};
     // The thesis's fill (Tables 5.7, 5.8): a plate at the bin's top making particles at a rate,
     // shot down at 20 m/s, at Table 5.7's 4000 per s per 400 x 200 mm of plate (here the simulated
-    // bin's 1.6 x 0.2 m: 16,000/s). Let fall at once instead, the bed settled at 988 kg/m3; shot in,
+    // bin's 1.6 x 0.3 m: 24,000/s). Let fall at once instead, the bed settled at 988 kg/m3; shot in,
     // at 1177, nearer the field's 1322.5 (Table 5.1), with 8,594 particles against 7,214 and 34-52 %
     // more draft (3 km/h, rake 45, 25 and 40 cm, the 1.2 x 0.2 m bin; docs/studies bed fill).
-    f.fill_rate_per_s = 4000 / (0.4 * 0.2) * 1.6 * 0.2;
+    f.fill_rate_per_s = 4000 / (0.4 * 0.2) * 1.6 * 0.3;
     f.fill_velocity_m_per_s = 20;
     f.fill_solid_fraction = 0.68;
     // The plate 10 cm above the skim height: at the bin's 0.5 m the shot-in fill piles up to the
@@ -35,11 +35,13 @@ Fidelity fidelity_preset(const std::string& name) {
     // from the tip (0.69 m at rake 30, 40 cm), and the pass starts with all of it in the bin: 1.6 m
     // leaves that tine 0.52 m of travel.
     f.bin_length_m = 1.6;
-    // 0.4 m wide, of which the half y >= 0 is simulated (the same particles per metre as the
-    // 0.2 m bin before): with walls of friction 0.4 the 0.2 m bin's walls carried 12-32 % of the
-    // draft (0.2 against 0.4 m: 2.52 against 1.71 kN at 40 cm; README, DEM scenarios).
-    f.bin_width_m = 0.4;
-    f.symmetric_half = true;
+    // 0.3 m wide with frictionless, non-adhesive walls: with walls of friction 0.4 the 0.2 m bin's
+    // walls carried 12-32 % of the draft (0.2 against 0.4 m: 2.52 against 1.71 kN at 40 cm; docs/
+    // studies convergence). Not the symmetric half: at these particles (the 5 cm tine two diameters
+    // wide) the half bin drew 35 % more than the full one on the same treatment (219 against 162 N,
+    // three beds each, 0.6 x 0.3 m bin, rake 45, 10 cm; docs/studies 2026-12-21 tine geometry).
+    f.bin_width_m = 0.3;
+    f.symmetric_half = false;
     f.frictionless_walls = true;
     f.beds = 2;
     f.tine_start_whole_tool = true;

@@ -39,7 +39,7 @@ Fidelity fidelity_preset(const std::string& name) {
     // walls carried 12-32 % of the draft (0.2 against 0.4 m: 2.52 against 1.71 kN at 40 cm; docs/
     // studies convergence). Not the symmetric half: at these particles (the 5 cm tine two diameters
     // wide) the half bin drew 35 % more than the full one on the same treatment (219 against 162 N,
-    // three beds each, 0.6 x 0.3 m bin, rake 45, 10 cm; docs/studies 2026-12-21 tine geometry).
+    // three beds each, sd 7 and 9 N, 0.6 x 0.3 m bin, rake 45, 10 cm; docs/studies 2026-12-21 tine geometry).
     f.bin_width_m = 0.3;
     f.symmetric_half = false;
     f.frictionless_walls = true;

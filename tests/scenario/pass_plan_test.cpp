@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <numbers>
+#include <utility>
+#include <vector>
 
 #include "draftlab/scenario/soil_bin.hpp"
 
@@ -69,4 +71,40 @@ TEST(PassPlan, StlCutAtTheMidPlaneKeepsTheHalfAndSplitsBladeFromShank) {
       if (half.part[i] == "blade") EXPECT_LE(h, 0.25 + 1e-12);
       else EXPECT_GE(h, 0.25 - 1e-12);
     }
+}
+
+TEST(PassPlan, EveryInputThatShapesAResultIsInItsKeyAndTheTineIsNotInTheBeds) {
+  // The prediction's cache key holds describe(preset) (dem_model.cpp); the bed's describe_bed. A
+  // change of the bin, walls, half, beds, tine or stretch must give another result key; the tine and
+  // the stretch must not make another bed (every treatment reuses the soil's beds), the bin must.
+  const Fidelity base = fidelity_preset("fast");
+  using Change = void (*)(Fidelity&);
+  const std::vector<std::pair<const char*, Change>> bed_changes = {
+      {"bin_width_m", [](Fidelity& f) { f.bin_width_m = 0.4; }},
+      {"bin_length_m", [](Fidelity& f) { f.bin_length_m = 2.0; }},
+      {"frictionless_walls", [](Fidelity& f) { f.frictionless_walls = false; }},
+      {"symmetric_half", [](Fidelity& f) { f.symmetric_half = true; }},
+      {"bed_seed", [](Fidelity& f) { f.bed_seed = 1; }},
+  };
+  const std::vector<std::pair<const char*, Change>> pass_changes = {
+      {"beds", [](Fidelity& f) { f.beds = 3; }},
+      {"tine_thickness_m", [](Fidelity& f) { f.tine_thickness_m = 0.02; }},
+      {"tine_blade_height_m", [](Fidelity& f) { f.tine_blade_height_m = 0.45; }},
+      {"tine_shank_height_m", [](Fidelity& f) { f.tine_shank_height_m = 0.2; }},
+      {"tine_start_whole_tool", [](Fidelity& f) { f.tine_start_whole_tool = false; }},
+      {"measure_from_fraction", [](Fidelity& f) { f.measure_from_fraction = 0.4; }},
+      {"measure_to_fraction", [](Fidelity& f) { f.measure_to_fraction = 0.9; }},
+  };
+  for (const auto& [name, change] : bed_changes) {
+    Fidelity f = base;
+    change(f);
+    EXPECT_NE(describe_bed(f), describe_bed(base)) << name;
+    EXPECT_NE(describe(f), describe(base)) << name;
+  }
+  for (const auto& [name, change] : pass_changes) {
+    Fidelity f = base;
+    change(f);
+    EXPECT_EQ(describe_bed(f), describe_bed(base)) << name;
+    EXPECT_NE(describe(f), describe(base)) << name;
+  }
 }

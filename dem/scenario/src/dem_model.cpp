@@ -130,8 +130,9 @@ DraftPrediction DemDraftModel::predict(const Treatment& t, const Soil&) const {
              << key_number(t.working_depth_cm()) << " cm";
   const std::string label = label_text.str();
   std::optional<std::map<std::string, double>> v = cache.find(key);
-  if (v && options_.vtk_dir) {
-    // Frames are asked for, and a cached result has none: simulate it again (same result).
+  if (v && options_.vtk_dir && first_time) {
+    // Frames are asked for, and a cached result has none: simulate it again (same result), once
+    // (the other blocks of the treatment share it).
     if (options_.notes)
       std::fprintf(options_.notes, "%s: cached, simulated again to write its --vtk frames\n", label.c_str());
     v.reset();

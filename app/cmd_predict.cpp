@@ -137,6 +137,16 @@ int cmd_predict(const QStringList& args) {
       for (const auto& t : treatments)
         distinct.insert(treatment_key(t, true) + "@" + std::to_string(t.working_depth_cm()));
       dem->expect(static_cast<int>(distinct.size()));
+      // Every row checked before the first bed is made, its file and line named.
+      for (std::size_t r = 0; r < treatments.size(); ++r) {
+        try {
+          dem->check(treatments[r]);
+        } catch (const InputError& e) {
+          const std::string prefix = format_input_error(e.where(), "");
+          const std::string message = std::string(e.what()).substr(prefix.size());
+          throw InputError({table.file, table.row_lines.at(r), e.where().field}, message);
+        }
+      }
     }
     const auto rows = models::predict_table(*model, treatments, soil);
     if (const auto* dem = dynamic_cast<const scenario::DemDraftModel*>(model.get()))

@@ -35,11 +35,13 @@ TEST(CliDem, UnknownRakeIsBadInputAndLeavesTheOutput) {
 }
 
 TEST(CliDem, DepthBeyondTheBinIsBadInput) {
-  const auto t = scratch("deep.csv", "block,speed_kph,rake_deg,depth_cm\n1,3,45,60\n");
+  // The second row is too deep: refused before the first row's bed is made, file and line named.
+  const auto t = scratch("deep.csv", "block,speed_kph,rake_deg,depth_cm\n1,3,45,15\n1,3,45,60\n");
   const auto r = run_process(DRAFTLAB_EXE, {"predict", "--model", "dem", "--treatments", t, "--out",
                                             scratch("out_deep.csv", ""), "--cache",
                                             std::string(DRAFTLAB_BINARY_DIR) + "/test_scratch/cli_dem/cache"});
   EXPECT_EQ(r.exit_status, 2) << r.err;
+  EXPECT_NE(r.err.find("deep.csv:3"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("depth_cm"), std::string::npos) << r.err;
 }
 

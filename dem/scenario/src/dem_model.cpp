@@ -87,7 +87,7 @@ std::string DemDraftModel::summary() const {
   return o.str();
 }
 
-DraftPrediction DemDraftModel::predict(const Treatment& t, const Soil&) const {
+void DemDraftModel::check(const Treatment& t) const {
   if (!state_->stl && !options_.rakes_deg.count(t.rake_deg))
     throw InputError({.field = "rake_deg"}, "no tine with rake " + key_number(t.rake_deg) +
                                                 " deg: the DEM's tines have rake " + rakes_text(options_.rakes_deg) +
@@ -104,7 +104,10 @@ DraftPrediction DemDraftModel::predict(const Treatment& t, const Soil&) const {
                                                 " cm");
   if (!(t.speed_kph > 0)) throw InputError({.field = "speed_kph"}, "the tine needs a speed > 0");
   treatment_pass_plan(fidelity_, t, state_->stl);  // a bin too short for the tine, before any bed
+}
 
+DraftPrediction DemDraftModel::predict(const Treatment& t, const Soil&) const {
+  check(t);
   const std::string key = cache_key({{"speed_kph", key_number(t.speed_kph)},
                                      {"rake_deg", key_number(t.rake_deg)},
                                      {"working_depth_cm", key_number(t.working_depth_cm())},

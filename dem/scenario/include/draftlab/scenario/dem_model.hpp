@@ -54,6 +54,9 @@ class DemDraftModel : public DraftModel {
   // InputError (field named) for a rake without a tine, a depth beyond the bed, a bad speed;
   // std::runtime_error when the draft reached no steady state (no number is made up).
   DraftPrediction predict(const Treatment& treatment, const Soil& soil) const override;
+  // predict's checks of a treatment without a simulation (InputError naming the field), so that a
+  // caller can refuse a whole study before its first bed.
+  void check(const Treatment& treatment) const;
   // For the progress bar: how many distinct treatments the run will ask for.
   void expect(int treatments) const;
   DemModelStats stats() const;

@@ -1,3 +1,5 @@
+#include <unistd.h>
+
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -93,7 +95,21 @@ int cmd_predict(const QStringList& args) {
     const auto table = csv::read_file(treatments_path);
     const auto treatments = csv::read_treatments(table, width_cm);
     if (!announce_cost(selected, treatments, "predict")) return 0;
+    if (selected.dem) {
+      // Every row checked before the first bed is made, its file and line named.
+      for (std::size_t r = 0; r < treatments.size(); ++r) {
+        try {
+          selected.dem->check(treatments[r]);
+        } catch (const InputError& e) {
+          const std::string prefix = format_input_error(e.where(), "");
+          const std::string message = std::string(e.what()).substr(prefix.size());
+          throw InputError({table.file, table.row_lines.at(r), e.where().field}, message);
+        }
+      }
+    }
     const auto rows = models::predict_table(*model, treatments, soil);
+    if (selected.dem)
+      std::fprintf(stderr, "%s[dem] %s\n", isatty(fileno(stderr)) ? "\r\x1b[K" : "", selected.dem->summary().c_str());
     report_cache_use(selected, "predict");
 
     // Everything is computed before the output is touched, so bad input leaves it as it was.

@@ -29,6 +29,8 @@ scenario::DemModelOptions dem_options_from(const QCommandLineParser& p) {
   if (p.optionNames().contains("vtk") && p.isSet("vtk")) o.vtk_dir = to_std(p.value("vtk"));
   if (p.optionNames().contains("tine-stl") && p.isSet("tine-stl")) o.tine_stl = to_std(p.value("tine-stl"));
   o.threads = static_cast<int>(number_value(p, "threads"));
+  if (p.isSet("beds")) o.beds = static_cast<int>(integer_value(p, "beds", 1, 100));
+  o.notes = stderr;
   if (o.threads < 0) throw InputError({"", std::nullopt, "--threads"}, "must be 0 (the default) or more");
   o.progress = isatty(fileno(stderr)) ? stderr : nullptr;
   o.engine_version = DRAFTLAB_VERSION;
@@ -62,10 +64,14 @@ void add_model_options(QCommandLineParser& p, const std::string& default_model, 
                "file"});
   p.addOption({"cache", "dem: folder of cached beds and results (a rerun resumes from it)", "dir", "dem-cache"});
   p.addOption({"threads", "dem: OpenMP threads (0: the default)", "n", "0"});
+  p.addOption({"beds", "dem: beds per treatment, the draft their mean (default: the preset's; fast 2)", "n"});
   p.addOption({"estimate-cost", "dem: say what the simulations would cost, then stop without running them"});
   if (dem_outputs) {
     p.addOption({"vtk", "dem: write ParaView frames of each treatment under this folder", "dir"});
-    p.addOption({"tine-stl", "dem: any tine as STL (tip at the origin, travel +x, z up)", "file"});
+    p.addOption({"tine-stl",
+                 "dem: any tine as a closed STL surface in metres (tip at the origin, travel +x, z up, "
+                 "mid-plane y = 0)",
+                 "file"});
   }
 }
 

@@ -119,7 +119,7 @@ std::optional<SimulatedStage> simulate_effects(const SelectedModel& m, const loo
       t.block = static_cast<int>(std::lround(ratio * 1e6));  // distinct per bed for the count
       all.push_back(t);
     }
-  const DemCost cost = dem_cost(m.dem_options.fidelity, all, static_cast<int>(by_ratio.size()));
+  const DemCost cost = dem_cost(m.dem_options.fidelity, all, static_cast<int>(by_ratio.size()), m.dem_options.beds);
   std::fprintf(stderr, "draftlab loop: simulating the effects on the dem: %s\n", cost.text.c_str());
   if (m.estimate_only) {
     stop = true;

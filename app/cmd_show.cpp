@@ -199,7 +199,7 @@ int cmd_show(const QStringList& args) {
       if (!std::isfinite(*options.rolling_kN)) throw InputError({"", std::nullopt, "--rolling-kN"}, "must be finite");
     }
     const std::string db = to_std(required_value(p, "db"));
-    auto store = store::Store::open_existing(db);
+    auto store = store::Store::open_read_only(db);
     std::optional<runs::RunSummary> summary;
     for (auto& s : runs::summarise(store, options))
       if (s.run.id == wanted) summary = std::move(s);

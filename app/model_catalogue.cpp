@@ -116,30 +116,34 @@ std::vector<Treatment> distinct_treatments(const std::vector<Treatment>& treatme
   return out;
 }
 
-DemCost dem_cost(const std::string& fidelity, const std::vector<Treatment>& treatments, int beds) {
+DemCost dem_cost(const std::string& fidelity, const std::vector<Treatment>& treatments, int soils,
+                 std::optional<int> beds_per_soil) {
   const scenario::Fidelity f = scenario::fidelity_preset(fidelity);
   const double spheres = static_cast<double>(scenario::planned_bed_particles(f)) * f.spheres_per_particle;
   const double dt = scenario::bed_time_step_s(f);
   // While the plate fills the bin, on average half the bed is in it.
   const double fill_s = f.fill_rate_per_s > 0 ? spheres / f.spheres_per_particle / f.fill_rate_per_s : 0.0;
   DemCost c;
-  c.beds = beds;
+  const int per_soil = beds_per_soil.value_or(f.beds);
+  c.beds = soils * per_soil;
   c.bed_sphere_steps = spheres * (0.5 * fill_s + f.settle_time_s + f.relax_time_s) / dt;
   const auto distinct = distinct_treatments(treatments);
   c.treatments = static_cast<int>(distinct.size());
   for (const auto& t : distinct) {
     const double v = units::kph_to_m_per_s(t.speed_kph);
     if (!(v > 0)) continue;
-    c.pass_sphere_steps += spheres * scenario::pass_length_m(f, units::cm_to_m(t.working_depth_cm())) / v / dt;
+    c.pass_sphere_steps +=
+        per_soil * spheres * scenario::pass_length_m(f, units::cm_to_m(t.working_depth_cm())) / v / dt;
+    c.passes += per_soil;
   }
-  c.cpu_s = (beds * c.bed_sphere_steps + c.pass_sphere_steps) / kSphereStepsPerCpuS;
+  c.cpu_s = (c.beds * c.bed_sphere_steps + c.pass_sphere_steps) / kSphereStepsPerCpuS;
   char buf[512];
   std::snprintf(buf, sizeof buf,
                 "%d distinct treatment%s at fidelity %s: %d bed%s of %.0f spheres (%.2g sphere-steps each) and "
                 "%d tine pass%s (%.2g sphere-steps), about %s of CPU if nothing is cached (at %.1g sphere-steps "
                 "per CPU s); cached results cost nothing",
-                c.treatments, c.treatments == 1 ? "" : "s", f.name.c_str(), beds, beds == 1 ? "" : "s", spheres,
-                c.bed_sphere_steps, c.treatments, c.treatments == 1 ? "" : "es", c.pass_sphere_steps,
+                c.treatments, c.treatments == 1 ? "" : "s", f.name.c_str(), c.beds, c.beds == 1 ? "" : "s", spheres,
+                c.bed_sphere_steps, c.passes, c.passes == 1 ? "" : "es", c.pass_sphere_steps,
                 duration_text(c.cpu_s).c_str(), kSphereStepsPerCpuS);
   c.text = buf;
   return c;
@@ -153,7 +157,7 @@ bool announce_cost(const SelectedModel& m, const std::vector<Treatment>& treatme
     m.dem->expect(static_cast<int>(distinct.size()));
     if (to)
       std::fprintf(to, "draftlab %s: dem: %s (cache %s)\n", command,
-                   dem_cost(m.dem_options.fidelity, treatments).text.c_str(), m.dem_options.cache_dir.c_str());
+                   dem_cost(m.dem_options.fidelity, treatments, 1, m.dem_options.beds).text.c_str(), m.dem_options.cache_dir.c_str());
   } else if (to) {
     std::fprintf(to, "draftlab %s: %s: %zu simulations\n", command, m.name.c_str(), distinct.size());
   }

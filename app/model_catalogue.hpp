@@ -6,6 +6,7 @@
 #include <QCommandLineParser>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,16 +42,19 @@ SelectedModel select_model(const QCommandLineParser& p, const std::string& name,
 // The DEM's cost for these treatments before anything runs, from the scenario's cost functions
 // (planned bed particles, time step, pass length): sphere-steps of one bed and of each distinct
 // treatment's pass, and CPU time at the engine's measured rate. Upper bound: cached results cost
-// nothing. `beds`: the contact sets (one bed each).
+// nothing. `soils`: the contact sets; each has `beds_per_soil` beds (default: the preset's), and
+// every treatment is drawn through each of its soil's beds.
 struct DemCost {
   int treatments = 0;
-  int beds = 1;
+  int beds = 1;    // all soils together
+  int passes = 0;  // treatments x beds per soil
   double bed_sphere_steps = 0;
   double pass_sphere_steps = 0;  // all passes together
   double cpu_s = 0;
   std::string text;
 };
-DemCost dem_cost(const std::string& fidelity, const std::vector<Treatment>& treatments, int beds = 1);
+DemCost dem_cost(const std::string& fidelity, const std::vector<Treatment>& treatments, int soils = 1,
+                 std::optional<int> beds_per_soil = std::nullopt);
 
 // The distinct treatments (levels and working depth) among these.
 std::vector<Treatment> distinct_treatments(const std::vector<Treatment>& treatments);

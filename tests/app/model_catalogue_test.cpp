@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <tuple>
 
 #include "run_process.hpp"
 
@@ -76,18 +77,24 @@ TEST(ModelCatalogue, CompareAndStudyAcceptTheDem) {
   EXPECT_NE(r.err.find("24 distinct treatments"), std::string::npos) << r.err;  // Appendix B: 24 cells
 }
 
-TEST(ModelCatalogue, TheCostEstimateIsWithinAFactorOfTwoOfTheMeasuredAppendixBRun) {
-  // Source: README, DEM scenarios: `predict --model dem --fidelity fast --threads 1` on Appendix B
-  // (24 treatments, one bed) took 919 s of user CPU (2026-12-13, this machine).
-  const auto r = run_process(DRAFTLAB_EXE, {"predict", "--model", "dem", "--fidelity", "fast", "--treatments", kThesis,
-                                            "--out", scratch("never.csv", ""), "--estimate-cost"});
-  ASSERT_EQ(r.exit_status, 0) << r.err;
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(r.err, m, std::regex("about ([0-9.]+) (s|min|h) of CPU"))) << r.err;
-  const double value = std::stod(m[1].str());
-  const double cpu_s = value * (m[2] == "h" ? 3600 : m[2] == "min" ? 60 : 1);
-  EXPECT_GT(cpu_s, 919.0 / 2) << r.err;
-  EXPECT_LT(cpu_s, 919.0 * 2) << r.err;
+TEST(ModelCatalogue, TheCostEstimateCountsEveryBedAndEveryPass) {
+  // Source: the `fast` preset (dem/scenario fidelity.cpp) makes 2 beds of one soil and draws every
+  // treatment through each; Appendix B has 24 treatments, so 2 beds and 48 passes; --beds 3 gives 3
+  // and 72. (The rate, 3e6 sphere-steps per CPU s, was measured on the earlier scenario and is not
+  // re-measured on this one: the estimate's time is not asserted here.)
+  for (const auto& [beds, want_beds, want_passes] :
+       std::vector<std::tuple<std::string, int, int>>{{"", 2, 48}, {"3", 3, 72}}) {
+    std::vector<std::string> args{"predict", "--model", "dem", "--fidelity", "fast", "--treatments", kThesis,
+                                  "--out", scratch("never.csv", ""), "--estimate-cost"};
+    if (!beds.empty()) args.insert(args.end(), {"--beds", beds});
+    const auto r = run_process(DRAFTLAB_EXE, args);
+    ASSERT_EQ(r.exit_status, 0) << r.err;
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(r.err, m, std::regex("([0-9]+) beds? of [0-9]+ spheres .* and ([0-9]+) tine pass")))
+        << r.err;
+    EXPECT_EQ(std::stoi(m[1].str()), want_beds) << r.err;
+    EXPECT_EQ(std::stoi(m[2].str()), want_passes) << r.err;
+  }
 }
 
 TEST(ModelCatalogue, SoilGivenToTheDemIsSaidToBeIgnored) {

@@ -456,7 +456,8 @@ sqlite3* open_connection(const std::string& name, int flags) {
 // A writer's connection; the lock is taken first, so nothing is touched while another writes.
 std::unique_ptr<Store::Impl> connect_writer(const std::string& path, int flags) {
   auto impl = std::make_unique<Store::Impl>();
-  impl->lock = WriterLock(path);
+  // An in-memory database is private to its connection: no other process can write it.
+  if (path != ":memory:") impl->lock = WriterLock(path);
   impl->path = path;
   impl->db = open_connection(path, flags);
   impl->writer = std::make_unique<Writer>(impl->db);

@@ -53,7 +53,7 @@ int cmd_calibrate(const QStringList& args) {
                "file"});
   p.addOption({"grid-out", "with --grid: CSV of every run beside the thesis's angle", "file"});
   p.addOption({"out", "calibration file to write (read by predict --calibration)", "file", "dem-calibration.txt"});
-  p.addOption({"fidelity", "fast (tests, quick looks) or thesis", "name", "fast"});
+  p.addOption({"fidelity", "check (a small bin: tests, install checks), fast (coarse, quick) or thesis", "name", "fast"});
   p.addOption({"start", "start of the search GAMMA,E,MU_S,MU_R (default thesis Table 5.10: 5,0.2,0.4,0.06)",
                "list", "5,0.2,0.4,0.06"});
   p.addOption({"max-runs", "most simulations the optimiser may use", "n", "30"});

@@ -45,7 +45,7 @@ int cmd_calibrate_soil(const QStringList& args) {
   p.addOption({"out", "calibration file to write (read by predict --calibration and soiltest)", "file",
                "soil-calibration.txt"});
   p.addOption({"json", "write the target table and every run as JSON here", "file"});
-  p.addOption({"fidelity", "fast (tests, quick looks) or thesis", "name", "fast"});
+  p.addOption({"fidelity", "check (a small bin: tests, install checks), fast (coarse, quick) or thesis", "name", "fast"});
   p.addOption({"lab-size", "standard or small", "name", "standard"});
   p.addOption({"strength-test", "the test c and phi come from: triaxial (as the thesis) or shear", "name", "triaxial"});
   p.addOption({"normal-stresses", "shear: normal stresses in kPa", "list", "10,20,40"});

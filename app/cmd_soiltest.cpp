@@ -59,7 +59,7 @@ int cmd_soiltest(const QStringList& args) {
   p.addPositionalArgument("test", "density, shear, triaxial, cone or repose");
   p.addOption({"calibration", "calibration file (calibrate soil or calibrate repose; default thesis Table 5.10, "
                               "rained-in bed, particle density 1818 kg/m3)", "file"});
-  p.addOption({"fidelity", "fast or thesis (default: the calibration's)", "name"});
+  p.addOption({"fidelity", "check, fast or thesis (default: the calibration's)", "name"});
   p.addOption({"json", "write the figures as JSON here", "file"});
   p.addOption({"lab-size", "standard or small (default: the calibration's)", "name"});
   p.addOption({"preparation", "override the bed's: none, density:KG_PER_M3 or stress:KPA", "text"});

@@ -1,4 +1,5 @@
-// The DEM through the command line, end to end at `fast` fidelity: predict --model dem writes
+// The DEM through the command line, end to end at the `check` preset (`fast`'s particles in a
+// small bin): predict --model dem writes
 // the library's own number for a treatment and serves a rerun from its cache; calibrate repose
 // writes a calibration file that predict reads. (Bad input without a simulation: cli_dem_test.)
 #include <gtest/gtest.h>
@@ -39,10 +40,10 @@ double column_value(const std::string& csv_path, const std::string& column, std:
 
 TEST(CliDemSim, PredictWritesTheLibrarysDraftAndARerunIsServedFromTheCache) {
   // Two blocks of one treatment: one simulation, two rows.
-  const auto sheet = scratch("sheet.csv", "block,speed_kph,rake_deg,depth_cm\n1,5,45,25\n2,5,45,25\n");
+  const auto sheet = scratch("sheet.csv", "block,speed_kph,rake_deg,depth_cm\n1,5,45,15\n2,5,45,15\n");
   const auto out = (kScratch / "dem.csv").string();
-  const std::vector<std::string> args = {"predict", "--model", "dem", "--treatments", sheet,
-                                         "--out", out, "--cache", kCache.string(), "--beds", "1"};
+  const std::vector<std::string> args = {"predict", "--model", "dem", "--fidelity", "check", "--treatments", sheet,
+                                         "--out", out, "--cache", kCache.string()};
   const auto first = run_process(DRAFTLAB_EXE, args);
   ASSERT_EQ(first.exit_status, 0) << first.err;
   const std::string written = slurp_file(out);
@@ -59,11 +60,11 @@ TEST(CliDemSim, PredictWritesTheLibrarysDraftAndARerunIsServedFromTheCache) {
   // entry had been computed by an older engine in an earlier run of the suite, and the keys did
   // not name the engine's source; they now hold model_source_id().)
   draftlab::scenario::DemModelOptions o;
+  o.fidelity = "check";
   o.cache_dir = kCache;
   o.engine_version = "test";
-  o.beds = 1;
   draftlab::Treatment t;
-  t.speed_kph = 5, t.rake_deg = 45, t.depth_cm = 25;
+  t.speed_kph = 5, t.rake_deg = 45, t.depth_cm = 15;
   const auto library = draftlab::scenario::DemDraftModel(o).predict(t, {});
   // Equal to the six significant digits the CSV holds (rounding: at most 5e-6 relative).
   EXPECT_NEAR(cli_kN, library.draft_kN, 5e-6 * library.draft_kN);
@@ -85,8 +86,8 @@ TEST(CliDemSim, CalibrateGridWritesTheFilePredictReads) {
   const auto cal = (kScratch / "grid_calibration.txt").string();
   const auto grid_out = (kScratch / "grid_runs.csv").string();
   fs::remove(cal);
-  // One heap per set (--repeats 1) instead of fast's four: the test is of the path, not the angle.
-  const auto r = run_process(DRAFTLAB_EXE, {"calibrate", "repose", "--target", "34", "--repeats", "1", "--grid",
+  // The check preset's one small heap per set: the test is of the path, not the angle.
+  const auto r = run_process(DRAFTLAB_EXE, {"calibrate", "repose", "--fidelity", "check", "--target", "34", "--grid",
                                             "--appendix-c", grid, "--grid-out", grid_out, "--out", cal});
   ASSERT_EQ(r.exit_status, 0) << r.err;
   const auto runs = draftlab::csv::read_file(grid_out);
@@ -116,7 +117,7 @@ TEST(CliDemSim, CalibrateGridWritesTheFilePredictReads) {
   std::snprintf(start, sizeof start, "%.17g,%.17g,%.17g,%.17g", c.contact.surface_energy_J_per_m2,
                 c.contact.restitution, c.contact.static_friction, c.contact.rolling_friction);
   std::snprintf(target, sizeof target, "%.2f", c.measured_angle_deg);
-  const auto o = run_process(DRAFTLAB_EXE, {"calibrate", "repose", "--target", target, "--repeats", "1", "--start",
+  const auto o = run_process(DRAFTLAB_EXE, {"calibrate", "repose", "--fidelity", "check", "--target", target, "--start",
                                             start, "--max-runs", "2", "--out", opt});
   ASSERT_EQ(o.exit_status, 0) << o.err;
   const auto oc = draftlab::scenario::read_calibration(opt);
@@ -129,7 +130,7 @@ TEST(CliDemSim, CalibrateGridWritesTheFilePredictReads) {
   // saying in the file that it missed, and predict can read it.
   const auto best = (kScratch / "best_calibration.txt").string();
   fs::remove(best);
-  const auto b = run_process(DRAFTLAB_EXE, {"calibrate", "repose", "--target", "89", "--repeats", "1", "--start", start,
+  const auto b = run_process(DRAFTLAB_EXE, {"calibrate", "repose", "--fidelity", "check", "--target", "89", "--start", start,
                                             "--max-runs", "1", "--write-best", "--out", best});
   ASSERT_EQ(b.exit_status, 0) << b.err;
   EXPECT_NE(b.err.find("no run within"), std::string::npos) << b.err;

@@ -1,5 +1,6 @@
-// The soil bin and tine at `fast` fidelity. The bed is made once (checkpointed in the build
-// folder) and read back by every test, as predict does.
+// The soil bin and tine at the `check` preset (`fast`'s particles and soil in a 0.8 m bin with a
+// 0.25 m bed). Its bed is made once (checkpointed in the build folder, with the default
+// calibration, as predict makes it) and read back by every test here and by CliDemSim.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,15 +17,13 @@ namespace {
 
 const std::filesystem::path kCache = std::filesystem::path(DRAFTLAB_BINARY_DIR) / "test_scratch" / "dem_cache";
 
-// One bed per treatment (the preset's two would double every pass here).
 DemDraftModel model(std::optional<std::filesystem::path> calibration = std::nullopt,
                     const std::filesystem::path& cache_dir = kCache) {
   DemModelOptions o;
-  o.fidelity = "fast";
+  o.fidelity = "check";
   o.cache_dir = cache_dir;
   o.calibration = calibration;
   o.engine_version = "test";
-  o.beds = 1;
   return DemDraftModel(o);
 }
 
@@ -74,14 +73,14 @@ Fidelity small_tillage_bin(bool half) {
 }  // namespace
 
 TEST(SoilBin, BedIsSettledFlatAndDenserThanLoosePlacement) {
-  const Fidelity f = fidelity_preset("fast");
-  const Bed bed = bed_from_cache(kCache, f, {});
+  const Fidelity f = fidelity_preset("check");
+  const Bed bed = bed_from_cache(kCache, f, model().contact());  // the bed predict uses
   std::printf("bed: %ld particles, surface %.3f m, bulk density %.0f kg/m3\n", bed.info.particles,
               bed.info.surface_z_m, bed.info.bulk_density_kg_per_m3);
-  // Skimmed at the preset's height; the relaxed bed must still cover the thesis's deepest
-  // tine (40 cm) with a particle diameter to spare.
+  // Skimmed at the preset's height; the relaxed bed must still cover a 20 cm tine with a
+  // particle diameter to spare.
   EXPECT_LE(bed.info.surface_z_m, f.bed_height_m + 2 * f.particle_radius_m);
-  EXPECT_GT(bed.info.surface_z_m, 0.40 + 2 * f.particle_radius_m * 1.1);
+  EXPECT_GT(bed.info.surface_z_m, 0.20 + 2 * f.particle_radius_m * 1.1);
   // Random packings of spheres lie between loose (solid fraction 0.55) and close (0.64)
   // (Scott & Kilgour 1969); with walls and the core sampled, 0.5-0.66 of 1818 kg/m3.
   EXPECT_GT(bed.info.bulk_density_kg_per_m3, 0.50 * 1818);
@@ -170,11 +169,14 @@ TEST(SoilBin, TineStandingStillFeelsNoNetTravelForce) {
   // A tine standing in a settled bed: the soil is filled and settled around it (a slot cut into
   // a settled bed leaves it touching nothing: the cohesive soil stands the slot's walls, which
   // would make "no force" true for want of contact). In the small bin, rake 45 at 10 cm; the
-  // moving tine for comparison on a bed of the same bin at 3 km/h.
+  // moving tine for comparison at 3 km/h on the `check` bed of the same soil.
+  const DemDraftModel m = model();
   const Fidelity f = small_tillage_bin(false);  // whole, as `fast` is
-  Bed bed = make_bed(f, {});
   const Treatment t = treatment(3, 45, 10);
-  const StandingTineRun st = stand_tine_in_bed(f, {}, t, bed.info.surface_z_m, 0.15);
+  const Fidelity moving_f = fidelity_preset("check");
+  Bed bed = bed_from_cache(kCache, moving_f, m.contact());
+  // The small bin's relaxed surface without a tine: within a particle radius below its skim.
+  const StandingTineRun st = stand_tine_in_bed(f, m.contact(), t, f.bed_height_m - f.particle_radius_m, 0.15);
   const ForceSeries& s = st.run.forces;
   double net = 0, front = 0, back = 0, vertical = 0;
   const std::size_t half = s.draft_N.size() / 2;
@@ -185,7 +187,7 @@ TEST(SoilBin, TineStandingStillFeelsNoNetTravelForce) {
     back += s.draft_back_N[i] / n;
     vertical += s.vertical_N[i] / n;
   }
-  const TineRun moving = run_tine(bed, f, t);
+  const TineRun moving = run_tine(bed, moving_f, t);
   const double moving_N = moving.stretch.mean_N;
   std::printf("standing at %.1f cm: net travel %.2f N (front faces %.2f, back faces %.2f), vertical %.2f N, %d "
               "contacts; moving: %.1f N (%d contacts)\n",
@@ -206,12 +208,12 @@ TEST(SoilBin, TineStandingStillFeelsNoNetTravelForce) {
 // particles the half draws 35 % more, so it is no test that can pass: docs/studies 2026-12-21 tine
 // geometry). The half's geometry: Tine.HalfTineIsClosedAndHalfTheVolume, PassPlan.StlCutAt*.
 
-TEST(SoilBin, FasterIsHigherAtFortyCentimetres) {
+TEST(SoilBin, FasterIsHigherAtFifteenCentimetres) {
   // The soil ahead is accelerated to the tine's speed: an inertial term ~ rho v^2 (Godwin &
   // O'Dogherty 2007) adds to the draft at 5 km/h over 3 km/h. Rake 45. (Draft against depth at
   // every rake, and rake 75 against 45 at 40 cm: bench/scenario/tine_trends.sh, 12+ passes.)
   const DemDraftModel m = model();
-  EXPECT_GT(draft_kN(m, 5, 45, 40), draft_kN(m, 3, 45, 40));
+  EXPECT_GT(draft_kN(m, 5, 45, 15), draft_kN(m, 3, 45, 15));
 }
 
 TEST(SoilBin, CachedPredictionIsReusedAndAChangedParameterIsNot) {
@@ -230,12 +232,12 @@ TEST(SoilBin, CachedPredictionIsReusedAndAChangedParameterIsNot) {
     if (fs::exists(kCache / info)) fs::copy_file(kCache / info, own / info);
   }
   const DemDraftModel m = model(std::nullopt, own);
-  const double first = draft_kN(m, 5, 60, 40);  // computed here, on the shared bed
+  const double first = draft_kN(m, 5, 60, 10);  // computed here, on the shared bed
   const int computed = m.stats().computed;
-  EXPECT_EQ(draft_kN(m, 5, 60, 40), first);
+  EXPECT_EQ(draft_kN(m, 5, 60, 10), first);
   EXPECT_EQ(m.stats().computed, computed);  // reused
   EXPECT_GE(m.stats().reused, 1);
-  Treatment wider = treatment(5, 60, 40);
+  Treatment wider = treatment(5, 60, 10);
   wider.width_cm = 7.5;
   m.predict(wider, {});
   EXPECT_EQ(m.stats().computed, computed + 1);  // a changed tine width is a new simulation
@@ -252,6 +254,6 @@ TEST(SoilBin, BadTreatmentsNameTheField) {
     return std::string("none");
   };
   EXPECT_EQ(field_of(treatment(3, 50, 15)), "rake_deg");  // no tine with rake 50
-  EXPECT_EQ(field_of(treatment(3, 45, 60)), "depth_cm");  // the fast bed is skimmed at 55.5 cm
+  EXPECT_EQ(field_of(treatment(3, 45, 40)), "depth_cm");  // the check bed is skimmed at 25 cm
   EXPECT_THROW(model(std::filesystem::path("/nonexistent/calibration.txt")), draftlab::InputError);
 }

@@ -7,7 +7,7 @@
 
 namespace draftlab::scenario {
 
-std::vector<std::string> fidelity_names() { return {"fast", "thesis"}; }
+std::vector<std::string> fidelity_names() { return {"check", "fast", "thesis"}; }
 
 Fidelity fidelity_preset(const std::string& name) {
   Fidelity f;
@@ -75,6 +75,21 @@ Fidelity fidelity_preset(const std::string& name) {
     f.repose_repeats = 4;
     return f;
   }
+  if (name == "check") {
+    // `fast`'s particles, soil and pass rules in a bin cut to what a 15 cm tine needs (0.8 x 0.3 m,
+    // the bed 0.25 m deep, one bed): a whole prediction in about a minute of CPU, to check an
+    // install or a pipeline and for the test suite. Not converged: its drafts are not `fast`'s.
+    f = fidelity_preset("fast");
+    f.name = name;
+    f.bin_length_m = 0.8;
+    f.bin_height_m = 0.35;  // the plate 10 cm above the skim height, as `fast`
+    f.bed_height_m = 0.25;
+    f.fill_rate_per_s = 4000 / (0.4 * 0.2) * f.bin_length_m * f.bin_width_m;  // fast's rate per m2 of plate
+    f.beds = 1;
+    f.repose_cylinder_radius_m = 0.05;  // about 300 spheres of 6 mm: one heap in seconds
+    f.repose_repeats = 1;
+    return f;
+  }
   if (name == "thesis") {
     f.particle_radius_m = 0.004;
     f.spheres_per_particle = 3;
@@ -118,7 +133,7 @@ Fidelity fidelity_preset(const std::string& name) {
     f.repose_max_settle_time_s = 1.0;
     return f;
   }
-  throw InputError({.field = "--fidelity"}, "unknown fidelity '" + name + "' (known: fast, thesis)");
+  throw InputError({.field = "--fidelity"}, "unknown fidelity '" + name + "' (known: check, fast, thesis)");
 }
 
 double simulated_width_m(const Fidelity& f) { return f.symmetric_half ? f.bin_width_m / 2 : f.bin_width_m; }

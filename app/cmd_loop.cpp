@@ -8,6 +8,8 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
+#include <tuple>
 
 #include "command.hpp"
 #include "model_catalogue.hpp"
@@ -68,13 +70,13 @@ void print_summary(const loop::LoopResult& r) {
 }
 
 // The loop closed on the DEM: the effects fitted on its table are put into the DEM itself and
-// the treatments they change simulated again (cached), with the table's calibration scale.
-// What the scenario's public interface (DemModelOptions, the calibration file) can carry:
-// a working depth (attained_depth) and a per-block soil (spatial_strength, as the bond
-// strength: surface energy x the fitted strength ratio, an assumption: the bed's strength is
-// taken to follow its JKR surface energy). A layered bed and soil-steel adhesion have no
-// interface there yet and are said not simulated; additive terms (instrument drift, inertia)
-// are kept as fitted.
+// the treatments they change simulated again (cached), with the table's calibration scale:
+// the tine at its working depth (attained_depth), a bed per soil strength (spatial_strength, as
+// the bond strength: surface energy x the fitted ratio, an assumption: the bed's strength is taken
+// to follow its JKR surface energy), a layered bed (soil_layer: below the fitted depth the bond
+// x the fitted ratio) and soil-tine adhesion (tool_adhesion, as a soil-tine surface energy:
+// scenario::tool_surface_energy_for_adhesion_J_per_m2). Additive terms (instrument drift,
+// inertia) are kept as fitted.
 struct SimulatedStage {
   std::vector<double> predicted;
   loop::Metrics metrics;  // in sample: the scale and effect sizes were fitted on these runs
@@ -82,69 +84,96 @@ struct SimulatedStage {
   int computed = 0, reused = 0;
 };
 
+// What makes one DEM model of the simulated stage: its bed (strength, layer) and its tine's adhesion.
+struct DemVariant {
+  double strength_ratio = 1.0;
+  std::optional<double> layer_depth_cm;
+  double layer_ratio = 1.0;
+  double adhesion_kPa = 0.0;
+  auto operator<=>(const DemVariant&) const = default;
+};
+
+double rounded(double x) { return std::round(x * 1e6) / 1e6; }
+
+std::shared_ptr<const DraftModel> dem_variant_model(const SelectedModel& m, const DemVariant& v) {
+  if (v == DemVariant{}) return m.model;
+  auto o = m.dem_options;
+  if (v.strength_ratio != 1.0) {
+    scenario::Calibration c;
+    c.contact = m.dem->contact();
+    c.contact.surface_energy_J_per_m2 *= v.strength_ratio;
+    c.fidelity = m.dem_options.fidelity;
+    c.method = "loop-strength-ratio";
+    c.engine_version = DRAFTLAB_VERSION;
+    c.note = "surface energy x " + std::to_string(v.strength_ratio) + " for the loop's spatial_strength";
+    const auto dir = m.dem_options.cache_dir / "loop-strength";
+    std::filesystem::create_directories(dir);
+    char name[64];
+    std::snprintf(name, sizeof name, "ratio_%.6f.txt", v.strength_ratio);
+    scenario::write_calibration(dir / name, c);
+    o.calibration = dir / name;
+  }
+  if (v.layer_depth_cm) o.layer = scenario::DemModelOptions::Layer{*v.layer_depth_cm, v.layer_ratio};
+  if (v.adhesion_kPa > 0) o.tool_adhesion_kPa = v.adhesion_kPa;
+  return std::make_shared<scenario::DemDraftModel>(o);
+}
+
 std::optional<SimulatedStage> simulate_effects(const SelectedModel& m, const loop::LoopResult& r,
                                                const loop::Dataset& data, const loop::Baseline& baseline,
                                                bool& stop) {
   SimulatedStage out;
-  bool depth = false, strength = false;
+  bool depth = false, strength = false, layer = false, adhesion = false;
   for (const auto& e : r.effects) {
     if (e.name == "attained_depth") depth = true, out.simulated.push_back(e.name + " (the tine at its working depth)");
     else if (e.name == "spatial_strength")
       strength = true, out.simulated.push_back(e.name + " (a bed per strength: surface energy x ratio)");
     else if (e.name == "soil_layer")
-      out.not_simulated.push_back(e.name + ": dem/scenario has no layered bed in DemModelOptions");
+      layer = true, out.simulated.push_back(e.name + " (a layered bed: surface energy x ratio below the depth)");
     else if (e.name == "tool_adhesion")
-      out.not_simulated.push_back(e.name + ": dem/scenario has no soil-steel adhesion in DemModelOptions");
+      adhesion = true, out.simulated.push_back(e.name + " (soil-tine adhesion: a JKR surface energy on the tine)");
     else out.kept.push_back(e.name + " (additive, as fitted)");
   }
-  if (!depth && !strength) return std::nullopt;
+  if (!depth && !strength && !layer && !adhesion) return std::nullopt;
   const auto plans = loop::final_plans(r, data, baseline);
   double scale = 1.0;
   if (r.after.calibration.size() == 1 && r.after.calibration[0].name == "strength_scale")
     scale = r.after.calibration[0].value;
 
-  // One model per strength ratio (a bed each), the runs it predicts.
-  std::map<double, std::vector<std::size_t>> by_ratio;
+  // One model per bed and tine (a variant each), the runs it predicts.
+  std::map<DemVariant, std::vector<std::size_t>> by_variant;
   std::vector<Treatment> asked(data.runs.size());
   for (std::size_t i = 0; i < data.runs.size(); ++i) {
     asked[i] = data.runs[i].treatment;
     if (depth && plans[i].working_depth_cm != asked[i].depth_cm) asked[i].attained_depth_cm = plans[i].working_depth_cm;
-    const double ratio = strength ? std::round(plans[i].strength_ratio * 1e6) / 1e6 : 1.0;
-    by_ratio[ratio].push_back(i);
+    DemVariant v;
+    if (strength) v.strength_ratio = rounded(plans[i].strength_ratio);
+    if (layer && plans[i].layer_depth_cm && plans[i].layer_strength_ratio != 1.0)
+      v.layer_depth_cm = rounded(*plans[i].layer_depth_cm), v.layer_ratio = rounded(plans[i].layer_strength_ratio);
+    if (adhesion) v.adhesion_kPa = rounded(std::max(0.0, plans[i].adhesion_kPa));
+    by_variant[v].push_back(i);
   }
   std::vector<Treatment> all;
-  for (const auto& [ratio, runs] : by_ratio)
+  int variant_no = 0;
+  for (const auto& [variant, runs] : by_variant) {
     for (auto i : runs) {
       Treatment t = asked[i];
-      t.block = static_cast<int>(std::lround(ratio * 1e6));  // distinct per bed for the count
+      t.block = variant_no;  // distinct per bed for the count
       all.push_back(t);
     }
-  const DemCost cost = dem_cost(m.dem_options.fidelity, all, static_cast<int>(by_ratio.size()), m.dem_options.beds);
+    ++variant_no;
+  }
+  // A bed per strength and layer; the tine's adhesion shares its bed.
+  std::set<std::tuple<double, std::optional<double>, double>> beds;
+  for (const auto& [v, runs] : by_variant) beds.insert({v.strength_ratio, v.layer_depth_cm, v.layer_ratio});
+  const DemCost cost = dem_cost(m.dem_options.fidelity, all, static_cast<int>(beds.size()), m.dem_options.beds);
   std::fprintf(stderr, "draftlab loop: simulating the effects on the dem: %s\n", cost.text.c_str());
   if (m.estimate_only) {
     stop = true;
     return std::nullopt;
   }
   out.predicted.assign(data.runs.size(), 0.0);
-  for (const auto& [ratio, runs] : by_ratio) {
-    std::shared_ptr<const DraftModel> model = m.model;
-    if (ratio != 1.0) {
-      scenario::Calibration c;
-      c.contact = m.dem->contact();
-      c.contact.surface_energy_J_per_m2 *= ratio;
-      c.fidelity = m.dem_options.fidelity;
-      c.method = "loop-strength-ratio";
-      c.engine_version = DRAFTLAB_VERSION;
-      c.note = "surface energy x " + std::to_string(ratio) + " for the loop's spatial_strength";
-      const auto dir = m.dem_options.cache_dir / "loop-strength";
-      std::filesystem::create_directories(dir);
-      char name[64];
-      std::snprintf(name, sizeof name, "ratio_%.6f.txt", ratio);
-      scenario::write_calibration(dir / name, c);
-      auto o = m.dem_options;
-      o.calibration = dir / name;
-      model = std::make_shared<scenario::DemDraftModel>(o);
-    }
+  for (const auto& [variant, runs] : by_variant) {
+    const std::shared_ptr<const DraftModel> model = dem_variant_model(m, variant);
     std::vector<Treatment> ts;
     for (auto i : runs) ts.push_back(asked[i]);
     const auto rows = models::predict_table(*model, ts, m.soil);

@@ -16,10 +16,11 @@ namespace draftlab::app {
 
 namespace {
 
-// The engine's throughput on this class of machine: 2.8e6-4.2e6 sphere-steps per CPU second
-// over beds and passes (README, DEM scenarios: the profiling of the thesis bed). An estimate
-// for planning, not a measurement of this run.
-constexpr double kSphereStepsPerCpuS = 3.0e6;
+// The engine's throughput on this class of machine, one thread: a bed's fill and settle 6.7e5
+// sphere-steps per CPU s (shot in at 20 m/s the lists are rebuilt every few steps), a tine pass 2.0e6
+// (the `check` preset, docs/studies/2026-12-22-dem-cost.md). For planning, not a measurement of this run.
+constexpr double kBedSphereStepsPerCpuS = 6.7e5;
+constexpr double kPassSphereStepsPerCpuS = 2.0e6;
 
 scenario::DemModelOptions dem_options_from(const QCommandLineParser& p) {
   scenario::DemModelOptions o;
@@ -30,6 +31,13 @@ scenario::DemModelOptions dem_options_from(const QCommandLineParser& p) {
   if (p.optionNames().contains("tine-stl") && p.isSet("tine-stl")) o.tine_stl = to_std(p.value("tine-stl"));
   o.threads = static_cast<int>(number_value(p, "threads"));
   if (p.isSet("beds")) o.beds = static_cast<int>(integer_value(p, "beds", 1, 100));
+  if (p.isSet("layer-depth-cm") != p.isSet("layer-strength-ratio"))
+    throw InputError({"", std::nullopt, p.isSet("layer-depth-cm") ? "--layer-strength-ratio" : "--layer-depth-cm"},
+                     "a layer needs both --layer-depth-cm and --layer-strength-ratio");
+  if (p.isSet("layer-depth-cm"))
+    o.layer = scenario::DemModelOptions::Layer{number_value(p, "layer-depth-cm", 0.1, 1000),
+                                               number_value(p, "layer-strength-ratio", 0.01, 100)};
+  if (p.isSet("tool-adhesion-kpa")) o.tool_adhesion_kPa = number_value(p, "tool-adhesion-kpa", 0, 1000);
   o.notes = stderr;
   if (o.threads < 0) throw InputError({"", std::nullopt, "--threads"}, "must be 0 (the default) or more");
   o.progress = isatty(fileno(stderr)) ? stderr : nullptr;
@@ -66,6 +74,10 @@ void add_model_options(QCommandLineParser& p, const std::string& default_model, 
   p.addOption({"threads", "dem: OpenMP threads (0: the default)", "n", "0"});
   p.addOption({"beds", "dem: beds per treatment, the draft their mean (default: the preset's; fast 2)", "n"});
   p.addOption({"estimate-cost", "dem: say what the simulations would cost, then stop without running them"});
+  p.addOption({"layer-depth-cm", "dem: a layered bed: below this depth the soil bonds --layer-strength-ratio times as strongly",
+               "cm"});
+  p.addOption({"layer-strength-ratio", "dem: the layer's bond (surface energy) over the soil's", "ratio"});
+  p.addOption({"tool-adhesion-kpa", "dem: soil-tine adhesion on the tool face (a soil-tine surface energy)", "kPa"});
   if (dem_outputs) {
     p.addOption({"vtk", "dem: write ParaView frames of each treatment under this folder", "dir"});
     p.addOption({"tine-stl",
@@ -136,15 +148,15 @@ DemCost dem_cost(const std::string& fidelity, const std::vector<Treatment>& trea
         per_soil * spheres * scenario::pass_length_m(f, units::cm_to_m(t.working_depth_cm())) / v / dt;
     c.passes += per_soil;
   }
-  c.cpu_s = (c.beds * c.bed_sphere_steps + c.pass_sphere_steps) / kSphereStepsPerCpuS;
+  c.cpu_s = c.beds * c.bed_sphere_steps / kBedSphereStepsPerCpuS + c.pass_sphere_steps / kPassSphereStepsPerCpuS;
   char buf[512];
   std::snprintf(buf, sizeof buf,
                 "%d distinct treatment%s at fidelity %s: %d bed%s of %.0f spheres (%.2g sphere-steps each) and "
-                "%d tine pass%s (%.2g sphere-steps), about %s of CPU if nothing is cached (at %.1g sphere-steps "
-                "per CPU s); cached results cost nothing",
+                "%d tine pass%s (%.2g sphere-steps), about %s of CPU if nothing is cached (at %.2g sphere-steps "
+                "per CPU s in a bed, %.2g in a pass); cached results cost nothing",
                 c.treatments, c.treatments == 1 ? "" : "s", f.name.c_str(), c.beds, c.beds == 1 ? "" : "s", spheres,
                 c.bed_sphere_steps, c.passes, c.passes == 1 ? "" : "es", c.pass_sphere_steps,
-                duration_text(c.cpu_s).c_str(), kSphereStepsPerCpuS);
+                duration_text(c.cpu_s).c_str(), kBedSphereStepsPerCpuS, kPassSphereStepsPerCpuS);
   c.text = buf;
   return c;
 }

@@ -80,8 +80,7 @@ TEST(ModelCatalogue, CompareAndStudyAcceptTheDem) {
 TEST(ModelCatalogue, TheCostEstimateCountsEveryBedAndEveryPass) {
   // Source: the `fast` preset (dem/scenario fidelity.cpp) makes 2 beds of one soil and draws every
   // treatment through each; Appendix B has 24 treatments, so 2 beds and 48 passes; --beds 3 gives 3
-  // and 72. (The rate, 3e6 sphere-steps per CPU s, was measured on the earlier scenario and is not
-  // re-measured on this one: the estimate's time is not asserted here.)
+  // and 72. (The rates are measured on one machine and not asserted here.)
   for (const auto& [beds, want_beds, want_passes] :
        std::vector<std::tuple<std::string, int, int>>{{"", 2, 48}, {"3", 3, 72}}) {
     std::vector<std::string> args{"predict", "--model", "dem", "--fidelity", "fast", "--treatments", kThesis,

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 
 #include "draftlab/core/error.hpp"
 #include "draftlab/dem/contact/normal/jkr.hpp"
@@ -139,6 +140,35 @@ TEST(Sjkr, ForceIsHertzMinusEnergyDensityTimesArea) {
 }
 
 }  // namespace
+// A body's contact material changed in place (a layered bed's lower soil): two soil spheres
+// just touching feel no force under Hertz (delta = 0); under JKR at delta = 0, a^3 = 2 pi gamma
+// R*^2 / E*, so F = 4 E* a^3 / (3 R*) - sqrt(8 pi gamma E* a^3) = -4/3 pi gamma R* (attractive).
+TEST(SetMaterial, ABodyTakesTheNewMaterialsLawAtTheNextStep) {
+  auto [s, soil_id, steel_id] = make_system(Interaction{.restitution = 0.5, .static_friction = 0.4});
+  const int sticky = s.add_material({"soil_layer", 1e7, 0.25, 1818});
+  s.set_interaction(sticky, sticky, jkr(1.0));
+  s.set_interaction(sticky, soil_id, jkr(1.0));
+  s.set_interaction(sticky, steel_id, {});
+  const BodyId a = s.add_sphere({0, 0, 0}, kR, soil_id);
+  const BodyId b = s.add_sphere({2 * kR, 0, 0}, kR, soil_id);
+  // A step short enough that the pull moves the spheres by a negligible overlap within it (the
+  // force is taken after the step's drift: ~1e-7 of it at 1e-3 of the Rayleigh step).
+  s.set_time_step(1e-3 * s.rayleigh_time_step());
+  s.step();
+  EXPECT_EQ(s.contact_force(a).x(), 0.0);  // Hertz at zero overlap
+  EXPECT_EQ(s.set_material([&](const BodyState& x) { return x.id == b; }, sticky), 1u);
+  s.step();
+  const double pull_N = 4.0 / 3.0 * std::numbers::pi * kGamma * (kR / 2);
+  EXPECT_NEAR(s.contact_force(a).x(), pull_N, 1e-6 * pull_N);  // pulled towards b: soil-layer pairs are JKR
+  // Masses stay, so a material of another density is refused.
+  const int heavy = s.add_material({"heavy", 1e7, 0.25, 2600});
+  s.set_interaction(heavy, heavy, {});
+  s.set_interaction(heavy, soil_id, {});
+  s.set_interaction(heavy, sticky, {});
+  s.set_interaction(heavy, steel_id, {});
+  EXPECT_THROW(s.set_material([](const BodyState&) { return true; }, heavy), std::invalid_argument);
+}
+
 }  // namespace draftlab::dem
 
 namespace draftlab::dem {

@@ -216,6 +216,49 @@ TEST(SoilBin, FasterIsHigherAtFifteenCentimetres) {
   EXPECT_GT(draft_kN(m, 5, 45, 15), draft_kN(m, 3, 45, 15));
 }
 
+// The effects the loop puts into the DEM, on the shared bed. Soil-tine adhesion adds to the draft
+// (an adhesion term adds to a tine's draft, McKyes 1985; "more" is beyond the plain pass's 95 %
+// interval). The layered bed is the shared bed with every particle whose centre lies deeper than
+// the layer's depth given the layer's soil: what a stronger layer does to the draft is measured in
+// docs/studies/2026-12-22-dem-cost.md (at `check` it does not raise it), not asserted here.
+TEST(SoilBin, ToolAdhesionAddsToTheDraftAndALayeredBedTakesItsSoilBelowTheDepth) {
+  const DemDraftModel plain = model();
+  const auto base = plain.predict(treatment(5, 45, 15), {});  // FasterIsHigher's pass, from the cache
+  DemModelOptions o;
+  o.fidelity = "check";
+  o.cache_dir = kCache;
+  o.engine_version = "test";
+  o.tool_adhesion_kPa = 10;
+  const auto sticky = DemDraftModel(o).predict(treatment(5, 45, 15), {});
+  std::printf("plain %.4f kN [%.4f, %.4f]; tool adhesion 10 kPa: %.4f kN\n", base.draft_kN, *base.draft_ci_low_kN,
+              *base.draft_ci_high_kN, sticky.draft_kN);
+  EXPECT_GT(sticky.draft_kN, *base.draft_ci_high_kN);
+
+  Fidelity f = fidelity_preset("check");
+  const Bed one_soil = bed_from_cache(kCache, f, plain.contact());
+  f.layer_depth_m = 0.08;
+  f.layer_surface_energy_ratio = 2;
+  const Bed layered = bed_from_cache(kCache, f, plain.contact());
+  ASSERT_GE(layered.layer, 0);
+  const auto z = one_soil.system.sphere_positions();
+  const auto m = layered.system.sphere_materials();
+  const double below_z = one_soil.info.surface_z_m - f.layer_depth_m;
+  long deep = 0, in_layer = 0;
+  for (const auto& p : z) deep += p.z() < below_z;
+  for (auto k : m) in_layer += k == layered.layer;
+  std::printf("one-soil bed: %ld of %zu sphere centres below %.3f m; layered bed: %ld in the layer's soil\n", deep,
+              z.size(), below_z, in_layer);
+  EXPECT_EQ(in_layer, deep);  // the same bed, the layer given before its relax
+  EXPECT_EQ(m.size(), z.size());
+
+  // A layer outside the bed, and negative adhesion, are refused naming the field.
+  o.tool_adhesion_kPa = -1;
+  EXPECT_THROW(DemDraftModel{o}, draftlab::InputError);
+  o.tool_adhesion_kPa.reset();
+  o.layer = DemModelOptions::Layer{30, 2};
+  EXPECT_THROW(DemDraftModel{o}, draftlab::InputError);
+}
+
 TEST(SoilBin, CachedPredictionIsReusedAndAChangedParameterIsNot) {
   // A result cache of its own holding only the shared beds (bed_HASH.dlckpt and its HASH.txt):
   // in the shared one a rerun of the suite would find the wider tine's result of the last run.

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "draftlab/dem/contact/model.hpp"
+#include "draftlab/core/error.hpp"
 #include "system_impl.hpp"
 
 namespace draftlab::dem {
@@ -369,8 +370,28 @@ void build_surface_contacts(System::Impl& s, const Bins& bins, double r_max, dou
 
 // The steps of a list build: the range, the bodies reordered along the cells, the spheres binned,
 // the pair list and the surface candidates (each carrying over the history it had), the blocks.
+// Every pair of materials that can touch (sphere-sphere, sphere-surface) needs an interaction: an
+// unset one would read zero stiffness from the table and let the spheres pass through.
+void System::Impl::require_interactions() const {
+  const std::size_t n = materials.size();
+  std::vector<char> sphere_material(n, 0);
+  for (auto m : spheres.material) sphere_material[m] = 1;
+  auto require = [&](std::size_t a, std::size_t b) {
+    if (!interactions[a][b])
+      throw InputError({.field = "interaction"}, "no interaction set between materials '" + materials[a].name +
+                                                     "' and '" + materials[b].name + "', which can touch");
+  };
+  for (std::size_t a = 0; a < n; ++a) {
+    if (!sphere_material[a]) continue;
+    for (std::size_t b = a; b < n; ++b)
+      if (sphere_material[b]) require(a, b);
+    for (const auto& surface : surfaces) require(a, static_cast<std::size_t>(surface.material));
+  }
+}
+
 void System::Impl::rebuild(ContactHistory history) {
   ++rebuilds;
+  require_interactions();
   double r_max = 0;
   for (double r : spheres.radius) r_max = std::max(r_max, r);
   skin = settings.skin_m > 0 ? settings.skin_m : 0.5 * r_max;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <sstream>
+#include <stdexcept>
 
 #include "draftlab/core/error.hpp"
 #include "draftlab/dem/contact/normal/hertz.hpp"
@@ -40,6 +41,10 @@ void System::set_interaction(int a, int b, const Interaction& in) {
 }
 
 const Material& System::material(int id) const { return impl_->materials.at(id); }
+
+std::optional<Interaction> System::interaction(int a, int b) const { return impl_->interactions.at(a).at(b); }
+
+int System::material_count() const { return static_cast<int>(impl_->materials.size()); }
 
 void System::Impl::refresh_table() {
   if (!table_dirty) return;
@@ -213,6 +218,28 @@ void System::remove_bodies(const std::function<bool(const BodyState&)>& predicat
   s.refresh_table();  // the lists' reach depends on the pairs' coefficients
   s.update_spheres();
   s.rebuild(std::move(history));
+}
+
+std::size_t System::set_material(const std::function<bool(const BodyState&)>& predicate, int material) {
+  check_material_id(*impl_, material);
+  Impl& s = *impl_;
+  const std::vector<BodyState> all = bodies();
+  std::size_t changed = 0;
+  for (std::size_t b = 0; b < all.size(); ++b) {
+    if (!predicate(all[b])) continue;
+    const std::uint32_t first = s.bodies.sphere_begin[b];
+    for (std::uint32_t k = 0; k < s.bodies.sphere_count[b]; ++k) {
+      std::uint16_t& m = s.spheres.material[first + k];
+      if (s.materials[m].density_kg_per_m3 != s.materials[material].density_kg_per_m3)
+        throw std::invalid_argument("set_material: '" + s.materials[material].name + "' has another density than '" +
+                                    s.materials[m].name + "' (the bodies' masses would be wrong)");
+      m = static_cast<std::uint16_t>(material);
+    }
+    ++changed;
+  }
+  // The pairs' coefficients (and the contact range) are taken at the next list build.
+  if (changed > 0) s.lists_dirty = true, s.forces_valid = false;
+  return changed;
 }
 
 // --- surfaces ---------------------------------------------------------------------------------
@@ -457,6 +484,7 @@ Vec3 System::contact_force(BodyId id) const { return impl_->bodies.force[impl_->
 
 std::span<const Vec3> System::sphere_positions() const { return impl_->spheres.x; }
 std::span<const double> System::sphere_radii() const { return impl_->spheres.radius; }
+std::span<const std::uint16_t> System::sphere_materials() const { return impl_->spheres.material; }
 std::vector<Vec3> System::sphere_velocities() const {
   const Spheres& S = impl_->spheres;
   const Bodies& B = impl_->bodies;

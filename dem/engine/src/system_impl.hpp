@@ -282,6 +282,7 @@ struct System::Impl {
   };
   ContactHistory saved_history() const;
   double contact_range(double r_max) const;
+  void require_interactions() const;
   void rebuild();
   void rebuild(ContactHistory history);
   // The steps themselves (stepper.cpp): one OpenMP parallel region per run of steps between

@@ -8,6 +8,7 @@
 #include "draftlab/core/error.hpp"
 #include "draftlab/core/units.hpp"
 #include "draftlab/scenario/cache.hpp"
+#include "draftlab/scenario/soil.hpp"
 #include "draftlab/scenario/soil_bin.hpp"
 
 namespace draftlab::scenario {
@@ -64,6 +65,22 @@ DemDraftModel::DemDraftModel(DemModelOptions options)
     contact_ = c.contact;
     // A soil calibration (format 2) also sets the particles' density its bed was calibrated with.
     fidelity_.particle_density_kg_per_m3 = c.particle_density_kg_per_m3;
+  }
+  if (options_.layer) {
+    const auto& l = *options_.layer;
+    if (!(l.depth_cm > 0) || !(units::cm_to_m(l.depth_cm) < fidelity_.bed_height_m))
+      throw InputError({.field = "layer depth_cm"}, "a layer at " + key_number(l.depth_cm) + " cm is not inside the " +
+                                                        fidelity_.name + " bed");
+    if (!(l.strength_ratio > 0) || !std::isfinite(l.strength_ratio))
+      throw InputError({.field = "layer strength_ratio"}, "a layer's strength ratio must be > 0");
+    fidelity_.layer_depth_m = units::cm_to_m(l.depth_cm);
+    fidelity_.layer_surface_energy_ratio = l.strength_ratio;
+  }
+  if (options_.tool_adhesion_kPa) {
+    if (!(*options_.tool_adhesion_kPa >= 0) || !std::isfinite(*options_.tool_adhesion_kPa))
+      throw InputError({.field = "adhesion_kPa"}, "tool adhesion must be >= 0 kPa");
+    fidelity_.tool_surface_energy_J_per_m2 =
+        tool_surface_energy_for_adhesion_J_per_m2(*options_.tool_adhesion_kPa, fidelity_, contact_);
   }
   if (options_.tine_stl) {
     state_->stl = dem::read_stl(*options_.tine_stl);

@@ -88,6 +88,10 @@ Fidelity fidelity_preset(const std::string& name) {
     f.beds = 1;
     f.repose_cylinder_radius_m = 0.05;  // about 300 spheres of 6 mm: one heap in seconds
     f.repose_repeats = 1;
+    // The measuring stretch of a 15 cm pass here is 5-6 particle diameters long, so the thirds the
+    // drift check compares scatter widely: -32 % and +44 % on layered beds (rake 45, 15 cm,
+    // docs/studies 2026-12-22 dem cost), 10 % on the plain one.
+    f.steady_drift_fraction = 0.5;
     return f;
   }
   if (name == "thesis") {
@@ -162,6 +166,10 @@ std::string describe_bed(const Fidelity& f) {
   n("bed_seed", f.bed_seed);
   n("frictionless_walls", f.frictionless_walls);
   n("symmetric_half", f.symmetric_half);
+  if (f.layer_depth_m > 0) {  // only when layered, so the keys of one-soil beds are as before
+    n("layer_depth_m", f.layer_depth_m);
+    n("layer_surface_energy_ratio", f.layer_surface_energy_ratio);
+  }
   return o.str();
 }
 
@@ -182,6 +190,7 @@ std::string describe(const Fidelity& f) {
   n("tine_stop_per_depth", f.tine_stop_per_depth);
   n("force_sample_interval_s", f.force_sample_interval_s);
   n("steady_drift_fraction", f.steady_drift_fraction);
+  if (f.tool_surface_energy_J_per_m2 >= 0) n("tool_surface_energy_J_per_m2", f.tool_surface_energy_J_per_m2);
   n("repose_particle_radius_m", f.repose_particle_radius_m);
   n("repose_cylinder_radius_m", f.repose_cylinder_radius_m);
   n("repose_fill_height_m", f.repose_fill_height_m);

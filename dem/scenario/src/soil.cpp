@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 
 namespace draftlab::scenario {
 namespace {
@@ -53,6 +54,49 @@ dem::System make_soil_system(const ContactParameters& p, const Fidelity& f, doub
   steel.surface_energy_J_per_m2 = 0;
   s.set_interaction(ids.steel, ids.steel, steel);
   return s;
+}
+
+int add_layer_soil(dem::System& s, const ContactParameters& p, const Fidelity& f, double particle_radius_m,
+                   const SoilIds& ids) {
+  dem::Material m = soil_material(f.particle_density_kg_per_m3);
+  m.name = "soil_layer";
+  const int layer = s.add_material(m);
+  // With every other material (floor, walls) as the soil; with the soil and itself, stronger.
+  for (int other = 0; other < layer; ++other)
+    if (const auto in = s.interaction(ids.soil, other); in && other != ids.soil) s.set_interaction(layer, other, *in);
+  ContactParameters stronger = p;
+  stronger.surface_energy_J_per_m2 *= f.layer_surface_energy_ratio;
+  const dem::Interaction in = soil_interaction(stronger, f, particle_radius_m);
+  s.set_interaction(layer, layer, in);
+  s.set_interaction(ids.soil, layer, in);
+  return layer;
+}
+
+int add_tine_material(dem::System& s, const ContactParameters& p, const Fidelity& f, double particle_radius_m,
+                      const SoilIds& ids, int layer) {
+  if (f.tool_surface_energy_J_per_m2 < 0) return ids.steel;
+  dem::Material m = steel_material();
+  m.name = "tine";
+  const int tine = s.add_material(m);
+  dem::Interaction in = soil_interaction(p, f, particle_radius_m);
+  in.surface_energy_J_per_m2 = f.tool_surface_energy_J_per_m2;  // at the particles' size, not scaled again
+  in.cohesion = in.surface_energy_J_per_m2 > 0 ? dem::Cohesion::jkr : dem::Cohesion::none;
+  s.set_interaction(ids.soil, tine, in);
+  if (layer >= 0) s.set_interaction(layer, tine, in);
+  dem::Interaction steel = in;
+  steel.cohesion = dem::Cohesion::none;
+  steel.surface_energy_J_per_m2 = 0;
+  s.set_interaction(ids.steel, tine, steel);
+  s.set_interaction(tine, tine, steel);
+  return tine;
+}
+
+double tool_surface_energy_for_adhesion_J_per_m2(double adhesion_kPa, const Fidelity& f, const ContactParameters& p) {
+  constexpr double kCoverage = 0.547;  // jamming limit of random sequential adsorption of disks
+  const double mu = p.static_friction;
+  if (!(adhesion_kPa >= 0) || !(mu > 0))
+    throw std::invalid_argument("tool adhesion needs adhesion_kPa >= 0 and a soil with static friction > 0");
+  return adhesion_kPa * 1e3 * f.particle_radius_m / (1.5 * kCoverage * mu);
 }
 
 dem::ClumpTemplate thesis_clump(double sphere_radius_m, double scale, double density_kg_per_m3) {

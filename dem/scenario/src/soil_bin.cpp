@@ -318,7 +318,7 @@ Bed make_bed_around(const Fidelity& f, const ContactParameters& p, int threads, 
   const auto t0 = std::chrono::steady_clock::now();
   const double R = f.particle_radius_m;
   SoilIds ids;
-  Bed bed{make_soil_system(p, f, R, ids, threads), {}, ids.soil, ids.steel};
+  Bed bed{make_soil_system(p, f, R, ids, threads), {}, ids.soil, ids.steel, -1, p};
   dem::System& s = bed.system;
   const double W = simulated_width_m(f);
   add_bin_walls(s, f, p, ids.steel);
@@ -430,9 +430,33 @@ double bed_top_m(const dem::System& s, const Fidelity& f) {
   return tops[static_cast<std::size_t>(0.9 * static_cast<double>(tops.size() - 1))];
 }
 
+namespace {
+
+Fidelity without_layer(Fidelity f) {
+  f.layer_depth_m = 0;
+  f.layer_surface_energy_ratio = 1;
+  return f;
+}
+
+// The layer put into a made bed: the particles whose centres lie deeper than layer_depth_m below
+// its surface take the layer's soil, then the bed relaxes again so the new bonds settle.
+void apply_layer(Bed& bed, const Fidelity& f, const Progress& progress) {
+  if (!(f.layer_depth_m > 0)) return;
+  bed.layer = add_layer_soil(bed.system, bed.contact, f, f.particle_radius_m, {bed.soil, bed.steel});
+  const double below_z = bed.info.surface_z_m - f.layer_depth_m;
+  bed.system.set_material([&](const dem::BodyState& b) { return b.position.z() < below_z; }, bed.layer);
+  run_for(bed.system, f.relax_time_s, bed.info.sphere_steps, progress, "relax");
+  bed.info.surface_z_m = bed_top_m(bed.system, f);
+  bed.info.bulk_density_kg_per_m3 = core_bulk_density(bed.system, f, bed.info.surface_z_m);
+}
+
+}  // namespace
+
 Bed make_bed(const Fidelity& f, const ContactParameters& p, int threads, const Progress& progress,
              const std::optional<BedSaves>& saves) {
-  return make_bed_around(f, p, threads, progress, nullptr, nullptr, saves);
+  Bed bed = make_bed_around(without_layer(f), p, threads, progress, nullptr, nullptr, saves);
+  apply_layer(bed, f, progress);
+  return bed;
 }
 
 void remove_saved_bed(const std::filesystem::path& stem) {
@@ -449,7 +473,7 @@ Bed bed_from_cache(const std::filesystem::path& dir, const Fidelity& f, const Co
   PredictionCache info_cache(dir);
   if (const auto info = info_cache.find(key); info && std::filesystem::exists(ckpt)) {
     Bed bed{dem::System::read_checkpoint(ckpt), {}, static_cast<int>(info->at("soil")),
-            static_cast<int>(info->at("steel"))};
+            static_cast<int>(info->at("steel")), info->count("layer") ? static_cast<int>(info->at("layer")) : -1, p};
     bed.system.set_threads(threads);
     bed.info.surface_z_m = info->at("surface_z_m");
     bed.info.bulk_density_kg_per_m3 = info->at("bulk_density_kg_per_m3");
@@ -460,13 +484,16 @@ Bed bed_from_cache(const std::filesystem::path& dir, const Fidelity& f, const Co
   }
   std::filesystem::create_directories(dir);
   // A bed of the `thesis` preset fills for tens of hours: saved as it goes, a killed run resumes.
+  // A layered bed is the soil's own bed (cached under its own key) with the layer put in.
   const std::filesystem::path stem = dir / ("bed_" + fnv1a_hex(key) + ".partial");
-  Bed bed = make_bed(f, p, threads, progress, BedSaves{stem, save_every_s});
+  Bed bed = f.layer_depth_m > 0 ? bed_from_cache(dir, without_layer(f), p, threads, progress, save_every_s)
+                                : make_bed(f, p, threads, progress, BedSaves{stem, save_every_s});
+  apply_layer(bed, f, progress);
   auto tmp = ckpt;
   tmp += ".tmp";
   bed.system.write_checkpoint(tmp);
   std::filesystem::rename(tmp, ckpt);
-  info_cache.store(key, {{"soil", bed.soil},
+  std::map<std::string, double> info = {{"soil", bed.soil},
                          {"steel", bed.steel},
                          {"surface_z_m", bed.info.surface_z_m},
                          {"bulk_density_kg_per_m3", bed.info.bulk_density_kg_per_m3},
@@ -474,7 +501,9 @@ Bed bed_from_cache(const std::filesystem::path& dir, const Fidelity& f, const Co
                          {"spheres", static_cast<double>(bed.info.spheres)},
                          {"factory_failed", static_cast<double>(bed.info.factory_failed)},
                          {"wall_s", bed.info.wall_s},
-                         {"sphere_steps", static_cast<double>(bed.info.sphere_steps)}});
+                         {"sphere_steps", static_cast<double>(bed.info.sphere_steps)}};
+  if (bed.layer >= 0) info["layer"] = bed.layer;
+  info_cache.store(key, info);
   remove_saved_bed(stem);
   return bed;
 }
@@ -598,7 +627,8 @@ TineRun run_tine(Bed& bed, const Fidelity& f, const Treatment& t, const TineRunO
   s.remove_bodies(placed.overlaps);
   run.removed_for_slot = static_cast<long>(before - s.body_count());
   const double v = o.move ? units::kph_to_m_per_s(t.speed_kph) : 0.0;
-  const int tine = s.add_mesh(placed.mesh, bed.steel, {.velocity = dem::Vec3(v, 0, 0)}, "tine");
+  const int tine_material = add_tine_material(s, bed.contact, f, f.particle_radius_m, {bed.soil, bed.steel}, bed.layer);
+  const int tine = s.add_mesh(placed.mesh, tine_material, {.velocity = dem::Vec3(v, 0, 0)}, "tine");
   std::optional<std::pair<double, double>> stretch;
   if (o.move) stretch = std::make_pair(plan.measure_from_m, plan.measure_to_m);
   record_forces(s, tine, placed, f, o.duration_s.value_or(o.move ? plan.travel_m / v : 0.2), v, stretch, o.vtk_dir,

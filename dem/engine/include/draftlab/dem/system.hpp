@@ -12,6 +12,7 @@
 //   sys.set_time_step(0.2 * sys.rayleigh_time_step());
 //   sys.run(1000);
 //   Vec3 x = sys.position(b);
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -87,6 +88,9 @@ class System {
   void set_interaction(int material_a, int material_b, const Interaction& in);
   const Material& material(int id) const;
   const PairCoefficients& coefficients(int material_a, int material_b) const;
+  // The interaction set for a pair, or none.
+  std::optional<Interaction> interaction(int material_a, int material_b) const;
+  int material_count() const;
 
   BodyId add_sphere(const Vec3& position, double radius_m, int material, const Vec3& velocity = Vec3::Zero(),
                     const Vec3& angular_velocity = Vec3::Zero());
@@ -95,6 +99,10 @@ class System {
   // A body that moves with a prescribed velocity and ignores forces (e.g. a probe).
   void set_prescribed_velocity(BodyId body, const Vec3& velocity, const Vec3& angular_velocity = Vec3::Zero());
   void remove_bodies(const std::function<bool(const BodyState&)>& predicate);
+  // Gives every sphere of the bodies the predicate picks the contact material `material` (e.g. a
+  // stronger soil below a depth). Masses stay: a material of another density is refused
+  // (std::invalid_argument). Returns how many bodies changed.
+  std::size_t set_material(const std::function<bool(const BodyState&)>& predicate, int material);
 
   int add_plane(const Plane& plane, int material, const Motion& motion = {}, const std::string& name = "plane");
   // Five (open_top) or six inward-facing planes of an axis-aligned box; returns the first id.
@@ -134,6 +142,7 @@ class System {
 
   std::span<const Vec3> sphere_positions() const;
   std::span<const double> sphere_radii() const;
+  std::span<const std::uint16_t> sphere_materials() const;
   std::vector<Vec3> sphere_velocities() const;  // centre velocities at the current time
   std::vector<BodyId> sphere_bodies() const;
 

@@ -31,6 +31,15 @@ struct DemModelOptions {
   std::optional<std::filesystem::path> tine_stl;     // any tine instead of the parametric one
   std::set<double> rakes_deg = {30, 45, 60, 75};     // the thesis's tines (thesis 4.2.1)
   std::optional<int> beds;                           // beds per treatment (default: the preset's)
+  // Effects the loop puts into the DEM (loop --simulate-effects): a layered bed whose soil below
+  // depth_cm bonds strength_ratio times as strongly (surface energy), and soil-tine adhesion
+  // (tool_surface_energy_for_adhesion_J_per_m2). Both are part of every cache key.
+  struct Layer {
+    double depth_cm = 0;
+    double strength_ratio = 1;
+  };
+  std::optional<Layer> layer;
+  std::optional<double> tool_adhesion_kPa;
   int threads = 0;
   std::FILE* progress = nullptr;                     // the study's progress line goes here when set
   std::FILE* notes = nullptr;                        // notes (a cached result re-simulated for --vtk)

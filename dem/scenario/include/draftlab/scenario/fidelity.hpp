@@ -54,6 +54,15 @@ struct Fidelity {
   bool symmetric_half = false;
   // Beds per soil that every treatment is run on; the draft is their mean, with their spread.
   int beds = 1;
+  // A layered bed (the loop's soil_layer put into the DEM): below layer_depth_m under the relaxed
+  // surface the particles bond with layer_surface_energy_ratio times the soil's surface energy (a
+  // pan or compacted subsoil taken as a stronger bond, not a denser packing). 0: one soil.
+  double layer_depth_m = 0;
+  double layer_surface_energy_ratio = 1;
+  // Soil-tine adhesion (the loop's tool_adhesion put into the DEM): the JKR surface energy of the
+  // soil-tine contact at the particles' size, J/m2. Negative: the soil's own, as the thesis's EDEM
+  // (one interaction for soil-soil and soil-steel). The bin's walls and floor keep theirs.
+  double tool_surface_energy_J_per_m2 = -1;
   // Tine run. The tine (thesis_tine): a raked blade of tine_blade_height_m (vertical) and a vertical
   // shank of tine_shank_height_m above it.
   double tine_thickness_m = 0.012;

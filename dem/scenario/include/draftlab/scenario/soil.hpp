@@ -28,6 +28,23 @@ dem::Interaction soil_interaction(const ContactParameters& p, const Fidelity& f,
 dem::System make_soil_system(const ContactParameters& p, const Fidelity& f, double particle_radius_m,
                              SoilIds& ids, int threads = 0);
 
+// The layered bed's lower soil (Fidelity::layer_*): a material of the soil's density whose bond
+// with itself and with the soil above is layer_surface_energy_ratio times the soil's; its id.
+int add_layer_soil(dem::System& s, const ContactParameters& p, const Fidelity& f, double particle_radius_m,
+                   const SoilIds& ids);
+
+// The tine's material: with Fidelity::tool_surface_energy_J_per_m2 >= 0, a steel whose contact
+// with the soil (and the layer's soil, layer >= 0) has that surface energy and the soil's
+// friction; otherwise the bin's steel.
+int add_tine_material(dem::System& s, const ContactParameters& p, const Fidelity& f, double particle_radius_m,
+                      const SoilIds& ids, int layer);
+
+// An adhesion stress on the tool face (kPa, the loop's tool_adhesion) as the soil-tine JKR surface
+// energy. A stated approximation: the face carries n = 0.547 / (pi R^2) particle contacts per m2
+// (the jamming coverage of random disks, Feder 1980), each pulled on by JKR's 1.5 pi gamma R
+// (sphere on plane), which friction mu_s turns into a shear stress: tau = 0.82 mu_s gamma / R.
+double tool_surface_energy_for_adhesion_J_per_m2(double adhesion_kPa, const Fidelity& f, const ContactParameters& p);
+
 // The thesis's particle (Table 5.6): three 4 mm spheres in a line, spaced so that their union
 // holds 2.83314e-7 m3 as EDEM computed; scaled by `scale`. Mass from the union volume.
 dem::ClumpTemplate thesis_clump(double sphere_radius_m, double scale, double density_kg_per_m3);

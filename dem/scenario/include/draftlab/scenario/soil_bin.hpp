@@ -35,6 +35,8 @@ struct Bed {
   dem::System system;
   BedInfo info;
   int soil = -1, steel = -1;
+  int layer = -1;             // the layered bed's lower soil (Fidelity::layer_depth_m > 0)
+  ContactParameters contact;  // the soil's, for the tine's material (Fidelity::tool_surface_energy_J_per_m2)
 };
 
 // The bed's surface: the 90th percentile of sphere tops in the bin's central part (away from the

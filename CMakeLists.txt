@@ -12,6 +12,9 @@ endif()
 option(DRAFTLAB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DRAFTLAB_BENCH "Build the Google Benchmark programs in bench/" OFF)
 option(DRAFTLAB_TESTS "Build the GoogleTest suites" ON)
+# Links the command line with Debian's Open MPI (libopenmpi-dev) so that `mpirun draftlab ...`
+# shares a study's simulations among the ranks (docs/reference/mpi.md). Off: MPI-free.
+option(DRAFTLAB_MPI "Build the command line with MPI (the dist_mpi library)" OFF)
 
 find_package(Boost 1.74 REQUIRED)
 find_package(SQLite3 REQUIRED)
@@ -21,6 +24,9 @@ find_package(OpenMP REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(libserialport REQUIRED IMPORTED_TARGET libserialport)
+if(DRAFTLAB_MPI)
+  find_package(MPI REQUIRED COMPONENTS C)  # MPI::MPI_C and MPIEXEC_EXECUTABLE, for dist/ and tests/
+endif()
 
 # Warnings are errors on our code only: third-party headers come in through
 # imported targets, which CMake marks as SYSTEM includes.
@@ -47,7 +53,7 @@ function(draftlab_library name)
 endfunction()
 
 add_subdirectory(core)
-foreach(dir daq dem analysis firmware-sim)
+foreach(dir daq dem analysis dist firmware-sim)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

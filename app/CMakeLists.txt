@@ -1,5 +1,5 @@
 file(GLOB draftlab_cmd_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
-add_executable(draftlab main.cpp command.cpp commands.cpp model_catalogue.cpp ${draftlab_cmd_sources})
+add_executable(draftlab main.cpp command.cpp commands.cpp model_catalogue.cpp ranks.cpp ${draftlab_cmd_sources})
 # No source path is compiled in: the study's data are found beside the executable (command.hpp).
 target_compile_definitions(draftlab PRIVATE DRAFTLAB_VERSION="${PROJECT_VERSION}")
 target_link_libraries(draftlab PRIVATE draftlab::core Qt6::Core draftlab_warnings)
@@ -12,6 +12,11 @@ target_link_libraries(draftlab PRIVATE draftlab::compare draftlab::report)
 target_link_libraries(draftlab PRIVATE draftlab::loop)
 target_link_libraries(draftlab PRIVATE draftlab::dem_bed)
 target_link_libraries(draftlab PRIVATE draftlab::scenario)
+target_link_libraries(draftlab PRIVATE draftlab::dist)
+if(DRAFTLAB_MPI)
+  target_link_libraries(draftlab PRIVATE draftlab::dist_mpi)
+  target_compile_definitions(draftlab PRIVATE DRAFTLAB_MPI=1)
+endif()
 
 # The build tree mirrors the install layout (bin/ -> ../share/draftlab/thesis), so the binary
 # finds its data the same way in both.

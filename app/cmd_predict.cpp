@@ -7,6 +7,7 @@
 
 #include "command.hpp"
 #include "model_catalogue.hpp"
+#include "ranks.hpp"
 #include "draftlab/core/csv.hpp"
 #include "draftlab/core/error.hpp"
 #include "draftlab/core/file.hpp"
@@ -76,7 +77,7 @@ int cmd_predict(const QStringList& args) {
         std::printf("%-18s %s%s\n", e.name.c_str(), e.summary.c_str(), e.factory ? "" : " [not available]");
       return 0;
     }
-    const SelectedModel selected = select_model(p, to_std(p.value("model")), "predict");
+    const SelectedModel selected = select_model(p, to_std(p.value("model")), "predict", rank0_stderr());
     const auto& model = selected.model;
     const std::string treatments_path = to_std(required_value(p, "treatments"));
     const std::string out_path = to_std(required_value(p, "out"));
@@ -94,7 +95,7 @@ int cmd_predict(const QStringList& args) {
     const Soil& soil = selected.soil;
     const auto table = csv::read_file(treatments_path);
     const auto treatments = csv::read_treatments(table, width_cm);
-    if (!announce_cost(selected, treatments, "predict")) return 0;
+    if (!announce_cost(selected, treatments, "predict", rank0_stderr())) return 0;
     if (selected.dem) {
       // Every row checked before the first bed is made, its file and line named.
       for (std::size_t r = 0; r < treatments.size(); ++r) {
@@ -107,10 +108,11 @@ int cmd_predict(const QStringList& args) {
         }
       }
     }
+    // With several ranks, each simulates its share into the cache; rank 0 writes the output.
+    DemShare shared(selected, "predict");
+    if (!shared.run(treatments, soil)) return 0;
     const auto rows = models::predict_table(*model, treatments, soil);
-    if (selected.dem)
-      std::fprintf(stderr, "%s[dem] %s\n", isatty(fileno(stderr)) ? "\r\x1b[K" : "", selected.dem->summary().c_str());
-    report_cache_use(selected, "predict");
+    shared.report();
 
     // Everything is computed before the output is touched, so bad input leaves it as it was.
     std::ostringstream text;

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "command.hpp"
+#include "ranks.hpp"
 #include "draftlab/core/error.hpp"
 #include "draftlab/core/units.hpp"
 #include "draftlab/models/soil_file.hpp"
@@ -32,7 +33,10 @@ scenario::DemModelOptions dem_options_from(const QCommandLineParser& p) {
   if (p.isSet("beds")) o.beds = static_cast<int>(integer_value(p, "beds", 1, 100));
   o.notes = stderr;
   if (o.threads < 0) throw InputError({"", std::nullopt, "--threads"}, "must be 0 (the default) or more");
-  o.progress = isatty(fileno(stderr)) ? stderr : nullptr;
+  // With several ranks, rank 0 draws the study's one line instead (ranks.hpp).
+  o.progress = isatty(fileno(stderr)) && team().size() == 1 ? stderr : nullptr;
+  if (o.vtk_dir && team().size() > 1)
+    throw InputError({"", std::nullopt, "--vtk"}, "frames are written by one rank: run without mpirun");
   o.engine_version = DRAFTLAB_VERSION;
   return o;
 }

@@ -13,6 +13,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev
   chromium
+  libopenmpi-dev openmpi-bin
 )
 
 install=1
@@ -32,5 +33,7 @@ if [ "$install" = 1 ]; then
 fi
 
 jobs=$(nproc)
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release ${DRAFTLAB_CMAKE_ARGS:-}
+# The MPI build adds one small library (dist_mpi) and its mpirun test; a plain `draftlab` run is
+# still one rank without MPI (docs/reference/mpi.md). DRAFTLAB_CMAKE_ARGS=-DDRAFTLAB_MPI=OFF: none.
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DDRAFTLAB_MPI=ON ${DRAFTLAB_CMAKE_ARGS:-}
 cmake --build build -j "$jobs"

@@ -1,6 +1,7 @@
 #include "draftlab/core/file.hpp"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -65,6 +66,49 @@ void write_file_replacing(const std::filesystem::path& file, std::string_view by
   if (::close(fd) != 0) fail(file, "close", errno);
   if (std::rename(tmp.path.c_str(), file.c_str()) != 0) fail(file, "rename", errno);
   tmp.keep = true;
+}
+
+namespace {
+
+// The lock file's descriptor, locked with `operation` (LOCK_EX, maybe | LOCK_NB); -1 when
+// LOCK_NB found it held.
+int lock_fd(const std::filesystem::path& file, int operation) {
+  const int fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error("cannot open the lock file " + file.string() + ": " + std::strerror(errno));
+  while (::flock(fd, operation) != 0) {
+    const int err = errno;
+    if (err == EINTR) continue;
+    ::close(fd);
+    if (err == EWOULDBLOCK) return -1;
+    throw std::runtime_error("cannot lock " + file.string() + ": " + std::strerror(err));
+  }
+  return fd;
+}
+
+}  // namespace
+
+FileLock FileLock::wait(const std::filesystem::path& file) { return FileLock(lock_fd(file, LOCK_EX)); }
+
+std::optional<FileLock> FileLock::try_take(const std::filesystem::path& file) {
+  const int fd = lock_fd(file, LOCK_EX | LOCK_NB);
+  if (fd < 0) return std::nullopt;
+  return FileLock(fd);
+}
+
+FileLock::FileLock(FileLock&& other) noexcept : fd_(other.fd_) { other.fd_ = -1; }
+
+FileLock& FileLock::operator=(FileLock&& other) noexcept {
+  if (this != &other) {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = other.fd_;
+    other.fd_ = -1;
+  }
+  return *this;
+}
+
+// Closing the descriptor releases the lock.
+FileLock::~FileLock() {
+  if (fd_ >= 0) ::close(fd_);
 }
 
 }  // namespace draftlab

@@ -1,6 +1,9 @@
 // Writing a whole file beside its target and renaming it over: the target is either the old
 // file or the new one, never half of either, and no temporary is left behind.
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -73,4 +76,48 @@ TEST(WriteFileReplacing, AFailedRenameRemovesTheTemporary) {
   EXPECT_THROW(write_file_replacing(dir / "target_is_a_folder", "text"), std::runtime_error);
   EXPECT_TRUE(fs::is_directory(dir / "target_is_a_folder" / "inside"));
   EXPECT_EQ(entries(dir), 1u);
+}
+
+// flock(2): a lock belongs to its open file description, so two FileLock objects in one process
+// exclude each other as two processes do, and the kernel drops a lock when its holder dies.
+TEST(FileLock, OneHolderAtATimeAndReleasedWhenTheObjectGoes) {
+  const auto dir = fresh_dir("lock");
+  const auto file = dir / "job.lock";
+  {
+    auto first = draftlab::FileLock::try_take(file);
+    ASSERT_TRUE(first.has_value());
+    EXPECT_FALSE(draftlab::FileLock::try_take(file).has_value());
+    draftlab::FileLock moved = std::move(*first);  // the lock travels with the object
+    first.reset();
+    EXPECT_FALSE(draftlab::FileLock::try_take(file).has_value());
+  }
+  EXPECT_TRUE(draftlab::FileLock::try_take(file).has_value());
+  const draftlab::FileLock waited = draftlab::FileLock::wait(file);  // free: no wait
+  EXPECT_FALSE(draftlab::FileLock::try_take(file).has_value());
+}
+
+TEST(FileLock, AKilledHolderLeavesNoStaleLock) {
+  const auto dir = fresh_dir("lock_killed");
+  const auto file = dir / "bed.lock";
+  int ready[2];
+  ASSERT_EQ(::pipe(ready), 0);
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const auto held = draftlab::FileLock::try_take(file);
+    const char c = held ? 'y' : 'n';
+    (void)!::write(ready[1], &c, 1);
+    ::pause();  // held until killed
+    ::_exit(0);
+  }
+  char c = 0;
+  ASSERT_EQ(::read(ready[0], &c, 1), 1);
+  ::close(ready[0]);
+  ::close(ready[1]);
+  EXPECT_EQ(c, 'y');
+  EXPECT_FALSE(draftlab::FileLock::try_take(file).has_value());  // the child holds it
+  ::kill(child, SIGKILL);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  EXPECT_TRUE(draftlab::FileLock::try_take(file).has_value());
 }

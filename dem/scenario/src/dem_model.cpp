@@ -108,21 +108,42 @@ void DemDraftModel::check(const Treatment& t) const {
   treatment_pass_plan(fidelity_, t, state_->stl);  // a bin too short for the tine, before any bed
 }
 
+int DemDraftModel::beds() const { return std::max(1, fidelity_.beds); }
+
+void DemDraftModel::make_bed(int index) const {
+  Fidelity fb = fidelity_;
+  fb.bed_seed = index;
+  const Bed bed = bed_from_cache(options_.cache_dir, fb, contact_, options_.threads, {});
+  state_->stats.bed_wall_s += bed.info.wall_s;
+}
+
+bool DemDraftModel::cached(const Treatment& t) const {
+  return PredictionCache(options_.cache_dir).find(result_key(t)).has_value();
+}
+
+std::filesystem::path DemDraftModel::cache_entry(const Treatment& t) const {
+  return PredictionCache(options_.cache_dir).entry_path(result_key(t));
+}
+
+std::string DemDraftModel::result_key(const Treatment& t) const {
+  return cache_key({{"speed_kph", key_number(t.speed_kph)},
+                    {"rake_deg", key_number(t.rake_deg)},
+                    {"working_depth_cm", key_number(t.working_depth_cm())},
+                    {"width_cm", key_number(t.width_cm)},
+                    {"surface_energy_J_per_m2", key_number(contact_.surface_energy_J_per_m2)},
+                    {"restitution", key_number(contact_.restitution)},
+                    {"static_friction", key_number(contact_.static_friction)},
+                    {"rolling_friction", key_number(contact_.rolling_friction)},
+                    {"fidelity", describe(fidelity_)},
+                    {"tine_stl", state_->stl_hash},
+                    {"scenario", kScenarioVersion},
+                    {"engine", options_.engine_version},
+                     {"model_source", model_source_id()}});
+}
+
 DraftPrediction DemDraftModel::predict(const Treatment& t, const Soil&) const {
   check(t);
-  const std::string key = cache_key({{"speed_kph", key_number(t.speed_kph)},
-                                     {"rake_deg", key_number(t.rake_deg)},
-                                     {"working_depth_cm", key_number(t.working_depth_cm())},
-                                     {"width_cm", key_number(t.width_cm)},
-                                     {"surface_energy_J_per_m2", key_number(contact_.surface_energy_J_per_m2)},
-                                     {"restitution", key_number(contact_.restitution)},
-                                     {"static_friction", key_number(contact_.static_friction)},
-                                     {"rolling_friction", key_number(contact_.rolling_friction)},
-                                     {"fidelity", describe(fidelity_)},
-                                     {"tine_stl", state_->stl_hash},
-                                     {"scenario", kScenarioVersion},
-                                     {"engine", options_.engine_version},
-                                     {"model_source", model_source_id()}});
+  const std::string key = result_key(t);
   PredictionCache cache(options_.cache_dir);
   if (!state_->any) state_->study_start = std::chrono::steady_clock::now(), state_->any = true;
   const bool first_time = state_->seen.insert(key).second;

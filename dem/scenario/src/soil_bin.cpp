@@ -447,6 +447,9 @@ Bed bed_from_cache(const std::filesystem::path& dir, const Fidelity& f, const Co
                                      {"model_source", model_source_id()}});
   const std::filesystem::path ckpt = dir / ("bed_" + fnv1a_hex(key) + ".dlckpt");
   PredictionCache info_cache(dir);
+  // One maker per bed: another process on this cache (an MPI rank) waits here, then reads it.
+  std::filesystem::create_directories(dir);
+  const FileLock maker = FileLock::wait(dir / ("bed_" + fnv1a_hex(key) + ".lock"));
   if (const auto info = info_cache.find(key); info && std::filesystem::exists(ckpt)) {
     Bed bed{dem::System::read_checkpoint(ckpt), {}, static_cast<int>(info->at("soil")),
             static_cast<int>(info->at("steel"))};
@@ -458,7 +461,6 @@ Bed bed_from_cache(const std::filesystem::path& dir, const Fidelity& f, const Co
     bed.info.factory_failed = static_cast<long>(info->at("factory_failed"));
     return bed;
   }
-  std::filesystem::create_directories(dir);
   // A bed of the `thesis` preset fills for tens of hours: saved as it goes, a killed run resumes.
   const std::filesystem::path stem = dir / ("bed_" + fnv1a_hex(key) + ".partial");
   Bed bed = make_bed(f, p, threads, progress, BedSaves{stem, save_every_s});

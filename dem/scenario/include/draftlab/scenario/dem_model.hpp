@@ -60,11 +60,19 @@ class DemDraftModel : public DraftModel {
   // For the progress bar: how many distinct treatments the run will ask for.
   void expect(int treatments) const;
   DemModelStats stats() const;
+  // For sharing a study among processes (app's ranks): the beds each treatment is drawn through,
+  // bed `index` made into the cache (read back when it is there; a second maker waits for the
+  // first), whether a treatment's result is in the cache, and the cache file that holds it.
+  int beds() const;
+  void make_bed(int index) const;
+  bool cached(const Treatment& treatment) const;
+  std::filesystem::path cache_entry(const Treatment& treatment) const;
   // "24 treatments: 20 simulated, 4 cached; done in 1234 s (beds 130 s, passes 1104 s)".
   std::string summary() const;
   const ContactParameters& contact() const { return contact_; }
 
  private:
+  std::string result_key(const Treatment& treatment) const;
   struct State;
   DemModelOptions options_;
   Fidelity fidelity_;

@@ -1,0 +1,41 @@
+#pragma once
+// The processes that share a study: one rank (the MPI-free build, or a run not started by mpirun
+// or srun) or MPI_COMM_WORLD (the MPI build). Ranks other than 0 only post lines to rank 0
+// (progress, their report); the results themselves travel through the prediction cache's files,
+// so no rank waits on another's messages to be correct, and a dead rank stalls nobody.
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace draftlab::dist {
+
+struct Message {
+  int from_rank = 0;
+  std::string text;
+};
+
+class Team {
+ public:
+  virtual ~Team() = default;
+  virtual int rank() const = 0;
+  virtual int size() const = 0;
+  virtual std::string host() const = 0;
+  // A line for rank 0 (a rank other than 0; rank 0 hears its own news directly).
+  virtual void post(const std::string& text) = 0;
+  // Rank 0: the next line another rank posted, waiting up to wait_s; nullopt when none came.
+  virtual std::optional<Message> receive(double wait_s) = 0;
+  // Whether rank 0 may call receive from a second thread while its first one computes (and
+  // calls nothing of the team), to show the others' progress as it comes.
+  virtual bool receive_from_thread() const = 0;
+  bool root() const { return rank() == 0; }
+};
+
+// This process alone.
+std::unique_ptr<Team> one_rank();
+
+// MPI build only (draftlab::dist_mpi): MPI_COMM_WORLD when this process was started by mpirun,
+// mpiexec or srun (MPI_Init here, MPI_Finalize when the team is destroyed), else nullptr, so that
+// a plain `draftlab ...` never starts MPI.
+std::unique_ptr<Team> mpi_world();
+
+}  // namespace draftlab::dist

@@ -11,6 +11,7 @@
 
 #include "command.hpp"
 #include "model_catalogue.hpp"
+#include "ranks.hpp"
 #include "draftlab/core/csv.hpp"
 #include "draftlab/core/error.hpp"
 #include "draftlab/core/file.hpp"
@@ -120,12 +121,15 @@ std::optional<SimulatedStage> simulate_effects(const SelectedModel& m, const loo
       all.push_back(t);
     }
   const DemCost cost = dem_cost(m.dem_options.fidelity, all, static_cast<int>(by_ratio.size()), m.dem_options.beds);
-  std::fprintf(stderr, "draftlab loop: simulating the effects on the dem: %s\n", cost.text.c_str());
+  if (std::FILE* to = rank0_stderr()) std::fprintf(to, "draftlab loop: simulating the effects on the dem: %s\n", cost.text.c_str());
   if (m.estimate_only) {
     stop = true;
     return std::nullopt;
   }
   out.predicted.assign(data.runs.size(), 0.0);
+  // Every ratio's model first, so that the ranks share all their treatments at once.
+  std::vector<std::shared_ptr<const DraftModel>> models;
+  std::vector<DemWork> work;
   for (const auto& [ratio, runs] : by_ratio) {
     std::shared_ptr<const DraftModel> model = m.model;
     if (ratio != 1.0) {
@@ -145,8 +149,17 @@ std::optional<SimulatedStage> simulate_effects(const SelectedModel& m, const loo
       o.calibration = dir / name;
       model = std::make_shared<scenario::DemDraftModel>(o);
     }
-    std::vector<Treatment> ts;
-    for (auto i : runs) ts.push_back(asked[i]);
+    models.push_back(model);
+    DemWork w{dynamic_cast<const scenario::DemDraftModel*>(model.get()), {}};
+    for (auto i : runs) w.treatments.push_back(asked[i]);
+    work.push_back(std::move(w));
+  }
+  DemShare shared(m, "loop");
+  shared.run_all(work, m.soil);
+  std::size_t stage = 0;
+  for (const auto& [ratio, runs] : by_ratio) {
+    const auto& model = models[stage];
+    const auto& ts = work[stage++].treatments;
     const auto rows = models::predict_table(*model, ts, m.soil);
     for (std::size_t k = 0; k < runs.size(); ++k)
       out.predicted[runs[k]] =
@@ -157,6 +170,7 @@ std::optional<SimulatedStage> simulate_effects(const SelectedModel& m, const loo
       out.reused += d->stats().reused;
     }
   }
+  shared.report(rank0_stderr(), DemShare::OneRank::nothing);
   out.metrics = loop::metrics_of(data, out.predicted, out.predicted);
   return out;
 }
@@ -225,23 +239,27 @@ int cmd_loop(const QStringList& args) {
     if (p.isSet("simulate-effects") && p.isSet("no-simulate-effects"))
       throw InputError({"", std::nullopt, "--simulate-effects"}, "give --simulate-effects or --no-simulate-effects");
     if (p.isSet("model")) {
-      const SelectedModel m = select_model(p, to_std(p.value("model")), "loop");
+      const SelectedModel m = select_model(p, to_std(p.value("model")), "loop", rank0_stderr());
       if (m.inputs.simulation) {
         // A simulation cannot be re-run at every evaluation of every fit: each treatment is
         // simulated once (cached) and the loop extends that table; the model ignores the Soil,
         // so its calibration is a strength scale on the predictions.
         std::vector<Treatment> nominal;
         for (const auto& run : data.runs) nominal.push_back(run.treatment);
-        if (!announce_cost(m, nominal, "loop")) return 0;
+        if (!announce_cost(m, nominal, "loop", rank0_stderr())) return 0;
+        // With several ranks, each simulates its share; all then read every result alike.
+        DemShare shared(m, "loop");
+        if (m.dem) shared.run_all({{m.dem, nominal}}, m.soil);
         const auto rows = models::predict_table(*m.model, nominal, m.soil);
-        report_cache_use(m, "loop");
+        shared.report(rank0_stderr(), DemShare::OneRank::cache_use);
         for (std::size_t i = 0; i < rows.size(); ++i)
           data.runs[i].predicted_kN_per_cm =
               units::specific_draft_kN_per_cm(rows[i].prediction.draft_kN, rows[i].treatment.width_cm);
-        std::fprintf(stderr,
-                     "draftlab loop: %s reads no Soil (%s): its calibration here is one strength_scale on its "
-                     "predictions\n",
-                     m.name.c_str(), m.inputs.other.c_str());
+        if (std::FILE* to = rank0_stderr())
+          std::fprintf(to,
+                       "draftlab loop: %s reads no Soil (%s): its calibration here is one strength_scale on its "
+                       "predictions\n",
+                       m.name.c_str(), m.inputs.other.c_str());
         baseline = loop::table_baseline(data, m.name);
         if (m.dem && !p.isSet("no-simulate-effects")) simulation = m;
       } else {
@@ -276,6 +294,7 @@ int cmd_loop(const QStringList& args) {
       if (stop) return 0;  // --estimate-cost
       if (simulated) json = with_simulated(json, *simulated);
     }
+    if (!team().root()) return 0;  // rank 0 writes the outputs (every rank computed the same)
     write_file_replacing(json_path, json, "--json");
     if (p.isSet("html")) {
       const report::GuiSession gui;

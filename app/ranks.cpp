@@ -31,37 +31,47 @@ std::string treatment_text(const Treatment& t) {
   return o.str();
 }
 
-// The study's distinct treatments as jobs: a job's result is its prediction cache entry.
+// The study's distinct treatments (of one model, or of several: the loop's bed per strength) as
+// jobs: a job's result is its prediction cache entry.
 class DemJobs : public dist::Jobs {
  public:
-  DemJobs(const scenario::DemDraftModel& model, std::vector<Treatment> treatments, const Soil& soil)
-      : model_(model), treatments_(std::move(treatments)), soil_(soil), start_(model.stats()) {}
-  int count() const override { return static_cast<int>(treatments_.size()); }
-  bool stored(int job) const override { return model_.cached(at(job)); }
+  DemJobs(const std::vector<DemWork>& work, const Soil& soil) : soil_(soil) {
+    for (const auto& w : work) {
+      models_.push_back(w.model);
+      start_.push_back(w.model->stats());
+      for (const auto& t : distinct_treatments(w.treatments)) jobs_.emplace_back(w.model, t);
+    }
+  }
+  int count() const override { return static_cast<int>(jobs_.size()); }
+  bool stored(int job) const override { return model_of(job).cached(at(job)); }
   std::filesystem::path lock_file(int job) const override {
-    auto p = model_.cache_entry(at(job));
+    auto p = model_of(job).cache_entry(at(job));
     p += ".lock";
     return p;
   }
-  void run(int job) override { (void)model_.predict(at(job), soil_); }
+  void run(int job) override { (void)model_of(job).predict(at(job), soil_); }
+  // Every model's beds, numbered across the models: rank r makes r, r + N, ...
   void prepare(int rank, int size) override {
-    std::filesystem::create_directories(model_.cache_entry(at(0)).parent_path());
-    for (int b = rank; b < model_.beds(); b += size) model_.make_bed(b);
+    int k = 0;
+    for (const auto* m : models_)
+      for (int b = 0; b < m->beds(); ++b, ++k)
+        if (k % size == rank) m->make_bed(b);
   }
   std::string note() const override {
-    const auto s = model_.stats();
-    std::ostringstream o;
-    o << "making beds " << seconds_text(s.bed_wall_s - start_.bed_wall_s) << ", passes "
-      << seconds_text(s.pass_wall_s - start_.pass_wall_s);
-    return o.str();
+    double bed_s = 0, pass_s = 0;
+    for (std::size_t i = 0; i < models_.size(); ++i) {
+      bed_s += models_[i]->stats().bed_wall_s - start_[i].bed_wall_s;
+      pass_s += models_[i]->stats().pass_wall_s - start_[i].pass_wall_s;
+    }
+    return "making beds " + seconds_text(bed_s) + ", passes " + seconds_text(pass_s);
   }
-  const Treatment& at(int job) const { return treatments_.at(static_cast<std::size_t>(job)); }
-
+  const Treatment& at(int job) const { return jobs_.at(static_cast<std::size_t>(job)).second; }
+  const scenario::DemDraftModel& model_of(int job) const { return *jobs_.at(static_cast<std::size_t>(job)).first; }
  private:
-  const scenario::DemDraftModel& model_;
-  std::vector<Treatment> treatments_;
+  std::vector<std::pair<const scenario::DemDraftModel*, Treatment>> jobs_;
+  std::vector<const scenario::DemDraftModel*> models_;
+  std::vector<scenario::DemModelStats> start_;
   Soil soil_;
-  scenario::DemModelStats start_;
 };
 
 // Rank 0's one study line: every rank's treatments as they finish, the count, elapsed and ETA.
@@ -129,34 +139,46 @@ DemShare::DemShare(const SelectedModel& m, const char* command) : model_(m), com
 
 bool DemShare::run(const std::vector<Treatment>& treatments, const Soil& soil) {
   if (!model_.dem) return true;
-  const auto distinct = distinct_treatments(treatments);
-  treatments_ = static_cast<int>(distinct.size());
-  if (team().size() == 1 || distinct.empty()) return true;
-  DemJobs jobs(*model_.dem, distinct, soil);
+  share({{model_.dem, treatments}}, soil, false);
+  return team().root();
+}
+
+void DemShare::run_all(const std::vector<DemWork>& work, const Soil& soil) { share(work, soil, true); }
+
+void DemShare::share(const std::vector<DemWork>& work, const Soil& soil, bool every_rank_waits) {
+  DemJobs jobs(work, soil);
+  treatments_ = jobs.count();
+  if (team().size() == 1 || jobs.count() == 0) return;
   std::unique_ptr<StudyLine> line;
   if (team().root()) {
     int stored = 0;
     for (int j = 0; j < jobs.count(); ++j) stored += jobs.stored(j) ? 1 : 0;
     line = std::make_unique<StudyLine>(jobs, team().size(), stored);
   }
-  result_ = dist::share(team(), jobs, [&](const dist::Event& e) {
-    if (line) (*line)(e);
-  });
-  before_pass_ = model_.dem->stats();
-  return team().root();
+  result_ = dist::share(
+      team(), jobs, [&](const dist::Event& e) {
+        if (line) (*line)(e);
+      },
+      30, every_rank_waits);
+  shared_ = true;
+  models_.clear();
+  before_pass_ = 0;
+  for (const auto& w : work) models_.push_back(w.model), before_pass_ += w.model->stats().computed;
 }
 
-void DemShare::report(std::FILE* to) const {
+void DemShare::report(std::FILE* to, OneRank one_rank) const {
   if (!model_.dem || !to) return;
   const bool tty = isatty(fileno(to)) != 0;
   if (team().size() == 1) {
-    std::fprintf(to, "%s[dem] %s\n", tty ? "\r\x1b[K" : "", model_.dem->summary().c_str());
-    report_cache_use(model_, command_, to);
+    if (one_rank == OneRank::summary_and_cache_use)
+      std::fprintf(to, "%s[dem] %s\n", tty ? "\r\x1b[K" : "", model_.dem->summary().c_str());
+    if (one_rank != OneRank::nothing) report_cache_use(model_, command_, to);
     return;
   }
+  if (!shared_) return;
   // Rank 0's own pass simulated whatever a dead rank left; the rest came from the cache.
-  const auto after = model_.dem->stats();
-  int simulated = after.computed - before_pass_.computed;
+  int simulated = -before_pass_;
+  for (const auto* m : models_) simulated += m->stats().computed;
   for (const auto& r : result_.ranks) simulated += static_cast<int>(r.jobs_run.size());
   double wall = 0;
   for (const auto& r : result_.ranks) wall = std::max(wall, r.wall_s);

@@ -19,22 +19,36 @@ dist::Team& team();
 // Where this rank's notes go: stderr on rank 0, nowhere on the others (one copy of each note).
 std::FILE* rank0_stderr();
 
+// One DEM model's treatments, a part of a stage shared among the ranks.
+struct DemWork {
+  const scenario::DemDraftModel* model = nullptr;
+  std::vector<Treatment> treatments;
+};
+
 class DemShare {
  public:
   DemShare(const SelectedModel& m, const char* command);
   // The DEM's share of this rank (nothing with one rank). False on a rank other than 0, whose
   // work is then done (its results are in the cache): the command returns 0 without output.
   bool run(const std::vector<Treatment>& treatments, const Soil& soil);
+  // Several models' treatments (the loop's bed per strength ratio), every rank returning once
+  // every result is stored, so that all go on to the next stage alike.
+  void run_all(const std::vector<DemWork>& work, const Soil& soil);
   // After rank 0's ordinary pass: one rank prints the model's summary and its cache use as
   // before; several print the study's total and a line per rank on where its time went.
-  void report(std::FILE* to = stderr) const;
+  // What one rank prints (the loop's stages printed less than predict, and still do).
+  enum class OneRank { summary_and_cache_use, cache_use, nothing };
+  void report(std::FILE* to = stderr, OneRank one_rank = OneRank::summary_and_cache_use) const;
 
  private:
+  void share(const std::vector<DemWork>& work, const Soil& soil, bool every_rank_waits);
   const SelectedModel& model_;
   const char* command_;
   int treatments_ = 0;
+  bool shared_ = false;
   dist::ShareResult result_;
-  scenario::DemModelStats before_pass_;  // rank 0's stats after its share, before its own pass
+  std::vector<const scenario::DemDraftModel*> models_;
+  int before_pass_ = 0;  // the models' simulations after the share, before rank 0's own pass
 };
 
 }  // namespace draftlab::app

@@ -108,7 +108,8 @@ Event event_from_text(const std::string& text) {
   return e;
 }
 
-ShareResult share(Team& team, Jobs& jobs, const std::function<void(const Event&)>& on_event, double report_wait_s) {
+ShareResult share(Team& team, Jobs& jobs, const std::function<void(const Event&)>& on_event, double report_wait_s,
+                  bool every_rank_waits) {
   ShareResult result;
   RankReport& me = result.mine;
   me.rank = team.rank();
@@ -193,6 +194,9 @@ ShareResult share(Team& team, Jobs& jobs, const std::function<void(const Event&)
   if (!team.root()) {
     me.wall_s = since(start);
     team.post(to_text(me));
+    if (every_rank_waits)
+      for (int j = 0; j < n; ++j)
+        if (!jobs.stored(j)) (void)FileLock::wait(jobs.lock_file(j));
     return result;
   }
   const auto t_wait = Clock::now();

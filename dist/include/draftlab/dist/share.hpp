@@ -65,7 +65,9 @@ struct ShareResult {
 // A team of one does nothing here: the caller's ordinary pass is the whole study. On rank 0,
 // on_event hears every rank's events (its own and, as they come, the others'), one at a time.
 // report_wait_s: how long rank 0 waits, once every lock is free, for reports still on their way.
+// every_rank_waits: the other ranks too wait for every lock before returning, so that all go on
+// to a next stage that reads every result (the loop's fits between its two DEM stages).
 ShareResult share(Team& team, Jobs& jobs, const std::function<void(const Event&)>& on_event = {},
-                  double report_wait_s = 30);
+                  double report_wait_s = 30, bool every_rank_waits = false);
 
 }  // namespace draftlab::dist

@@ -2,13 +2,20 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <map>
+#include <optional>
+#include <vector>
 
 #include "command.hpp"
+#include "ranks.hpp"
 #include "draftlab/core/error.hpp"
 #include "draftlab/core/file.hpp"
 #include "draftlab/scenario/cache.hpp"
+#include "draftlab/dist/share.hpp"
 #include "draftlab/scenario/calibration.hpp"
+#include "draftlab/scenario/fidelity.hpp"
 #include "draftlab/scenario/repose.hpp"
 
 namespace draftlab::app {
@@ -29,6 +36,82 @@ scenario::ContactParameters parse_start(const std::string& text) {
     throw InputError({.field = "--start"}, "expected GAMMA,E,MU_S,MU_R, got '" + text + "'");
   return {v[0], v[1], v[2], v[3]};
 }
+
+// A grid run's result in the prediction cache (--cache): the angle and what its log line shows,
+// keyed by every input that shapes it, so that a rerun resumes and mpirun's ranks share the grid.
+class ReposeRuns : public dist::Jobs {
+ public:
+  ReposeRuns(const scenario::Fidelity& f, std::optional<std::filesystem::path> dir,
+             std::vector<scenario::ContactParameters> sets, scenario::ReposeOptions o)
+      : fidelity_(f), dir_(std::move(dir)), sets_(std::move(sets)), options_(std::move(o)) {}
+  // The result, from the cache when it is there (and stored there when simulated).
+  scenario::ReposeResult result(const scenario::ContactParameters& c) const {
+    if (dir_)
+      if (auto v = scenario::PredictionCache(*dir_).find(key(c))) return from_values(*v);
+    const scenario::ReposeResult r = scenario::run_repose(fidelity_, c, options_);
+    if (dir_) scenario::PredictionCache(*dir_).store(key(c), to_values(r));
+    return r;
+  }
+  int count() const override { return static_cast<int>(sets_.size()); }
+  bool stored(int job) const override { return scenario::PredictionCache(*dir_).find(key(set(job))).has_value(); }
+  std::filesystem::path lock_file(int job) const override {
+    auto p = scenario::PredictionCache(*dir_).entry_path(key(set(job)));
+    p += ".lock";
+    return p;
+  }
+  void run(int job) override { (void)result(set(job)); }
+  void prepare(int, int) override { std::filesystem::create_directories(*dir_); }
+  const scenario::ContactParameters& set(int job) const { return sets_.at(static_cast<std::size_t>(job)); }
+  scenario::ReposeOptions& options() { return options_; }
+
+ private:
+  std::string key(const scenario::ContactParameters& c) const {
+    return scenario::cache_key({{"kind", "repose/1"},
+                                {"fidelity", scenario::describe(fidelity_)},
+                                {"repeats", std::to_string(fidelity_.repose_repeats)},
+                                {"seed", std::to_string(options_.seed)},
+                                {"contact", scenario::contact_text(c)},
+                                {"engine", DRAFTLAB_VERSION},
+                                {"model_source", scenario::model_source_id()}});
+  }
+  static std::map<std::string, double> to_values(const scenario::ReposeResult& r) {
+    std::map<std::string, double> v{{"mean_deg", r.mean_deg},
+                                    {"standard_error_deg", r.standard_error_deg},
+                                    {"standing", r.standing ? 1.0 : 0.0},
+                                    {"heaps", static_cast<double>(r.heaps.size())},
+                                    {"wall_s", r.wall_s}};
+    for (std::size_t k = 0; k < r.heaps.size(); ++k) {
+      const std::string h = "heap" + std::to_string(k) + "_";
+      v[h + "angle_deg"] = r.heaps[k].angle_deg;
+      v[h + "standing"] = r.heaps[k].standing ? 1.0 : 0.0;
+      v[h + "moving"] = r.heaps[k].moving ? 1.0 : 0.0;
+      v[h + "sink_m_per_s"] = r.heaps[k].sink_m_per_s;
+      v[h + "particles"] = static_cast<double>(r.heaps[k].particles);
+    }
+    return v;
+  }
+  static scenario::ReposeResult from_values(const std::map<std::string, double>& v) {
+    scenario::ReposeResult r;
+    r.mean_deg = v.at("mean_deg");
+    r.standard_error_deg = v.at("standard_error_deg");
+    r.standing = v.at("standing") != 0;
+    r.wall_s = v.at("wall_s");
+    r.heaps.resize(static_cast<std::size_t>(v.at("heaps")));
+    for (std::size_t k = 0; k < r.heaps.size(); ++k) {
+      const std::string h = "heap" + std::to_string(k) + "_";
+      r.heaps[k].angle_deg = v.at(h + "angle_deg");
+      r.heaps[k].standing = v.at(h + "standing") != 0;
+      r.heaps[k].moving = v.at(h + "moving") != 0;
+      r.heaps[k].sink_m_per_s = v.at(h + "sink_m_per_s");
+      r.heaps[k].particles = static_cast<long>(v.at(h + "particles"));
+    }
+    return r;
+  }
+  scenario::Fidelity fidelity_;
+  std::optional<std::filesystem::path> dir_;
+  std::vector<scenario::ContactParameters> sets_;
+  scenario::ReposeOptions options_;
+};
 
 }  // namespace
 
@@ -52,6 +135,10 @@ int cmd_calibrate(const QStringList& args) {
                "or $DRAFTLAB_DATA_DIR)",
                "file"});
   p.addOption({"grid-out", "with --grid: CSV of every run beside the thesis's angle", "file"});
+  p.addOption({"cache",
+               "with --grid: keep each run's angle in this folder, so that a rerun resumes and the ranks of "
+               "mpirun share the grid (needed with several ranks)",
+               "dir"});
   p.addOption({"out", "calibration file to write (read by predict --calibration)", "file", "dem-calibration.txt"});
   p.addOption({"fidelity", "check (a small bin: tests, install checks), fast (coarse, quick) or thesis", "name", "fast"});
   p.addOption({"start", "start of the search GAMMA,E,MU_S,MU_R (default thesis Table 5.10: 5,0.2,0.4,0.06)",
@@ -91,16 +178,37 @@ int cmd_calibrate(const QStringList& args) {
     const std::string out = to_std(p.value("out"));
     scenario::ReposeOptions ro;
     ro.threads = static_cast<int>(number_value(p, "threads"));
-    const bool tty = isatty(fileno(stderr));
+    // With several ranks, rank 0 draws the grid's one line instead (ranks.hpp).
+    const bool tty = isatty(fileno(stderr)) && team().size() == 1;
+    if (p.isSet("cache") && !p.isSet("grid"))
+      throw InputError({.field = "--cache"}, "keeps the runs of --grid (the optimiser's runs follow each other)");
+    if (team().size() > 1 && !(p.isSet("grid") && p.isSet("cache")))
+      throw InputError({.field = p.isSet("grid") ? "--cache" : "--grid"},
+                       "several ranks share the runs of --grid through --cache DIR (a folder every rank sees); "
+                       "run the optimiser without mpirun");
+    std::vector<scenario::GridRow> grid;
+    if (p.isSet("grid"))
+      grid = scenario::read_appendix_c(
+          p.isSet("appendix-c") ? to_std(p.value("appendix-c")) : data_file("thesis_appendix_c_calibration.csv", "appendix-c"));
+    std::vector<scenario::ContactParameters> sets;
+    for (const auto& row : grid) sets.push_back(row.parameters);
+    std::optional<std::filesystem::path> cache_dir;
+    if (p.isSet("cache")) cache_dir = to_std(p.value("cache"));
+    ReposeRuns runs(fidelity, cache_dir, sets, ro);
+    if (team().size() > 1) {
+      const auto shared = share_jobs(runs, "repose", [&](int j) { return describe_parameters(runs.set(j)); });
+      if (!team().root()) return 0;  // its runs are in the cache; rank 0 writes
+      print_rank_reports(stderr, "repose", shared);
+    }
     int run_no = 0;
     auto angle_of = [&](const scenario::ContactParameters& c) {
       ++run_no;
       if (tty)
-        ro.progress = [&](double f) {
+        runs.options().progress = [&](double f) {
           std::fprintf(stderr, "\rrun %d: %3d%%\x1b[K", run_no, static_cast<int>(f * 100));
           std::fflush(stderr);
         };
-      const scenario::ReposeResult r = scenario::run_repose(fidelity, c, ro);
+      const scenario::ReposeResult r = runs.result(c);
       std::string heaps;
       for (const auto& h : r.heaps) {
         char one[64];
@@ -124,8 +232,7 @@ int cmd_calibrate(const QStringList& args) {
     cal.fidelity = fidelity.name;
     cal.engine_version = DRAFTLAB_VERSION;
     if (p.isSet("grid")) {
-      const auto rows = scenario::read_appendix_c(
-          p.isSet("appendix-c") ? to_std(p.value("appendix-c")) : data_file("thesis_appendix_c_calibration.csv", "appendix-c"));
+      const auto& rows = grid;
       std::string csv = "sim_no,surface_energy_J_m2,restitution,static_friction,rolling_friction,"
                         "thesis_angle_deg,draftlab_angle_deg\n";
       double best_err = 1e300;

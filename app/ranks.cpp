@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <functional>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -74,11 +75,12 @@ class DemJobs : public dist::Jobs {
   Soil soil_;
 };
 
-// Rank 0's one study line: every rank's treatments as they finish, the count, elapsed and ETA.
-// On a terminal it is redrawn in place; in a log (a batch job's output) a line per treatment.
+// Rank 0's one study line: every rank's jobs as they finish, the count, elapsed and ETA. On a
+// terminal it is redrawn in place; in a log (a batch job's output) a line per job.
 class StudyLine {
  public:
-  StudyLine(const DemJobs& jobs, int size, int stored) : jobs_(jobs), size_(size), done_(stored) {}
+  StudyLine(std::string what, int count, std::function<std::string(int)> label, int size, int stored)
+      : what_(std::move(what)), count_(count), label_(std::move(label)), size_(size), done_(stored) {}
   void operator()(const dist::Event& e) {
     using K = dist::Event::Kind;
     std::ostringstream what;
@@ -86,21 +88,20 @@ class StudyLine {
       return;
     } else if (e.kind == K::started) {
       running_[e.rank] = e.job;
-      what << "rank " << e.rank << " started " << treatment_text(jobs_.at(e.job));
+      what << "rank " << e.rank << " started " << label_(e.job);
     } else if (e.kind == K::finished) {
       running_.erase(e.rank);
       ++done_, ++ran_, run_s_ += e.seconds;
-      what << "rank " << e.rank << " simulated " << treatment_text(jobs_.at(e.job)) << " in "
-           << seconds_text(e.seconds);
+      what << "rank " << e.rank << " simulated " << label_(e.job) << " in " << seconds_text(e.seconds);
     } else {
       running_.erase(e.rank);
       what << "rank " << e.rank << " failed: " << e.text;
     }
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     std::ostringstream line;
-    line << (tty_ ? "\r" : "") << "[dem " << done_ << "/" << jobs_.count() << ", " << size_ << " ranks, "
+    line << (tty_ ? "\r" : "") << "[" << what_ << " " << done_ << "/" << count_ << ", " << size_ << " ranks, "
          << running_.size() << " running] " << what.str() << "; elapsed " << seconds_text(elapsed);
-    const int left = jobs_.count() - done_;
+    const int left = count_ - done_;
     if (ran_ > 0 && left > 0)
       line << ", ETA " << seconds_text(run_s_ / ran_ * std::ceil(static_cast<double>(left) / size_));
     line << (tty_ ? "\x1b[K" : "\n");
@@ -111,7 +112,9 @@ class StudyLine {
   }
 
  private:
-  const DemJobs& jobs_;
+  std::string what_;
+  int count_;
+  std::function<std::string(int)> label_;
   int size_;
   int done_;
   int ran_ = 0;
@@ -135,6 +138,35 @@ dist::Team& team() {
 
 std::FILE* rank0_stderr() { return team().root() ? stderr : nullptr; }
 
+dist::ShareResult share_jobs(dist::Jobs& jobs, const std::string& what, const std::function<std::string(int)>& label,
+                             bool every_rank_waits) {
+  if (team().size() == 1) return {};
+  std::unique_ptr<StudyLine> line;
+  if (team().root()) {
+    int stored = 0;
+    for (int j = 0; j < jobs.count(); ++j) stored += jobs.stored(j) ? 1 : 0;
+    line = std::make_unique<StudyLine>(what, jobs.count(), label, team().size(), stored);
+  }
+  return dist::share(
+      team(), jobs, [&](const dist::Event& e) {
+        if (line) (*line)(e);
+      },
+      30, every_rank_waits);
+}
+
+void print_rank_reports(std::FILE* to, const std::string& what, const dist::ShareResult& r) {
+  if (!to) return;
+  for (const auto& one : r.ranks)
+    std::fprintf(to, "[%s] rank %d (%s): %zu simulated in %s%s%s%s; %s%swaiting at the end %s, %s in all%s%s\n",
+                 what.c_str(), one.rank, one.host.c_str(), one.jobs_run.size(), seconds_text(one.run_s).c_str(),
+                 one.note.empty() ? "" : " (", one.note.c_str(), one.note.empty() ? "" : ")",
+                 what == "dem" ? "beds phase " : "", what == "dem" ? (seconds_text(one.prepare_s) + ", ").c_str() : "",
+                 seconds_text(one.wait_s).c_str(), seconds_text(one.wall_s).c_str(),
+                 one.failure.empty() ? "" : "; failed: ", one.failure.c_str());
+  for (const int silent : r.silent_ranks)
+    std::fprintf(to, "[%s] rank %d sent no report (it died?): rank 0 simulated what it left\n", what.c_str(), silent);
+}
+
 DemShare::DemShare(const SelectedModel& m, const char* command) : model_(m), command_(command) {}
 
 bool DemShare::run(const std::vector<Treatment>& treatments, const Soil& soil) {
@@ -149,17 +181,7 @@ void DemShare::share(const std::vector<DemWork>& work, const Soil& soil, bool ev
   DemJobs jobs(work, soil);
   treatments_ = jobs.count();
   if (team().size() == 1 || jobs.count() == 0) return;
-  std::unique_ptr<StudyLine> line;
-  if (team().root()) {
-    int stored = 0;
-    for (int j = 0; j < jobs.count(); ++j) stored += jobs.stored(j) ? 1 : 0;
-    line = std::make_unique<StudyLine>(jobs, team().size(), stored);
-  }
-  result_ = dist::share(
-      team(), jobs, [&](const dist::Event& e) {
-        if (line) (*line)(e);
-      },
-      30, every_rank_waits);
+  result_ = share_jobs(jobs, "dem", [&](int j) { return treatment_text(jobs.at(j)); }, every_rank_waits);
   shared_ = true;
   models_.clear();
   before_pass_ = 0;
@@ -185,14 +207,7 @@ void DemShare::report(std::FILE* to, OneRank one_rank) const {
   std::fprintf(to, "%s[dem] %d treatments (%d %s each) on %d ranks: %d simulated, %d cached; done in %s\n",
                tty ? "\r\x1b[K" : "", treatments_, model_.dem->beds(), model_.dem->beds() == 1 ? "bed" : "beds",
                team().size(), simulated, result_.stored_at_start, seconds_text(wall).c_str());
-  for (const auto& r : result_.ranks) {
-    std::fprintf(to, "[dem] rank %d (%s): %zu simulated in %s (%s); beds phase %s, waiting at the end %s, %s in all%s%s\n",
-                 r.rank, r.host.c_str(), r.jobs_run.size(), seconds_text(r.run_s).c_str(), r.note.c_str(),
-                 seconds_text(r.prepare_s).c_str(), seconds_text(r.wait_s).c_str(), seconds_text(r.wall_s).c_str(),
-                 r.failure.empty() ? "" : "; failed: ", r.failure.c_str());
-  }
-  for (const int r : result_.silent_ranks)
-    std::fprintf(to, "[dem] rank %d sent no report (it died?): rank 0 simulated what it left\n", r);
+  print_rank_reports(to, "dem", result_);
   std::fprintf(to, "draftlab %s: dem: %d simulated, %d from the cache\n", command_, simulated,
                treatments_ - simulated);
 }

@@ -4,6 +4,8 @@
 // (draftlab/dist/share.hpp); rank 0 then writes the output from the cache as one rank would.
 // A run not started by mpirun or srun, or the MPI-free build, is one rank and shares nothing.
 #include <cstdio>
+#include <functional>
+#include <string>
 #include <vector>
 
 #include "draftlab/core/treatment.hpp"
@@ -24,6 +26,13 @@ struct DemWork {
   const scenario::DemDraftModel* model = nullptr;
   std::vector<Treatment> treatments;
 };
+
+// Shares any jobs (the calibrate grid's runs) with rank 0's study line ("[WHAT k/n, ...]",
+// label(job) naming a job); a team of one shares nothing (the caller's own pass does it all).
+dist::ShareResult share_jobs(dist::Jobs& jobs, const std::string& what, const std::function<std::string(int)>& label,
+                             bool every_rank_waits = false);
+// A line per rank on where its time went, and one per rank that sent no report.
+void print_rank_reports(std::FILE* to, const std::string& what, const dist::ShareResult& r);
 
 class DemShare {
  public:

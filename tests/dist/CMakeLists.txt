@@ -5,7 +5,7 @@ draftlab_test(dist SOURCES share_test.cpp DEPS draftlab::dist)
 if(DRAFTLAB_MPI)
   draftlab_test(dist_mpi
     SOURCES mpi_cli_test.cpp
-    DEPS draftlab::scenario draftlab_testing
+    DEPS draftlab_testing
     PROPERTIES RESOURCE_LOCK dem_bed_or_realtime ENVIRONMENT OMP_WAIT_POLICY=passive TIMEOUT 900)
   target_compile_definitions(test_dist_mpi PRIVATE DRAFTLAB_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()

@@ -1,11 +1,10 @@
 // `mpirun -np 2 draftlab predict --model dem` end to end on a small study at the `check` preset
-// (one small bed; the suite's preset): the two ranks' CSV is byte for byte the one rank's, and a
+// (one small bed, the suite's): the two ranks' CSV is byte for byte the one rank's, and a
 // study whose rank is killed mid-treatment is completed by a rerun that simulates only what the
 // killed run had not stored. Built only with -DDRAFTLAB_MPI=ON.
 #include <gtest/gtest.h>
 #include <signal.h>
 
-#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -14,7 +13,6 @@
 #include <thread>
 
 #include "child.hpp"
-#include "draftlab/scenario/fidelity.hpp"
 #include "run_process.hpp"
 
 namespace fs = std::filesystem;
@@ -25,6 +23,8 @@ using draftlab::testing::slurp_file;
 namespace {
 
 const fs::path kScratch = fs::path(DRAFTLAB_BINARY_DIR) / "test_scratch" / "dist_mpi";
+// The DEM tests' cache (tests/scenario): its `check` bed is made once for the suite.
+const fs::path kSuiteCache = fs::path(DRAFTLAB_BINARY_DIR) / "test_scratch" / "dem_cache";
 constexpr const char* kFidelity = "check";
 
 // Two distinct treatments, one in two blocks (its row served twice): job 0 (rank 0's) a short
@@ -84,9 +84,6 @@ std::vector<pid_t> ranks_of(pid_t launcher) {
 class MpiPredict : public ::testing::Test {
  protected:
   void SetUp() override {
-    const auto names = draftlab::scenario::fidelity_names();
-    if (std::find(names.begin(), names.end(), kFidelity) == names.end())
-      GTEST_SKIP() << "no `check` preset in this build's fidelity.cpp";
     // Open MPI refuses root without these (a container's or CI's user).
     ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
     ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
@@ -98,12 +95,10 @@ class MpiPredict : public ::testing::Test {
 }  // namespace
 
 TEST_F(MpiPredict, TwoRanksWriteTheOneRanksCsvAndAKilledStudyResumes) {
-  // One rank, from nothing: the reference CSV and the bed.
-  const fs::path one_cache = kScratch / "cache_one";
-  fs::remove_all(one_cache);
+  // One rank on the suite's cache (its bed, made there if no test has yet): the reference CSV.
+  const fs::path one_cache = kSuiteCache;
   const auto one = run_process(DRAFTLAB_EXE, predict_args(one_cache, kScratch / "one.csv"));
   ASSERT_EQ(one.exit_status, 0) << one.err;
-  ASSERT_EQ(results_in(one_cache), 2);
   const std::string reference = slurp_file((kScratch / "one.csv").string());
 
   // Two ranks on a cache with only the bed; one rank is killed once the first result is stored.
@@ -136,4 +131,32 @@ TEST_F(MpiPredict, TwoRanksWriteTheOneRanksCsvAndAKilledStudyResumes) {
   EXPECT_NE(rerun.err.find(summary.str()), std::string::npos) << rerun.err;
   EXPECT_NE(rerun.err.find("[dem] rank 1 ("), std::string::npos) << rerun.err;  // each rank's account
   EXPECT_EQ(results_in(cache), 2);
+}
+
+// calibrate repose --grid: the ranks share the grid's runs through --cache; the grid CSV and the
+// calibration file are the one rank's, byte for byte. Two cohesionless sets (their heaps collapse
+// at once: seconds each at `check`).
+TEST_F(MpiPredict, CalibrateGridOnTwoRanksWritesTheOneRanksFiles) {
+  const auto grid = kScratch / "grid.csv";
+  std::ofstream(grid, std::ios::trunc) << "sim_no,surface_energy_J_m2,restitution,static_friction,rolling_friction,"
+                                          "angle_of_repose_deg\n1,0,0.1,0.4,0.06,20\n2,0,0.2,0.4,0.06,21\n";
+  const auto args = [&](const std::string& tag, bool cache) {
+    std::vector<std::string> a = {"calibrate", "repose", "--fidelity", kFidelity, "--target", "34", "--grid",
+                                  "--appendix-c", grid.string(), "--grid-out", (kScratch / ("grid_" + tag + ".csv")).string(),
+                                  "--out", (kScratch / ("cal_" + tag + ".txt")).string(), "--threads", "1"};
+    if (cache) a.insert(a.end(), {"--cache", (kScratch / ("grid_cache_" + tag)).string()});
+    return a;
+  };
+  fs::remove_all(kScratch / "grid_cache_two");
+  const auto one = run_process(DRAFTLAB_EXE, args("one", false));
+  ASSERT_EQ(one.exit_status, 0) << one.err;
+  const auto two = run_process(DRAFTLAB_MPIEXEC, mpirun(2, args("two", true)));
+  ASSERT_EQ(two.exit_status, 0) << two.err;
+  EXPECT_EQ(slurp_file((kScratch / "grid_two.csv").string()), slurp_file((kScratch / "grid_one.csv").string()));
+  EXPECT_EQ(slurp_file((kScratch / "cal_two.txt").string()), slurp_file((kScratch / "cal_one.txt").string()));
+  EXPECT_NE(two.err.find("[repose] rank 1 ("), std::string::npos) << two.err;
+  // Without --cache the ranks could not share: refused before any run (exit 2, the option named).
+  const auto refused = run_process(DRAFTLAB_MPIEXEC, mpirun(2, args("none", false)));
+  EXPECT_NE(refused.exit_status, 0);
+  EXPECT_NE(refused.err.find("--cache"), std::string::npos) << refused.err;
 }

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <functional>
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -131,6 +132,13 @@ dist::Team& team() {
 #ifdef DRAFTLAB_MPI
     if (auto world = dist::mpi_world()) return world;
 #endif
+    // srun's tasks without MPI reaching them would each run the whole study: say so once.
+    const char* tasks = std::getenv("SLURM_STEP_NUM_TASKS");
+    if (tasks && std::atoi(tasks) > 1 && std::getenv("SLURM_PROCID") && std::string(std::getenv("SLURM_PROCID")) == "0")
+      std::fprintf(stderr,
+                   "draftlab: srun started %s tasks, but no MPI reached this one (srun --mpi=pmix and a build with "
+                   "-DDRAFTLAB_MPI=ON): each task runs the whole study alone\n",
+                   tasks);
     return dist::one_rank();
   }();
   return *t;

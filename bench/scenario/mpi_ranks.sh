@@ -3,10 +3,10 @@
 # an empty cache (beds included), on this machine: wall and CPU time of each, and the two CSVs
 # compared byte for byte. Needs the MPI build (-DDRAFTLAB_MPI=ON, scripts/setup.sh does it).
 #
-#   bench/scenario/mpi_ranks.sh [BUILD_DIR]     # FIDELITY=check, TREATMENTS=(the first 4 of Appendix B)
+#   bench/scenario/mpi_ranks.sh [BUILD_DIR]     # FIDELITY=check, TREATMENTS=(5 speeds, rake 45, 10 cm)
 #   FIDELITY=fast TREATMENTS=data/thesis/thesis_appendix_b_specific_draft.csv bench/scenario/mpi_ranks.sh
 #
-# Cost: `check` with 4 treatments about 5 min of CPU (a bed and 4 passes, twice); the Appendix B
+# Cost: `check` with its 5 treatments about 4 min of CPU (a bed and 5 passes, twice); the Appendix B
 # study at `fast` about 2 x 69 min of CPU by the estimate (2 beds, 48 passes each time; the
 # estimate was low by up to 3x under contention, docs/studies/2026-12-21-loop-closed-on-dem.md).
 # Writes bench/scenario/results/mpi_ranks.csv (config,fidelity,treatments,wall_s,user_s,sys_s,
@@ -21,9 +21,11 @@ work=${WORK:-/tmp/draftlab-mpi-ranks}
 rm -rf "$work"
 mkdir -p "$work" bench/scenario/results
 treatments=${TREATMENTS:-}
-if [ -z "$treatments" ]; then  # Appendix B's first four treatments, one block
+if [ -z "$treatments" ]; then
+  # Five passes that reach a steady draft in the small `check` bin (rake 45 at 10 cm; at 15 cm and
+  # 3 km/h its stretch drifted 49 %, over the preset's 25 %, and predict stops there, exit 1).
   treatments=$work/treatments.csv
-  awk -F, 'NR == 1 || (NR <= 5)' data/thesis/thesis_appendix_b_specific_draft.csv > "$treatments"
+  printf 'block,speed_kph,rake_deg,depth_cm\n1,6,45,10\n1,8,45,10\n1,10,45,10\n1,12,45,10\n1,15,45,10\n' > "$treatments"
 fi
 n=$("$exe" predict --model dem --fidelity "$fidelity" --treatments "$treatments" --out "$work/x.csv" \
       --estimate-cost 2>&1 | sed -n 's/.*dem: \([0-9]*\) distinct treatments.*/\1/p')
@@ -33,7 +35,10 @@ echo "config,fidelity,treatments,wall_s,user_s,sys_s,same_csv" > "$out"
 
 run() {  # $1 label, then the command
   local label=$1; shift
-  /usr/bin/time -f "%e %U %S" -o "$work/$label.time" "$@" 2> "$work/$label.log"
+  if ! /usr/bin/time -f "%e %U %S" -o "$work/$label.time" "$@" 2> "$work/$label.log"; then
+    echo "$label failed: $(tr '\r' '\n' < "$work/$label.log" | grep -m1 'error')" >&2
+    exit 1
+  fi
   read -r wall user sys < "$work/$label.time"
   echo "$label $wall s wall, $user s user" >&2
   echo "$wall $user $sys"

@@ -125,10 +125,18 @@ ShareResult share(Team& team, Jobs& jobs, const std::function<void(const Event&)
   // Rank 0 hears events from its own loop and from the listener; one at a time.
   std::mutex heard;
   std::vector<RankReport> reports;
+  // The ranks whose report (their last line of this share) has not come: only they are heard.
+  std::vector<int> pending;
+  for (int r = 1; r < size; ++r) pending.push_back(r);
+  const auto still_pending = [&] {
+    const std::lock_guard<std::mutex> hold(heard);
+    return pending;
+  };
   const auto hear = [&](const Message& m) {
     const std::lock_guard<std::mutex> hold(heard);
     if (m.text.rfind("report\n", 0) == 0) {
       reports.push_back(report_from_text(m.text));
+      pending.erase(std::remove(pending.begin(), pending.end(), m.from_rank), pending.end());
     } else if (on_event) {
       on_event(event_from_text(m.text));
     }
@@ -152,13 +160,17 @@ ShareResult share(Team& team, Jobs& jobs, const std::function<void(const Event&)
   } listener;
   if (team.root() && team.receive_from_thread())
     listener.thread = std::thread([&] {
-      while (!listener.stop)
-        if (auto m = team.receive(0.2)) hear(*m);
+      for (auto from = still_pending(); !listener.stop && !from.empty(); from = still_pending())
+        if (auto m = team.receive(0.2, from)) hear(*m);
     });
   // Without a listener, rank 0 reads the others' news between its own jobs.
   const auto poll = [&] {
     if (team.root() && !listener.joinable())
-      while (auto m = team.receive(0)) hear(*m);
+      for (auto from = still_pending(); !from.empty(); from = still_pending()) {
+        auto m = team.receive(0, from);
+        if (!m) break;
+        hear(*m);
+      }
   };
 
   try {
@@ -208,13 +220,11 @@ ShareResult share(Team& team, Jobs& jobs, const std::function<void(const Event&)
   // Every lock is free: the living ranks have posted their reports or are about to.
   const auto t_reports = Clock::now();
   while (since(t_reports) < report_wait_s) {
-    {
-      const std::lock_guard<std::mutex> hold(heard);
-      if (static_cast<int>(reports.size()) >= size - 1) break;
-    }
+    const auto from = still_pending();
+    if (from.empty()) break;
     if (listener.joinable()) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    } else if (auto m = team.receive(0.1)) {
+    } else if (auto m = team.receive(0.1, from)) {
       hear(*m);
     }
   }

@@ -16,7 +16,7 @@ class OneRank : public Team {
     return name;
   }
   void post(const std::string&) override {}  // rank 0 hears itself directly
-  std::optional<Message> receive(double) override { return std::nullopt; }
+  std::optional<Message> receive(double, const std::vector<int>&) override { return std::nullopt; }
   bool receive_from_thread() const override { return true; }
 };
 

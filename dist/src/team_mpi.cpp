@@ -46,12 +46,13 @@ class World : public Team {
   void post(const std::string& text) override {
     check(MPI_Send(text.data(), static_cast<int>(text.size()), MPI_CHAR, 0, kTag, MPI_COMM_WORLD), "MPI_Send");
   }
-  std::optional<Message> receive(double wait_s) override {
+  std::optional<Message> receive(double wait_s, const std::vector<int>& from) override {
     const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_s);
     for (;;) {
       int flag = 0;
       MPI_Status status;
-      check(MPI_Iprobe(MPI_ANY_SOURCE, kTag, MPI_COMM_WORLD, &flag, &status), "MPI_Iprobe");
+      for (std::size_t i = 0; i < from.size() && !flag; ++i)
+        check(MPI_Iprobe(from[i], kTag, MPI_COMM_WORLD, &flag, &status), "MPI_Iprobe");
       if (flag) {
         int count = 0;
         MPI_Get_count(&status, MPI_CHAR, &count);

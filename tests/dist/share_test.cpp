@@ -50,12 +50,19 @@ class FakeTeam : public draftlab::dist::Team {
     box_.lines.push_back({rank_, text});
     box_.cv.notify_all();
   }
-  std::optional<Message> receive(double wait_s) override {
+  // The first line from one of `from`, as MPI_Iprobe by source finds it.
+  std::optional<Message> receive(double wait_s, const std::vector<int>& from) override {
     std::unique_lock<std::mutex> hold(box_.m);
-    box_.cv.wait_for(hold, std::chrono::duration<double>(wait_s), [&] { return !box_.lines.empty(); });
-    if (box_.lines.empty()) return std::nullopt;
-    Message m = box_.lines.front();
-    box_.lines.pop_front();
+    auto first = [&] {
+      return std::find_if(box_.lines.begin(), box_.lines.end(), [&](const Message& m) {
+        return std::find(from.begin(), from.end(), m.from_rank) != from.end();
+      });
+    };
+    box_.cv.wait_for(hold, std::chrono::duration<double>(wait_s), [&] { return first() != box_.lines.end(); });
+    const auto it = first();
+    if (it == box_.lines.end()) return std::nullopt;
+    Message m = *it;
+    box_.lines.erase(it);
     return m;
   }
   bool receive_from_thread() const override { return true; }
@@ -270,4 +277,36 @@ TEST(Share, ReportsAndEventsSurviveTheirText) {
   EXPECT_EQ(eb.seconds, 61.5);
   EXPECT_THROW(draftlab::dist::report_from_text("event\nrank=1\n"), std::runtime_error);
   EXPECT_THROW(draftlab::dist::report_from_text("report\nrank=x\n"), std::runtime_error);
+}
+
+// The loop's two DEM stages: two shares one after the other on one team. Rank 1 may post its
+// second share's lines while rank 0 still waits in the first; each share hears only its own.
+TEST(Share, TwoSharesInARowEachHearTheirOwnRanksLines) {
+  const auto dir_a = fresh_dir("stage_a");
+  const auto dir_b = fresh_dir("stage_b");
+  const int n = 5;
+  std::vector<std::atomic<int>> runs_a(n), runs_b(n);
+  Mailbox box;
+  FakeTeam t0(box, 0, 2), t1(box, 1, 2);
+  FileJobs a0(dir_a, n, runs_a), a1(dir_a, n, runs_a), b0(dir_b, n, runs_b), b1(dir_b, n, runs_b);
+  std::thread rank1([&] {
+    (void)draftlab::dist::share(t1, a1, {}, 30, true);
+    (void)draftlab::dist::share(t1, b1, {}, 30, true);
+  });
+  int finished_a = 0, finished_b = 0;
+  const auto ra = draftlab::dist::share(t0, a0, [&](const Event& e) { finished_a += e.kind == Event::Kind::finished; });
+  const auto rb = draftlab::dist::share(t0, b0, [&](const Event& e) { finished_b += e.kind == Event::Kind::finished; });
+  rank1.join();
+  EXPECT_EQ(finished_a, n);
+  EXPECT_EQ(finished_b, n);
+  EXPECT_TRUE(ra.silent_ranks.empty());
+  EXPECT_TRUE(rb.silent_ranks.empty());
+  ASSERT_EQ(ra.ranks.size(), 2u);
+  ASSERT_EQ(rb.ranks.size(), 2u);
+  EXPECT_EQ(ra.ranks[1].jobs_run.size() + ra.ranks[0].jobs_run.size(), static_cast<std::size_t>(n));
+  EXPECT_EQ(rb.ranks[1].jobs_run.size() + rb.ranks[0].jobs_run.size(), static_cast<std::size_t>(n));
+  for (int j = 0; j < n; ++j) {
+    EXPECT_EQ(runs_a[static_cast<std::size_t>(j)], 1);
+    EXPECT_EQ(runs_b[static_cast<std::size_t>(j)], 1);
+  }
 }

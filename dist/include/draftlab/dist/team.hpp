@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace draftlab::dist {
 
@@ -22,8 +23,10 @@ class Team {
   virtual std::string host() const = 0;
   // A line for rank 0 (a rank other than 0; rank 0 hears its own news directly).
   virtual void post(const std::string& text) = 0;
-  // Rank 0: the next line another rank posted, waiting up to wait_s; nullopt when none came.
-  virtual std::optional<Message> receive(double wait_s) = 0;
+  // Rank 0: the next line one of the ranks `from` posted, waiting up to wait_s; nullopt when none
+  // came. (A rank's lines arrive in the order it posted them; a caller that has a rank's last line
+  // of one share leaves that rank out, so no line of its next share is taken early.)
+  virtual std::optional<Message> receive(double wait_s, const std::vector<int>& from) = 0;
   // Whether rank 0 may call receive from a second thread while its first one computes (and
   // calls nothing of the team), to show the others' progress as it comes.
   virtual bool receive_from_thread() const = 0;

@@ -54,6 +54,9 @@ class DemJobs : public dist::Jobs {
   void run(int job) override { (void)model_of(job).predict(at(job), soil_); }
   // Every model's beds, numbered across the models: rank r makes r, r + N, ...
   void prepare(int rank, int size) override {
+    // The lock files go beside the entries: every rank makes the folders before its first lock.
+    if (jobs_.empty()) return;
+    for (const auto* m : models_) std::filesystem::create_directories(m->cache_entry(jobs_.front().second).parent_path());
     int k = 0;
     for (const auto* m : models_)
       for (int b = 0; b < m->beds(); ++b, ++k)

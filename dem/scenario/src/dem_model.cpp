@@ -138,7 +138,7 @@ std::string DemDraftModel::result_key(const Treatment& t) const {
                     {"tine_stl", state_->stl_hash},
                     {"scenario", kScenarioVersion},
                     {"engine", options_.engine_version},
-                     {"model_source", model_source_id()}});
+                    {"model_source", model_source_id()}});
 }
 
 DraftPrediction DemDraftModel::predict(const Treatment& t, const Soil&) const {

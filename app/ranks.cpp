@@ -135,13 +135,18 @@ dist::Team& team() {
 #ifdef DRAFTLAB_MPI
     if (auto world = dist::mpi_world()) return world;
 #endif
-    // srun's tasks without MPI reaching them would each run the whole study: say so once.
-    const char* tasks = std::getenv("SLURM_STEP_NUM_TASKS");
-    if (tasks && std::atoi(tasks) > 1 && std::getenv("SLURM_PROCID") && std::string(std::getenv("SLURM_PROCID")) == "0")
-      std::fprintf(stderr,
-                   "draftlab: srun started %s tasks, but no MPI reached this one (srun --mpi=pmix and a build with "
-                   "-DDRAFTLAB_MPI=ON): each task runs the whole study alone\n",
-                   tasks);
+    // mpirun's or srun's processes that MPI does not reach (an MPI-free build, srun without
+    // --mpi=pmix) would each run the whole study: the first says so.
+    const auto env = [](const char* name) { return std::string(std::getenv(name) ? std::getenv(name) : ""); };
+    for (const auto& [size, rank] : {std::pair{"OMPI_COMM_WORLD_SIZE", "OMPI_COMM_WORLD_RANK"},
+                                     std::pair{"SLURM_STEP_NUM_TASKS", "SLURM_PROCID"}})
+      if (std::atoi(env(size).c_str()) > 1 && env(rank) == "0") {
+        std::fprintf(stderr,
+                     "draftlab: %s processes were started, but no MPI reaches this one (a build with "
+                     "-DDRAFTLAB_MPI=ON; under Slurm srun --mpi=pmix): each runs the whole study alone\n",
+                     env(size).c_str());
+        break;
+      }
     return dist::one_rank();
   }();
   return *t;

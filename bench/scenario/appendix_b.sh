@@ -7,6 +7,7 @@
 #   bench/scenario/appendix_b.sh [BUILD_DIR]          # default build/; THREADS=1, FIDELITY=fast
 #   CALIBRATE_ARGS="--max-runs 20 --write-best" bench/scenario/appendix_b.sh    # extra calibrate options
 #   CALIBRATION=bench/scenario/results/appendix_b_calibration.txt bench/scenario/appendix_b.sh  # reuse one
+#   LAUNCH="mpirun -np 4" bench/scenario/appendix_b.sh    # predict's treatments shared among 4 ranks (MPI build)
 #
 # Writes bench/scenario/results/appendix_b.csv (model,n,rmse,mae,bias,r_squared,r; kN/cm, per run,
 # bias = predicted - measured), appendix_b_dem_predictions.csv (the predict output),
@@ -18,6 +19,7 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 build=${1:-build}
 exe=$build/app/draftlab
+read -ra launch <<< "${LAUNCH:-}"  # e.g. mpirun -np 4: the ranks share the DEM's treatments (docs/reference/mpi.md)
 [ -x "$exe" ] || { echo "build $exe first" >&2; exit 2; }
 fidelity=${FIDELITY:-fast}
 threads=${THREADS:-1}
@@ -64,7 +66,7 @@ reached=$(awk -F' *= *' '$1 == "measured_angle_deg" { printf "%.2f deg", $2 }' "
 label="dem ($fidelity; repose target 34 deg, reached $reached)"
 
 score=$work/score-$fidelity.txt
-if ! nice -n 10 "$exe" predict --model dem --fidelity "$fidelity" --calibration "$calibration" \
+if ! nice -n 10 "${launch[@]}" "$exe" predict --model dem --fidelity "$fidelity" --calibration "$calibration" \
     --cache "$work/cache" --threads "$threads" --treatments "$data" \
     --out "$results/appendix_b_dem_predictions.csv" --score-against measured_kN_per_cm > "$score" 2> "$work/predict.log"; then
   reason=$(grep -m1 -i 'error\|steady' "$work/predict.log" | tr ',' ';' || echo "predict failed")

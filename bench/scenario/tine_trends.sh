@@ -5,6 +5,7 @@
 # the 45 deg tine (the measured trend, thesis Appendix B), and prints the shank's share.
 #
 #   bench/scenario/tine_trends.sh [BUILD_DIR]     # FIDELITY=fast SPEED=5 BEDS=(preset's) THREADS=1
+#   LAUNCH="mpirun -np 4" bench/scenario/tine_trends.sh   # the treatments shared among 4 ranks (MPI build)
 #
 # Writes bench/scenario/results/tine_trends_FIDELITY.csv (the predict output) and _run.txt; the
 # cache in WORK (default /tmp/draftlab-tine-trends) lets an interrupted run resume. Exit 1 when a
@@ -13,6 +14,7 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 build=${1:-build}
 exe=$build/app/draftlab
+read -ra launch <<< "${LAUNCH:-}"  # e.g. mpirun -np 4: the ranks share the DEM's treatments (docs/reference/mpi.md)
 [ -x "$exe" ] || { echo "build $exe first" >&2; exit 2; }
 fidelity=${FIDELITY:-fast}
 speed=${SPEED:-5}
@@ -26,7 +28,7 @@ out=$results/tine_trends_$fidelity.csv
 beds=()
 [ -n "${BEDS:-}" ] && beds=(--beds "$BEDS")
 start=$(date -u +%FT%TZ)
-/usr/bin/time -v nice -n 10 "$exe" predict --model dem --fidelity "$fidelity" --threads "${THREADS:-1}" "${beds[@]}" \
+/usr/bin/time -v nice -n 10 "${launch[@]}" "$exe" predict --model dem --fidelity "$fidelity" --threads "${THREADS:-1}" "${beds[@]}" \
   --cache "$work/cache" --treatments "$sheet" --out "$out" 2> "$work/time.txt"
 {
   echo "command: $0 $* (FIDELITY=$fidelity SPEED=$speed BEDS=${BEDS:-preset} THREADS=${THREADS:-1})"

@@ -9,7 +9,8 @@
 //   scenario_convergence out=results/convergence.csv radius_mm=12.5 length_m=0.4 width_m=0.2
 //     speed_kph=3 rake_deg=45 depths_cm=25,40 threads=1 [series=FILE] [label=TEXT]
 //
-// Keys (defaults: the fast preset and the treatment above): preset (fast or thesis), radius_mm,
+// Keys (defaults: the fast preset and the treatment above): preset (check, fast or thesis), step_fraction (of
+// the Rayleigh step, for the bed and the pass), radius_mm,
 // length_m, width_m, height_m (bin), bed_height_m, speed_kph, rake_deg, depths_cm, threads,
 // settle_s, relax_s, and the fill's fill_rate_per_s (0: all at once), fill_velocity_m_per_s,
 // fill_solid_fraction, with the engine's overlap_limit, and the contact parameters
@@ -81,7 +82,7 @@ int main(int argc, char** argv) {
             "fill_velocity_m_per_s", "fill_solid_fraction", "overlap_limit", "surface_energy_J_per_m2",
             "restitution", "static_friction", "rolling_friction", "pass_surface_energy_J_per_m2",
             "pass_restitution", "pass_static_friction", "pass_rolling_friction", "pass_jkr_dashpot", "bed_seed", "half",
-            "frictionless_walls"});
+            "frictionless_walls", "step_fraction"});
     if (!a.count("out")) throw std::invalid_argument("out=FILE is required");
     Fidelity f = fidelity_preset(a.count("preset") ? a.at("preset") : "fast");
     f.particle_radius_m = number(a, "radius_mm", f.particle_radius_m * 1000) / 1000;
@@ -99,6 +100,7 @@ int main(int argc, char** argv) {
     f.bed_seed = static_cast<int>(number(a, "bed_seed", f.bed_seed));
     f.symmetric_half = number(a, "half", f.symmetric_half) != 0;
     f.frictionless_walls = number(a, "frictionless_walls", f.frictionless_walls) != 0;
+    f.time_step_fraction = number(a, "step_fraction", f.time_step_fraction);  // of the Rayleigh step, bed and pass
     f.name = f.name + "-variant";
     const int threads = static_cast<int>(number(a, "threads", 1));
     Treatment t;

@@ -20,11 +20,12 @@ namespace draftlab::app {
 namespace {
 
 // --model NAME: the catalogue's model predicts each measured treatment once (block-free rows).
-std::optional<compare::Predictions> model_predictions(const QCommandLineParser& p, const compare::MeasuredSet& measured) {
+std::optional<compare::Predictions> model_predictions(const QCommandLineParser& p, const stats::MeasuredDataset& measured) {
   const SelectedModel m = select_model(p, to_std(p.value("model")), "compare");
   std::vector<Treatment> treatments;
   for (const auto& run : measured.runs) {
     Treatment t = run.treatment;
+    t.attained_depth_cm = run.attained_depth_cm;  // a model predicts the depth the tine reached
     t.block = 0;
     treatments.push_back(t);
   }
@@ -60,10 +61,10 @@ int cmd_compare(const QStringList& args) {
           status))
     return status;
   return guarded("compare", [&] {
-    const auto measured = compare::read_measured(to_std(required_value(p, "measured")));
+    const auto measured = stats::read_measured(to_std(required_value(p, "measured")));
     if (p.isSet("predicted") == p.isSet("model"))
       throw InputError({"", std::nullopt, "--predicted"}, "give either --predicted FILE or --model NAME");
-    const auto predicted = p.isSet("predicted") ? compare::read_predictions(to_std(p.value("predicted")))
+    const auto predicted = p.isSet("predicted") ? stats::read_prediction_table(to_std(p.value("predicted")))
                                                 : model_predictions(p, measured);
     if (!predicted) return 0;  // --estimate-cost
     const std::filesystem::path dir = to_std(required_value(p, "html"));

@@ -83,7 +83,7 @@ struct SimulatedStage {
 };
 
 std::optional<SimulatedStage> simulate_effects(const SelectedModel& m, const loop::LoopResult& r,
-                                               const loop::Dataset& data, const loop::Baseline& baseline,
+                                               const stats::MeasuredDataset& data, const loop::Baseline& baseline,
                                                bool& stop) {
   SimulatedStage out;
   bool depth = false, strength = false;
@@ -217,8 +217,8 @@ int cmd_loop(const QStringList& args) {
     const std::string json_path = to_std(required_value(p, "json"));
     if (p.isSet("predicted") == p.isSet("model"))
       throw InputError({"", std::nullopt, "--model"}, "give either --model NAME or --predicted FILE");
-    loop::Dataset data = loop::read_measured(measured_path);
-    if (p.isSet("attained")) loop::join_attained_depths(data, csv::read_file(to_std(p.value("attained"))));
+    stats::MeasuredDataset data = stats::read_measured(measured_path);
+    if (p.isSet("attained")) stats::join_attained_depths(data, csv::read_file(to_std(p.value("attained"))));
 
     std::unique_ptr<loop::Baseline> baseline;
     std::optional<SelectedModel> simulation;
@@ -251,7 +251,7 @@ int cmd_loop(const QStringList& args) {
       const std::string predicted_path = to_std(p.value("predicted"));
       std::error_code ec;
       if (!std::filesystem::equivalent(predicted_path, measured_path, ec))
-        loop::join_predictions(data, csv::read_file(predicted_path));
+        stats::join_predictions(data, csv::read_file(predicted_path));
       else if (!data.has_predictions())
         throw InputError({measured_path, std::nullopt, "predicted_kN_per_cm"},
                          "the file has no predicted_kN_per_cm column to extend");

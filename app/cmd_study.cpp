@@ -85,13 +85,13 @@ std::vector<ScoredModel> predict_with_each_model(const QCommandLineParser& p, co
 }
 
 // The side-by-side report of measured against one predictions file, in out_dir/NAME/.
-fs::path write_report(const compare::MeasuredSet& measured, const fs::path& predictions, const fs::path& dir) {
-  const auto comparison = compare::join(measured, compare::read_predictions(predictions.string()));
+fs::path write_report(const stats::MeasuredDataset& measured, const fs::path& predictions, const fs::path& dir) {
+  const auto comparison = compare::join(measured, stats::read_prediction_table(predictions.string()));
   return compare::build_report(comparison).write(dir);
 }
 
 // The closed loop on one baseline: residuals, calibration, effects; JSON and HTML in out_dir.
-void write_loop(const loop::Dataset& data, const loop::Baseline& baseline, const fs::path& out_dir,
+void write_loop(const stats::MeasuredDataset& data, const loop::Baseline& baseline, const fs::path& out_dir,
                 const std::string& name) {
   const auto result = loop::run_loop(data, baseline, loop::LoopOptions{});
   write_text(out_dir / ("loop_" + name + ".json"), loop::to_json(result, data));
@@ -173,7 +173,7 @@ int cmd_study(const QStringList& args) {
     write_text(out_dir / "model_errors.csv", errors);
 
     report::GuiSession gui;
-    const auto measured_set = compare::read_measured(measured.file);
+    const stats::MeasuredDataset measured_set = stats::measured_dataset(measured);
     std::vector<fs::path> reports;
     reports.push_back(write_report(measured_set, out_dir / ("predicted_" + std::string(models::kDefaultAnalyticalModel) + ".csv"),
                                    out_dir / "report_analytical"));
@@ -187,13 +187,13 @@ int cmd_study(const QStringList& args) {
     for (const auto& r : reports) std::printf("Report: %s\n", r.string().c_str());
 
     // The closed loop, with the attained depths of the embedded study (thesis Table 5.16).
-    loop::Dataset loop_data = loop::read_measured(measured.file);
-    loop::join_attained_depths(loop_data, csv::read_file(attained));
+    stats::MeasuredDataset loop_data = measured_set;
+    stats::join_attained_depths(loop_data, csv::read_file(attained));
     std::printf("\n");
     if (p.isSet("model") && select_model(p, to_std(p.value("model")), "study", nullptr).inputs.simulation) {
       // Its predictions were written above (cached); the loop extends that table.
-      loop::Dataset dem_data = loop_data;
-      loop::join_predictions(dem_data, csv::read_file((out_dir / ("predicted_" + to_std(p.value("model")) + ".csv")).string()));
+      stats::MeasuredDataset dem_data = loop_data;
+      stats::join_predictions(dem_data, csv::read_file((out_dir / ("predicted_" + to_std(p.value("model")) + ".csv")).string()));
       write_loop(dem_data, *loop::table_baseline(dem_data, to_std(p.value("model"))), out_dir, to_std(p.value("model")));
     } else {
       const SelectedModel m =

@@ -64,7 +64,7 @@ const TreatmentSummary& cell(const std::vector<TreatmentSummary>& cells, double 
 // Appendix B: 96 runs = 4 blocks x 2 speeds x 4 rakes x 3 depths, 24 treatments.
 TEST(Join, ThesisMeasuredJoinsItsPerTreatmentPredictions) {
   const auto dir = scratch("join");
-  const auto c = join(read_measured(kThesis), read_predictions(thesis_predictions(dir).string()));
+  const auto c = join(stats::read_measured(kThesis), stats::read_prediction_table(thesis_predictions(dir).string()));
   EXPECT_EQ(c.pairs.size(), 96u);
   const auto cells = per_treatment(c);
   ASSERT_EQ(cells.size(), 24u);
@@ -86,7 +86,7 @@ TEST(Join, ThesisMeasuredJoinsItsPerTreatmentPredictions) {
 // The mean of measured - predicted over the 96 runs is the thesis's paired t mean, Table 5.13
 // (0.0063; R: 0.00625, oracle-thesis/out_thesis/paired_t.csv).
 TEST(Join, MeanRunDifferenceIsThePairedTMean) {
-  const auto c = join(read_measured(kThesis), read_predictions(kThesis));
+  const auto c = join(stats::read_measured(kThesis), stats::read_prediction_table(kThesis));
   double sum = 0.0;
   for (const auto& p : c.pairs) sum += p.difference_kN_per_cm();
   EXPECT_NEAR(sum / static_cast<double>(c.pairs.size()), 0.00625, 1e-12);
@@ -94,8 +94,8 @@ TEST(Join, MeanRunDifferenceIsThePairedTMean) {
 
 // The thesis file read as predictions has a block column: each run joins its own block's row.
 TEST(Join, PredictionsWithBlocksJoinBlockByBlock) {
-  const auto measured = read_measured(kThesis);
-  const auto c = join(measured, read_predictions(kThesis));
+  const auto measured = stats::read_measured(kThesis);
+  const auto c = join(measured, stats::read_prediction_table(kThesis));
   for (const auto& p : c.pairs) {
     EXPECT_EQ(p.prediction.treatment.block, p.run.treatment.block);
     EXPECT_EQ(p.prediction.line, p.run.line);
@@ -111,7 +111,7 @@ TEST(Join, MismatchesAreReportedTreatmentByTreatment) {
     return true;
   });
   try {
-    join(read_measured(kThesis), read_predictions(predicted.string()));
+    join(stats::read_measured(kThesis), stats::read_prediction_table(predicted.string()));
     FAIL() << "joined silently";
   } catch (const MismatchError& e) {
     const auto& m = e.mismatches();
@@ -134,7 +134,7 @@ TEST(Predictions, ConflictingDuplicateNamesBothLines) {
   const auto t =
       csv::parse("speed_kph,rake_deg,depth_cm,predicted_kN_per_cm\n3,30,15,0.41\n3,30,15,0.43\n", "p.csv");
   try {
-    predictions_from_table(t);
+    stats::prediction_table(t);
     FAIL();
   } catch (const InputError& e) {
     EXPECT_EQ(e.where().line, 3);
@@ -143,24 +143,24 @@ TEST(Predictions, ConflictingDuplicateNamesBothLines) {
   // The same value twice (one prediction per replicate) is harmless.
   const auto same =
       csv::parse("speed_kph,rake_deg,depth_cm,predicted_kN_per_cm\n3,30,15,0.41\n3,30,15,0.41\n", "p.csv");
-  EXPECT_EQ(predictions_from_table(same).rows().size(), 1u);
+  EXPECT_EQ(stats::prediction_table(same).rows().size(), 1u);
 }
 
 TEST(Predictions, BlockAndBlockFreeRowsForOneTreatmentAreAmbiguous) {
   const auto t = csv::parse(
       "block,speed_kph,rake_deg,depth_cm,predicted_kN_per_cm\n,3,30,15,0.41\n2,3,30,15,0.43\n", "p.csv");
-  EXPECT_THROW(predictions_from_table(t), InputError);
+  EXPECT_THROW(stats::prediction_table(t), InputError);
 }
 
 TEST(Predictions, MissingColumnAndBadCellNameTheirPlace) {
   try {
-    predictions_from_table(csv::parse("speed_kph,rake_deg,depth_cm\n3,30,15\n", "p.csv"));
+    stats::prediction_table(csv::parse("speed_kph,rake_deg,depth_cm\n3,30,15\n", "p.csv"));
     FAIL();
   } catch (const InputError& e) {
     EXPECT_EQ(e.where().field, "predicted_kN_per_cm");
   }
   try {
-    predictions_from_table(
+    stats::prediction_table(
         csv::parse("speed_kph,rake_deg,depth_cm,predicted_kN_per_cm\n3,30,15,-0.2\n", "p.csv"));
     FAIL();
   } catch (const InputError& e) {
@@ -169,9 +169,48 @@ TEST(Predictions, MissingColumnAndBadCellNameTheirPlace) {
   }
 }
 
+// The one measured dataset and join rule (stats/measured_dataset.hpp): compare's join and the
+// loop's join_predictions give every run the same prediction from a predictions file whose block
+// is empty (the row holds for every block), and the file's values are the ones given.
+TEST(MeasuredDataset, CompareAndLoopJoinAnEmptyBlockFileAlike) {
+  const auto measured = stats::parse_measured(
+      "block,speed_kph,rake_deg,depth_cm,measured_kN_per_cm\n1,3,45,15,0.56\n1,3,45,25,1.21\n"
+      "2,3,45,15,0.57\n2,3,45,25,1.22\n",
+      "m.csv");
+  const auto predicted = stats::prediction_table(
+      csv::parse("block,speed_kph,rake_deg,depth_cm,predicted_kN_per_cm\n,3,45,15,0.5\n,3,45,25,1.0\n", "p.csv"));
+  const Comparison c = join(measured, predicted);
+  stats::MeasuredDataset loop_view = measured;
+  stats::join_predictions(loop_view, predicted);
+  ASSERT_EQ(c.pairs.size(), measured.runs.size());
+  const double expected[] = {0.5, 1.0, 0.5, 1.0};  // p.csv, by depth
+  for (std::size_t i = 0; i < measured.runs.size(); ++i) {
+    EXPECT_EQ(c.pairs[i].run.line, loop_view.runs[i].line);
+    EXPECT_EQ(c.pairs[i].prediction.predicted_kN_per_cm, expected[i]);
+    EXPECT_EQ(loop_view.runs[i].predicted_kN_per_cm, expected[i]);
+  }
+  // A measured treatment the file does not predict fails both, naming the measured line.
+  const auto partial = stats::prediction_table(
+      csv::parse("block,speed_kph,rake_deg,depth_cm,predicted_kN_per_cm\n,3,45,15,0.5\n", "p.csv"));
+  try {
+    join(measured, partial);
+    FAIL();
+  } catch (const MismatchError& e) {
+    EXPECT_EQ(e.where().file, "m.csv");
+    EXPECT_EQ(e.where().line, 3);
+  }
+  try {
+    stats::join_predictions(loop_view, partial);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().file, "m.csv");
+    EXPECT_EQ(e.where().line, 3);
+  }
+}
+
 // The live logger's lookups.
 TEST(Live, PredictionForTheTreatmentBeingRun) {
-  const auto p = predictions_from_table(
+  const auto p = stats::prediction_table(
       csv::parse("speed_kph,rake_deg,depth_cm,predicted_kN_per_cm\n3,30,15,0.41\n", "p.csv"));
   Treatment t;
   t.block = 2;

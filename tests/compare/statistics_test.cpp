@@ -12,7 +12,7 @@ namespace {
 const std::string kThesis =
     std::string(DRAFTLAB_SOURCE_DIR) + "/data/thesis/thesis_appendix_b_specific_draft.csv";
 
-Comparison thesis() { return join(read_measured(kThesis), read_predictions(kThesis)); }
+Comparison thesis() { return join(stats::read_measured(kThesis), stats::read_prediction_table(kThesis)); }
 
 const Trend& trend(const std::vector<Trend>& trends, double panel, double group, bool measured) {
   for (const auto& t : trends)

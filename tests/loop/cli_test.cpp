@@ -163,3 +163,36 @@ TEST(LoopCli, APredictionsFileWithAnEmptyBlockJoinsAsCompareJoinsIt) {
     EXPECT_NE(x.err.find("'block'"), std::string::npos) << x.err;
   }
 }
+
+TEST(LoopCli, AMeasuredFileIsReadAlikeByStatsCompareAndLoop) {
+  // One reader (stats/measured_dataset.hpp): a started_at_utc that is no UTC time (line 3) is
+  // bad input to every command that reads the file, naming that line and the column.
+  const std::string measured = temp_path("bad_time_measured.csv");
+  const std::string head = "block,speed_kph,rake_deg,depth_cm,measured_kN_per_cm,predicted_kN_per_cm,started_at_utc\n";
+  std::string rest;  // blocks 2 to 4, a day each (the loop needs 8 runs)
+  for (int b = 2; b <= 4; ++b)
+    rest += std::to_string(b) + ",3,45,15,0.5" + std::to_string(b) + ",0.5,2026-03-0" + std::to_string(b) +
+            "T08:00:00Z\n" + std::to_string(b) + ",3,45,25,1.2" + std::to_string(b) + ",1.0,2026-03-0" +
+            std::to_string(b) + "T08:10:00Z\n";
+  std::ofstream(measured) << head << "1,3,45,15,0.55,0.5,2026-03-01T08:00:00Z\n1,3,45,25,1.2,1.0,yesterday\n" << rest;
+  const auto commands = [&] {
+    return std::vector<std::vector<std::string>>{
+        {"stats", "--csv", measured, "--terms", "depth"},
+        {"loop", "--measured", measured, "--predicted", measured, "--json", temp_path("bad_time.json"),
+         "--no-calibration", "--effects", "instrument_drift"},
+        {"compare", "--measured", measured, "--predicted", measured, "--html", temp_path("bad_time_html")}};
+  };
+  for (const auto& args : commands()) {
+    const auto x = run_process(DRAFTLAB_EXE, args);
+    EXPECT_EQ(x.exit_status, 2) << args[0] << ": " << x.err;
+    EXPECT_NE(x.err.find("bad_time_measured.csv:3"), std::string::npos) << args[0] << ": " << x.err;
+    EXPECT_NE(x.err.find("started_at_utc"), std::string::npos) << args[0] << ": " << x.err;
+  }
+  // The same file with the time written as UTC is read by all three.
+  std::ofstream(measured) << head << "1,3,45,15,0.55,0.5,2026-03-01T08:00:00Z\n1,3,45,25,1.2,1.0,2026-03-01T08:10:00Z\n"
+                          << rest;
+  for (const auto& args : commands()) {
+    const auto x = run_process(DRAFTLAB_EXE, args);
+    EXPECT_EQ(x.exit_status, 0) << args[0] << ": " << x.err;
+  }
+}

@@ -39,14 +39,14 @@ Soil field_soil() {
 constexpr double kSigma = 0.02;  // kN/cm, about 3% of the mean draft of the designs below
 
 struct Outcome {
-  Dataset data;
+  stats::MeasuredDataset data;
   LoopResult result;
 };
 
 Outcome run(const std::vector<DesignRun>& design, const std::function<double(const DesignRun&)>& truth,
             testing::Noise noise, LoopOptions options = {}) {
   Outcome o;
-  o.data = parse_measured(testing::measured_csv(design, truth, noise), "synthetic.csv");
+  o.data = stats::parse_measured(testing::measured_csv(design, truth, noise), "synthetic.csv");
   auto model = std::make_shared<testing::WedgeTestModel>();
   const auto baseline = model_baseline(model, declared_soil(), o.data);
   o.result = run_loop(o.data, *baseline, options);
@@ -186,7 +186,7 @@ TEST(Loop, AWeakerLayerBelowIsResidualStructureTheVocabularyDoesNotExplain) {
 TEST(Loop, EachEffectDeclaresTheRangesASoilOrInstrumentCanHave) {
   auto design = five_depths();
   for (auto& r : design) r.attained_depth_cm = r.treatment.depth_cm - 2;
-  const auto data = parse_measured(testing::measured_csv(design, [](const DesignRun&) { return 0.5; }, {}), "b.csv");
+  const auto data = stats::parse_measured(testing::measured_csv(design, [](const DesignRun&) { return 0.5; }, {}), "b.csv");
   auto m = std::make_shared<testing::WedgeTestModel>();
   const auto baseline = model_baseline(m, declared_soil(), data);
   std::map<std::string, const Effect*> by_name;
@@ -317,7 +317,7 @@ TEST(Loop, ADeclaredSessionColumnSetsWhereTheDriftRestarts) {
     at = end + 1;
     ++line;
   }
-  const auto data = parse_measured(csv, "sessions.csv");
+  const auto data = stats::parse_measured(csv, "sessions.csv");
   EXPECT_EQ(data.session_source, "session column");
   auto m = std::make_shared<testing::WedgeTestModel>();
   const auto result = run_loop(data, *model_baseline(m, declared_soil(), data));

@@ -40,26 +40,6 @@ InputLocation first_where(const std::vector<Mismatch>& mismatches) {
 
 }  // namespace
 
-MeasuredSet measured_from_table(const csv::Table& table) {
-  const auto treatments = csv::read_treatments(table);
-  const auto measured = table.require_column("measured_kN_per_cm");
-  MeasuredSet set{table.file, {}};
-  set.runs.reserve(treatments.size());
-  for (std::size_t r = 0; r < treatments.size(); ++r) {
-    const double v = table.number(r, measured);
-    if (v < 0.0) throw InputError(table.where(r, measured), "a specific draft cannot be negative");
-    set.runs.push_back({treatments[r], v, table.row_lines[r]});
-  }
-  if (set.runs.empty()) throw InputError({table.file, std::nullopt, ""}, "no measured runs in the file");
-  return set;
-}
-
-MeasuredSet read_measured(const std::string& path) { return measured_from_table(csv::read_file(path)); }
-
-Predictions predictions_from_table(const csv::Table& table) { return stats::prediction_table(table); }
-
-Predictions read_predictions(const std::string& path) { return predictions_from_table(csv::read_file(path)); }
-
 std::optional<double> predicted_for(const Predictions& predictions, const Treatment& treatment) {
   if (const auto* p = predictions.find(treatment)) return p->predicted_kN_per_cm;
   return std::nullopt;
@@ -92,7 +72,7 @@ std::string run_difference_text(double measured_kN_per_cm, std::optional<double>
 MismatchError::MismatchError(std::vector<Mismatch> mismatches)
     : InputError(first_where(mismatches), mismatch_summary(mismatches)), mismatches_(std::move(mismatches)) {}
 
-Comparison join(const MeasuredSet& measured, const Predictions& predictions) {
+Comparison join(const stats::MeasuredDataset& measured, const Predictions& predictions) {
   Comparison c{measured.file, predictions.file(), {}, predictions.model()};
   // Treatments (all factor levels but the block) without a prediction, with their lines.
   std::map<std::string, std::pair<Treatment, std::vector<long>>> missing;

@@ -32,7 +32,7 @@ struct QueryHash {
 
 class ModelBaseline final : public Baseline {
  public:
-  ModelBaseline(std::shared_ptr<const DraftModel> model, Soil soil, const Dataset& data)
+  ModelBaseline(std::shared_ptr<const DraftModel> model, Soil soil, const stats::MeasuredDataset& data)
       : model_(std::move(model)), soil_(std::move(soil)) {
     std::map<std::tuple<double, double, double>, std::size_t> groups;
     for (const auto& r : data.runs) {
@@ -132,7 +132,7 @@ double interpolate(const Curve& curve, double depth_cm) {
 
 class TableBaseline final : public Baseline {
  public:
-  TableBaseline(const Dataset& data, std::string name) : name_(std::move(name)) {
+  TableBaseline(const stats::MeasuredDataset& data, std::string name) : name_(std::move(name)) {
     std::map<std::tuple<double, double, double>, std::map<double, std::pair<double, int>>> sums;
     for (const auto& r : data.runs) {
       if (!r.predicted_kN_per_cm)
@@ -182,11 +182,11 @@ class TableBaseline final : public Baseline {
 
 }  // namespace
 
-std::unique_ptr<Baseline> model_baseline(std::shared_ptr<const DraftModel> model, Soil soil, const Dataset& data) {
+std::unique_ptr<Baseline> model_baseline(std::shared_ptr<const DraftModel> model, Soil soil, const stats::MeasuredDataset& data) {
   return std::make_unique<ModelBaseline>(std::move(model), std::move(soil), data);
 }
 
-std::unique_ptr<Baseline> table_baseline(const Dataset& data, std::string name) {
+std::unique_ptr<Baseline> table_baseline(const stats::MeasuredDataset& data, std::string name) {
   return std::make_unique<TableBaseline>(data, std::move(name));
 }
 

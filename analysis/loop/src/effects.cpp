@@ -10,7 +10,7 @@ namespace draftlab::loop {
 
 namespace {
 
-std::vector<double> distinct_depths(const Dataset& data) {
+std::vector<double> distinct_depths(const stats::MeasuredDataset& data) {
   std::set<double> d;
   for (const auto& r : data.runs) d.insert(r.treatment.depth_cm);
   return {d.begin(), d.end()};
@@ -18,11 +18,11 @@ std::vector<double> distinct_depths(const Dataset& data) {
 
 class AttainedDepth final : public Effect {
  public:
-  explicit AttainedDepth(const Dataset& data) : data_(data) {
+  explicit AttainedDepth(const stats::MeasuredDataset& data) : data_(data) {
     if (!data.has_attained_depth()) {
       reason_ = "needs each run's attained depth: an attained_depth_cm column or --attained FILE";
     } else if (std::all_of(data.runs.begin(), data.runs.end(),
-                           [](const Run& r) { return *r.attained_depth_cm == r.treatment.depth_cm; })) {
+                           [](const stats::MeasuredRun& r) { return *r.attained_depth_cm == r.treatment.depth_cm; })) {
       reason_ = "every run reached its nominal depth";
     }
     // 0 <= f <= 1: the tine ran between the nominal depth and the attained depth measured,
@@ -47,19 +47,19 @@ class AttainedDepth final : public Effect {
   const std::vector<ParameterSpec>& parameters() const override { return parameters_; }
   int stage() const override { return 0; }
   void apply(std::size_t run, std::span<const double> v, Plan& plan) const override {
-    const Run& r = data_.runs[run];
+    const stats::MeasuredRun& r = data_.runs[run];
     if (r.attained_depth_cm) plan.working_depth_cm = r.treatment.depth_cm - v[0] * (r.treatment.depth_cm - *r.attained_depth_cm);
   }
 
  private:
-  const Dataset& data_;
+  const stats::MeasuredDataset& data_;
   std::optional<std::string> reason_;
   std::vector<ParameterSpec> parameters_;
 };
 
 class SoilLayer final : public Effect {
  public:
-  explicit SoilLayer(const Dataset& data) {
+  explicit SoilLayer(const stats::MeasuredDataset& data) {
     const auto depths = distinct_depths(data);
     if (depths.size() < 2) reason_ = "one depth level only: a layer cannot be told from the soil's strength";
     // A layer the data can see lies inside the tested depths, and is stronger or denser below
@@ -106,7 +106,7 @@ class SoilLayer final : public Effect {
 
 class SpatialStrength final : public Effect {
  public:
-  explicit SpatialStrength(const Dataset& data) {
+  explicit SpatialStrength(const stats::MeasuredDataset& data) {
     for (const auto& c : data.covariates)
       if (c.rfind("position", 0) == 0) {
         column_ = c;
@@ -195,7 +195,7 @@ class ToolAdhesion final : public Effect {
 
 class SpeedInertia final : public Effect {
  public:
-  SpeedInertia(const Dataset& data, const Baseline& baseline)
+  SpeedInertia(const stats::MeasuredDataset& data, const Baseline& baseline)
       : data_(data), density_kg_per_m3_(baseline.bulk_density_kg_per_m3()) {
     std::set<double> speeds;
     for (const auto& r : data.runs) speeds.insert(r.treatment.speed_kph);
@@ -229,7 +229,7 @@ class SpeedInertia final : public Effect {
   }
 
  private:
-  const Dataset& data_;
+  const stats::MeasuredDataset& data_;
   double density_kg_per_m3_;
   std::optional<std::string> reason_;
   std::vector<ParameterSpec> parameters_;
@@ -237,7 +237,7 @@ class SpeedInertia final : public Effect {
 
 class InstrumentDrift final : public Effect {
  public:
-  explicit InstrumentDrift(const Dataset& data) {
+  explicit InstrumentDrift(const stats::MeasuredDataset& data) {
     if (data.has_run_order()) {
       column_ = "run_order";
       unit_ = "run";
@@ -297,7 +297,7 @@ class InstrumentDrift final : public Effect {
 // (a warm-up that levels off, or one that speeds up).
 class SessionDrift final : public Effect {
  public:
-  explicit SessionDrift(const Dataset& data) : source_(data.session_source) {
+  explicit SessionDrift(const stats::MeasuredDataset& data) : source_(data.session_source) {
     if (!data.has_sessions()) {
       reason_ = "needs each run's session: a session column or started_at_utc";
     } else if (data.has_start_times()) {
@@ -309,7 +309,7 @@ class SessionDrift final : public Effect {
     }
     std::map<std::string, double> first;
     std::vector<double> t(data.runs.size(), 0.0);
-    auto time_of = [&](const Run& r) {
+    auto time_of = [&](const stats::MeasuredRun& r) {
       return unit_ == "hour" ? *r.started_at_s / 3600.0 : unit_ == "run" ? *r.run_order : 0.0;
     };
     if (!reason_) {
@@ -373,7 +373,7 @@ std::vector<std::string> effect_names() {
           "speed_inertia",  "instrument_drift", "session_drift"};
 }
 
-std::vector<std::unique_ptr<Effect>> effect_library(const Dataset& data, const Baseline& baseline) {
+std::vector<std::unique_ptr<Effect>> effect_library(const stats::MeasuredDataset& data, const Baseline& baseline) {
   std::vector<std::unique_ptr<Effect>> out;
   out.push_back(std::make_unique<AttainedDepth>(data));
   out.push_back(std::make_unique<SoilLayer>(data));
@@ -392,7 +392,7 @@ double face_adhesion_kN_per_cm(double adhesion_kPa, double depth_cm, double rake
   return adhesion_kPa * units::cm_to_m(depth_cm) * std::cos(rake_rad) / std::sin(rake_rad) / 100.0;
 }
 
-Plan plan_for(const Dataset& data, std::size_t run, const std::vector<AppliedEffect>& effects) {
+Plan plan_for(const stats::MeasuredDataset& data, std::size_t run, const std::vector<AppliedEffect>& effects) {
   Plan plan;
   plan.working_depth_cm = data.runs[run].treatment.depth_cm;
   for (int stage = 0; stage <= 5; ++stage)
@@ -401,9 +401,9 @@ Plan plan_for(const Dataset& data, std::size_t run, const std::vector<AppliedEff
   return plan;
 }
 
-double evaluate(const Baseline& baseline, const Dataset& data, std::size_t run, std::span<const double> calibration,
+double evaluate(const Baseline& baseline, const stats::MeasuredDataset& data, std::size_t run, std::span<const double> calibration,
                 const std::vector<AppliedEffect>& effects) {
-  const Run& r = data.runs[run];
+  const stats::MeasuredRun& r = data.runs[run];
   const Plan plan = plan_for(data, run, effects);
 
   const double adhesion_in_model = baseline.represents_adhesion() ? plan.adhesion_kPa : 0.0;

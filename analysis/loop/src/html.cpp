@@ -21,7 +21,7 @@ std::vector<std::string> metric_row(const std::string& label, const Metrics& m) 
 }
 
 // Residuals of one stage against x, one series per block.
-report::Plot residual_plot(const std::string& title, const std::string& x_label, const Dataset& data,
+report::Plot residual_plot(const std::string& title, const std::string& x_label, const stats::MeasuredDataset& data,
                            const std::vector<double>& x, const std::vector<double>& residual) {
   report::Plot plot;
   plot.title = title;
@@ -46,7 +46,7 @@ report::Plot residual_plot(const std::string& title, const std::string& x_label,
 
 }  // namespace
 
-std::filesystem::path write_html(const LoopResult& r, const Dataset& data, const std::filesystem::path& dir) {
+std::filesystem::path write_html(const LoopResult& r, const stats::MeasuredDataset& data, const std::filesystem::path& dir) {
   report::Page page("draftlab loop: " + r.model);
   page.paragraph(std::to_string(r.n_runs) + " runs of " + data.file + "; cross-validation: " + r.cross_validation +
                  ". Residual = measured - predicted (kN/cm); every fit uses the Huber loss, outliers are reported, "

@@ -90,7 +90,7 @@ QJsonObject structure_json(const ResidualStructure& s) {
 
 }  // namespace
 
-std::string to_json(const LoopResult& r, const Dataset& data) {
+std::string to_json(const LoopResult& r, const stats::MeasuredDataset& data) {
   QJsonObject o;
   o["model"] = q(r.model);
   o["n_runs"] = static_cast<int>(r.n_runs);

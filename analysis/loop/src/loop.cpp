@@ -54,7 +54,7 @@ double huber_ss(const std::vector<double>& residuals, double tau) {
 
 constexpr double kScoreTau = 2.5;  // robust sigmas where the scores' loss turns linear
 
-std::vector<double> residuals_of(const Dataset& data, const std::vector<double>& predicted) {
+std::vector<double> residuals_of(const stats::MeasuredDataset& data, const std::vector<double>& predicted) {
   std::vector<double> r(predicted.size());
   for (std::size_t i = 0; i < r.size(); ++i) r[i] = data.runs[i].measured_kN_per_cm - predicted[i];
   return r;
@@ -85,7 +85,7 @@ double correlation(const std::vector<double>& a, const std::vector<double>& b) {
 // Fits models made of the baseline, its calibration (when calibrating) and a set of effects.
 class StageFitter {
  public:
-  StageFitter(const Dataset& data, const Baseline& baseline, std::vector<std::size_t> folds, bool calibrate,
+  StageFitter(const stats::MeasuredDataset& data, const Baseline& baseline, std::vector<std::size_t> folds, bool calibrate,
               bool exact_cv)
       : data_(data), baseline_(baseline), folds_(std::move(folds)), calibrate_(calibrate), exact_cv_(exact_cv) {
     for (const auto& r : data.runs) response_.push_back(r.measured_kN_per_cm);
@@ -271,7 +271,7 @@ class StageFitter {
     st.scale = robust_scale(r);
   }
 
-  const Dataset& data_;
+  const stats::MeasuredDataset& data_;
   const Baseline& baseline_;
   std::vector<std::size_t> folds_;
   std::size_t n_folds_ = 0;
@@ -315,11 +315,11 @@ std::string pay_summary(const Candidate& c, double current_score) {
 
 }  // namespace
 
-std::vector<double> residuals(const Dataset& data, const std::vector<double>& predicted) {
+std::vector<double> residuals(const stats::MeasuredDataset& data, const std::vector<double>& predicted) {
   return residuals_of(data, predicted);
 }
 
-std::vector<Plan> final_plans(const LoopResult& result, const Dataset& data, const Baseline& baseline) {
+std::vector<Plan> final_plans(const LoopResult& result, const stats::MeasuredDataset& data, const Baseline& baseline) {
   const auto library = effect_library(data, baseline);
   std::vector<AppliedEffect> applied;
   for (const auto& [name, params] : result.after.effects)
@@ -334,7 +334,7 @@ std::vector<Plan> final_plans(const LoopResult& result, const Dataset& data, con
   return out;
 }
 
-std::vector<ResidualCell> residual_table(const Dataset& data, const std::vector<double>& residuals_kN_per_cm) {
+std::vector<ResidualCell> residual_table(const stats::MeasuredDataset& data, const std::vector<double>& residuals_kN_per_cm) {
   std::map<std::tuple<double, double, double>, std::vector<double>> cells;
   for (std::size_t i = 0; i < data.runs.size(); ++i) {
     const auto& t = data.runs[i].treatment;
@@ -356,7 +356,7 @@ std::vector<ResidualCell> residual_table(const Dataset& data, const std::vector<
   return out;
 }
 
-std::vector<std::size_t> folds_for(const Dataset& data, std::size_t k_folds, std::string* description) {
+std::vector<std::size_t> folds_for(const stats::MeasuredDataset& data, std::size_t k_folds, std::string* description) {
   const auto blocks = data.blocks();
   std::vector<std::size_t> folds(data.runs.size());
   if (blocks.size() >= 3) {
@@ -372,7 +372,7 @@ std::vector<std::size_t> folds_for(const Dataset& data, std::size_t k_folds, std
   return folds;
 }
 
-Metrics metrics_of(const Dataset& data, const std::vector<double>& predicted, const std::vector<double>& cv_predicted) {
+Metrics metrics_of(const stats::MeasuredDataset& data, const std::vector<double>& predicted, const std::vector<double>& cv_predicted) {
   const double n = static_cast<double>(data.runs.size());
   double mean = 0.0;
   for (const auto& r : data.runs) mean += r.measured_kN_per_cm / n;
@@ -399,7 +399,7 @@ Metrics metrics_of(const Dataset& data, const std::vector<double>& predicted, co
   return m;
 }
 
-LoopResult run_loop(const Dataset& data, const Baseline& baseline, const LoopOptions& options) {
+LoopResult run_loop(const stats::MeasuredDataset& data, const Baseline& baseline, const LoopOptions& options) {
   if (data.runs.size() < 8) throw InputError({data.file, std::nullopt, "measured_kN_per_cm"}, "the loop needs at least 8 runs");
   LoopResult out;
   out.model = baseline.name();

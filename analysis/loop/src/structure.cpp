@@ -6,7 +6,7 @@
 
 namespace draftlab::loop {
 
-ResidualStructure residual_structure(const Dataset& data, const std::vector<double>& residuals) {
+ResidualStructure residual_structure(const stats::MeasuredDataset& data, const std::vector<double>& residuals) {
   ResidualStructure out;
   stats::Dataset d;
   std::vector<double> block, speed, rake, depth;

@@ -1,6 +1,5 @@
 #include "draftlab/stats/measured.hpp"
 
-#include <charconv>
 
 namespace draftlab::stats {
 
@@ -12,25 +11,6 @@ struct FactorColumn {
 };
 constexpr FactorColumn kDesign[] = {
     {"block", "block"}, {"speed", "speed_kph"}, {"rake", "rake_deg"}, {"depth", "depth_cm"}};
-
-std::vector<double> numbers(const csv::Table& t, std::size_t col) {
-  std::vector<double> v;
-  v.reserve(t.rows.size());
-  for (std::size_t r = 0; r < t.rows.size(); ++r) v.push_back(t.number(r, col));
-  return v;
-}
-
-std::optional<std::vector<double>> all_numbers(const csv::Table& t, std::size_t col) {
-  std::vector<double> v;
-  for (std::size_t r = 0; r < t.rows.size(); ++r) {
-    const std::string& s = t.cell(r, col);
-    double x = 0.0;
-    auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), x);
-    if (s.empty() || ec != std::errc() || p != s.data() + s.size()) return std::nullopt;
-    v.push_back(x);
-  }
-  return v;
-}
 
 // Runs an analysis and gives an error without a location the file and column it concerns.
 template <class F>
@@ -51,31 +31,47 @@ std::vector<std::string> design_factors() {
   return out;
 }
 
-Dataset read_measured_dataset(const csv::Table& table) {
-  std::vector<std::size_t> factor_cols;
-  for (const auto& d : kDesign) factor_cols.push_back(table.require_column(d.column));
-  const auto measured = table.require_column(kMeasuredColumn);
-  const auto predicted = table.column(kPredictedColumn);
-  if (table.rows.empty())
-    throw InputError({table.file, std::nullopt, ""}, "the file has a header but no data rows");
-
+Dataset analysis_frame(const MeasuredDataset& measured) {
   Dataset data;
-  data.source_file = table.file;
-  data.source_lines = table.row_lines;
-  // Every cell is checked row by row, so the first bad one is the one named.
-  data.add_variable(kMeasuredColumn, numbers(table, measured));
-  if (predicted) data.add_variable(kPredictedColumn, numbers(table, *predicted));
-  for (std::size_t i = 0; i < std::size(kDesign); ++i) {
-    auto v = numbers(table, factor_cols[i]);
-    if (std::string(kDesign[i].column) != kDesign[i].factor) data.add_variable(kDesign[i].column, v);
-    data.add_factor_from_numbers(kDesign[i].factor, v, kDesign[i].column);
+  data.source_file = measured.file;
+  std::vector<double> response, predicted, block, speed, rake, depth;
+  bool all_predicted = true;
+  for (const auto& run : measured.runs) {
+    data.source_lines.push_back(run.line);
+    response.push_back(run.measured_kN_per_cm);
+    all_predicted = all_predicted && run.predicted_kN_per_cm;
+    predicted.push_back(run.predicted_kN_per_cm.value_or(0.0));
+    block.push_back(run.treatment.block);
+    speed.push_back(run.treatment.speed_kph);
+    rake.push_back(run.treatment.rake_deg);
+    depth.push_back(run.treatment.depth_cm);
   }
-  for (std::size_t c = 0; c < table.header.size(); ++c) {
-    const auto& name = table.header[c];
-    if (name.empty() || data.has_variable(name) || data.has_factor(name)) continue;
-    if (auto v = all_numbers(table, c)) data.add_variable(name, std::move(*v));
+  data.add_variable(kMeasuredColumn, std::move(response));
+  if (all_predicted && !measured.runs.empty()) data.add_variable(kPredictedColumn, std::move(predicted));
+  const std::vector<double>* design[] = {&block, &speed, &rake, &depth};
+  for (std::size_t i = 0; i < std::size(kDesign); ++i) {
+    if (std::string(kDesign[i].column) != kDesign[i].factor) data.add_variable(kDesign[i].column, *design[i]);
+    data.add_factor_from_numbers(kDesign[i].factor, *design[i], kDesign[i].column);
+  }
+  for (const auto& name : measured.numeric_columns) {
+    if (data.has_variable(name) || data.has_factor(name)) continue;
+    std::vector<double> v;
+    for (const auto& run : measured.runs) v.push_back(run.columns.at(name));
+    data.add_variable(name, std::move(v));
   }
   return data;
+}
+
+Dataset read_measured_dataset(const csv::Table& table) {
+  // The analyses' design needs every run's block and, when the file has them, every prediction;
+  // the reader leaves either empty where a file has none.
+  std::vector<std::size_t> required;
+  for (const auto& d : kDesign) required.push_back(table.require_column(d.column));
+  table.require_column(kMeasuredColumn);
+  if (const auto predicted = table.column(kPredictedColumn)) required.push_back(*predicted);
+  for (std::size_t r = 0; r < table.rows.size(); ++r)
+    for (auto c : required) (void)table.number(r, c);
+  return analysis_frame(measured_dataset(table));
 }
 
 MeasuredAnalysis analyse_measured(const Dataset& data, const std::vector<Term>& terms_in) {

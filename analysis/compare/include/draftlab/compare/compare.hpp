@@ -10,34 +10,15 @@
 #include "draftlab/core/csv.hpp"
 #include "draftlab/core/error.hpp"
 #include "draftlab/core/treatment.hpp"
+#include "draftlab/stats/measured_dataset.hpp"
 #include "draftlab/stats/prediction_table.hpp"
 
 namespace draftlab::compare {
 
-struct MeasuredRun {
-  Treatment treatment;
-  double measured_kN_per_cm = 0.0;
-  long line = 0;  // in the measured file
-};
-
-struct MeasuredSet {
-  std::string file;
-  std::vector<MeasuredRun> runs;
-};
-
-// A measured dataset (DESIGN.md): block,speed_kph,rake_deg,depth_cm,measured_kN_per_cm, other
-// columns ignored. InputError names file, line and column of a bad cell.
-MeasuredSet measured_from_table(const csv::Table& table);
-MeasuredSet read_measured(const std::string& path);
-
-// The prediction table and its join rule are stats' (prediction_table.hpp), shared with the loop.
+// The measured dataset, the prediction table and their join rule are stats'
+// (measured_dataset.hpp, prediction_table.hpp), shared with the loop, log and study.
 using Prediction = stats::Prediction;
 using Predictions = stats::PredictionTable;
-
-// Any CSV with the treatment columns and predicted_kN_per_cm (block optional). A measured
-// dataset that carries a predicted_kN_per_cm column is one too.
-Predictions predictions_from_table(const csv::Table& table);
-Predictions read_predictions(const std::string& path);
 
 // For the live logger: the predicted specific draft for the treatment being run, if any.
 std::optional<double> predicted_for(const Predictions& predictions, const Treatment& treatment);
@@ -53,7 +34,7 @@ std::optional<double> difference_percent(double measured_kN_per_cm, double predi
 std::string run_difference_text(double measured_kN_per_cm, std::optional<double> predicted_kN_per_cm);
 
 struct Pair {
-  MeasuredRun run;
+  stats::MeasuredRun run;
   Prediction prediction;
   double difference_kN_per_cm() const { return run.measured_kN_per_cm - prediction.predicted_kN_per_cm; }
 };
@@ -82,7 +63,7 @@ class MismatchError : public InputError {
 
 // Throws MismatchError listing, one per treatment, each measured treatment with no prediction
 // and each predicted treatment no measured run uses.
-Comparison join(const MeasuredSet& measured, const Predictions& predictions);
+Comparison join(const stats::MeasuredDataset& measured, const Predictions& predictions);
 
 // The cell of a treatment over its blocks.
 struct TreatmentSummary {

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "draftlab/core/draft_model.hpp"
-#include "draftlab/loop/dataset.hpp"
+#include "draftlab/stats/measured_dataset.hpp"
 #include "draftlab/loop/parameter.hpp"
 
 namespace draftlab::loop {
@@ -47,10 +47,10 @@ class Baseline {
 // A model re-run with cohesion_kPa and friction_angle_deg as calibration parameters.
 // Whether it represents adhesion is found by asking it: a draft that does not change when
 // the adhesion does means it does not.
-std::unique_ptr<Baseline> model_baseline(std::shared_ptr<const DraftModel> model, Soil soil, const Dataset& data);
+std::unique_ptr<Baseline> model_baseline(std::shared_ptr<const DraftModel> model, Soil soil, const stats::MeasuredDataset& data);
 
 // The runs' predicted_kN_per_cm with one calibration parameter, strength_scale. Throws
 // InputError naming the run's line when a run has no prediction.
-std::unique_ptr<Baseline> table_baseline(const Dataset& data, std::string name);
+std::unique_ptr<Baseline> table_baseline(const stats::MeasuredDataset& data, std::string name);
 
 }  // namespace draftlab::loop

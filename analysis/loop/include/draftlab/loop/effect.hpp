@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "draftlab/loop/baseline.hpp"
-#include "draftlab/loop/dataset.hpp"
+#include "draftlab/stats/measured_dataset.hpp"
 #include "draftlab/loop/parameter.hpp"
 
 namespace draftlab::loop {
@@ -52,7 +52,7 @@ class Effect {
 // references and bounds come from the data). Names: attained_depth, soil_layer,
 // spatial_strength, tool_adhesion, speed_inertia, instrument_drift (the whole campaign's),
 // session_drift (zeroed at each session or day).
-std::vector<std::unique_ptr<Effect>> effect_library(const Dataset& data, const Baseline& baseline);
+std::vector<std::unique_ptr<Effect>> effect_library(const stats::MeasuredDataset& data, const Baseline& baseline);
 std::vector<std::string> effect_names();
 
 // An effect with its values: the building block of an extended model.
@@ -63,7 +63,7 @@ struct AppliedEffect {
 
 // How one run is evaluated under these effects (in their physical order): what a model that
 // can carry the effects itself (the DEM, re-simulated) is given instead of the table's terms.
-Plan plan_for(const Dataset& data, std::size_t run, const std::vector<AppliedEffect>& effects);
+Plan plan_for(const stats::MeasuredDataset& data, std::size_t run, const std::vector<AppliedEffect>& effects);
 
 // The specific draft (kN/cm) of one run under the baseline with its calibration and the
 // effects. A layer splits the depth integral of the draft: with F(d, s) the baseline's draft
@@ -73,7 +73,7 @@ Plan plan_for(const Dataset& data, std::size_t run, const std::vector<AppliedEff
 // (an approximation: the failure wedge of the deep band reaches the surface through the upper
 // soil, whose strength the increment ignores). Adhesion a model does not represent is added as
 // the tangential adhesion on the face, horizontal component: a w d cot(rake).
-double evaluate(const Baseline& baseline, const Dataset& data, std::size_t run, std::span<const double> calibration,
+double evaluate(const Baseline& baseline, const stats::MeasuredDataset& data, std::size_t run, std::span<const double> calibration,
                 const std::vector<AppliedEffect>& effects);
 
 // The added face adhesion force per cm of width, for a model without adhesion: kN/cm.

@@ -9,6 +9,6 @@ namespace draftlab::loop {
 // rejected with their reasons, and the residual plots of each stage (residual against the
 // prediction, against depth, and against run order where the data have one), coloured by
 // block. Needs a draftlab::report::GuiSession alive. Returns index.html's path.
-std::filesystem::path write_html(const LoopResult& result, const Dataset& data, const std::filesystem::path& dir);
+std::filesystem::path write_html(const LoopResult& result, const stats::MeasuredDataset& data, const std::filesystem::path& dir);
 
 }  // namespace draftlab::loop

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "draftlab/loop/baseline.hpp"
-#include "draftlab/loop/dataset.hpp"
+#include "draftlab/stats/measured_dataset.hpp"
 #include "draftlab/loop/effect.hpp"
 #include "draftlab/loop/structure.hpp"
 
@@ -119,24 +119,24 @@ struct LoopResult {
 };
 
 // The fold of each run: its block when there are three or more blocks, else run index mod k.
-std::vector<std::size_t> folds_for(const Dataset& data, std::size_t k_folds, std::string* description = nullptr);
+std::vector<std::size_t> folds_for(const stats::MeasuredDataset& data, std::size_t k_folds, std::string* description = nullptr);
 
-Metrics metrics_of(const Dataset& data, const std::vector<double>& predicted, const std::vector<double>& cv_predicted);
+Metrics metrics_of(const stats::MeasuredDataset& data, const std::vector<double>& predicted, const std::vector<double>& cv_predicted);
 
-LoopResult run_loop(const Dataset& data, const Baseline& baseline, const LoopOptions& options = {});
+LoopResult run_loop(const stats::MeasuredDataset& data, const Baseline& baseline, const LoopOptions& options = {});
 
 // The JSON: {"model", "n_runs", "before", "calibrated", "after", "effects", "rejected"}
 // and, beyond it, the cross-validation scheme, the confounded groups, the outliers, the
 // residual structure at each stage and every run's predictions and residuals.
-std::string to_json(const LoopResult& result, const Dataset& data);
+std::string to_json(const LoopResult& result, const stats::MeasuredDataset& data);
 
 // Each run's plan under the final model's effects as fitted (effect.hpp), for re-running a
 // model that can carry the effects itself (the DEM).
-std::vector<Plan> final_plans(const LoopResult& result, const Dataset& data, const Baseline& baseline);
+std::vector<Plan> final_plans(const LoopResult& result, const stats::MeasuredDataset& data, const Baseline& baseline);
 
 // residual = measured - predicted, per run.
-std::vector<double> residuals(const Dataset& data, const std::vector<double>& predicted);
+std::vector<double> residuals(const stats::MeasuredDataset& data, const std::vector<double>& predicted);
 // The residuals' mean per treatment cell (speed, rake, depth), sorted by them.
-std::vector<ResidualCell> residual_table(const Dataset& data, const std::vector<double>& residuals_kN_per_cm);
+std::vector<ResidualCell> residual_table(const stats::MeasuredDataset& data, const std::vector<double>& residuals_kN_per_cm);
 
 }  // namespace draftlab::loop

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "draftlab/loop/dataset.hpp"
+#include "draftlab/stats/measured_dataset.hpp"
 #include "draftlab/stats/glm.hpp"
 #include "draftlab/stats/regression.hpp"
 
@@ -24,6 +24,6 @@ struct ResidualStructure {
   std::vector<CovariateFit> regressions;
 };
 
-ResidualStructure residual_structure(const Dataset& data, const std::vector<double>& residuals_kN_per_cm);
+ResidualStructure residual_structure(const stats::MeasuredDataset& data, const std::vector<double>& residuals_kN_per_cm);
 
 }  // namespace draftlab::loop

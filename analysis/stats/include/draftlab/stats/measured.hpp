@@ -10,6 +10,7 @@
 #include "draftlab/core/csv.hpp"
 #include "draftlab/stats/dataset.hpp"
 #include "draftlab/stats/glm.hpp"
+#include "draftlab/stats/measured_dataset.hpp"
 #include "draftlab/stats/normality.hpp"
 #include "draftlab/stats/paired_t.hpp"
 #include "draftlab/stats/regression.hpp"
@@ -19,11 +20,13 @@ namespace draftlab::stats {
 inline constexpr const char* kMeasuredColumn = "measured_kN_per_cm";
 inline constexpr const char* kPredictedColumn = "predicted_kN_per_cm";
 
-// Factors block, speed, rake, depth (from block, speed_kph, rake_deg, depth_cm); variables
-// measured_kN_per_cm, predicted_kN_per_cm when present, the four treatment columns by their
-// CSV names, and every other column whose cells are all numbers. Throws InputError naming
-// file, line and column for a missing required column or a non-numeric cell in a column
-// the analysis uses.
+// The measured dataset as the analyses' frame: factors block, speed, rake, depth (from block,
+// speed_kph, rake_deg, depth_cm); variables measured_kN_per_cm, predicted_kN_per_cm when every
+// run has one, the four treatment columns by their CSV names, and every other column whose
+// cells are all numbers (MeasuredDataset::numeric_columns).
+Dataset analysis_frame(const MeasuredDataset& measured);
+// measured_dataset() then analysis_frame(), refusing (InputError naming file, line and column)
+// a missing block column or an empty block or predicted_kN_per_cm cell, which the reader allows.
 Dataset read_measured_dataset(const csv::Table& table);
 
 // The factors of the thesis design, in the order terms are named.

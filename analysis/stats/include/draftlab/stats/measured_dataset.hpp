@@ -1,7 +1,9 @@
 #pragma once
-// The closed loop reads a measured dataset (DESIGN.md, "File formats"): the treatment
-// columns, measured_kN_per_cm, and whatever else the file carries. Every column other than
-// the design and the response is a candidate explanation of the residual.
+// The measured dataset (docs/reference/formats.md, "The measured dataset"): the one type and the
+// one reader of it for every command that reads one (stats, compare, loop, study). The treatment
+// columns, measured_kN_per_cm, and whatever else the file carries; the loop takes every numeric
+// column beyond the design and the response as a candidate explanation of the residual.
+// Predictions join onto it by the one rule in prediction_table.hpp.
 #include <map>
 #include <optional>
 #include <string>
@@ -9,10 +11,11 @@
 
 #include "draftlab/core/csv.hpp"
 #include "draftlab/core/treatment.hpp"
+#include "draftlab/stats/prediction_table.hpp"
 
-namespace draftlab::loop {
+namespace draftlab::stats {
 
-struct Run {
+struct MeasuredRun {
   // The nominal treatment. Its attained_depth_cm is left empty so that a model given this
   // treatment predicts what it was asked for; the measured attained depth is kept below.
   Treatment treatment;
@@ -24,13 +27,17 @@ struct Run {
   // The instrument's session (zeroed at its start): a `session` column, else the UTC date of
   // started_at_utc.
   std::optional<std::string> session;
-  std::map<std::string, double> columns;  // every other numeric column, by name
-  long line = 0;                           // in the file, for messages
+  // Every column other than the design and the response whose cells are all numbers, by name
+  // (width_cm, replicate, run_order, attained_depth_cm included when they are).
+  std::map<std::string, double> columns;
+  long line = 0;  // in the file, for messages
 };
 
-struct Dataset {
+struct MeasuredDataset {
   std::string file;
-  std::vector<Run> runs;
+  std::vector<MeasuredRun> runs;
+  // The names of MeasuredRun::columns, in file order.
+  std::vector<std::string> numeric_columns;
   // Numeric columns beyond the design and the response, in file order, that every run has.
   // Includes run_order, attained_depth_cm and started_at_utc (as hours since the first run)
   // when present, so the residual regressions see them.
@@ -48,20 +55,22 @@ struct Dataset {
 };
 
 // Reads and validates a measured dataset. InputError (file, line, column) for a missing
-// column, a cell that is not a number, or a treatment no tine can run.
-Dataset read_measured(const std::string& path);
-Dataset parse_measured(const std::string& text, const std::string& file_name);
+// column, a cell that is not a number, an unreadable started_at_utc, an attained depth beyond
+// twice the nominal, a file without runs, or a treatment no tine can run.
+MeasuredDataset measured_dataset(const csv::Table& table);
+MeasuredDataset read_measured(const std::string& path);
+MeasuredDataset parse_measured(const std::string& text, const std::string& file_name);
 
 // Joins a side table of attained depths (thesis Table 5.16, data/thesis/thesis_attained_depth.csv:
 // rake_deg, nominal_depth_cm (or depth_cm), attained_depth_cm, optionally block and speed_kph)
 // onto the runs by their levels. A run without a matching row is an InputError naming the
 // run's line; a row that matches no run is ignored.
-void join_attained_depths(Dataset& data, const csv::Table& side);
+void join_attained_depths(MeasuredDataset& data, const csv::Table& side);
 
-// Predictions from a file with the treatment columns and predicted_kN_per_cm, joined onto
-// the runs by the one join rule (stats/prediction_table.hpp: the run's block wins, a row
-// without a block holds for every block). A run without a prediction is an InputError naming
-// the measured file's line.
-void join_predictions(Dataset& data, const csv::Table& predicted);
+// Predictions joined onto the runs by the one join rule (prediction_table.hpp: the run's block
+// wins, a row without a block holds for every block). A run without a prediction is an
+// InputError naming the measured file's line.
+void join_predictions(MeasuredDataset& data, const PredictionTable& predicted);
+void join_predictions(MeasuredDataset& data, const csv::Table& predicted);
 
-}  // namespace draftlab::loop
+}  // namespace draftlab::stats

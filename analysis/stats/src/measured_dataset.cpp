@@ -1,4 +1,4 @@
-#include "draftlab/loop/dataset.hpp"
+#include "draftlab/stats/measured_dataset.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,25 +6,20 @@
 #include <set>
 
 #include "draftlab/core/error.hpp"
-#include "draftlab/stats/prediction_table.hpp"
 #include "draftlab/core/time.hpp"
 
-namespace draftlab::loop {
+namespace draftlab::stats {
 
 namespace {
 
-const std::set<std::string>& design_columns() {
-  static const std::set<std::string> names = {"block", "speed_kph", "rake_deg", "depth_cm", "width_cm",
-                                              "replicate", "measured_kN_per_cm", "predicted_kN_per_cm",
-                                              "session"};
-  return names;
-}
-
-bool is_number(const std::string& s) {
-  if (s.empty()) return false;
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  return end && *end == '\0' && std::isfinite(v);
+// The design and the response; every other column numeric in every row is carried by name.
+constexpr const char* kDesignColumns[] = {"block", "speed_kph", "rake_deg", "depth_cm", "measured_kN_per_cm",
+                                          "predicted_kN_per_cm"};
+// Carried by name, but the design's or the loop's own: not candidate explanations.
+bool standard_column(const std::string& name) {
+  for (const char* n : {"width_cm", "replicate", "session", "attained_depth_cm", "run_order"})
+    if (name == n) return true;
+  return false;
 }
 
 // The civil date of a day number since 1970-01-01 (after Hinnant's derivation).
@@ -45,31 +40,31 @@ std::string civil_from_days(long z) {
 
 }  // namespace
 
-bool Dataset::has_attained_depth() const {
-  return !runs.empty() && std::all_of(runs.begin(), runs.end(), [](const Run& r) { return r.attained_depth_cm; });
+bool MeasuredDataset::has_attained_depth() const {
+  return !runs.empty() && std::all_of(runs.begin(), runs.end(), [](const MeasuredRun& r) { return r.attained_depth_cm; });
 }
-bool Dataset::has_run_order() const {
-  return !runs.empty() && std::all_of(runs.begin(), runs.end(), [](const Run& r) { return r.run_order; });
+bool MeasuredDataset::has_run_order() const {
+  return !runs.empty() && std::all_of(runs.begin(), runs.end(), [](const MeasuredRun& r) { return r.run_order; });
 }
-bool Dataset::has_start_times() const {
-  return !runs.empty() && std::all_of(runs.begin(), runs.end(), [](const Run& r) { return r.started_at_s; });
+bool MeasuredDataset::has_start_times() const {
+  return !runs.empty() && std::all_of(runs.begin(), runs.end(), [](const MeasuredRun& r) { return r.started_at_s; });
 }
-bool Dataset::has_sessions() const {
-  return !runs.empty() && std::all_of(runs.begin(), runs.end(), [](const Run& r) { return r.session; });
+bool MeasuredDataset::has_sessions() const {
+  return !runs.empty() && std::all_of(runs.begin(), runs.end(), [](const MeasuredRun& r) { return r.session; });
 }
-bool Dataset::has_predictions() const {
+bool MeasuredDataset::has_predictions() const {
   return !runs.empty() &&
-         std::all_of(runs.begin(), runs.end(), [](const Run& r) { return r.predicted_kN_per_cm; });
+         std::all_of(runs.begin(), runs.end(), [](const MeasuredRun& r) { return r.predicted_kN_per_cm; });
 }
 
-std::vector<int> Dataset::blocks() const {
+std::vector<int> MeasuredDataset::blocks() const {
   std::set<int> b;
   for (const auto& r : runs) b.insert(r.treatment.block);
   return {b.begin(), b.end()};
 }
 
-double Dataset::covariate(std::size_t run, const std::string& name) const {
-  const Run& r = runs.at(run);
+double MeasuredDataset::covariate(std::size_t run, const std::string& name) const {
+  const MeasuredRun& r = runs.at(run);
   if (name == "run_order" && r.run_order) return *r.run_order;
   if (name == "attained_depth_cm" && r.attained_depth_cm) return *r.attained_depth_cm;
   if (name == "depth_shortfall_cm" && r.attained_depth_cm) return r.treatment.depth_cm - *r.attained_depth_cm;
@@ -84,7 +79,7 @@ double Dataset::covariate(std::size_t run, const std::string& name) const {
 
 namespace {
 
-void add_standard_covariates(Dataset& data) {
+void add_standard_covariates(MeasuredDataset& data) {
   std::vector<std::string> out;
   if (data.has_run_order()) out.push_back("run_order");
   if (data.has_start_times()) out.push_back("hours_since_first_run");
@@ -99,38 +94,38 @@ void add_standard_covariates(Dataset& data) {
 
 }  // namespace
 
-Dataset from_table(const csv::Table& table) {
-  const std::string& file_name = table.file;
-  Dataset data;
-  data.file = file_name;
+MeasuredDataset measured_dataset(const csv::Table& table) {
+  MeasuredDataset data;
+  data.file = table.file;
+  std::vector<Treatment> treatments = csv::read_treatments(table);
   const auto measured = table.require_column("measured_kN_per_cm");
   const auto predicted = table.column("predicted_kN_per_cm");
   const auto attained = table.column("attained_depth_cm");
   const auto order = table.column("run_order");
   const auto started = table.column("started_at_utc");
   const auto session = table.column("session");
-  std::vector<Treatment> treatments = csv::read_treatments(table);
-  if (treatments.empty()) throw InputError({file_name, std::nullopt, "measured_kN_per_cm"}, "the file has no runs");
+  if (treatments.empty())
+    throw InputError({table.file, std::nullopt, ""}, "no measured runs in the file (a header but no data rows)");
 
-  // Columns that are numbers in every row are candidate explanations; others (file names,
-  // notes) are not numbers and are left out.
+  // Columns that are numbers in every row are carried; others (file names, notes) are not.
+  std::vector<std::size_t> design;
+  for (const char* name : kDesignColumns)
+    if (auto c = table.column(name)) design.push_back(*c);
   std::vector<std::size_t> numeric;
   for (std::size_t c = 0; c < table.header.size(); ++c) {
-    const std::string& name = table.header[c];
-    if (design_columns().count(name) || name == "attained_depth_cm" || name == "run_order" ||
-        name == "started_at_utc")
-      continue;
+    if (table.header[c].empty() || std::find(design.begin(), design.end(), c) != design.end()) continue;
     bool all = true;
-    for (std::size_t r = 0; r < table.rows.size() && all; ++r) all = is_number(table.cell(r, c));
+    for (std::size_t r = 0; r < table.rows.size() && all; ++r) all = csv::parse_finite(table.cell(r, c)).has_value();
     if (all) numeric.push_back(c);
   }
 
   for (std::size_t r = 0; r < table.rows.size(); ++r) {
-    Run run;
+    MeasuredRun run;
     run.treatment = treatments[r];
     run.attained_depth_cm = run.treatment.attained_depth_cm;
     run.treatment.attained_depth_cm.reset();
     run.line = table.row_lines[r];
+    // A net draft (gross less rolling resistance) near zero may read negative: kept, as measured.
     run.measured_kN_per_cm = table.number(r, measured);
     if (predicted) run.predicted_kN_per_cm = table.optional_number(r, *predicted);
     if (order) run.run_order = table.optional_number(r, *order);
@@ -148,19 +143,22 @@ Dataset from_table(const csv::Table& table) {
     for (auto c : numeric) run.columns[table.header[c]] = table.number(r, c);
     data.runs.push_back(std::move(run));
   }
-  for (auto c : numeric) data.covariates.push_back(table.header[c]);
+  for (auto c : numeric) {
+    data.numeric_columns.push_back(table.header[c]);
+    if (!standard_column(table.header[c])) data.covariates.push_back(table.header[c]);
+  }
   data.session_source = session ? "session column" : "date of started_at_utc";
   add_standard_covariates(data);
   return data;
 }
 
-Dataset parse_measured(const std::string& text, const std::string& file_name) {
-  return from_table(csv::parse(text, file_name));
+MeasuredDataset parse_measured(const std::string& text, const std::string& file_name) {
+  return measured_dataset(csv::parse(text, file_name));
 }
 
-Dataset read_measured(const std::string& path) { return from_table(csv::read_file(path)); }
+MeasuredDataset read_measured(const std::string& path) { return measured_dataset(csv::read_file(path)); }
 
-void join_attained_depths(Dataset& data, const csv::Table& side) {
+void join_attained_depths(MeasuredDataset& data, const csv::Table& side) {
   const auto rake = side.require_column("rake_deg");
   const auto nominal = side.column("nominal_depth_cm") ? *side.column("nominal_depth_cm")
                                                        : side.require_column("depth_cm");
@@ -187,15 +185,18 @@ void join_attained_depths(Dataset& data, const csv::Table& side) {
   add_standard_covariates(data);
 }
 
-void join_predictions(Dataset& data, const csv::Table& predicted) {
-  const stats::PredictionTable table = stats::prediction_table(predicted);
+void join_predictions(MeasuredDataset& data, const PredictionTable& predicted) {
   for (auto& run : data.runs) {
-    const auto* p = table.find(run.treatment);
+    const auto* p = predicted.find(run.treatment);
     if (!p)
       throw InputError({data.file, run.line, "predicted_kN_per_cm"},
-                       "no prediction in " + predicted.file + " for " + describe(run.treatment));
+                       "no prediction in " + predicted.file() + " for " + describe(run.treatment));
     run.predicted_kN_per_cm = p->predicted_kN_per_cm;
   }
 }
 
-}  // namespace draftlab::loop
+void join_predictions(MeasuredDataset& data, const csv::Table& predicted) {
+  join_predictions(data, prediction_table(predicted));
+}
+
+}  // namespace draftlab::stats

@@ -1,5 +1,5 @@
 file(GLOB draftlab_cmd_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
-add_executable(draftlab main.cpp command.cpp commands.cpp model_catalogue.cpp ${draftlab_cmd_sources})
+add_executable(draftlab main.cpp command.cpp commands.cpp model_catalogue.cpp progress.cpp ${draftlab_cmd_sources})
 # No source path is compiled in: the study's data are found beside the executable (command.hpp).
 target_compile_definitions(draftlab PRIVATE DRAFTLAB_VERSION="${PROJECT_VERSION}")
 target_link_libraries(draftlab PRIVATE draftlab::core Qt6::Core draftlab_warnings)

@@ -3,9 +3,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <unistd.h>
 
 #include "command.hpp"
+#include "progress.hpp"
 #include "draftlab/core/error.hpp"
 #include "draftlab/core/file.hpp"
 #include "draftlab/dem_bed/bench_bed.hpp"
@@ -52,11 +52,13 @@ int cmd_bench(const QStringList& all_args) {
     const long steps = positive_integer(p, "steps");
     const int threads = static_cast<int>(positive_integer(p, "threads"));
     const std::filesystem::path cache = p.isSet("cache") ? std::filesystem::path(to_std(p.value("cache"))) : default_cache();
-    const bool tty = isatty(STDERR_FILENO);
+    const ProgressLine line(stderr);
     dem::System bed = dem_bed::settled_bed(static_cast<std::size_t>(spheres), threads, cache, [&](long done, long total) {
-      if (tty) std::fprintf(stderr, "\rsettling the bed: %3ld %%", 100 * done / total);
+      char text[64];
+      std::snprintf(text, sizeof text, "settling the bed: %3ld %%", 100 * done / total);
+      line.show(text);
     });
-    if (tty) std::fprintf(stderr, "\r                        \r");
+    line.clear();
     const dem_bed::BenchResult r = dem_bed::time_bed(bed, steps, threads);
     QJsonObject o;
     o["spheres"] = static_cast<qint64>(r.spheres);

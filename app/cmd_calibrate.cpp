@@ -1,10 +1,10 @@
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 
 #include "command.hpp"
+#include "progress.hpp"
 #include "draftlab/core/error.hpp"
 #include "draftlab/core/file.hpp"
 #include "draftlab/scenario/cache.hpp"
@@ -91,14 +91,15 @@ int cmd_calibrate(const QStringList& args) {
     const std::string out = to_std(p.value("out"));
     scenario::ReposeOptions ro;
     ro.threads = static_cast<int>(number_value(p, "threads"));
-    const bool tty = isatty(fileno(stderr));
+    const ProgressLine status_line(stderr);
     int run_no = 0;
     auto angle_of = [&](const scenario::ContactParameters& c) {
       ++run_no;
-      if (tty)
+      if (status_line.drawing())
         ro.progress = [&](double f) {
-          std::fprintf(stderr, "\rrun %d: %3d%%\x1b[K", run_no, static_cast<int>(f * 100));
-          std::fflush(stderr);
+          char text[64];
+          std::snprintf(text, sizeof text, "run %d: %3d%%", run_no, static_cast<int>(f * 100));
+          status_line.show(text);
         };
       const scenario::ReposeResult r = scenario::run_repose(fidelity, c, ro);
       std::string heaps;
@@ -114,7 +115,7 @@ int cmd_calibrate(const QStringList& args) {
         heaps += one;
       }
       std::fprintf(stderr, "%srun %d: %s -> %.2f deg (standard error %.2f over %zu heaps: %s; %ld particles each, %.0f s)\n",
-                   tty ? "\r\x1b[K" : "", run_no, describe_parameters(c).c_str(), r.mean_deg, r.standard_error_deg,
+                   status_line.clear_prefix(), run_no, describe_parameters(c).c_str(), r.mean_deg, r.standard_error_deg,
                    r.heaps.size(), heaps.c_str(), r.heaps.front().particles, r.wall_s);
       return r.mean_deg;
     };

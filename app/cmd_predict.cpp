@@ -1,4 +1,3 @@
-#include <unistd.h>
 
 #include <cstdio>
 #include <fstream>
@@ -6,6 +5,7 @@
 #include <sstream>
 
 #include "command.hpp"
+#include "progress.hpp"
 #include "model_catalogue.hpp"
 #include "draftlab/core/csv.hpp"
 #include "draftlab/core/error.hpp"
@@ -109,7 +109,7 @@ int cmd_predict(const QStringList& args) {
     }
     const auto rows = models::predict_table(*model, treatments, soil);
     if (selected.dem)
-      std::fprintf(stderr, "%s[dem] %s\n", isatty(fileno(stderr)) ? "\r\x1b[K" : "", selected.dem->summary().c_str());
+      std::fprintf(stderr, "%s[dem] %s\n", ProgressLine(stderr).clear_prefix(), selected.dem->summary().c_str());
     report_cache_use(selected, "predict");
 
     // Everything is computed before the output is touched, so bad input leaves it as it was.

@@ -1,10 +1,10 @@
-#include <unistd.h>
 
 #include <QDateTime>
 #include <cstdio>
 
 #include "cmd_log.hpp"
 #include "command.hpp"
+#include "progress.hpp"
 #include "draftlab/core/error.hpp"
 #include "draftlab/replay/replay.hpp"
 
@@ -39,9 +39,9 @@ int cmd_replay(const QStringList& args) {
     o.nominal_rate_hz = number_value(p, "nominal-hz", 0.001, 10000.0);
     o.health = health_from_options(p);
     o.ingested_at_s = static_cast<double>(QDateTime::currentMSecsSinceEpoch()) / 1000.0;
-    if (isatty(STDERR_FILENO))
-      o.progress = [](std::size_t done, std::size_t total) {
-        std::fprintf(stderr, "\rreplay: %zu/%zu captures", done, total);
+    if (const ProgressLine line(stderr); line.drawing())
+      o.progress = [line](std::size_t done, std::size_t total) {
+        line.show("replay: " + std::to_string(done) + "/" + std::to_string(total) + " captures");
         if (done == total) std::fputc('\n', stderr);
       };
     // Everything is checked before the store is opened: bad input leaves it untouched.

@@ -1,11 +1,11 @@
 #include "model_catalogue.hpp"
 
-#include <unistd.h>
 
 #include <cmath>
 #include <set>
 
 #include "command.hpp"
+#include "progress.hpp"
 #include "draftlab/core/error.hpp"
 #include "draftlab/core/units.hpp"
 #include "draftlab/models/soil_file.hpp"
@@ -32,7 +32,7 @@ scenario::DemModelOptions dem_options_from(const QCommandLineParser& p) {
   if (p.isSet("beds")) o.beds = static_cast<int>(integer_value(p, "beds", 1, 100));
   o.notes = stderr;
   if (o.threads < 0) throw InputError({"", std::nullopt, "--threads"}, "must be 0 (the default) or more");
-  o.progress = isatty(fileno(stderr)) ? stderr : nullptr;
+  o.progress = dem_progress_line(stderr);
   o.engine_version = DRAFTLAB_VERSION;
   return o;
 }

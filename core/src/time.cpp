@@ -122,4 +122,11 @@ std::string utc_refusal(std::string_view text) {
   return out + " is not an ISO 8601 UTC time (YYYY-MM-DDTHH:MM:SS[.fraction]Z, at most 9 fraction digits)";
 }
 
+std::string duration_text(double seconds) {
+  const long t = std::lround(seconds);
+  if (t >= 3600) return std::to_string(t / 3600) + " h " + std::to_string((t % 3600) / 60) + " min";
+  if (t >= 60) return std::to_string(t / 60) + " min " + std::to_string(t % 60) + " s";
+  return std::to_string(t) + " s";
+}
+
 }  // namespace draftlab

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "draftlab/core/error.hpp"
+#include "draftlab/core/time.hpp"
 #include "draftlab/core/units.hpp"
 #include "draftlab/scenario/cache.hpp"
 #include "draftlab/scenario/soil_bin.hpp"
@@ -32,15 +33,6 @@ std::string rakes_text(const std::set<double>& rakes) {
   std::ostringstream s;
   for (double r : rakes) s << (s.tellp() > 0 ? ", " : "") << key_number(r);
   return s.str();
-}
-
-std::string duration_text(double s) {
-  std::ostringstream o;
-  const long t = std::lround(s);
-  if (t >= 3600) o << t / 3600 << " h " << (t % 3600) / 60 << " min";
-  else if (t >= 60) o << t / 60 << " min " << t % 60 << " s";
-  else o << t << " s";
-  return o.str();
 }
 
 std::string file_hash(const std::filesystem::path& p) {
@@ -156,29 +148,27 @@ DraftPrediction DemDraftModel::predict(const Treatment& t, const Soil&) const {
     if (options_.progress)
       bar = [&](const std::string& stage, double f) {
         const auto now = std::chrono::steady_clock::now();
-        const double elapsed = std::chrono::duration<double>(now - state_->study_start).count();
         if (stage != last_stage) last_stage = stage, stage_start = now;
-        std::ostringstream line;
-        line << "\r" << label << ": bed " << bed_index + 1 << "/" << beds << " " << stage << " "
-             << static_cast<int>(f * 100) << " %, elapsed " << duration_text(elapsed);
-        // ETA from the passes made so far (the beds are made once, at the study's start).
+        DemProgress at;
+        at.label = label;
+        at.bed = bed_index + 1;
+        at.beds = beds;
+        at.stage = stage;
+        at.fraction = f;
+        at.elapsed_s = std::chrono::duration<double>(now - state_->study_start).count();
+        // The study's remaining time from the passes made so far (the beds are made once, at its start).
         if (stage == "tine" && state_->expected > 0) {
           const double done = state_->passes_done + f;
           const double total = static_cast<double>(state_->expected - state_->cached_first) * beds;
           if (done > 0.05) {
             const double per_pass =
-                (state_->stats.pass_wall_s +
-                 std::chrono::duration<double>(std::chrono::steady_clock::now() - pass_start).count()) /
-                done;
-            line << ", ETA " << duration_text(per_pass * std::max(0.0, total - done));
+                (state_->stats.pass_wall_s + std::chrono::duration<double>(now - pass_start).count()) / done;
+            at.remaining_s = per_pass * std::max(0.0, total - done);
           }
         } else if (f > 0.02) {
-          const double in_stage = std::chrono::duration<double>(now - stage_start).count();
-          line << ", " << stage << " done in about " << duration_text(in_stage * (1 - f) / f) << " more";
+          at.stage_left_s = std::chrono::duration<double>(now - stage_start).count() * (1 - f) / f;
         }
-        line << "\x1b[K";
-        std::fputs(line.str().c_str(), options_.progress);
-        std::fflush(options_.progress);
+        options_.progress(at);
       };
     std::vector<TineRun> runs;
     std::vector<BedInfo> infos;
@@ -209,9 +199,16 @@ DraftPrediction DemDraftModel::predict(const Treatment& t, const Soil&) const {
       state_->passes_done += 1;
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_treatment).count();
-    if (options_.progress)
-      std::fprintf(options_.progress, "\r%s: done in %s (beds %s, passes %s)\x1b[K", label.c_str(),
-                   duration_text(wall).c_str(), duration_text(bed_wall).c_str(), duration_text(pass_wall).c_str());
+    if (options_.progress) {
+      DemProgress finished;
+      finished.label = label;
+      finished.done = true;
+      finished.bed = finished.beds = beds;
+      finished.wall_s = wall;
+      finished.bed_wall_s = bed_wall;
+      finished.pass_wall_s = pass_wall;
+      options_.progress(finished);
+    }
     // The figure is the fixed stretch's mean; a stretch whose last third still differs from its
     // first by more than the preset's allowance is not a steady draft, and no number is made.
     double mean = 0, half_width_sq = 0, lo = 1e300, hi = -1e300, shank = 0, blade = 0, vertical = 0, lateral = 0,

@@ -20,4 +20,7 @@ std::optional<double> parse_utc(std::string_view text);
 // length when longer) and the grammar.
 std::string utc_refusal(std::string_view text);
 
+// A span of wall time for people: "42 s", "3 min 7 s", "2 h 5 min" (rounded to the second).
+std::string duration_text(double seconds);
+
 }  // namespace draftlab

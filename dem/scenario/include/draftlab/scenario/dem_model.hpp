@@ -7,6 +7,7 @@
 // interrupted run resumes.
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <set>
@@ -23,6 +24,22 @@ namespace draftlab::scenario {
 // are not served.
 inline constexpr const char* kScenarioVersion = "scenario/2";
 
+// Where a study stands while a treatment is simulated, for a display the caller owns (app/'s
+// progress line): the library reports, it never draws.
+struct DemProgress {
+  std::string label;   // "[dem 2/24] 5 km/h, rake 30, depth 15 cm"
+  bool done = false;   // the treatment is finished: the wall times below are set
+  int bed = 1;         // the bed made or run now, 1-based
+  int beds = 1;
+  std::string stage;   // the soil bin's stage ("fill", "settle", "tine", ...)
+  double fraction = 0; // of the stage
+  double elapsed_s = 0;                // since the study's first treatment
+  std::optional<double> remaining_s;   // the study's, from the passes made so far (tine stage)
+  std::optional<double> stage_left_s;  // the stage's, from its own pace (other stages)
+  double wall_s = 0, bed_wall_s = 0, pass_wall_s = 0;  // the treatment's, when done
+};
+using DemProgressCallback = std::function<void(const DemProgress&)>;
+
 struct DemModelOptions {
   std::string fidelity = "fast";
   std::optional<std::filesystem::path> calibration;  // default: thesis Table 5.10's set
@@ -32,7 +49,7 @@ struct DemModelOptions {
   std::set<double> rakes_deg = {30, 45, 60, 75};     // the thesis's tines (thesis 4.2.1)
   std::optional<int> beds;                           // beds per treatment (default: the preset's)
   int threads = 0;
-  std::FILE* progress = nullptr;                     // the study's progress line goes here when set
+  DemProgressCallback progress;                      // called now and then while simulating, when set
   std::FILE* notes = nullptr;                        // notes (a cached result re-simulated for --vtk)
   std::string engine_version = "unknown";
 };

@@ -62,15 +62,13 @@ int cmd_calibrate(const QStringList& args) {
   p.addOption({"write-best", "when no run comes within the tolerance, still write the run nearest the target "
                               "(the file says so) and exit 0"});
   p.addOption({"repeats", "heaps averaged per parameter set (default: the fidelity's; fast 4, thesis 1)", "n"});
-  // The test's name comes first (parse_or_exit refuses positional arguments).
-  QStringList rest = args;
-  const QString test = rest.size() > 1 && !rest[1].startsWith('-') ? rest.takeAt(1) : QString();
+  QString test;
   int status = 0;
-  if (!parse_or_exit(p, rest,
+  if (!parse_named_or_exit(p, args,
                      "Calibrate the DEM soil by the angle of repose: find surface energy, restitution, static and "
                      "rolling friction that give the target angle, with an optimiser (default) or the thesis's "
                      "Appendix C grid, and write a calibration file.",
-                     status))
+                     test, status))
     return status;
   return guarded("calibrate", [&] {
     if (test != "repose")
@@ -127,23 +125,14 @@ int cmd_calibrate(const QStringList& args) {
     if (p.isSet("grid")) {
       const auto rows = scenario::read_appendix_c(
           p.isSet("appendix-c") ? to_std(p.value("appendix-c")) : data_file("thesis_appendix_c_calibration.csv", "appendix-c"));
-      std::string csv = "sim_no,surface_energy_J_m2,restitution,static_friction,rolling_friction,"
-                        "thesis_angle_deg,draftlab_angle_deg\n";
-      double best_err = 1e300;
-      for (const auto& row : rows) {
-        const double a = angle_of(row.parameters);
-        char line[200];
-        std::snprintf(line, sizeof line, "%d,%g,%g,%g,%g,%s,%.2f\n", row.sim_no, row.parameters.surface_energy_J_per_m2,
-                      row.parameters.restitution, row.parameters.static_friction, row.parameters.rolling_friction,
-                      row.thesis_angle_deg ? scenario::key_number(*row.thesis_angle_deg).c_str() : "sticky", a);
-        csv += line;
-        std::fputs(line, stdout);
-        if (std::abs(a - target) < best_err) {
-          best_err = std::abs(a - target);
-          cal.contact = row.parameters;
-          cal.measured_angle_deg = a;
-        }
-      }
+      std::string csv = scenario::grid_csv_header();
+      const auto grid = scenario::calibrate_grid(angle_of, rows, target, [&](const scenario::GridRun& run) {
+        const std::string row_text = scenario::grid_csv_line(run);
+        csv += row_text;
+        std::fputs(row_text.c_str(), stdout);
+      });
+      cal.contact = grid.best;
+      cal.measured_angle_deg = grid.angle_deg;
       cal.method = "grid";
       cal.simulations = static_cast<int>(rows.size());
       if (p.isSet("grid-out")) {

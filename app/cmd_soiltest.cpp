@@ -73,14 +73,13 @@ int cmd_soiltest(const QStringList& args) {
   p.addOption({"triaxial-speed", "triaxial: the platen's speed (default 0.05 m/s)", "m_per_s"});
   p.addOption({"seed", "the samples' factory seed (default: the calibration's)", "n"});
   p.addOption({"threads", "OpenMP threads (0: the default)", "n", "0"});
-  QStringList rest = args;
-  const QString test = rest.size() > 1 && !rest[1].startsWith('-') ? rest.takeAt(1) : QString();
+  QString test;
   int status = 0;
-  if (!parse_or_exit(p, rest,
+  if (!parse_named_or_exit(p, args,
                      "Virtual soil-lab tests on the DEM soil, on samples of the same particles and preparation as "
                      "the tillage bin: bulk density, direct shear (c, phi), triaxial (cubical, c, phi), cone index "
                      "(ASAE S313 shape) and angle of repose. Prints the figures and writes them as JSON.",
-                     status))
+                     test, status))
     return status;
   return guarded("soiltest", [&] {
     const std::string name = to_std(test);

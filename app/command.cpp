@@ -63,6 +63,13 @@ int guarded(const char* command_name, const std::function<int()>& body) {
   }
 }
 
+bool parse_named_or_exit(QCommandLineParser& parser, const QStringList& args, const QString& description,
+                         QString& name, int& exit_status) {
+  QStringList rest = args;
+  name = rest.size() > 1 && !rest[1].startsWith('-') ? rest.takeAt(1) : QString();
+  return parse_or_exit(parser, rest, description, exit_status);
+}
+
 QString required_value(const QCommandLineParser& parser, const QString& option) {
   if (!parser.isSet(option) && parser.value(option).isEmpty()) throw InputError({"", std::nullopt, "--" + to_std(option)}, "option is required");
   return parser.value(option);

@@ -26,6 +26,11 @@ const std::vector<Command>& commands();
 // false with exit_status 0.
 bool parse_or_exit(QCommandLineParser& parser, const QStringList& args, const QString& description,
                    int& exit_status);
+// The same for a subcommand whose first argument names what it runs (`soiltest shear`,
+// `calibrate repose`): that name is taken out before the options are parsed (parse_or_exit
+// refuses positional arguments); empty when the first argument is an option or absent.
+bool parse_named_or_exit(QCommandLineParser& parser, const QStringList& args, const QString& description,
+                         QString& name, int& exit_status);
 
 // Runs body, mapping InputError to exit 2 and other exceptions to exit 1, printing the
 // message on stderr as "draftlab NAME: ...".

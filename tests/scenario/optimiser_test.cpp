@@ -125,3 +125,26 @@ TEST(Calibration, UnreachableTargetIsReportedNotFaked) {
   EXPECT_LE(out.runs.size(), 25u);
   EXPECT_NEAR(out.angle_deg, 16.0, 0.5);  // the best it found, at the box's edge mu_s = 0.6
 }
+
+TEST(Calibration, GridKeepsTheFirstRunNearestTheTargetAndWritesEveryRun) {
+  // A stand-in for the DEM: angle = 100 * static friction, so rows at mu_s 0.3, 0.36, 0.32 give
+  // 30, 36, 32 deg. Target 34: 36 and 32 are both 2 deg off and the first of them (36) is kept.
+  auto angle = [](const ContactParameters& p) { return 100 * p.static_friction; };
+  std::vector<GridRow> rows(3);
+  const double mu[] = {0.3, 0.36, 0.32};
+  for (int i = 0; i < 3; ++i) {
+    rows[i].sim_no = i + 1;
+    rows[i].parameters.static_friction = mu[i];
+  }
+  rows[0].thesis_angle_deg = 31.5;
+  std::vector<int> seen;
+  const auto out = calibrate_grid(angle, rows, 34.0, [&](const GridRun& r) { seen.push_back(r.row.sim_no); });
+  EXPECT_EQ(seen, (std::vector<int>{1, 2, 3}));
+  ASSERT_EQ(out.runs.size(), 3u);
+  EXPECT_EQ(out.best.static_friction, 0.36);
+  EXPECT_DOUBLE_EQ(out.angle_deg, 36.0);
+  // Table 5.10's other parameters as given: gamma 5, e 0.2, mu_r 0.06; "sticky" without an angle.
+  EXPECT_EQ(grid_csv_line(out.runs[0]), "1,5,0.2,0.3,0.06,31.5,30.00\n");
+  EXPECT_EQ(grid_csv_line(out.runs[1]), "2,5,0.2,0.36,0.06,sticky,36.00\n");
+  EXPECT_EQ(grid_csv_header().rfind("sim_no,", 0), 0u);
+}

@@ -1,6 +1,7 @@
 #include "draftlab/scenario/calibration.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <set>
@@ -94,6 +95,36 @@ std::vector<GridRow> read_appendix_c(const std::string& csv_path) {
     rows.push_back(g);
   }
   return rows;
+}
+
+GridOutcome calibrate_grid(const AngleOfRepose& angle, const std::vector<GridRow>& rows, double target_deg,
+                           const std::function<void(const GridRun&)>& each) {
+  GridOutcome out;
+  double best_err = 1e300;
+  for (const auto& row : rows) {
+    out.runs.push_back({row, angle(row.parameters)});
+    const GridRun& run = out.runs.back();
+    if (each) each(run);
+    if (std::abs(run.angle_deg - target_deg) < best_err) {
+      best_err = std::abs(run.angle_deg - target_deg);
+      out.best = row.parameters;
+      out.angle_deg = run.angle_deg;
+    }
+  }
+  return out;
+}
+
+std::string grid_csv_header() {
+  return "sim_no,surface_energy_J_m2,restitution,static_friction,rolling_friction,thesis_angle_deg,draftlab_angle_deg\n";
+}
+
+std::string grid_csv_line(const GridRun& run) {
+  const GridRow& row = run.row;
+  char line[200];
+  std::snprintf(line, sizeof line, "%d,%g,%g,%g,%g,%s,%.2f\n", row.sim_no, row.parameters.surface_energy_J_per_m2,
+                row.parameters.restitution, row.parameters.static_friction, row.parameters.rolling_friction,
+                row.thesis_angle_deg ? key_number(*row.thesis_angle_deg).c_str() : "sticky", run.angle_deg);
+  return line;
 }
 
 namespace {

@@ -64,6 +64,23 @@ struct GridRow {
 };
 std::vector<GridRow> read_appendix_c(const std::string& csv_path);
 
+// The Appendix C grid (`calibrate repose --grid`): every row simulated in order, the first run
+// nearest the target kept. each (when set) sees every run as it ends.
+struct GridRun {
+  GridRow row;
+  double angle_deg = 0;
+};
+struct GridOutcome {
+  std::vector<GridRun> runs;
+  ContactParameters best;
+  double angle_deg = 0;  // of best
+};
+GridOutcome calibrate_grid(const AngleOfRepose& angle, const std::vector<GridRow>& rows, double target_deg,
+                           const std::function<void(const GridRun&)>& each = {});
+// The grid's CSV, every run beside the thesis's angle ("sticky" where it printed none).
+std::string grid_csv_header();
+std::string grid_csv_line(const GridRun& run);  // ends in a newline
+
 // The calibration file: "# comment" and "name = value" lines. Unknown names are refused (a typo
 // must not silently fall back to a default).
 struct Calibration {

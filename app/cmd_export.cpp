@@ -6,6 +6,7 @@
 
 #include "cmd_runs.hpp"
 #include "command.hpp"
+#include "draftlab/core/json.hpp"
 #include "draftlab/core/csv.hpp"
 #include "draftlab/core/error.hpp"
 #include "draftlab/core/file.hpp"
@@ -78,14 +79,14 @@ std::string runs_json(const std::vector<runs::RunSummary>& summaries, const std:
     const auto& s = summaries[k];
     const auto& i = s.run.info;
     JsonFields f = {{"run", std::to_string(s.run.id)},
-                    {"kind", json_quote(i.kind)},
-                    {"source", json_quote(i.source)},
+                    {"kind", json_string(i.kind)},
+                    {"source", json_string(i.source)},
                     {"block", i.block ? std::to_string(*i.block) : "null"},
                     {"speed_kph", json_opt(i.speed_kph)},
                     {"rake_deg", json_opt(i.rake_deg)},
                     {"depth_cm", json_opt(i.depth_cm)},
                     {"width_cm", json_number(i.width_cm)},
-                    {"started_at_utc", json_quote(format_utc(i.started_at_s))},
+                    {"started_at_utc", json_string(format_utc(i.started_at_s))},
                     {"readings", std::to_string(s.count)},
                     {"lines_rejected", std::to_string(s.rejected)},
                     {"median_kN", json_opt(s.median_kN)}};
@@ -94,7 +95,7 @@ std::string runs_json(const std::vector<runs::RunSummary>& summaries, const std:
       f.emplace_back("rolling_run", s.rolling_run ? std::to_string(*s.rolling_run) : "null");
     }
     for (const auto& l : left)
-      if (l.run == s.run.id) f.emplace_back("left_out", json_quote(l.why));
+      if (l.run == s.run.id) f.emplace_back("left_out", json_string(l.why));
     out += (k ? ",\n    " : "\n    ") + json_object(f, 6);
   }
   return out + "\n  ]";
@@ -144,11 +145,11 @@ int cmd_export(const QStringList& args) {
     else
       write_dataset(out, summaries, left, options.include_excluded);
     write_file_replacing(path, out.str(), "--csv");
-    JsonFields meta = {{"content", json_quote(p.isSet("readings") ? "every stored reading" : "measured dataset")},
-                       {"database", json_quote(store.path())}};
+    JsonFields meta = {{"content", json_string(p.isSet("readings") ? "every stored reading" : "measured dataset")},
+                       {"database", json_string(store.path())}};
     if (!p.isSet("readings")) {
-      meta.emplace_back("summary", json_quote(describe(options)));
-      meta.emplace_back("specific_draft", json_quote("(median - rolling resistance) / width_cm"));
+      meta.emplace_back("summary", json_string(describe(options)));
+      meta.emplace_back("specific_draft", json_string("(median - rolling resistance) / width_cm"));
     }
     meta.emplace_back("runs", runs_json(summaries, left));
     write_meta(path, "export", meta);

@@ -3,6 +3,7 @@
 #include <random>
 
 #include "command.hpp"
+#include "draftlab/core/json.hpp"
 #include "draftlab/core/csv.hpp"
 #include "draftlab/core/error.hpp"
 #include "draftlab/core/file.hpp"
@@ -67,7 +68,7 @@ int cmd_plan(const QStringList& args) {
       return s + "]";
     };
     write_meta(out, "plan",
-               {{"design", json_quote("factorial RCBD, runs randomised separately per rake angle (thesis 4.2.2)")},
+               {{"design", json_string("factorial RCBD, runs randomised separately per rake angle (thesis 4.2.2)")},
                 {"seed", std::to_string(seed)},
                 {"rakes_deg", list(l.rakes_deg)},
                 {"depths_cm", list(l.depths_cm)},

@@ -1,5 +1,7 @@
 #include "command.hpp"
 
+#include "draftlab/core/json.hpp"
+
 #include <QTextStream>
 #include <cmath>
 #include <cstdio>
@@ -126,42 +128,18 @@ std::ofstream open_output(const std::string& path, const std::string& option) {
   return out;
 }
 
-std::string json_quote(const std::string& s) {
-  std::string out = "\"";
-  for (unsigned char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += static_cast<char>(c);
-    } else if (c < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      out += buf;
-    } else {
-      out += static_cast<char>(c);
-    }
-  }
-  return out + "\"";
-}
-
-std::string json_number(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
-
 std::string json_object(const JsonFields& fields, int indent) {
-  const std::string pad(static_cast<std::size_t>(indent), ' ');
-  std::string out = "{";
-  for (std::size_t i = 0; i < fields.size(); ++i)
-    out += (i ? ",\n" : "\n") + pad + json_quote(fields[i].first) + ": " + fields[i].second;
-  return out + "\n" + std::string(static_cast<std::size_t>(indent > 2 ? indent - 2 : 0), ' ') + "}";
+  JsonWriter w(indent / 2 - 1);
+  w.begin_object();
+  for (const auto& [name, value] : fields) w.key(name).raw(value);
+  w.end_object();
+  return w.str();
 }
 
 void write_meta(const std::string& csv_path, const std::string& command, const JsonFields& fields) {
-  JsonFields all = {{"draftlab_version", json_quote(DRAFTLAB_VERSION)},
-                    {"command", json_quote(command)},
-                    {"csv", json_quote(std::filesystem::path(csv_path).filename().string())}};
+  JsonFields all = {{"draftlab_version", json_string(DRAFTLAB_VERSION)},
+                    {"command", json_string(command)},
+                    {"csv", json_string(std::filesystem::path(csv_path).filename().string())}};
   all.insert(all.end(), fields.begin(), fields.end());
   const std::string path = csv_path + ".meta.json";
   std::ofstream out(path, std::ios::binary);

@@ -64,9 +64,9 @@ std::ofstream open_output(const std::string& path, const std::string& option);
 // The provenance of a CSV draftlab writes goes beside it, in FILE.meta.json, so the CSV itself
 // starts with its header and opens in R, pandas, Excel and SPSS with their defaults.
 // fields: key and JSON value text, in order; "draftlab_version" comes first.
+// Values are written with core's JSON writer (draftlab/core/json.hpp: json_string, json_number);
+// indent: the spaces before each field (2 at the top level).
 using JsonFields = std::vector<std::pair<std::string, std::string>>;
-std::string json_quote(const std::string& s);
-std::string json_number(double v);  // null when not finite
 std::string json_object(const JsonFields& fields, int indent = 2);
 void write_meta(const std::string& csv_path, const std::string& command, const JsonFields& fields);
 

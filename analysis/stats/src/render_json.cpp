@@ -1,5 +1,5 @@
 #include "draftlab/stats/measured.hpp"
-#include "json_writer.hpp"
+#include "draftlab/core/json.hpp"
 
 namespace draftlab::stats {
 

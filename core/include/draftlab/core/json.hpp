@@ -1,15 +1,18 @@
 #pragma once
-// A small JSON writer (indented, numbers in their shortest round-trip form, non-finite
-// numbers and absent values as null), so the library needs no JSON dependency.
+// The one JSON writer of the libraries and the command line (indented two spaces, numbers in
+// their shortest round-trip form, non-finite numbers and absent values as null), so no library
+// needs a JSON dependency. (Qt's QJsonDocument stays where a command also reads JSON.)
 #include <optional>
 #include <string>
 #include <type_traits>
 #include <vector>
 
-namespace draftlab::stats {
+namespace draftlab {
 
 class JsonWriter {
  public:
+  // depth: levels of indentation already around the document, for a value written into another.
+  explicit JsonWriter(int depth = 0) : depth_(depth) {}
   JsonWriter& begin_object();
   JsonWriter& end_object();
   JsonWriter& begin_array();
@@ -20,6 +23,7 @@ class JsonWriter {
   JsonWriter& integer(long v);
   JsonWriter& string(const std::string& s);
   JsonWriter& null();
+  JsonWriter& raw(const std::string& json);  // a value already written as JSON
   // key + value in one call, the common case.
   template <class T>
   JsonWriter& field(const std::string& name, const T& v);
@@ -32,6 +36,7 @@ class JsonWriter {
   std::string out_;
   std::vector<bool> has_items_;  // per open container
   bool after_key_ = false;
+  int depth_ = 0;
 };
 
 template <class T>
@@ -48,4 +53,4 @@ JsonWriter& JsonWriter::field(const std::string& name, const T& v) {
 std::string json_number(double v);  // shortest form that reads back as the same double
 std::string json_string(const std::string& s);
 
-}  // namespace draftlab::stats
+}  // namespace draftlab

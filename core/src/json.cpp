@@ -1,10 +1,10 @@
-#include "json_writer.hpp"
+#include "draftlab/core/json.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
-namespace draftlab::stats {
+namespace draftlab {
 
 std::string json_number(double v) {
   if (!std::isfinite(v)) return "null";
@@ -36,7 +36,7 @@ std::string json_string(const std::string& s) {
 
 void JsonWriter::newline() {
   out_ += '\n';
-  out_.append(2 * has_items_.size(), ' ');
+  out_.append(2 * (static_cast<std::size_t>(depth_) + has_items_.size()), ' ');
 }
 
 void JsonWriter::before_value() {
@@ -104,10 +104,16 @@ JsonWriter& JsonWriter::string(const std::string& s) {
   return *this;
 }
 
+JsonWriter& JsonWriter::raw(const std::string& json) {
+  before_value();
+  out_ += json;
+  return *this;
+}
+
 JsonWriter& JsonWriter::null() {
   before_value();
   out_ += "null";
   return *this;
 }
 
-}  // namespace draftlab::stats
+}  // namespace draftlab

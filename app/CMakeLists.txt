@@ -9,7 +9,7 @@ target_link_libraries(draftlab PRIVATE draftlab::stats)
 target_link_libraries(draftlab PRIVATE draftlab::models)
 target_link_libraries(draftlab PRIVATE draftlab::plan draftlab::replay draftlab::runs draftlab::store)
 target_link_libraries(draftlab PRIVATE draftlab::compare draftlab::report)
-target_link_libraries(draftlab PRIVATE draftlab::loop)
+target_link_libraries(draftlab PRIVATE draftlab::loop draftlab::study)
 target_link_libraries(draftlab PRIVATE draftlab::dem_bed)
 target_link_libraries(draftlab PRIVATE draftlab::scenario)
 

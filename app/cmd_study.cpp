@@ -1,7 +1,7 @@
 // `draftlab study`: the thesis study end to end on the embedded data (or a measured dataset
 // of the same layout), using every part of draftlab that is built: statistics of measured and
-// predicted, each analytical model's predictions and errors. It orchestrates the libraries and
-// computes nothing of its own.
+// predicted, each analytical model's predictions and errors (draftlab::study does the work; the
+// models and their cost come from the catalogue). Options and calls.
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -9,19 +9,14 @@
 
 #include "command.hpp"
 #include "model_catalogue.hpp"
-#include "draftlab/compare/compare.hpp"
-#include "draftlab/compare/report_page.hpp"
 #include "draftlab/core/csv.hpp"
 #include "draftlab/core/error.hpp"
 #include "draftlab/core/file.hpp"
-#include "draftlab/core/units.hpp"
-#include "draftlab/loop/html.hpp"
-#include "draftlab/loop/loop.hpp"
 #include "draftlab/models/predict_table.hpp"
 #include "draftlab/models/registry.hpp"
 #include "draftlab/report/gui.hpp"
 #include "draftlab/stats/measured.hpp"
-#include "draftlab/stats/replicate_noise.hpp"
+#include "draftlab/study/study.hpp"
 
 namespace draftlab::app {
 
@@ -29,37 +24,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
-void write_text(const fs::path& path, const std::string& text) { write_file_replacing(path, text); }
-
-std::vector<double> column_values(const csv::Table& table, const std::string& column) {
-  const auto c = table.require_column(column);
-  std::vector<double> v;
-  v.reserve(table.rows.size());
-  for (std::size_t r = 0; r < table.rows.size(); ++r) v.push_back(table.number(r, c));
-  return v;
-}
-
 struct EstimateOnly {};  // --estimate-cost: the cost said, nothing run
-
-struct ScoredModel {
-  std::string name;
-  models::ErrorSummary errors;
-  stats::ReplicateReport replicates;  // the runs' floor, and the model's lack of fit above it
-};
 
 // Each analytical model of the catalogue predicts every run, and a simulation model too when
 // --model names it; predictions go to predicted_NAME.csv.
-std::vector<ScoredModel> predict_with_each_model(const QCommandLineParser& p, const csv::Table& measured,
-                                                 const fs::path& out_dir) {
-  const auto treatments = csv::read_treatments(measured);
-  const auto observed = column_values(measured, stats::kMeasuredColumn);
-  std::vector<std::string> treatment_keys;  // the blocks of one treatment are its replicates
-  for (const auto& t : treatments) treatment_keys.push_back(stats::replicate_key(t));
-  auto score = [&](const std::string& name, const std::vector<double>& predicted) {
-    return ScoredModel{name, models::summarise_errors(observed, predicted),
-                       stats::replicate_report(observed, predicted, treatment_keys)};
-  };
-  std::vector<ScoredModel> scored;
+std::vector<study::ScoredModel> predict_with_each_model(const QCommandLineParser& p,
+                                                        const stats::MeasuredDataset& measured, const fs::path& out_dir) {
+  const auto treatments = study::treatments_of(measured);
+  std::vector<study::ScoredModel> scored;
   const auto registry = model_catalogue(p);
   const std::string asked = p.isSet("model") ? to_std(p.value("model")) : "";
   if (!asked.empty()) (void)registry.entry(asked);  // an unknown name is bad input before any work
@@ -67,67 +39,17 @@ std::vector<ScoredModel> predict_with_each_model(const QCommandLineParser& p, co
     if (!entry.factory || entry.name == "analytical") continue;  // "analytical" is an alias of mckyes
     if (entry.inputs.simulation && entry.name != asked) continue;  // hours, not microseconds: only when asked
     const SelectedModel selected = select_model(p, entry.name, "study", entry.name == asked ? stderr : nullptr);
-    const auto& model = selected.model;
     if (!announce_cost(selected, treatments, "study")) throw EstimateOnly{};
-    const auto rows = models::predict_table(*model, treatments, entry.name == asked ? selected.soil : Soil{});
+    const auto rows = models::predict_table(*selected.model, treatments, entry.name == asked ? selected.soil : Soil{});
     report_cache_use(selected, "study");
-    std::ostringstream csv_text;
-    models::write_predictions_csv(csv_text, model->name(), rows, models::PowerAssumptions{});
-    write_text(out_dir / ("predicted_" + entry.name + ".csv"), csv_text.str());
+    scored.push_back(study::write_and_score(entry.name, *selected.model, rows, measured, out_dir));
+  }
+  if (measured.has_predictions()) {
     std::vector<double> predicted;
-    for (const auto& row : rows)
-      predicted.push_back(units::specific_draft_kN_per_cm(row.prediction.draft_kN, row.treatment.width_cm));
-    scored.push_back(score(entry.name, predicted));
+    for (const auto& run : measured.runs) predicted.push_back(*run.predicted_kN_per_cm);
+    scored.push_back(study::score("file's predicted_kN_per_cm (thesis: EDEM)", measured, predicted));
   }
-  if (measured.column(stats::kPredictedColumn))
-    scored.push_back(score("file's predicted_kN_per_cm (thesis: EDEM)", column_values(measured, stats::kPredictedColumn)));
   return scored;
-}
-
-// The side-by-side report of measured against one predictions file, in out_dir/NAME/.
-fs::path write_report(const stats::MeasuredDataset& measured, const fs::path& predictions, const fs::path& dir) {
-  const auto comparison = compare::join(measured, stats::read_prediction_table(predictions.string()));
-  return compare::build_report(comparison).write(dir);
-}
-
-// The closed loop on one baseline: residuals, calibration, effects; JSON and HTML in out_dir.
-void write_loop(const stats::MeasuredDataset& data, const loop::Baseline& baseline, const fs::path& out_dir,
-                const std::string& name) {
-  const auto result = loop::run_loop(data, baseline, loop::LoopOptions{});
-  write_text(out_dir / ("loop_" + name + ".json"), loop::to_json(result, data));
-  loop::write_html(result, data, (out_dir / ("loop_" + name)).string());
-  std::printf("Closed loop, %s: cv_rmse %.4f -> %.4f kN/cm;", name.c_str(), result.before.metrics.cv_rmse,
-              result.after.metrics.cv_rmse);
-  for (const auto& e : result.effects) std::printf(" + %s", e.name.c_str());
-  if (result.effects.empty()) std::printf(" no effect added");
-  std::printf("\n");
-}
-
-// The replicate columns stay empty where the data have no replicated treatment (no floor) or the
-// model's prediction varies within a treatment (no split); never a number that does not hold.
-std::string errors_table(const std::vector<ScoredModel>& scored) {
-  std::string text =
-      "model,n,rmse_kN_per_cm,mae_kN_per_cm,bias_kN_per_cm,r_squared,r,replicate_floor_rmse_kN_per_cm,"
-      "lack_of_fit_rms_kN_per_cm,lack_of_fit_F,lack_of_fit_df,p_farther,p_closer\n";
-  char line[512];
-  for (const auto& s : scored) {
-    std::snprintf(line, sizeof line, "%s,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,", csv::escape(s.name).c_str(), s.errors.n,
-                  s.errors.rmse, s.errors.mae, s.errors.bias, s.errors.r_squared, s.errors.correlation);
-    text += line;
-    const auto& r = s.replicates;
-    if (r.floor) {
-      std::snprintf(line, sizeof line, "%.4f", r.floor->floor_rmse);
-      text += line;
-    }
-    if (r.split) {
-      std::snprintf(line, sizeof line, ",%.4f,%.4g,%zu:%d,%.3g,%.3g\n", r.split->lack_rms, r.split->f,
-                    r.split->floor.treatments, r.split->floor.df_within, r.split->p_farther, r.split->p_closer);
-      text += line;
-    } else {
-      text += ",,,,,\n";
-    }
-  }
-  return text;
 }
 
 }  // namespace
@@ -159,26 +81,27 @@ int cmd_study(const QStringList& args) {
         p.isSet("attained") ? to_std(p.value("attained")) : data_file("thesis_attained_depth.csv", "attained");
     const auto data = stats::read_measured_dataset(measured);
     const auto analysis = stats::analyse_measured(data);
+    const stats::MeasuredDataset measured_set = stats::measured_dataset(measured);
     fs::create_directories(out_dir);
-    std::vector<ScoredModel> scored;
+    std::vector<study::ScoredModel> scored;
     try {
-      scored = predict_with_each_model(p, measured, out_dir);
+      scored = predict_with_each_model(p, measured_set, out_dir);
     } catch (const EstimateOnly&) {
       return 0;
     }
     const std::string stats_text = stats::to_text(analysis);
-    write_text(out_dir / "stats.txt", stats_text);
-    write_text(out_dir / "stats.json", stats::to_json(analysis));
-    const std::string errors = errors_table(scored);
-    write_text(out_dir / "model_errors.csv", errors);
+    write_file_replacing(out_dir / "stats.txt", stats_text);
+    write_file_replacing(out_dir / "stats.json", stats::to_json(analysis));
+    const std::string errors = study::errors_table(scored);
+    write_file_replacing(out_dir / "model_errors.csv", errors);
 
     report::GuiSession gui;
-    const stats::MeasuredDataset measured_set = stats::measured_dataset(measured);
     std::vector<fs::path> reports;
-    reports.push_back(write_report(measured_set, out_dir / ("predicted_" + std::string(models::kDefaultAnalyticalModel) + ".csv"),
-                                   out_dir / "report_analytical"));
+    reports.push_back(study::write_report(
+        measured_set, out_dir / ("predicted_" + std::string(models::kDefaultAnalyticalModel) + ".csv"),
+        out_dir / "report_analytical"));
     if (measured.column(stats::kPredictedColumn))
-      reports.push_back(write_report(measured_set, measured.file, out_dir / "report_file_predicted"));
+      reports.push_back(study::write_report(measured_set, measured.file, out_dir / "report_file_predicted"));
 
     std::printf("draftlab study: %zu runs from %s\n\n%s\n", analysis.n, measured.file.c_str(), stats_text.c_str());
     std::printf("Measured against predicted, specific draft (kN/cm), no fitting:\n%s\n", errors.c_str());
@@ -192,17 +115,21 @@ int cmd_study(const QStringList& args) {
     std::printf("\n");
     if (p.isSet("model") && select_model(p, to_std(p.value("model")), "study", nullptr).inputs.simulation) {
       // Its predictions were written above (cached); the loop extends that table.
+      const std::string name = to_std(p.value("model"));
       stats::MeasuredDataset dem_data = loop_data;
-      stats::join_predictions(dem_data, csv::read_file((out_dir / ("predicted_" + to_std(p.value("model")) + ".csv")).string()));
-      write_loop(dem_data, *loop::table_baseline(dem_data, to_std(p.value("model"))), out_dir, to_std(p.value("model")));
+      stats::join_predictions(dem_data, csv::read_file((out_dir / ("predicted_" + name + ".csv")).string()));
+      std::printf("%s\n", study::write_loop(dem_data, *loop::table_baseline(dem_data, name), out_dir, name).c_str());
     } else {
       const SelectedModel m =
           select_model(p, p.isSet("model") ? to_std(p.value("model")) : models::kDefaultAnalyticalModel, "study", nullptr);
-      write_loop(loop_data, *loop::model_baseline(m.model, m.soil, loop_data), out_dir,
-                 p.isSet("model") ? m.name : "analytical");
+      std::printf("%s\n", study::write_loop(loop_data, *loop::model_baseline(m.model, m.soil, loop_data), out_dir,
+                                             p.isSet("model") ? m.name : "analytical")
+                              .c_str());
     }
     if (loop_data.has_predictions())
-      write_loop(loop_data, *loop::table_baseline(loop_data, "file_predicted"), out_dir, "file_predicted");
+      std::printf("%s\n", study::write_loop(loop_data, *loop::table_baseline(loop_data, "file_predicted"), out_dir,
+                                             "file_predicted")
+                              .c_str());
     std::printf("Closed-loop results: %s/loop_*.json and loop_*/index.html\n", out_dir.string().c_str());
     return 0;
   });

@@ -25,7 +25,7 @@ pkg_check_modules(libserialport REQUIRED IMPORTED_TARGET libserialport)
 # Warnings are errors on our code only: third-party headers come in through
 # imported targets, which CMake marks as SYSTEM includes.
 add_library(draftlab_warnings INTERFACE)
-target_compile_options(draftlab_warnings INTERFACE -Wall -Wextra -Wpedantic -Werror
+target_compile_options(draftlab_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Werror
   # Designated initialisers that leave optional members at their defaults are intended.
   -Wno-missing-field-initializers)
 if(DRAFTLAB_SANITIZE)

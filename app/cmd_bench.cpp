@@ -32,8 +32,8 @@ long positive_integer(const QCommandLineParser& p, const QString& option) {
 int cmd_bench(const QStringList& all_args) {
   // "bench bed ...": the benchmark's name comes first; the shared parser takes options only.
   QStringList args = all_args;
-  const bool bed = args.size() >= 2 && args[1] == "bed";
-  if (bed) args.removeAt(1);
+  const bool bed_named = args.size() >= 2 && args[1] == "bed";
+  if (bed_named) args.removeAt(1);
   QCommandLineParser p;
   p.addOption({"spheres", "number of 4 mm spheres in the bed (4787 = the LIGGGHTS anchor)", "N", "4787"});
   p.addOption({"steps", "timed steps (after 500 untimed)", "S", "20000"});
@@ -47,7 +47,7 @@ int cmd_bench(const QStringList& all_args) {
                      status))
     return status;
   return guarded("bench", [&] {
-    if (!bed) throw InputError({.field = "benchmark"}, "name the benchmark: 'draftlab bench bed ...' (the only one)");
+    if (!bed_named) throw InputError({.field = "benchmark"}, "name the benchmark: 'draftlab bench bed ...' (the only one)");
     const long spheres = positive_integer(p, "spheres");
     const long steps = positive_integer(p, "steps");
     const int threads = static_cast<int>(positive_integer(p, "threads"));

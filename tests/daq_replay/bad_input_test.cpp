@@ -71,7 +71,7 @@ INSTANTIATE_TEST_SUITE_P(
              "file,kind,block,speed_kph,rake_deg,depth_cm,width_cm,started_at_utc\n"
              "good.cap,run,1,fast,30,15,5,2026-03-01T08:01:00Z\n",
              "3: field 'speed_kph'"}),
-    [](const auto& info) { return std::string(info.param.name); });
+    [](const auto& param_info) { return std::string(param_info.param.name); });
 
 TEST(ReplayBadInput, BadManifestCreatesNoStore) {
   auto dir = fresh_dir("no_store");

@@ -48,6 +48,15 @@ struct DemModelOptions {
   std::optional<std::filesystem::path> tine_stl;     // any tine instead of the parametric one
   std::set<double> rakes_deg = {30, 45, 60, 75};     // the thesis's tines (thesis 4.2.1)
   std::optional<int> beds;                           // beds per treatment (default: the preset's)
+  // Effects the loop puts into the DEM (loop --simulate-effects): a layered bed whose soil below
+  // depth_cm bonds strength_ratio times as strongly (surface energy), and soil-tine adhesion
+  // (tool_surface_energy_for_adhesion_J_per_m2). Both are part of every cache key.
+  struct Layer {
+    double depth_cm = 0;
+    double strength_ratio = 1;
+  };
+  std::optional<Layer> layer;
+  std::optional<double> tool_adhesion_kPa;
   int threads = 0;
   DemProgressCallback progress;                      // called now and then while simulating, when set
   std::FILE* notes = nullptr;                        // notes (a cached result re-simulated for --vtk)
@@ -77,11 +86,19 @@ class DemDraftModel : public DraftModel {
   // For the progress bar: how many distinct treatments the run will ask for.
   void expect(int treatments) const;
   DemModelStats stats() const;
+  // For sharing a study among processes (app's ranks): the beds each treatment is drawn through,
+  // bed `index` made into the cache (read back when it is there; a second maker waits for the
+  // first), whether a treatment's result is in the cache, and the cache file that holds it.
+  int beds() const;
+  void make_bed(int index) const;
+  bool cached(const Treatment& treatment) const;
+  std::filesystem::path cache_entry(const Treatment& treatment) const;
   // "24 treatments: 20 simulated, 4 cached; done in 1234 s (beds 130 s, passes 1104 s)".
   std::string summary() const;
   const ContactParameters& contact() const { return contact_; }
 
  private:
+  std::string result_key(const Treatment& treatment) const;
   struct State;
   DemModelOptions options_;
   Fidelity fidelity_;

@@ -3,9 +3,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <unistd.h>
 
 #include "command.hpp"
+#include "progress.hpp"
 #include "draftlab/core/error.hpp"
 #include "draftlab/core/file.hpp"
 #include "draftlab/dem_bed/bench_bed.hpp"
@@ -32,8 +32,8 @@ long positive_integer(const QCommandLineParser& p, const QString& option) {
 int cmd_bench(const QStringList& all_args) {
   // "bench bed ...": the benchmark's name comes first; the shared parser takes options only.
   QStringList args = all_args;
-  const bool bed = args.size() >= 2 && args[1] == "bed";
-  if (bed) args.removeAt(1);
+  const bool bed_named = args.size() >= 2 && args[1] == "bed";
+  if (bed_named) args.removeAt(1);
   QCommandLineParser p;
   p.addOption({"spheres", "number of 4 mm spheres in the bed (4787 = the LIGGGHTS anchor)", "N", "4787"});
   p.addOption({"steps", "timed steps (after 500 untimed)", "S", "20000"});
@@ -47,16 +47,18 @@ int cmd_bench(const QStringList& all_args) {
                      status))
     return status;
   return guarded("bench", [&] {
-    if (!bed) throw InputError({.field = "benchmark"}, "name the benchmark: 'draftlab bench bed ...' (the only one)");
+    if (!bed_named) throw InputError({.field = "benchmark"}, "name the benchmark: 'draftlab bench bed ...' (the only one)");
     const long spheres = positive_integer(p, "spheres");
     const long steps = positive_integer(p, "steps");
     const int threads = static_cast<int>(positive_integer(p, "threads"));
     const std::filesystem::path cache = p.isSet("cache") ? std::filesystem::path(to_std(p.value("cache"))) : default_cache();
-    const bool tty = isatty(STDERR_FILENO);
+    const ProgressLine line(stderr);
     dem::System bed = dem_bed::settled_bed(static_cast<std::size_t>(spheres), threads, cache, [&](long done, long total) {
-      if (tty) std::fprintf(stderr, "\rsettling the bed: %3ld %%", 100 * done / total);
+      char text[64];
+      std::snprintf(text, sizeof text, "settling the bed: %3ld %%", 100 * done / total);
+      line.show(text);
     });
-    if (tty) std::fprintf(stderr, "\r                        \r");
+    line.clear();
     const dem_bed::BenchResult r = dem_bed::time_bed(bed, steps, threads);
     QJsonObject o;
     o["spheres"] = static_cast<qint64>(r.spheres);

@@ -1,4 +1,3 @@
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -9,6 +8,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "progress.hpp"
 #include "ranks.hpp"
 #include "draftlab/core/error.hpp"
 #include "draftlab/core/file.hpp"
@@ -149,15 +149,13 @@ int cmd_calibrate(const QStringList& args) {
   p.addOption({"write-best", "when no run comes within the tolerance, still write the run nearest the target "
                               "(the file says so) and exit 0"});
   p.addOption({"repeats", "heaps averaged per parameter set (default: the fidelity's; fast 4, thesis 1)", "n"});
-  // The test's name comes first (parse_or_exit refuses positional arguments).
-  QStringList rest = args;
-  const QString test = rest.size() > 1 && !rest[1].startsWith('-') ? rest.takeAt(1) : QString();
+  QString test;
   int status = 0;
-  if (!parse_or_exit(p, rest,
+  if (!parse_named_or_exit(p, args,
                      "Calibrate the DEM soil by the angle of repose: find surface energy, restitution, static and "
                      "rolling friction that give the target angle, with an optimiser (default) or the thesis's "
                      "Appendix C grid, and write a calibration file.",
-                     status))
+                     test, status))
     return status;
   return guarded("calibrate", [&] {
     if (test != "repose")
@@ -179,7 +177,7 @@ int cmd_calibrate(const QStringList& args) {
     scenario::ReposeOptions ro;
     ro.threads = static_cast<int>(number_value(p, "threads"));
     // With several ranks, rank 0 draws the grid's one line instead (ranks.hpp).
-    const bool tty = isatty(fileno(stderr)) && team().size() == 1;
+    const ProgressLine status_line(team().size() == 1 ? stderr : nullptr);
     if (p.isSet("cache") && !p.isSet("grid"))
       throw InputError({.field = "--cache"}, "keeps the runs of --grid (the optimiser's runs follow each other)");
     if (team().size() > 1 && !(p.isSet("grid") && p.isSet("cache")))
@@ -203,10 +201,11 @@ int cmd_calibrate(const QStringList& args) {
     int run_no = 0;
     auto angle_of = [&](const scenario::ContactParameters& c) {
       ++run_no;
-      if (tty)
+      if (status_line.drawing())
         runs.options().progress = [&](double f) {
-          std::fprintf(stderr, "\rrun %d: %3d%%\x1b[K", run_no, static_cast<int>(f * 100));
-          std::fflush(stderr);
+          char text[64];
+          std::snprintf(text, sizeof text, "run %d: %3d%%", run_no, static_cast<int>(f * 100));
+          status_line.show(text);
         };
       const scenario::ReposeResult r = runs.result(c);
       std::string heaps;
@@ -222,7 +221,7 @@ int cmd_calibrate(const QStringList& args) {
         heaps += one;
       }
       std::fprintf(stderr, "%srun %d: %s -> %.2f deg (standard error %.2f over %zu heaps: %s; %ld particles each, %.0f s)\n",
-                   tty ? "\r\x1b[K" : "", run_no, describe_parameters(c).c_str(), r.mean_deg, r.standard_error_deg,
+                   status_line.clear_prefix(), run_no, describe_parameters(c).c_str(), r.mean_deg, r.standard_error_deg,
                    r.heaps.size(), heaps.c_str(), r.heaps.front().particles, r.wall_s);
       return r.mean_deg;
     };
@@ -233,23 +232,14 @@ int cmd_calibrate(const QStringList& args) {
     cal.engine_version = DRAFTLAB_VERSION;
     if (p.isSet("grid")) {
       const auto& rows = grid;
-      std::string csv = "sim_no,surface_energy_J_m2,restitution,static_friction,rolling_friction,"
-                        "thesis_angle_deg,draftlab_angle_deg\n";
-      double best_err = 1e300;
-      for (const auto& row : rows) {
-        const double a = angle_of(row.parameters);
-        char line[200];
-        std::snprintf(line, sizeof line, "%d,%g,%g,%g,%g,%s,%.2f\n", row.sim_no, row.parameters.surface_energy_J_per_m2,
-                      row.parameters.restitution, row.parameters.static_friction, row.parameters.rolling_friction,
-                      row.thesis_angle_deg ? scenario::key_number(*row.thesis_angle_deg).c_str() : "sticky", a);
-        csv += line;
-        std::fputs(line, stdout);
-        if (std::abs(a - target) < best_err) {
-          best_err = std::abs(a - target);
-          cal.contact = row.parameters;
-          cal.measured_angle_deg = a;
-        }
-      }
+      std::string csv = scenario::grid_csv_header();
+      const auto outcome = scenario::calibrate_grid(angle_of, rows, target, [&](const scenario::GridRun& run) {
+        const std::string row_text = scenario::grid_csv_line(run);
+        csv += row_text;
+        std::fputs(row_text.c_str(), stdout);
+      });
+      cal.contact = outcome.best;
+      cal.measured_angle_deg = outcome.angle_deg;
       cal.method = "grid";
       cal.simulations = static_cast<int>(rows.size());
       if (p.isSet("grid-out")) {

@@ -26,6 +26,11 @@ const std::vector<Command>& commands();
 // false with exit_status 0.
 bool parse_or_exit(QCommandLineParser& parser, const QStringList& args, const QString& description,
                    int& exit_status);
+// The same for a subcommand whose first argument names what it runs (`soiltest shear`,
+// `calibrate repose`): that name is taken out before the options are parsed (parse_or_exit
+// refuses positional arguments); empty when the first argument is an option or absent.
+bool parse_named_or_exit(QCommandLineParser& parser, const QStringList& args, const QString& description,
+                         QString& name, int& exit_status);
 
 // Runs body, mapping InputError to exit 2 and other exceptions to exit 1, printing the
 // message on stderr as "draftlab NAME: ...".
@@ -59,9 +64,9 @@ std::ofstream open_output(const std::string& path, const std::string& option);
 // The provenance of a CSV draftlab writes goes beside it, in FILE.meta.json, so the CSV itself
 // starts with its header and opens in R, pandas, Excel and SPSS with their defaults.
 // fields: key and JSON value text, in order; "draftlab_version" comes first.
+// Values are written with core's JSON writer (draftlab/core/json.hpp: json_string, json_number);
+// indent: the spaces before each field (2 at the top level).
 using JsonFields = std::vector<std::pair<std::string, std::string>>;
-std::string json_quote(const std::string& s);
-std::string json_number(double v);  // null when not finite
 std::string json_object(const JsonFields& fields, int indent = 2);
 void write_meta(const std::string& csv_path, const std::string& command, const JsonFields& fields);
 

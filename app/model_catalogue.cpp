@@ -1,11 +1,11 @@
 #include "model_catalogue.hpp"
 
-#include <unistd.h>
 
 #include <cmath>
 #include <set>
 
 #include "command.hpp"
+#include "progress.hpp"
 #include "ranks.hpp"
 #include "draftlab/core/error.hpp"
 #include "draftlab/core/units.hpp"
@@ -42,7 +42,7 @@ scenario::DemModelOptions dem_options_from(const QCommandLineParser& p) {
   o.notes = stderr;
   if (o.threads < 0) throw InputError({"", std::nullopt, "--threads"}, "must be 0 (the default) or more");
   // With several ranks, rank 0 draws the study's one line instead (ranks.hpp).
-  o.progress = isatty(fileno(stderr)) && team().size() == 1 ? stderr : nullptr;
+  o.progress = team().size() == 1 ? dem_progress_line(stderr) : scenario::DemProgressCallback{};
   if (o.vtk_dir && team().size() > 1)
     throw InputError({"", std::nullopt, "--vtk"}, "frames are written by one rank: run without mpirun");
   o.engine_version = DRAFTLAB_VERSION;

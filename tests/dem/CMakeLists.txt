@@ -7,6 +7,7 @@ draftlab_test(dem
     scaling_test.cpp
     wall_interaction_test.cpp
     friction_test.cpp
+    friction_history_test.cpp
     clump_test.cpp
     geometry_test.cpp
     system_test.cpp

@@ -18,6 +18,6 @@ draftlab_test(cli_dem
 # The virtual soil lab (the platen bed; calibrate soil against soiltest) on small samples of
 # `fast` particles: seconds of CPU each, one at a time with the other simulations.
 draftlab_test(soil_lab_sim
-  SOURCES platen_bed_sim_test.cpp cli_soil_lab_sim_test.cpp
+  SOURCES platen_bed_sim_test.cpp cli_soil_lab_sim_test.cpp soil_lab_strength_sim_test.cpp
   DEPS draftlab::scenario draftlab_testing
   PROPERTIES RESOURCE_LOCK dem_bed_or_realtime ENVIRONMENT OMP_WAIT_POLICY=passive)

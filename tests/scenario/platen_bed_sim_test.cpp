@@ -30,6 +30,10 @@ TEST(PlatenBed, ReachesTheAskedBulkDensityWithinTwoPercent) {
   Preparation prep;
   prep.mode = PlatenMode::bulk_density;
   prep.target = 1.05 * rained.bulk_density_kg_per_m3;  // 5 % denser than the rained (and seated) bed
+  // The 2 %: with the step held stable under the platen (keep_step_stable) the bed is as
+  // stiff as its contacts make it and springs back by about half of what a cycle gains, so 1 %
+  // took more than the six cycles (at the preset's step the spheres' rattling compacted it).
+  prep.density_tolerance = 0.02;
   const PreparedSample bed = prepare_sample(f, table_5_10(), prep, small_container());
   std::printf("rained %.1f kg/m3 (solid fraction %.3f, %ld particles); asked %.1f: got %.1f (solid fraction %.3f, "
               "whole mould %.1f) after %d cycles, pre-consolidation %.1f kPa, %.1f s wall\n",

@@ -22,6 +22,7 @@ DRAFTLAB_DEM_KERNEL void System::Impl::contacts_range(long k0, long k1, Vec3* ac
   const PairCoefficients* tab = table.data();
   const double h = dt;
   double max_ratio = 0;
+  double max_rate = 0;
   long n_active = 0, n_surface = 0;
   Vec3* const acc_f = acc;
   Vec3* const acc_t = acc + P.largest_block;
@@ -94,6 +95,7 @@ DRAFTLAB_DEM_KERNEL void System::Impl::contacts_range(long k0, long k1, Vec3* ac
         }
         P.active[p] = 1;
         ++n_active;
+        max_rate = std::max(max_rate, 2 * r.tangential_stiffness * std::max(inv_mi, S.inv_mass[j]));
         const double r_min = std::min(ri, rj);
         if (g.overlap > max_ratio * r_min) max_ratio = g.overlap / r_min;  // divides only when it grows
         f += r.force_i;
@@ -185,6 +187,7 @@ DRAFTLAB_DEM_KERNEL void System::Impl::contacts_range(long k0, long k1, Vec3* ac
           C.active[q] = r.active;
           if (!r.active) continue;
           ++n_surface;
+          max_rate = std::max(max_rate, 2 * r.tangential_stiffness * inv_mi);
           if (overlap > max_ratio * ri) max_ratio = overlap / ri;
           C.force[q] = r.force_i;
           C.torque[q] = r.torque_i - g.arm_i * g.n.cross(r.force_i);
@@ -200,6 +203,7 @@ DRAFTLAB_DEM_KERNEL void System::Impl::contacts_range(long k0, long k1, Vec3* ac
     }
   }
   st.max_overlap_ratio = std::max(st.max_overlap_ratio, max_ratio);
+  st.max_tangential_rate = std::max(st.max_tangential_rate, max_rate);
   st.active_pairs += n_active;
   st.active_surface += n_surface;
 }

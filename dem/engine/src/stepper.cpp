@@ -216,6 +216,7 @@ System::Impl::RegionEnd System::Impl::run_region(Entry entry, long& steps_left) 
         PhaseStats c;
         for (int k = 0; k < team; ++k) {
           c.max_overlap_ratio = std::max(c.max_overlap_ratio, contact_stats[k].max_overlap_ratio);
+          c.max_tangential_rate = std::max(c.max_tangential_rate, contact_stats[k].max_tangential_rate);
           c.active_pairs += contact_stats[k].active_pairs;
           c.active_surface += contact_stats[k].active_surface;
         }
@@ -237,6 +238,7 @@ System::Impl::RegionEnd System::Impl::run_region(Entry entry, long& steps_left) 
 #pragma omp master
         {
           max_overlap = c.max_overlap_ratio;
+          max_tangential_rate = c.max_tangential_rate;
           active_pairs = static_cast<std::size_t>(c.active_pairs);
           active_surface = static_cast<std::size_t>(c.active_surface);
           forces_valid = true;

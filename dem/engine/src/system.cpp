@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <sstream>
 
@@ -521,6 +522,21 @@ double System::elastic_energy_J() const {
 std::size_t System::contact_count() const { return impl_->active_pairs; }
 std::size_t System::surface_contact_count() const { return impl_->active_surface; }
 double System::max_overlap_ratio() const { return impl_->max_overlap; }
+
+double System::contact_time_step_s() const {
+  const Impl& s = *impl_;
+  if (!(s.max_tangential_rate > 0)) return std::numeric_limits<double>::infinity();
+  // The most damped pair: damping = 2 sqrt(5/6) |beta| is twice a normal contact's damping ratio.
+  double zeta_contact = 0;
+  const std::size_t nm = s.materials.size();
+  for (std::size_t a = 0; a < nm; ++a)
+    for (std::size_t b = 0; b < nm; ++b)
+      if (s.interactions[a][b] && a * nm + b < s.table.size()) zeta_contact = std::max(zeta_contact, 0.5 * s.table[a * nm + b].damping);
+  constexpr double kMode = 7.5;  // system.hpp: 2.5 z St / m = 7.5 k for z = 6 equal free spheres
+  const double zeta = zeta_contact * std::sqrt(kMode);
+  const double omega = std::sqrt(kMode * s.max_tangential_rate);
+  return 2 * (std::sqrt(1 + zeta * zeta) - zeta) / omega;
+}
 std::size_t System::neighbour_rebuilds() const { return impl_->rebuilds; }
 std::size_t System::surface_count() const { return impl_->surfaces.size(); }
 const std::string& System::surface_name(int s) const { return impl_->surfaces.at(s).name; }

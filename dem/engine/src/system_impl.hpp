@@ -213,6 +213,7 @@ struct Surface {
 // ends the phase (max and integer sums, so the order of the threads does not matter).
 struct alignas(64) PhaseStats {
   double max_overlap_ratio = 0;
+  double max_tangential_rate = 0;  // largest 2 St max(1/m_i, 1/m_j) of an active contact, 1/s^2
   long active_pairs = 0, active_surface = 0;
   double max_displacement2 = 0;  // since the last list build
   double max_speed2 = 0;
@@ -255,6 +256,7 @@ struct System::Impl {
   bool loads_stale = false;
   bool step_checked = false;  // dt checked against the spheres present
   double max_overlap = 0;
+  double max_tangential_rate = 0;  // of the last force pass (PhaseStats); not checkpointed
   std::size_t active_pairs = 0, active_surface = 0;
 
   // Derived when the lists are built.

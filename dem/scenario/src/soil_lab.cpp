@@ -83,9 +83,6 @@ double mean_of(const std::vector<double>& v) {
   return v.empty() ? 0 : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
 }
 
-long steps_for(const dem::System& s, double seconds) {
-  return std::max(1L, static_cast<long>(std::ceil(seconds / s.time_step_s())));
-}
 
 // The cone (apex at the origin, base of radius r at z = r / tan 15 deg, the base's ring out to
 // the shaft) and the shaft (a cylinder of radius rs from the base up `length`).
@@ -261,6 +258,7 @@ ShearResult run_shear_test(const LabSetup& setup, const std::vector<double>& nor
     double within = 0;
     for (double t = 0; t < 1.0 && within < 0.03; t += s.time_step_s()) {
       platen.drive(s, target, setup.preparation.platen_speed_m_per_s);
+      keep_step_stable(s, lab_time_step_s(setup.fidelity));
       s.step();
       out.sphere_steps += static_cast<long>(s.sphere_count());
       platen.measure(s, L * L);
@@ -268,26 +266,31 @@ ShearResult run_shear_test(const LabSetup& setup, const std::vector<double>& nor
     }
     ShearCurve curve;
     s.set_motion(ring, {.velocity = dem::Vec3(v, 0, 0)});
-    const long per_sample = steps_for(s, travel / samples / v);
+    // Each sample a fixed stretch of travel; the forces are time means (the step may shrink).
+    const double sample_s = travel / samples / v;
     double u = 0;
     for (int k = 0; k < samples; ++k) {
       double fx = 0, fz = 0;
-      for (long i = 0; i < per_sample; ++i) {
+      const double t0 = s.time_s(), t_end = t0 + sample_s;
+      while (s.time_s() < t_end - 0.5 * s.time_step_s()) {
         platen.drive(s, target, v_servo, dem::Vec3(v, 0, 0));
+        keep_step_stable(s, lab_time_step_s(setup.fidelity));
         s.step();
+        out.sphere_steps += static_cast<long>(s.sphere_count());
         platen.measure(s, L * L);
-        fx += s.surface_load(ring).force.x();
-        fz += s.surface_load(prepared.platen).force.z();
+        fx += s.surface_load(ring).force.x() * s.time_step_s();
+        fz += s.surface_load(prepared.platen).force.z() * s.time_step_s();
       }
-      out.sphere_steps += per_sample * static_cast<long>(s.sphere_count());
-      u += per_sample * s.time_step_s() * v;
+      const double span = s.time_s() - t0;
+      fx /= span, fz /= span;
+      u += span * v;
       double above = 0;  // the soil's weight above the shear plane
       for (const dem::BodyState& b : s.bodies())
         if (b.position.z() > hl) above += b.mass_kg * kG;
       const double area = L * (L - u);
       curve.displacement_mm.push_back(u * 1000);
-      curve.shear_kPa.push_back(-fx / per_sample / area / 1000);
-      curve.normal_kPa.push_back((fz / per_sample + above) / area / 1000);
+      curve.shear_kPa.push_back(-fx / area / 1000);
+      curve.normal_kPa.push_back((fz + above) / area / 1000);
     }
     // Peak of the running mean over a tenth of the travel (one sample's force still rattles with
     // the few force chains a box of ten grains holds); residual over the last quarter.
@@ -366,6 +369,7 @@ TriaxialResult run_triaxial_test(const LabSetup& setup, const std::vector<double
     for (double t = 0; t < 1.0 && within < 0.03; t += s.time_step_s()) {
       for (Servo& w : sides) w.drive(s, sigma3, setup.preparation.platen_speed_m_per_s);
       top.drive(s, sigma3, setup.preparation.platen_speed_m_per_s);
+      keep_step_stable(s, lab_time_step_s(setup.fidelity));
       s.step();
       out.sphere_steps += static_cast<long>(s.sphere_count());
       measure();
@@ -377,24 +381,28 @@ TriaxialResult run_triaxial_test(const LabSetup& setup, const std::vector<double
     dims(lx, ly, h0);
     s.set_motion(prepared.platen, {.velocity = dem::Vec3(0, 0, -g.triaxial_speed_m_per_s)});
     const int samples = 60;
-    const long per_sample = steps_for(s, g.triaxial_strain * h0 / samples / g.triaxial_speed_m_per_s);
+    const double sample_s = g.triaxial_strain * h0 / samples / g.triaxial_speed_m_per_s;
     TriaxialPoint best{sigma3, 0, -1e300, 0};
     std::vector<double> q_series, s1_series, s3_series, strain;
     for (int k = 0; k < samples; ++k) {
+      // Time means (the step may shrink as the sample stiffens).
       double fz = 0, s3 = 0;
-      for (long i = 0; i < per_sample; ++i) {
+      const double t0 = s.time_s(), t_end = t0 + sample_s;
+      while (s.time_s() < t_end - 0.5 * s.time_step_s()) {
         for (Servo& w : sides) w.drive(s, sigma3, v_servo);
+        keep_step_stable(s, lab_time_step_s(setup.fidelity));
         s.step();
+        out.sphere_steps += static_cast<long>(s.sphere_count());
         measure();
-        fz += s.surface_load(prepared.platen).force.z();
-        for (const Servo& w : sides) s3 += w.stress_kPa / 4;
+        fz += s.surface_load(prepared.platen).force.z() * s.time_step_s();
+        for (const Servo& w : sides) s3 += w.stress_kPa / 4 * s.time_step_s();
       }
-      out.sphere_steps += per_sample * static_cast<long>(s.sphere_count());
+      const double span = s.time_s() - t0;
+      fz /= span, s3 /= span;
       double h;
       dims(lx, ly, h);
       // sigma1 at mid-height: the platen's stress plus half the sample's weight per area.
-      const double s1 = fz / per_sample / (lx * ly) / 1000 + M * kG / (lx * ly) / 2 / 1000;
-      s3 /= static_cast<double>(per_sample);
+      const double s1 = fz / (lx * ly) / 1000 + M * kG / (lx * ly) / 2 / 1000;
       s1_series.push_back(s1);
       s3_series.push_back(s3);
       q_series.push_back(s1 - s3);
@@ -464,19 +472,24 @@ ConeResult run_cone_test(const LabSetup& setup) {
   const double step_m = D / 2;
   const double tip_end = 2 * d;
   const double base_area = std::numbers::pi * r * r;
-  const long per_interval = steps_for(s, step_m / g.cone_speed_m_per_s);
+  const double interval_s = step_m / g.cone_speed_m_per_s;
   double tip = tip0;
   std::vector<double> in_soil;
   while (tip - step_m >= tip_end) {
+    // A time mean over the interval (the step may shrink as the cone loads the bed).
     double fz = 0;
-    for (long i = 0; i < per_interval; ++i) {
+    const double t0 = s.time_s(), t_end = t0 + interval_s;
+    while (s.time_s() < t_end - 0.5 * s.time_step_s()) {
+      keep_step_stable(s, lab_time_step_s(setup.fidelity));
       s.step();
-      fz += s.surface_load(cone_id).force.z();
+      out.sphere_steps += static_cast<long>(s.sphere_count());
+      fz += s.surface_load(cone_id).force.z() * s.time_step_s();
     }
-    out.sphere_steps += per_interval * static_cast<long>(s.sphere_count());
-    tip -= per_interval * s.time_step_s() * g.cone_speed_m_per_s;
+    const double span = s.time_s() - t0;
+    fz /= span;
+    tip -= span * g.cone_speed_m_per_s;
     const double base_depth = surface - (tip + h_cone) - step_m / 2;  // at the interval's middle
-    const double ci = fz / per_interval / base_area / 1000;
+    const double ci = fz / base_area / 1000;
     out.depth_mm.push_back(base_depth * 1000);
     out.cone_index_kPa.push_back(ci);
     if (base_depth >= 0) in_soil.push_back(ci);

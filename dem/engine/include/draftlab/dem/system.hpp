@@ -145,6 +145,16 @@ class System {
   std::size_t contact_count() const;     // active sphere-sphere contacts in the last step
   std::size_t surface_contact_count() const;
   double max_overlap_ratio() const;      // largest overlap / smaller radius in the last step
+  // The largest time step at which the stiffest contact of the last step stays stable. Its model:
+  // a sphere turning against six such contacts, w^2 = 7.5 k with k = 2 St max(1/m_i, 1/m_j)
+  // (St the Mindlin stiffness; for equal free spheres 2.5 z St / m, for a sphere in a cage of
+  // fixed ones above its 10 St / m), damped at the most damped pair's normal ratio times
+  // sqrt(7.5); velocity Verlet, its dashpots at the half-step velocity, holds such a mode while
+  // w dt < 2 (sqrt(1 + zeta^2) - zeta). Hertz contacts stiffen with the overlap, so under stress
+  // (soft particles, a lab's confining pressure) this falls below the Rayleigh step's fraction;
+  // beyond it the spheres spin up until the Coulomb cap holds them, and a frictional packing
+  // shears like a frictionless one. Infinite before the first step or without contacts.
+  double contact_time_step_s() const;
   std::size_t neighbour_rebuilds() const;
 
   std::size_t surface_count() const;

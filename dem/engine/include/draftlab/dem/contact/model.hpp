@@ -61,6 +61,7 @@ struct Result {
   Vec3 torque_i = Vec3::Zero();  // rolling torques (the tangential force's moment is added by the caller)
   Vec3 torque_j = Vec3::Zero();
   double normal_force = 0;       // signed, positive = repulsive
+  double tangential_stiffness = 0;  // St, for the time step's stability (System::contact_time_step_s)
   bool active = false;
 };
 
@@ -127,6 +128,7 @@ inline double sjkr_area(const Geometry& g) {
   const double vn = g.v_rel.dot(g.n);  // < 0 while approaching
   const Vec3 vt = g.v_rel - vn * g.n;
   const double St = mindlin_tangential_stiffness(c.G_eff, a);
+  out.tangential_stiffness = St;
   const double cn = viscous_coefficient(c.damping, sn_dashpot, g.m_eff);
   double fn = fn_elastic - cn * vn;
   if (c.cohesion == Cohesion::sjkr) fn -= c.k_cohesion * sjkr_area(g);

@@ -13,6 +13,8 @@
 #include "draftlab/scenario/soil_calibration.hpp"
 #include "draftlab/scenario/soil_lab.hpp"
 #include "draftlab/scenario/soil_lab_report.hpp"
+#include "draftlab/scenario/soil.hpp"
+#include "draftlab/scenario/platen_bed.hpp"
 
 using namespace draftlab::scenario;
 using draftlab::InputError;
@@ -175,6 +177,55 @@ TEST(SoilLab, SoilCalibrationFileRoundTrips) {
     EXPECT_EQ(e.where().field, "bed_preparation");
     EXPECT_TRUE(e.where().line.has_value());
   }
+}
+
+// EEPA chosen in a format-2 file: read back, carried into the soil's interaction (dem::NormalLaw::eepa,
+// no JKR beside it) and into the cache key, the lab walls kept non-adhesive; a ratio outside [0, 1),
+// an EEPA field without it, or a surface energy beside it names its line and field.
+TEST(SoilLab, EepaIsAChoiceOfTheCalibrationFile) {
+  Calibration c;
+  c.format_version = 2;
+  c.contact = {0, 0.2, 0.5, 0.05};
+  c.contact.normal_law = "eepa";
+  c.contact.eepa_plasticity_ratio = 0.35;
+  c.contact.eepa_adhesive_stiffness = 2e4;
+  c.contact.eepa_constant_pull_off_N = 0.01;
+  c.fidelity = "fast";
+  c.method = "manual";
+  c.engine_version = "x";
+  const auto file = scratch("eepa_cal.txt", "");
+  write_calibration(file, c);
+  const Calibration r = read_calibration(file);
+  EXPECT_EQ(r.contact.normal_law, "eepa");
+  EXPECT_EQ(r.contact.eepa_plasticity_ratio, 0.35);
+  EXPECT_EQ(r.contact.eepa_adhesive_stiffness, 2e4);
+  EXPECT_EQ(r.contact.eepa_constant_pull_off_N, 0.01);
+  EXPECT_NE(contact_text(r.contact), contact_text(ContactParameters{0, 0.2, 0.5, 0.05}));
+  const Fidelity f = fidelity_preset("fast");
+  const draftlab::dem::Interaction in = soil_interaction(r.contact, f, f.particle_radius_m);
+  EXPECT_EQ(in.normal, draftlab::dem::NormalLaw::eepa);
+  EXPECT_EQ(in.cohesion, draftlab::dem::Cohesion::none);
+  EXPECT_EQ(in.eepa.plasticity_ratio, 0.35);
+  EXPECT_EQ(in.eepa.adhesive_stiffness, 2e4);
+  EXPECT_EQ(smooth_lab_wall(r.contact, f, f.particle_radius_m).normal, draftlab::dem::NormalLaw::hertz);
+  std::ifstream in_file(file);
+  const std::string text((std::istreambuf_iterator<char>(in_file)), std::istreambuf_iterator<char>());
+  auto field_of = [&](const std::string& from, const std::string& to, const std::string& extra = "") {
+    std::string t = text;
+    if (!from.empty()) t.replace(t.find(from), from.size(), to);
+    t += extra;
+    try {
+      read_calibration(scratch("eepa_bad.txt", t));
+    } catch (const InputError& e) {
+      EXPECT_TRUE(e.where().line.has_value());
+      return e.where().field;
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(field_of("eepa_plasticity_ratio = 0.35", "eepa_plasticity_ratio = 1.2"), "eepa_plasticity_ratio");
+  EXPECT_EQ(field_of("normal_law = eepa", "normal_law = hertz"), "eepa_plasticity_ratio");
+  EXPECT_EQ(field_of("normal_law = eepa", "normal_law = eep"), "normal_law");
+  EXPECT_EQ(field_of("surface_energy_J_per_m2 = 0", "surface_energy_J_per_m2 = 5"), "surface_energy_J_per_m2");
 }
 
 // On a model of the lab whose figures are known functions of the parameters, the search meets

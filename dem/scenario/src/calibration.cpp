@@ -31,8 +31,12 @@ std::string trim(const std::string& s) {
 }  // namespace
 
 std::string contact_text(const ContactParameters& p) {
-  return "gamma=" + key_number(p.surface_energy_J_per_m2) + ";e=" + key_number(p.restitution) +
-         ";mu_s=" + key_number(p.static_friction) + ";mu_r=" + key_number(p.rolling_friction);
+  std::string t = "gamma=" + key_number(p.surface_energy_J_per_m2) + ";e=" + key_number(p.restitution) +
+                  ";mu_s=" + key_number(p.static_friction) + ";mu_r=" + key_number(p.rolling_friction);
+  if (p.normal_law == "eepa")
+    t += ";eepa=" + key_number(p.eepa_plasticity_ratio) + "," + key_number(p.eepa_adhesive_stiffness) + "," +
+         key_number(p.eepa_constant_pull_off_N);
+  return t;
 }
 
 std::vector<double> to_unit(const ContactParameters& p, const ParameterBox& box) {
@@ -137,6 +141,11 @@ void write_calibration(const std::filesystem::path& file, const Calibration& c) 
         << "normal_stresses_kPa = " << number_list(c.normal_stresses_kPa) << "\n"
         << "confining_kPa = " << number_list(c.confining_kPa) << "\n"
         << "lab_seed = " << c.lab_seed << "\n";
+  if (soil && c.contact.normal_law == "eepa")
+    out << "normal_law = eepa\n"
+        << "eepa_plasticity_ratio = " << key_number(c.contact.eepa_plasticity_ratio) << "\n"
+        << "eepa_adhesive_stiffness = " << key_number(c.contact.eepa_adhesive_stiffness) << "\n"
+        << "eepa_constant_pull_off_N = " << key_number(c.contact.eepa_constant_pull_off_N) << "\n";
   write_file_replacing(file, out.str());
 }
 
@@ -162,7 +171,8 @@ Calibration read_calibration(const std::filesystem::path& file) {
                                               "simulations",     "engine_version"};
   static const std::set<std::string> soil_keys = {"particle_density_kg_per_m3", "bed_preparation", "lab_size",
                                                   "strength_test", "normal_stresses_kPa", "confining_kPa",
-                                                  "lab_seed"};
+                                                  "lab_seed", "normal_law", "eepa_plasticity_ratio",
+                                                  "eepa_adhesive_stiffness", "eepa_constant_pull_off_N"};
   const auto fmt = kv.find("format");
   const bool soil = fmt != kv.end() && fmt->second.first == kSoilCalibrationFormat;
   for (const auto& [key, v] : kv)
@@ -242,6 +252,24 @@ Calibration read_calibration(const std::filesystem::path& file) {
     c.normal_stresses_kPa = list("normal_stresses_kPa");
     c.confining_kPa = list("confining_kPa");
     c.lab_seed = static_cast<long>(number("lab_seed", 0, 1e15));
+    if (kv.count("normal_law")) {
+      const auto [law, law_no] = text("normal_law");
+      if (law != "hertz" && law != "eepa")
+        throw InputError({.file = name, .line = law_no, .field = "normal_law"}, "'" + law + "' is not hertz or eepa");
+      c.contact.normal_law = law;
+    }
+    const bool eepa = c.contact.normal_law == "eepa";
+    for (const char* key : {"eepa_plasticity_ratio", "eepa_adhesive_stiffness", "eepa_constant_pull_off_N"})
+      if (!eepa && kv.count(key))
+        throw InputError({.file = name, .line = kv[key].second, .field = key}, "set only with normal_law = eepa");
+    if (eepa) {
+      if (kv.count("eepa_plasticity_ratio")) c.contact.eepa_plasticity_ratio = number("eepa_plasticity_ratio", 0, 0.999999);
+      if (kv.count("eepa_adhesive_stiffness")) c.contact.eepa_adhesive_stiffness = number("eepa_adhesive_stiffness", 0, 1e15);
+      if (kv.count("eepa_constant_pull_off_N")) c.contact.eepa_constant_pull_off_N = number("eepa_constant_pull_off_N", 0, 1e6);
+      if (c.contact.surface_energy_J_per_m2 > 0)
+        throw InputError({.file = name, .line = kv["surface_energy_J_per_m2"].second, .field = "surface_energy_J_per_m2"},
+                         "must be 0 with normal_law = eepa (EEPA carries its own adhesion)");
+    }
   }
   return c;
 }

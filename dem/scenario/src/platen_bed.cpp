@@ -146,6 +146,7 @@ dem::Interaction smooth_lab_wall(const ContactParameters& p, const Fidelity& f, 
   in.cohesion_energy_density_J_per_m3 = 0;
   in.static_friction = 0;
   in.rolling_friction = 0;
+  in.normal = dem::NormalLaw::hertz;
   return in;
 }
 

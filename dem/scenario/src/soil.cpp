@@ -32,6 +32,14 @@ dem::Interaction soil_interaction(const ContactParameters& p, const Fidelity& f,
   in.cohesion = p.surface_energy_J_per_m2 > 0 ? dem::Cohesion::jkr : dem::Cohesion::none;
   const double k = particle_radius_m / kThesisRadius;
   in.surface_energy_J_per_m2 = p.surface_energy_J_per_m2 * (f.scale_surface_energy ? k * k : 1.0);
+  if (p.normal_law == "eepa") {
+    in.normal = dem::NormalLaw::eepa;
+    in.cohesion = dem::Cohesion::none;
+    in.surface_energy_J_per_m2 = 0;
+    in.eepa = {.loading_stiffness = 0, .plasticity_ratio = p.eepa_plasticity_ratio,
+               .adhesive_stiffness = p.eepa_adhesive_stiffness, .constant_pull_off_N = p.eepa_constant_pull_off_N,
+               .exponent = 1.5, .adhesion_exponent = 1.5};
+  }
   return in;
 }
 
@@ -51,6 +59,7 @@ dem::System make_soil_system(const ContactParameters& p, const Fidelity& f, doub
   dem::Interaction steel = in;
   steel.cohesion = dem::Cohesion::none;
   steel.surface_energy_J_per_m2 = 0;
+  steel.normal = dem::NormalLaw::hertz;
   s.set_interaction(ids.steel, ids.steel, steel);
   return s;
 }

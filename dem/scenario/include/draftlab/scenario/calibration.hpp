@@ -15,6 +15,14 @@ struct ContactParameters {
   double restitution = 0.2;
   double static_friction = 0.4;
   double rolling_friction = 0.06;
+  // The soil pairs' normal law: "hertz" (Hertz-Mindlin; JKR when the surface energy is > 0) or
+  // "eepa" (dem::NormalLaw::eepa, n = chi = 3/2, loading stiffness from the modulus; the surface
+  // energy must then be 0, EEPA carries its own adhesion). EEPA's values apply at the preset's
+  // particle size as given (not scaled). Format-2 calibration files only.
+  std::string normal_law = "hertz";
+  double eepa_plasticity_ratio = 0.5;      // lambda_p in [0, 1)
+  double eepa_adhesive_stiffness = 0;      // k_adh, N/m^1.5
+  double eepa_constant_pull_off_N = 0;     // f0
 };
 
 // The Appendix C ranges: surface energy 5-20 J/m2, restitution 0.1-0.4, static friction

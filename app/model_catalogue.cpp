@@ -17,10 +17,10 @@ namespace draftlab::app {
 
 namespace {
 
-// The engine's throughput on this class of machine, one thread: a bed's fill and settle 6.7e5
+// The engine's throughput on this class of machine, on a quiet machine: a bed's fill and settle 1.3e6
 // sphere-steps per CPU s (shot in at 20 m/s the lists are rebuilt every few steps), a tine pass 2.0e6
 // (the `check` preset, docs/studies/2026-12-22-dem-cost.md). For planning, not a measurement of this run.
-constexpr double kBedSphereStepsPerCpuS = 6.7e5;
+constexpr double kBedSphereStepsPerCpuS = 1.3e6;
 constexpr double kPassSphereStepsPerCpuS = 2.0e6;
 
 scenario::DemModelOptions dem_options_from(const QCommandLineParser& p) {

@@ -71,6 +71,8 @@ DemDraftModel::DemDraftModel(DemModelOptions options)
   if (options_.tool_adhesion_kPa) {
     if (!(*options_.tool_adhesion_kPa >= 0) || !std::isfinite(*options_.tool_adhesion_kPa))
       throw InputError({.field = "adhesion_kPa"}, "tool adhesion must be >= 0 kPa");
+    if (!(contact_.static_friction > 0))
+      throw InputError({.field = "adhesion_kPa"}, "tool adhesion is carried by friction: the soil's static friction is 0");
     fidelity_.tool_surface_energy_J_per_m2 =
         tool_surface_energy_for_adhesion_J_per_m2(*options_.tool_adhesion_kPa, fidelity_, contact_);
   }

@@ -69,7 +69,7 @@ void add_model_options(QCommandLineParser& p, const std::string& default_model, 
                                         models::kDefaultAnalyticalModel + ")"),
                  "name", QString::fromStdString(default_model)});
   p.addOption({"soil",
-               "soil parameters as key,value CSV (README); default the thesis's Table 5.1 (the DEM ignores it)",
+               "soil parameters as key,value CSV (docs/reference/formats.md); default the thesis's Table 5.1 (the DEM ignores it)",
                "file"});
   p.addOption({"fidelity", "dem: check (a small bin, not converged: install checks), fast (coarse, quick) or thesis (the thesis's bin and particles)", "name", "fast"});
   p.addOption({"calibration", "dem: calibration file from `draftlab calibrate repose` (default thesis Table 5.10)",

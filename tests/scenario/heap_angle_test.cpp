@@ -83,7 +83,7 @@ TEST(HeapAngle, FromTheToeRecoversConesToo) {
 
 TEST(HeapAngle, FromTheToeReadsAMesasFlankWhereTheHeightBandReadsLow) {
   // A 35 deg flank 40 mm high around a plateau, with a low central cell as the repose test's heaps
-  // have (README, DEM scenarios): the band takes the pit in and reads the angle low; from the
+  // have (docs/studies/2026-12-12-fast-repose-calibration.md): the band takes the pit in and reads the angle low; from the
   // toe inwards the fit stops at the plateau's edge.
   const Heap h = mesa(35.0, 0.002, 0.1, 0.04, 0.005);
   const HeapAngle toe = measure_heap_angle(h.c, h.r, {.flank = Flank::from_toe, .apex_xy = Eigen::Vector2d(0, 0)});

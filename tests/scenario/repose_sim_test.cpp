@@ -68,7 +68,7 @@ TEST(Repose, FrictionlessSpheresSpreadFlat) { EXPECT_LT(angle(0.0, 0.0, 0.0).mea
 // Cohesion steepens a heap (the JKR pull-off holds spheres on a slope friction alone would let
 // slide), and the lifted tube must not take the fill with it: with the soil's own cohesion on the
 // tube wall, 75-92 of 555 spheres rose with the tube and more surface energy gave a lower angle
-// (README, DEM scenarios). Table 5.10's friction, surface energy 0 against 5 J/m2.
+// (docs/studies/2026-12-12-fast-repose-calibration.md). Table 5.10's friction, surface energy 0 against 5 J/m2.
 TEST(Repose, CohesionSteepensTheHeapAndTheTubeCarriesNothing) {
   const ReposeHeap dry = heap(0.4, 0.06, 0.0), cohesive = heap(0.4, 0.06, 5.0);
   ASSERT_FALSE(cohesive.standing);

@@ -32,7 +32,7 @@ struct Grid {
   // where the threads' shares meet, go mid-box across the longest side, so few pairs cross
   // between threads. The Z-order curve it replaces cut at the top bit of the cell index (not
   // mid-box) and took the axes in turn whatever their lengths; the 4,787-sphere bench bed on 2
-  // threads went from 17.2e6 to 19.4e6 particle-steps/s with this curve (A/B runs, README).
+  // threads went from 17.2e6 to 19.4e6 particle-steps/s with this curve (A/B runs, docs/studies/2026-12-12-dem-step-profile-and-two-threads.md).
   // How many bits each axis's cell index needs.
   std::array<int, 3> index_bits() const {
     auto width = [](long n) { return static_cast<int>(std::bit_width(static_cast<std::uint64_t>(n - 1))); };

@@ -31,7 +31,7 @@ Fidelity fidelity_preset(const std::string& name) {
     f.relax_time_s = 0.1;
     // In 400 mm a 25 or 40 cm deep tine never reached a steady draft; in 800 mm a 40 cm one at 5
     // km/h still drifted (> 5 % across the window) at rakes 30 and 60, in 1000 mm at rake 75
-    // (README, DEM scenarios). The raked blade over the whole depth reaches back depth x cot(rake)
+    // (docs/studies 2026-12-12 convergence let-fall). The raked blade over the whole depth reaches back depth x cot(rake)
     // from the tip (0.69 m at rake 30, 40 cm), and the pass starts with all of it in the bin: 1.6 m
     // leaves that tine 0.52 m of travel.
     f.bin_length_m = 1.6;
@@ -46,7 +46,7 @@ Fidelity fidelity_preset(const std::string& name) {
     f.beds = 2;
     f.tine_start_whole_tool = true;
     // The second half of the travel, less the last 5 %: the draft rose along the first half of
-    // every pass in the convergence study (README, DEM scenarios).
+    // every pass in the convergence study (docs/studies 2026-12-13 convergence shot-in).
     f.measure_from_fraction = 0.5;
     f.measure_to_fraction = 0.95;
     // Stop 12 cm + half a working depth short of the far wall (a 40 cm tine stopping 12 cm
@@ -64,13 +64,13 @@ Fidelity fidelity_preset(const std::string& name) {
     // third at 5 km/h 11 % (rake 60, 25 cm), 13 % (rake 75, 40 cm, 1.0 m bin) and, after the
     // engine's mesh-contact change, 21 % (rake 45, 15 cm, where the heap is largest against the
     // draft), against the 5 % of a settled plateau. Accepted up to 25 % here: the draft is the
-    // window's mean, a quasi-steady figure (README, DEM scenarios).
+    // window's mean, a quasi-steady figure (docs/studies 2026-12-12 fast preset figures).
     f.steady_drift_fraction = 0.25;
     // A 10 cm tube (20 cm across) of 6 mm spheres, about 2,300 of them: in the 5 cm tube's 555
     // the heap's flank was 4-5 sphere diameters long and one heap's angle scattered by 5-13 deg
     // over its azimuths. Here one heap's mean angle scatters by 1.9 deg (sd) from seed to seed
-    // (Table 5.10 set, 12 seeds), so four heaps give about 0.9 deg standard error (README, DEM
-    // scenarios).
+    // (Table 5.10 set, 12 seeds), so four heaps give about 0.9 deg standard error (docs/studies
+    // 2026-12-12 fast repose calibration).
     f.repose_cylinder_radius_m = 0.10;
     f.repose_repeats = 4;
     return f;
@@ -108,7 +108,7 @@ Fidelity fidelity_preset(const std::string& name) {
     // 1,471 clumps never came to rest (median speed 7-10 mm/s, mean |omega| 8 rad/s, 0.6 s after
     // the drop; also with mu_r 0 or epsd2 rolling), at 10 % still 0.2-0.4 mm/s, at 6.67 % and 5 %
     // 0.04 and 0.03 mm/s, as single spheres of the same size at 20 % (0.02 mm/s); measured by
-    // bench/scenario/settle_jitter (README, DEM scenarios). The engine now refuses 20 % for these
+    // bench/scenario/settle_jitter (docs/studies 2026-12-12 thesis repose heap and time step). The engine now refuses 20 % for these
     // clumps (58 % of their own step); 6.67 % is 19 % of it.
     f.time_step_fraction = 0.2 / 3;
     f.fill_rate_per_s = 4000;        // Table 5.7
@@ -131,8 +131,9 @@ Fidelity fidelity_preset(const std::string& name) {
     // still fell 1.6 mm/s (at mu_s 0.2 11 mm/s and rising: a column still collapsing, read as 59
     // deg), and settling 1.15 s longer took its fitted angle from 45.4 to 40.9 deg. 0.5 mm/s is
     // about three times the rate of the `fast` heap that had come to rest (0.17 mm/s, seed 1,
-    // README). The cap bounds a heap's cost (about 1.5 times the fixed settle's); a heap still
-    // sinking then counts as sticky rather than giving the angle of one moment of its slump.
+    // docs/studies 2026-12-12 thesis repose heap and time step). The cap bounds a heap's cost (about
+    // 1.5 times the fixed settle's); a heap still sinking then counts as sticky rather than giving
+    // the angle of one moment of its slump.
     f.repose_rest_sink_m_per_s = 0.0005;
     f.repose_max_settle_time_s = 1.0;
     return f;

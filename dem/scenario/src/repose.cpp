@@ -34,7 +34,7 @@ dem::TriangleMesh tube(double radius, double z0, double z1, int segments) {
 // The tube only holds the fill until it is lifted. With the soil's own cohesion and friction
 // against it, the lifted tube carried the fill up with it (at 6 mm, surface energy 5 J/m2:
 // 75-92 of 555 spheres left stuck on the tube, the rest dragged up and dropped into a ring with
-// a pit at the centre), and more cohesion gave a *lower* "angle" (README, DEM scenarios). A
+// a pit at the centre), and more cohesion gave a *lower* "angle" (docs/studies/2026-12-12-fast-repose-calibration.md). A
 // smooth, non-cohesive wall releases the column without shearing it, so the heap is made by the
 // soil-on-soil contacts the calibration is about; it only changes the wall of this test.
 dem::Interaction smooth_wall(const ContactParameters& p, const Fidelity& f, double particle_radius_m) {
@@ -111,7 +111,7 @@ HeapRun run_one_heap(const Fidelity& f, const ContactParameters& p, std::uint64_
   advance(f.repose_settle_time_s);
   run.heap.settle_after_lift_s = f.repose_settle_time_s;
   // A cohesive column slumps slowly: the thesis-fidelity fill was still sinking 0.3 s after the
-  // lift (its mean height falling 1.6 mm/s at Table 5.10's set, 11 mm/s at mu_s 0.2; README), so
+  // lift (its mean height falling 1.6 mm/s at Table 5.10's set, 11 mm/s at mu_s 0.2; docs/studies/2026-12-12-thesis-repose-heap-and-time-step.md), so
   // its "angle" was a moment of the collapse. Settle on until the heap is at rest.
   auto mean_height_m = [&] {
     double z = 0;
@@ -142,7 +142,7 @@ HeapRun run_one_heap(const Fidelity& f, const ContactParameters& p, std::uint64_
   run.heap.carried = static_cast<long>(pos.size() - c.size());
   // The flank from the toe: a cohesive fill slumps into a flat-topped heap, and its plateau (and
   // the small central cells, whose top is a sphere or two below it) read the height band's angle
-  // low: 17-22 deg against 26-30 from the toe on the same eight Table 5.10 heaps (README).
+  // low: 17-22 deg against 26-30 from the toe on the same eight Table 5.10 heaps (docs/studies/2026-12-12-fast-repose-calibration.md).
   const HeapAngleOptions ho{.flank = Flank::from_toe, .base_z_m = 0, .apex_xy = Eigen::Vector2d(0, 0)};
   try {
     run.heap.angle = measure_heap_angle(c, radii, ho);

@@ -12,7 +12,7 @@
 
 namespace draftlab::models {
 
-// The analytical model `analytical` stands for (README: the documented default).
+// The analytical model `analytical` stands for (docs/reference/analysis.md: the documented default).
 inline constexpr const char* kDefaultAnalyticalModel = "mckyes";
 
 // What a model's prediction depends on, so that a caller (the closed loop's calibration, an

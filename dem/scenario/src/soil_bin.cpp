@@ -440,23 +440,22 @@ Fidelity without_layer(Fidelity f) {
 
 // The layer put into a made bed: the particles whose centres lie deeper than layer_depth_m below
 // its surface take the layer's soil, then the bed relaxes again so the new bonds settle.
-void apply_layer(Bed& bed, const Fidelity& f, const Progress& progress) {
-  if (!(f.layer_depth_m > 0)) return;
+Bed with_layer(Bed bed, const Fidelity& f, const Progress& progress) {
+  if (!(f.layer_depth_m > 0)) return bed;
   bed.layer = add_layer_soil(bed.system, bed.contact, f, f.particle_radius_m, {bed.soil, bed.steel});
   const double below_z = bed.info.surface_z_m - f.layer_depth_m;
   bed.system.set_material([&](const dem::BodyState& b) { return b.position.z() < below_z; }, bed.layer);
   run_for(bed.system, f.relax_time_s, bed.info.sphere_steps, progress, "relax");
   bed.info.surface_z_m = bed_top_m(bed.system, f);
   bed.info.bulk_density_kg_per_m3 = core_bulk_density(bed.system, f, bed.info.surface_z_m);
+  return bed;
 }
 
 }  // namespace
 
 Bed make_bed(const Fidelity& f, const ContactParameters& p, int threads, const Progress& progress,
              const std::optional<BedSaves>& saves) {
-  Bed bed = make_bed_around(without_layer(f), p, threads, progress, nullptr, nullptr, saves);
-  apply_layer(bed, f, progress);
-  return bed;
+  return with_layer(make_bed_around(without_layer(f), p, threads, progress, nullptr, nullptr, saves), f, progress);
 }
 
 void remove_saved_bed(const std::filesystem::path& stem) {
@@ -488,9 +487,9 @@ Bed bed_from_cache(const std::filesystem::path& dir, const Fidelity& f, const Co
   // A bed of the `thesis` preset fills for tens of hours: saved as it goes, a killed run resumes.
   // A layered bed is the soil's own bed (cached under its own key) with the layer put in.
   const std::filesystem::path stem = dir / ("bed_" + fnv1a_hex(key) + ".partial");
-  Bed bed = f.layer_depth_m > 0 ? bed_from_cache(dir, without_layer(f), p, threads, progress, save_every_s)
-                                : make_bed(f, p, threads, progress, BedSaves{stem, save_every_s});
-  apply_layer(bed, f, progress);
+  Bed bed = f.layer_depth_m > 0
+                ? with_layer(bed_from_cache(dir, without_layer(f), p, threads, progress, save_every_s), f, progress)
+                : make_bed(f, p, threads, progress, BedSaves{stem, save_every_s});
   auto tmp = ckpt;
   tmp += ".tmp";
   bed.system.write_checkpoint(tmp);

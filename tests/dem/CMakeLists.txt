@@ -3,6 +3,7 @@ draftlab_test(dem
     support.cpp
     contact_test.cpp
     cohesion_test.cpp
+    jkr_solve_test.cpp
     eepa_test.cpp
     scaling_test.cpp
     wall_interaction_test.cpp

@@ -122,7 +122,7 @@ DRAFTLAB_DEM_KERNEL void System::Impl::contacts_range(long k0, long k1, Vec3* ac
         while (kend < c1 && C.surface[kend] == fs) ++kend;
         const Surface& s = surfaces[fs];
         const PairCoefficients& c = tab[mi * nm + s.material];
-        const double gap = contact::reach(c, ri);
+        const double gap = s.is_mesh ? contact::reach(c, ri) : 0.0;  // only a mesh's contacts look at it
         bool face_contact = false;
         for (std::uint32_t q = k; q < kend; ++q) {
           if (s.is_mesh) {

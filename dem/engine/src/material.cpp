@@ -65,6 +65,7 @@ PairCoefficients pair_coefficients(const Material& a, const Material& b, const I
   c.rolling = in.rolling_friction > 0 ? in.rolling : Rolling::none;
   c.jkr_dashpot_from_overlap = in.jkr_dashpot_from_overlap;
   if (c.normal == NormalLaw::jkr && c.gamma == 0) c.normal = NormalLaw::hertz;
+  if (c.normal == NormalLaw::jkr) c.jkr_c = std::sqrt(2.0 * std::numbers::pi * c.gamma / c.E_eff);
   if (c.cohesion == Cohesion::sjkr && c.k_cohesion == 0) c.cohesion = Cohesion::none;
   if (c.normal == NormalLaw::eepa) {
     c.eepa_k1 = ep.loading_stiffness;

@@ -78,6 +78,7 @@ struct PairCoefficients {
   NormalLaw normal = NormalLaw::hertz;
   Cohesion cohesion = Cohesion::none;  // none or sjkr (JKR is a normal law here)
   double gamma = 0;        // surface energy (JKR)
+  double jkr_c = 0;        // JKR: sqrt(2 pi gamma / E*) (contact::jkr_overlap_coefficient)
   double k_cohesion = 0;   // cohesion energy density (SJKR)
   Rolling rolling = Rolling::none;
   bool jkr_dashpot_from_overlap = false;

@@ -93,17 +93,21 @@ inline double sjkr_area(const Geometry& g) {
   double fn_friction = 0; // the normal force the Coulomb and rolling limits see
   double sn_dashpot = 0;  // the stiffness the normal dashpot is taken at
   if (c.normal == NormalLaw::jkr) {
-    const double delta_c = jkr_critical_overlap(c.E_eff, g.r_eff, c.gamma);
     if (g.overlap >= 0) *h.touching = 1;
-    if (!*h.touching || g.overlap < delta_c) {
+    if (!*h.touching) {
       forget(h);
       return out;
     }
-    a = jkr_contact_radius(c.E_eff, g.r_eff, c.gamma, g.overlap);
+    const JkrState k = jkr_state(c.jkr_c, g.r_eff, c.gamma, g.overlap);
+    if (!k.holds) {  // past the critical separation
+      forget(h);
+      return out;
+    }
+    a = k.a;
     // The dashpot's radius: JKR's a, or Hertz's sqrt(R* delta) (material.hpp).
     const double a_dashpot = c.jkr_dashpot_from_overlap ? std::sqrt(g.r_eff * std::max(g.overlap, 0.0)) : a;
-    fn_elastic = jkr_force(c.E_eff, g.r_eff, c.gamma, a);
-    fn_friction = hertz_elastic_force(c.E_eff, g.r_eff, a);  // EDEM: friction sees the repulsive part only
+    fn_elastic = k.force;
+    fn_friction = k.hertz_force;  // EDEM: friction sees the repulsive part only
     sn_dashpot = hertz_normal_stiffness(c.E_eff, a_dashpot);
   } else {
     if (g.overlap <= 0) {

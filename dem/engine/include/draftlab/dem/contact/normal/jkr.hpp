@@ -11,6 +11,7 @@
 // the end of the stable branch d delta/d a = 0: a_c^3 = pi gamma R*^2 / (8 E*), where the force is
 // -5/9 of the pull-off (displacement-controlled JKR separation).
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -48,21 +49,128 @@ inline double jkr_reach(double E_eff, double r_eff, double gamma) { return -jkr_
 
 inline double jkr_pull_off_force(double r_eff, double gamma) { return 1.5 * std::numbers::pi * gamma * r_eff; }
 
-// Contact radius on the stable branch for an overlap delta >= critical overlap. With a = x^2 the
-// relation is the quartic x^4/R - c x - delta = 0 (c = sqrt(2 pi gamma / E*)), convex in x, so Newton
-// from a start right of the root converges monotonically.
-inline double jkr_contact_radius(double E_eff, double r_eff, double gamma, double delta) {
-  const double c = std::sqrt(2.0 * std::numbers::pi * gamma / E_eff);
-  double x = std::max(std::sqrt(std::sqrt(2.0 * r_eff * std::max(delta, 0.0))), std::cbrt(2.0 * c * r_eff));
-  for (int it = 0; it < 50; ++it) {
-    const double x3 = x * x * x;
-    const double f = x3 * x / r_eff - c * x - delta;
-    const double df = 4.0 * x3 / r_eff - c;
-    const double step = f / df;
-    x -= step;
-    if (std::abs(step) <= 1e-15 * x) break;
+// c = sqrt(2 pi gamma / E*) of the overlap relation delta = x^4 / R* - c x (x = sqrt(a)), a pair
+// constant (PairCoefficients::jkr_c).
+inline double jkr_overlap_coefficient(double E_eff, double gamma) {
+  return std::sqrt(2.0 * std::numbers::pi * gamma / E_eff);
+}
+
+// The relation without units. With s^3 = c R* (s: the scale of x), x = s u and D = c s, it reads
+// u^4 - u = t = delta / D for every pair; the stable branch is u >= u_c = 4^(-1/3), where
+// t >= t_c = -3/4 u_c (delta_c = D t_c), and there a = s^2 u^2 and
+//   F = 2 pi gamma R* u^3 (4/3 u^3 - 2),  its Hertz part 8/3 pi gamma R* u^6
+// (E* c^2 = 2 pi gamma), so the force needs neither E* nor a root once u is known.
+namespace jkr_detail {
+
+inline constexpr double kCriticalU = 0.629960524947436582383605303639;   // 4^(-1/3)
+inline constexpr double kCriticalT = -0.472470393710577436787703977729;  // -3/4 4^(-1/3)
+// du/dw at w = 0, w = sqrt(t - t_c): t - t_c = 6 u_c^2 (u - u_c)^2 + O((u - u_c)^3).
+inline constexpr double kSlopeAtCritical = 0.648053765746555210095152254874;  // 1 / (sqrt(6) u_c)
+
+// u(w) over w = sqrt(t - t_c) in [0, kTableEnd): in w the square-root turn of u(t) at the critical
+// point becomes smooth, so a cubic Hermite piece per 1/kPerUnit of w starts within about 1e-7 of the
+// root (jkr_solve_test measures it) and one Halley step takes that to rounding.
+inline constexpr int kPerUnit = 8;
+inline constexpr double kTableEnd = 8.0;  // t = 63.5; beyond, the series in t^(-3/4) below
+inline constexpr int kPieces = static_cast<int>(kTableEnd) * kPerUnit;
+
+// The root of u^4 - u = t on the stable branch, by bisection then Newton, usable at compile time.
+constexpr double solve_reference(double t) {
+  double lo = kCriticalU, hi = 2.0;
+  while (hi * hi * hi * hi - hi < t) hi *= 2;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    if (mid == lo || mid == hi) break;
+    (mid * mid * mid * mid - mid < t ? lo : hi) = mid;
   }
-  return x * x;
+  double u = hi;
+  for (int i = 0; i < 3; ++i) {
+    const double d = 4 * u * u * u - 1;
+    if (d <= 0) break;
+    u -= (u * u * u * u - u - t) / d;
+  }
+  return u;
+}
+
+// Coefficients of c0 + r (c1 + r (c2 + r c3)), r in [0, 1) across a piece.
+constexpr std::array<std::array<double, 4>, kPieces> make_table() {
+  std::array<std::array<double, 4>, kPieces> tab{};
+  constexpr double h = 1.0 / kPerUnit;
+  double u0 = kCriticalU, d0 = kSlopeAtCritical;
+  for (int k = 0; k < kPieces; ++k) {
+    const double w1 = (k + 1) * h;
+    const double u1 = solve_reference(w1 * w1 + kCriticalT);
+    const double d1 = 2 * w1 / (4 * u1 * u1 * u1 - 1);  // du/dw = (dt/dw) / (dt/du)
+    tab[k] = {u0, h * d0, 3 * (u1 - u0) - 2 * h * d0 - h * d1, 2 * (u0 - u1) + h * d0 + h * d1};
+    u0 = u1;
+    d0 = d1;
+  }
+  return tab;
+}
+
+inline constexpr auto kTable = make_table();
+
+// Start for u^4 - u = t, t >= t_c.
+inline double initial_u(double t) {
+  const double w = std::sqrt(std::max(t - kCriticalT, 0.0));
+  if (w < kTableEnd) {
+    const double pos = w * kPerUnit;
+    const int k = static_cast<int>(pos);
+    const double r = pos - k;
+    const auto& p = kTable[k];
+    return p[0] + r * (p[1] + r * (p[2] + r * p[3]));
+  }
+  // u = q y, q = t^(1/4), e = q^-3: y^4 = 1 + e y gives y = 1 + e/4 - e^2/32 + 7 e^4/2048 + O(e^5).
+  const double q = std::sqrt(std::sqrt(t));
+  const double iq = 1.0 / q;
+  const double e = iq * iq * iq;
+  return q * (1.0 + e * (0.25 + e * (-1.0 / 32.0 + e * e * (7.0 / 2048.0))));
+}
+
+// One Halley step on g(u) = u^4 - u - t (cubic convergence): at the starts above its error is at
+// rounding. At the critical point itself g and g' may both round to 0; the start is then the root.
+inline double halley_u(double u, double t) {
+  const double u2 = u * u;
+  const double g = u2 * u2 - u - t;
+  const double g1 = 4 * u2 * u - 1;
+  const double g2 = 12 * u2;
+  const double den = 2 * g1 * g1 - g * g2;
+  return den != 0 ? u - 2 * g * g1 / den : u;
+}
+
+}  // namespace jkr_detail
+
+struct JkrState {
+  bool holds = false;      // false: the gap is past the critical separation (t < t_c)
+  double a = 0;            // contact radius
+  double force = 0;        // F(a), positive = repulsive
+  double hertz_force = 0;  // its repulsive part 4/3 E* a^3 / R* (what EDEM's friction sees)
+};
+
+// The contact at overlap delta, c = jkr_overlap_coefficient(E*, gamma): one cube root, one
+// square root and two divisions.
+inline JkrState jkr_state(double c, double r_eff, double gamma, double delta) {
+  JkrState out;
+  const double s = std::cbrt(c * r_eff);
+  const double t = delta / (c * s);
+  if (t < jkr_detail::kCriticalT) return out;
+  const double u = jkr_detail::halley_u(jkr_detail::initial_u(t), t);
+  const double u3 = u * u * u;
+  const double scale = 2.0 * std::numbers::pi * gamma * r_eff;
+  out.holds = true;
+  out.a = s * s * u * u;
+  out.hertz_force = scale * (4.0 / 3.0) * u3 * u3;
+  out.force = out.hertz_force - 2.0 * scale * u3;
+  return out;
+}
+
+// Contact radius on the stable branch for an overlap delta >= critical overlap.
+inline double jkr_contact_radius(double E_eff, double r_eff, double gamma, double delta) {
+  const double c = jkr_overlap_coefficient(E_eff, gamma);
+  const double s = std::cbrt(c * r_eff);
+  const double t = std::max(delta / (c * s), jkr_detail::kCriticalT);
+  const double u = jkr_detail::halley_u(jkr_detail::initial_u(t), t);
+  return s * s * u * u;
 }
 
 }  // namespace draftlab::dem::contact

@@ -42,10 +42,11 @@ struct Solved {
   double force;
 };
 
-// The yardstick: the critical overlap from its closed form, then Newton on x^4/R - c x - delta
+// The yardstick: the critical overlap from its closed form delta(a_c), then Newton on x^4/R - c x - delta
 // from max((2 R delta)^(1/4), (2 c R)^(1/3)), right of the root, until the step is 1e-15 x.
 Solved newton_from_asymptote(double E, double R, double gamma, double delta) {
-  if (delta < dem::contact::jkr_critical_overlap(E, R, gamma)) return {false, 0, 0};
+  const double delta_c = dem::contact::jkr_overlap(E, R, gamma, dem::contact::jkr_critical_contact_radius(E, R, gamma));
+  if (delta < delta_c) return {false, 0, 0};
   const double c = std::sqrt(2.0 * std::numbers::pi * gamma / E);
   double x = std::max(std::sqrt(std::sqrt(2.0 * R * std::max(delta, 0.0))), std::cbrt(2.0 * c * R));
   for (int it = 0; it < 50; ++it) {

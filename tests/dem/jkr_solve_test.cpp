@@ -109,14 +109,16 @@ TEST(JkrSolve, AgreesWithBisectionOverTheWholeBranch) {
   }
 }
 
-// The contact holds down to the critical overlap of the header's closed form and breaks past it
-// (within 1e-12 of delta_c: the two are computed along different roundings), and the most
-// attractive force on the branch is the stated pull-off -3/2 pi gamma R*.
+// The contact holds down to the critical overlap delta(a_c) of the header's closed form (a_c^3 =
+// pi gamma R*^2 / (8 E*)) and breaks past it, within 1e-12 of delta_c (the law reaches it along
+// other roundings: D t_c), and the most attractive force on the branch is the stated pull-off
+// -3/2 pi gamma R*.
 TEST(JkrSolve, BreaksAtTheCriticalOverlapAndPullsOffAtOnePointFivePiGammaR) {
   for (const Case& k : kCases) {
     SCOPED_TRACE(k.name);
     const double c = contact::jkr_overlap_coefficient(k.E_eff, k.gamma);
-    const double delta_c = jkr_critical_overlap(k.E_eff, k.r_eff, k.gamma);
+    const double delta_c = jkr_overlap(k.E_eff, k.r_eff, k.gamma, contact::jkr_critical_contact_radius(k.E_eff, k.r_eff, k.gamma));
+    EXPECT_NEAR(jkr_critical_overlap(k.E_eff, k.r_eff, k.gamma), delta_c, 1e-14 * std::abs(delta_c));
     EXPECT_TRUE(jkr_state(c, k.r_eff, k.gamma, delta_c * (1 - 1e-12)).holds);
     EXPECT_FALSE(jkr_state(c, k.r_eff, k.gamma, delta_c * (1 + 1e-12)).holds);
     EXPECT_FALSE(jkr_state(c, k.r_eff, k.gamma, 2 * delta_c).holds);
@@ -128,6 +130,35 @@ TEST(JkrSolve, BreaksAtTheCriticalOverlapAndPullsOffAtOnePointFivePiGammaR) {
     const double pull_off = contact::jkr_pull_off_force(k.r_eff, k.gamma);
     EXPECT_NEAR(-fmin, pull_off, 1e-6 * pull_off);
   }
+}
+
+// The parts the law is made of, against long-double references: the inline inverse cube root to
+// 4e-16 (its comment's claim, after two Pade steps) over 30 binades, and the tabulated
+// start to 2e-6 of the root of u^4 - u = t (jkr_detail's table comment), from the critical point
+// (w = sqrt(t - t_c) = 1e-9) through the table's end (w = 8) into the series (w = 40).
+TEST(JkrSolve, InverseCubeRootAndStartAreAsAccurateAsStated) {
+  double worst_root = 0;
+  for (double v = 1e-15; v < 1e-6; v *= 1.000123) {
+    const long double ref = 1 / std::cbrt(static_cast<long double>(v));
+    worst_root =
+        std::max(worst_root, static_cast<double>(std::abs(contact::jkr_detail::inverse_cube_root(v) / ref - 1)));
+  }
+  EXPECT_LT(worst_root, 4e-16);
+  double worst_start = 0;
+  const double t_c = contact::jkr_detail::kCriticalT;
+  for (double w = 1e-9; w < 40; w *= 1.0003) {
+    const double t = w * w + t_c;
+    long double lo = contact::jkr_detail::kCriticalU, hi = 2;  // bisection, increasing for u > u_c
+    while (hi * hi * hi * hi - hi < t) hi *= 2;
+    for (int i = 0; i < 400; ++i) {
+      const long double mid = (lo + hi) / 2;
+      if (mid <= lo || mid >= hi) break;
+      (mid * mid * mid * mid - mid < t ? lo : hi) = mid;
+    }
+    worst_start = std::max(worst_start, static_cast<double>(std::abs(contact::jkr_detail::initial_u(t) / lo - 1)));
+  }
+  EXPECT_LT(worst_start, 2e-6);
+  std::printf("inverse cube root within %.3g, start within %.3g\n", worst_root, worst_start);
 }
 
 }  // namespace

@@ -12,6 +12,8 @@
 // -5/9 of the pull-off (displacement-controlled JKR separation).
 #include <algorithm>
 #include <array>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <numbers>
 
@@ -33,22 +35,6 @@ inline double jkr_critical_contact_radius(double E_eff, double r_eff, double gam
   return std::cbrt(std::numbers::pi * gamma * r_eff * r_eff / (8.0 * E_eff));
 }
 
-// Most negative overlap (largest gap) at which a JKR contact still holds.
-inline double jkr_critical_overlap(double E_eff, double r_eff, double gamma) {
-  return jkr_overlap(E_eff, r_eff, gamma, jkr_critical_contact_radius(E_eff, r_eff, gamma));
-}
-
-// Zero-force (equilibrium) contact radius a0^3 = 9 pi gamma R*^2 / (2 E*).
-inline double jkr_equilibrium_contact_radius(double E_eff, double r_eff, double gamma) {
-  return std::cbrt(9.0 * std::numbers::pi * gamma * r_eff * r_eff / (2.0 * E_eff));
-}
-
-// The law's reach: the largest gap (negative overlap) a formed contact holds at, -delta_c. It grows
-// with R*, so the neighbour lists take it at the largest sphere.
-inline double jkr_reach(double E_eff, double r_eff, double gamma) { return -jkr_critical_overlap(E_eff, r_eff, gamma); }
-
-inline double jkr_pull_off_force(double r_eff, double gamma) { return 1.5 * std::numbers::pi * gamma * r_eff; }
-
 // c = sqrt(2 pi gamma / E*) of the overlap relation delta = x^4 / R* - c x (x = sqrt(a)), a pair
 // constant (PairCoefficients::jkr_c).
 inline double jkr_overlap_coefficient(double E_eff, double gamma) {
@@ -64,12 +50,50 @@ namespace jkr_detail {
 
 inline constexpr double kCriticalU = 0.629960524947436582383605303639;   // 4^(-1/3)
 inline constexpr double kCriticalT = -0.472470393710577436787703977729;  // -3/4 4^(-1/3)
+
+// v^(-1/3) of a positive normal double, inline (libm's cbrt is a call, with frexp and scalbn behind
+// it, that took a fifth of a cohesive heap's CPU; the reciprocal spares the law a division). The
+// start subtracts a third of v's bits from a constant (within 3.4 %); with q = v y^3 the [2/2] and
+// [1/1] Pade approximants of q^(-1/3) at q = 1 (errors O((q-1)^5) and O((q-1)^3)) take it to 2e-8
+// and then to 4e-16 (jkr_solve_test).
+inline double inverse_cube_root(double v) {
+  double y = std::bit_cast<double>(0x553EF10000000000ull - std::bit_cast<std::uint64_t>(v) / 3);
+  double q = v * y * y * y;
+  y *= (q * (5 * q + 35) + 14) / (q * (14 * q + 35) + 5);
+  q = v * y * y * y;
+  return y * (q + 2) / (2 * q + 1);
+}
+
+}  // namespace jkr_detail
+
+// Most negative overlap (largest gap) at which a JKR contact still holds: delta(a_c), which is
+// D t_c (the relation without units, above).
+inline double jkr_critical_overlap(double E_eff, double r_eff, double gamma) {
+  const double c = jkr_overlap_coefficient(E_eff, gamma);
+  const double v = c * r_eff;
+  const double r = jkr_detail::inverse_cube_root(v);
+  return jkr_detail::kCriticalT * c * (v * r * r);
+}
+
+// Zero-force (equilibrium) contact radius a0^3 = 9 pi gamma R*^2 / (2 E*).
+inline double jkr_equilibrium_contact_radius(double E_eff, double r_eff, double gamma) {
+  return std::cbrt(9.0 * std::numbers::pi * gamma * r_eff * r_eff / (2.0 * E_eff));
+}
+
+// The law's reach: the largest gap (negative overlap) a formed contact holds at, -delta_c. It grows
+// with R*, so the neighbour lists take it at the largest sphere.
+inline double jkr_reach(double E_eff, double r_eff, double gamma) { return -jkr_critical_overlap(E_eff, r_eff, gamma); }
+
+inline double jkr_pull_off_force(double r_eff, double gamma) { return 1.5 * std::numbers::pi * gamma * r_eff; }
+
+namespace jkr_detail {
+
 // du/dw at w = 0, w = sqrt(t - t_c): t - t_c = 6 u_c^2 (u - u_c)^2 + O((u - u_c)^3).
 inline constexpr double kSlopeAtCritical = 0.648053765746555210095152254874;  // 1 / (sqrt(6) u_c)
 
 // u(w) over w = sqrt(t - t_c) in [0, kTableEnd): in w the square-root turn of u(t) at the critical
-// point becomes smooth, so a cubic Hermite piece per 1/kPerUnit of w starts within about 1e-7 of the
-// root (jkr_solve_test measures it) and one Halley step takes that to rounding.
+// point becomes smooth, so a cubic Hermite piece per 1/kPerUnit of w starts within 2e-6 of the root
+// (the worst is in the first piece; jkr_solve_test) and one Halley step takes that to rounding.
 inline constexpr int kPerUnit = 8;
 inline constexpr double kTableEnd = 8.0;  // t = 63.5; beyond, the series in t^(-3/4) below
 inline constexpr int kPieces = static_cast<int>(kTableEnd) * kPerUnit;
@@ -147,18 +171,20 @@ struct JkrState {
   double hertz_force = 0;  // its repulsive part 4/3 E* a^3 / R* (what EDEM's friction sees)
 };
 
-// The contact at overlap delta, c = jkr_overlap_coefficient(E*, gamma): one cube root, one
-// square root and two divisions.
+// The contact at overlap delta, c = jkr_overlap_coefficient(E*, gamma): an inverse cube root (two
+// divisions, off the overlap's path), a square root and one division.
 inline JkrState jkr_state(double c, double r_eff, double gamma, double delta) {
   JkrState out;
-  const double s = std::cbrt(c * r_eff);
-  const double t = delta / (c * s);
+  const double v = c * r_eff;
+  const double inv_s = jkr_detail::inverse_cube_root(v);
+  const double t = delta * (inv_s / c);  // delta / D
   if (t < jkr_detail::kCriticalT) return out;
   const double u = jkr_detail::halley_u(jkr_detail::initial_u(t), t);
   const double u3 = u * u * u;
+  const double x = v * inv_s * inv_s * u;  // s u = sqrt(a)
   const double scale = 2.0 * std::numbers::pi * gamma * r_eff;
   out.holds = true;
-  out.a = s * s * u * u;
+  out.a = x * x;
   out.hertz_force = scale * (4.0 / 3.0) * u3 * u3;
   out.force = out.hertz_force - 2.0 * scale * u3;
   return out;
@@ -167,10 +193,11 @@ inline JkrState jkr_state(double c, double r_eff, double gamma, double delta) {
 // Contact radius on the stable branch for an overlap delta >= critical overlap.
 inline double jkr_contact_radius(double E_eff, double r_eff, double gamma, double delta) {
   const double c = jkr_overlap_coefficient(E_eff, gamma);
-  const double s = std::cbrt(c * r_eff);
-  const double t = std::max(delta / (c * s), jkr_detail::kCriticalT);
-  const double u = jkr_detail::halley_u(jkr_detail::initial_u(t), t);
-  return s * s * u * u;
+  const double v = c * r_eff;
+  const double inv_s = jkr_detail::inverse_cube_root(v);
+  const double t = std::max(delta * (inv_s / c), jkr_detail::kCriticalT);
+  const double x = v * inv_s * inv_s * jkr_detail::halley_u(jkr_detail::initial_u(t), t);
+  return x * x;
 }
 
 }  // namespace draftlab::dem::contact

@@ -118,6 +118,32 @@ void solve_part(const std::map<std::string, std::string>& args) {
                             "newton from the asymptote");
   const double t_new = time([&](double R, double d) { return library_law(E, c, R, gamma, d); }, "library (jkr_state)");
   std::printf("speed-up of the law alone: %.2f x\n", t_old / t_new);
+  // The best case of a warm start (the last step's u kept per contact, option (a) of issue 20's
+  // cost work): the contact has not moved, so the stored u is the root and only the scale, t and
+  // the Halley step remain. What it could save at most is the tabulated start.
+  std::vector<double> u_last(static_cast<std::size_t>(n));
+  for (long i = 0; i < n; ++i) {
+    const double inv_s = dem::contact::jkr_detail::inverse_cube_root(c * r_eff[i]);
+    const double t = delta[i] * (inv_s / c);
+    u_last[i] = t < dem::contact::jkr_detail::kCriticalT
+                    ? 1.0
+                    : dem::contact::jkr_detail::halley_u(dem::contact::jkr_detail::initial_u(t), t);
+  }
+  long k = 0;
+  const double t_warm = time(
+      [&](double R, double d) {
+        const double v = c * R;
+        const double inv_s = dem::contact::jkr_detail::inverse_cube_root(v);
+        const double t = d * (inv_s / c);
+        const double u0 = u_last[static_cast<std::size_t>(k)];
+        k = k + 1 == n ? 0 : k + 1;
+        if (t < dem::contact::jkr_detail::kCriticalT) return Solved{false, 0, 0};
+        const double u = dem::contact::jkr_detail::halley_u(u0, t);
+        const double x = v * inv_s * inv_s * u, u3 = u * u * u, scale = 2.0 * std::numbers::pi * gamma * R;
+        return Solved{true, x * x, scale * (4.0 / 3.0) * u3 * u3 - 2.0 * scale * u3};
+      },
+      "warm start at the root");
+  std::printf("a warm start's best case against the tabulated start: %.2f x\n", t_new / t_warm);
 }
 
 void heap_part(const std::map<std::string, std::string>& args) {

@@ -134,7 +134,7 @@ TEST(JkrSolve, BreaksAtTheCriticalOverlapAndPullsOffAtOnePointFivePiGammaR) {
 
 // The parts the law is made of, against long-double references: the inline inverse cube root to
 // 4e-16 (its comment's claim, after two Pade steps) over 30 binades, and the tabulated
-// start to 2e-6 of the root of u^4 - u = t (jkr_detail's table comment), from the critical point
+// start to 5e-7 of the root of u^4 - u = t (jkr_detail's table comment), from the critical point
 // (w = sqrt(t - t_c) = 1e-9) through the table's end (w = 8) into the series (w = 40).
 TEST(JkrSolve, InverseCubeRootAndStartAreAsAccurateAsStated) {
   double worst_root = 0;
@@ -157,7 +157,7 @@ TEST(JkrSolve, InverseCubeRootAndStartAreAsAccurateAsStated) {
     }
     worst_start = std::max(worst_start, static_cast<double>(std::abs(contact::jkr_detail::initial_u(t) / lo - 1)));
   }
-  EXPECT_LT(worst_start, 2e-6);
+  EXPECT_LT(worst_start, 5e-7);
   std::printf("inverse cube root within %.3g, start within %.3g\n", worst_root, worst_start);
 }
 

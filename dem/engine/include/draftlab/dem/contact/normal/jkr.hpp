@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <cstddef>
 #include <cstdint>
 #include <cmath>
 #include <numbers>
@@ -88,16 +89,6 @@ inline double jkr_pull_off_force(double r_eff, double gamma) { return 1.5 * std:
 
 namespace jkr_detail {
 
-// du/dw at w = 0, w = sqrt(t - t_c): t - t_c = 6 u_c^2 (u - u_c)^2 + O((u - u_c)^3).
-inline constexpr double kSlopeAtCritical = 0.648053765746555210095152254874;  // 1 / (sqrt(6) u_c)
-
-// u(w) over w = sqrt(t - t_c) in [0, kTableEnd): in w the square-root turn of u(t) at the critical
-// point becomes smooth, so a cubic Hermite piece per 1/kPerUnit of w starts within 2e-6 of the root
-// (the worst is in the first piece; jkr_solve_test) and one Halley step takes that to rounding.
-inline constexpr int kPerUnit = 8;
-inline constexpr double kTableEnd = 8.0;  // t = 63.5; beyond, the series in t^(-3/4) below
-inline constexpr int kPieces = static_cast<int>(kTableEnd) * kPerUnit;
-
 // The root of u^4 - u = t on the stable branch, by bisection then Newton, usable at compile time.
 constexpr double solve_reference(double t) {
   double lo = kCriticalU, hi = 2.0;
@@ -116,18 +107,36 @@ constexpr double solve_reference(double t) {
   return u;
 }
 
-// Coefficients of c0 + r (c1 + r (c2 + r c3)), r in [0, 1) across a piece.
+// u against tau = t - t_c, tabulated in pieces a binade of tau split in kPerBinade, from 2^kLowBinade
+// to 2^kHighBinade (t = 63.5): the piece is read off tau's exponent and leading mantissa bits, with
+// no root or division, and the pieces shrink towards the critical point as the square-root turn of
+// u(tau) there needs. A cubic Hermite piece (values and du/dtau = 1 / (4 u^3 - 1) at both ends),
+// stored as a cubic in tau itself, starts within 5e-7 of the root (jkr_solve_test) and one Halley
+// step takes that to rounding.
+inline constexpr int kPerBinade = 8;  // a power of 2: the index takes log2 of it mantissa bits
+inline constexpr int kMantissaBits = 3;
+inline constexpr int kLowBinade = -20, kHighBinade = 6;
+inline constexpr int kPieces = (kHighBinade - kLowBinade) * kPerBinade;
+static_assert(1 << kMantissaBits == kPerBinade);
+
+constexpr double power_of_two(int m) {
+  double x = 1;
+  for (int i = 0; i < (m > 0 ? m : -m); ++i) x = m > 0 ? 2 * x : x / 2;
+  return x;
+}
+
+// Coefficients of c0 + tau (c1 + tau (c2 + tau c3)) for each piece.
 constexpr std::array<std::array<double, 4>, kPieces> make_table() {
   std::array<std::array<double, 4>, kPieces> tab{};
-  constexpr double h = 1.0 / kPerUnit;
-  double u0 = kCriticalU, d0 = kSlopeAtCritical;
   for (int k = 0; k < kPieces; ++k) {
-    const double w1 = (k + 1) * h;
-    const double u1 = solve_reference(w1 * w1 + kCriticalT);
-    const double d1 = 2 * w1 / (4 * u1 * u1 * u1 - 1);  // du/dw = (dt/dw) / (dt/du)
-    tab[k] = {u0, h * d0, 3 * (u1 - u0) - 2 * h * d0 - h * d1, 2 * (u0 - u1) + h * d0 + h * d1};
-    u0 = u1;
-    d0 = d1;
+    const double binade = power_of_two(kLowBinade + k / kPerBinade);
+    const double t0 = binade * (1 + double(k % kPerBinade) / kPerBinade);
+    const double h = binade / kPerBinade;
+    const double u0 = solve_reference(t0 + kCriticalT), u1 = solve_reference(t0 + h + kCriticalT);
+    const double d0 = h / (4 * u0 * u0 * u0 - 1), d1 = h / (4 * u1 * u1 * u1 - 1);  // du/dr, r = (tau - t0) / h
+    // The Hermite cubic in r, then in tau = t0 + h r.
+    const double c1 = d0 / h, c2 = (3 * (u1 - u0) - 2 * d0 - d1) / (h * h), c3 = (2 * (u0 - u1) + d0 + d1) / (h * h * h);
+    tab[k] = {u0 - c1 * t0 + c2 * t0 * t0 - c3 * t0 * t0 * t0, c1 - 2 * c2 * t0 + 3 * c3 * t0 * t0, c2 - 3 * c3 * t0, c3};
   }
   return tab;
 }
@@ -136,13 +145,18 @@ inline constexpr auto kTable = make_table();
 
 // Start for u^4 - u = t, t >= t_c.
 inline double initial_u(double t) {
-  const double w = std::sqrt(std::max(t - kCriticalT, 0.0));
-  if (w < kTableEnd) {
-    const double pos = w * kPerUnit;
-    const int k = static_cast<int>(pos);
-    const double r = pos - k;
-    const auto& p = kTable[k];
-    return p[0] + r * (p[1] + r * (p[2] + r * p[3]));
+  const double tau = std::max(t - kCriticalT, 0.0);
+  const long k = static_cast<long>(std::bit_cast<std::uint64_t>(tau) >> (52 - kMantissaBits)) -
+                 static_cast<long>(1023 + kLowBinade) * kPerBinade;
+  if (k >= 0 && k < kPieces) {
+    const auto& p = kTable[static_cast<std::size_t>(k)];
+    return p[0] + tau * (p[1] + tau * (p[2] + tau * p[3]));
+  }
+  if (k < 0) {
+    // Within 1e-3 of the critical point in w = sqrt(tau): tau = 6 u_c^2 e^2 + 4 u_c e^3 + e^4
+    // (e = u - u_c) gives u = u_c + w / (sqrt(6) u_c) - 2/9 w^2 + O(w^3).
+    const double w = std::sqrt(tau);
+    return kCriticalU + w * (0.648053765746555210095152254874 - w * (2.0 / 9.0));
   }
   // u = q y, q = t^(1/4), e = q^-3: y^4 = 1 + e y gives y = 1 + e/4 - e^2/32 + 7 e^4/2048 + O(e^5).
   const double q = std::sqrt(std::sqrt(t));

@@ -133,7 +133,7 @@ TEST(JkrSolve, BreaksAtTheCriticalOverlapAndPullsOffAtOnePointFivePiGammaR) {
 }
 
 // The parts the law is made of, against long-double references: the inline inverse cube root to
-// 4e-16 (its comment's claim, after two Pade steps) over 30 binades, and the tabulated
+// 2.5e-16 (its comment's claim: a Pade step and a series step) over 30 binades, and the tabulated
 // start to 5e-7 of the root of u^4 - u = t (jkr_detail's table comment), from the critical point
 // (w = sqrt(t - t_c) = 1e-9) through the table's end (w = 8) into the series (w = 40).
 TEST(JkrSolve, InverseCubeRootAndStartAreAsAccurateAsStated) {
@@ -143,7 +143,7 @@ TEST(JkrSolve, InverseCubeRootAndStartAreAsAccurateAsStated) {
     worst_root =
         std::max(worst_root, static_cast<double>(std::abs(contact::jkr_detail::inverse_cube_root(v) / ref - 1)));
   }
-  EXPECT_LT(worst_root, 4e-16);
+  EXPECT_LT(worst_root, 2.5e-16);
   double worst_start = 0;
   const double t_c = contact::jkr_detail::kCriticalT;
   for (double w = 1e-9; w < 40; w *= 1.0003) {

@@ -54,15 +54,16 @@ inline constexpr double kCriticalT = -0.472470393710577436787703977729;  // -3/4
 
 // v^(-1/3) of a positive normal double, inline (libm's cbrt is a call, with frexp and scalbn behind
 // it, that took a fifth of a cohesive heap's CPU; the reciprocal spares the law a division). The
-// start subtracts a third of v's bits from a constant (within 3.4 %); with q = v y^3 the [2/2] and
-// [1/1] Pade approximants of q^(-1/3) at q = 1 (errors O((q-1)^5) and O((q-1)^3)) take it to 2e-8
-// and then to 4e-16 (jkr_solve_test).
+// start subtracts a third of v's bits from a constant (within 3.4 %); with q = v y^3 the [2/2] Pade
+// approximant of q^(-1/3) at q = 1 (error O((q-1)^5)) takes it to 2e-8, and the series
+// (1 - e)^(-1/3) = 1 + e/3 + 2e^2/9 + O(e^3), e = 1 - q, to 2e-16 without a second division
+// (jkr_solve_test).
 inline double inverse_cube_root(double v) {
   double y = std::bit_cast<double>(0x553EF10000000000ull - std::bit_cast<std::uint64_t>(v) / 3);
-  double q = v * y * y * y;
+  const double q = v * y * y * y;
   y *= (q * (5 * q + 35) + 14) / (q * (14 * q + 35) + 5);
-  q = v * y * y * y;
-  return y * (q + 2) / (2 * q + 1);
+  const double e = 1 - v * y * y * y;
+  return y + y * e * (1.0 / 3.0 + e * (2.0 / 9.0));
 }
 
 }  // namespace jkr_detail
@@ -185,8 +186,8 @@ struct JkrState {
   double hertz_force = 0;  // its repulsive part 4/3 E* a^3 / R* (what EDEM's friction sees)
 };
 
-// The contact at overlap delta, c = jkr_overlap_coefficient(E*, gamma): an inverse cube root (two
-// divisions, off the overlap's path), a square root and one division.
+// The contact at overlap delta, c = jkr_overlap_coefficient(E*, gamma): an inverse cube root (one
+// division) and one division for the Halley step; a square root only within 1e-6 of t_c.
 inline JkrState jkr_state(double c, double r_eff, double gamma, double delta) {
   JkrState out;
   const double v = c * r_eff;

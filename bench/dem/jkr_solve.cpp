@@ -45,7 +45,8 @@ struct Solved {
 // The yardstick: the critical overlap from its closed form delta(a_c), then Newton on x^4/R - c x - delta
 // from max((2 R delta)^(1/4), (2 c R)^(1/3)), right of the root, until the step is 1e-15 x.
 Solved newton_from_asymptote(double E, double R, double gamma, double delta) {
-  const double delta_c = dem::contact::jkr_overlap(E, R, gamma, dem::contact::jkr_critical_contact_radius(E, R, gamma));
+  const double delta_c =
+      dem::contact::jkr_overlap(E, R, gamma, dem::contact::jkr_critical_contact_radius(E, R, gamma));
   if (delta < delta_c) return {false, 0, 0};
   const double c = std::sqrt(2.0 * std::numbers::pi * gamma / E);
   double x = std::max(std::sqrt(std::sqrt(2.0 * R * std::max(delta, 0.0))), std::cbrt(2.0 * c * R));
@@ -59,8 +60,7 @@ Solved newton_from_asymptote(double E, double R, double gamma, double delta) {
   return {true, a, dem::contact::jkr_force(E, R, gamma, a)};
 }
 
-Solved library_law(double E, double c, double R, double gamma, double delta) {
-  (void)E;
+Solved library_law(double c, double R, double gamma, double delta) {
   const dem::contact::JkrState s = dem::contact::jkr_state(c, R, gamma, delta);
   return {s.holds, s.a, s.force};
 }
@@ -84,23 +84,25 @@ void solve_part(const std::map<std::string, std::string>& args) {
     r_eff[i] = R;
     delta[i] = std::uniform_real_distribution<double>(dc, top * R)(rng);
   }
-  std::printf("# solve: %ld overlaps from delta_c to %.3g %% of R*, R %.4g mm, gamma %.4g J/m2, E* %.4g Pa\n", n,
-              100 * top, 1000 * radius, gamma, E);
+  std::printf("# solve: %ld overlaps from delta_c to %.3g %% of R*, R %.4g mm, gamma %.4g J/m2, E* %.4g Pa\n",
+              n, 100 * top, 1000 * radius, gamma, E);
   double max_da = 0, max_df = 0;
   long differ = 0;
   for (long i = 0; i < n; ++i) {
     const Solved x = newton_from_asymptote(E, r_eff[i], gamma, delta[i]);
-    const Solved y = library_law(E, c, r_eff[i], gamma, delta[i]);
+    const Solved y = library_law(c, r_eff[i], gamma, delta[i]);
     if (x.holds != y.holds) {
       ++differ;
       continue;
     }
     if (!x.holds) continue;
     max_da = std::max(max_da, std::abs(y.a - x.a) / x.a);
-    max_df = std::max(max_df, std::abs(y.force - x.force) / dem::contact::jkr_pull_off_force(r_eff[i], gamma));
+    max_df =
+        std::max(max_df, std::abs(y.force - x.force) / dem::contact::jkr_pull_off_force(r_eff[i], gamma));
   }
-  std::printf("largest difference: a %.3g (relative), F %.3g of the pull-off; %ld of %ld disagree on holding\n",
-              max_da, max_df, differ, n);
+  std::printf(
+      "largest difference: a %.3g (relative), F %.3g of the pull-off; %ld of %ld disagree on holding\n",
+      max_da, max_df, differ, n);
   auto time = [&](auto&& law, const char* name) {
     double sum = 0;
     const double t0 = cpu_s();
@@ -116,7 +118,8 @@ void solve_part(const std::map<std::string, std::string>& args) {
   };
   const double t_old = time([&](double R, double d) { return newton_from_asymptote(E, R, gamma, d); },
                             "newton from the asymptote");
-  const double t_new = time([&](double R, double d) { return library_law(E, c, R, gamma, d); }, "library (jkr_state)");
+  const double t_new =
+      time([&](double R, double d) { return library_law(c, R, gamma, d); }, "library (jkr_state)");
   std::printf("speed-up of the law alone: %.2f x\n", t_old / t_new);
   // The best case of a warm start (the last step's u kept per contact, option (a) of issue 20's
   // cost work): the contact has not moved, so the stored u is the root and only the scale, t and
@@ -147,7 +150,8 @@ void solve_part(const std::map<std::string, std::string>& args) {
 }
 
 void heap_part(const std::map<std::string, std::string>& args) {
-  const scenario::Fidelity f = scenario::fidelity_preset(args.count("fidelity") ? args.at("fidelity") : "check");
+  const scenario::Fidelity f =
+      scenario::fidelity_preset(args.count("fidelity") ? args.at("fidelity") : "check");
   const scenario::ContactParameters p;
   scenario::ReposeOptions o;
   o.threads = 1;
@@ -167,7 +171,8 @@ void heap_part(const std::map<std::string, std::string>& args) {
 int main(int argc, char** argv) {
   try {
     const auto a = parse_args(argc, argv);
-    draftlab::bench::require_known(a, {"fidelity", "n", "overlap_pct", "part", "radius_mm", "repeats", "seed"});
+    draftlab::bench::require_known(a,
+                                   {"fidelity", "n", "overlap_pct", "part", "radius_mm", "repeats", "seed"});
     const std::string parts = a.count("part") ? a.at("part") : "solve,heap";
     if (parts.find("solve") != std::string::npos) solve_part(a);
     if (parts.find("heap") != std::string::npos) heap_part(a);

@@ -8,6 +8,7 @@
 //   ./law_probe > law.txt
 #include <cstdio>
 #include <random>
+
 #include "draftlab/dem/contact/model.hpp"
 #include "draftlab/dem/material.hpp"
 using namespace draftlab::dem;
@@ -16,8 +17,12 @@ int main() {
   std::uniform_real_distribution<double> U(0, 1);
   const Material soil{"soil", 1e7, 0.25, 1818}, steel{"steel", 7e10, 0.3, 7850};
   for (int m = 0; m < 4; ++m) {
-    Interaction in{.restitution = 0.2, .static_friction = 0.4, .rolling_friction = 0.06, .cohesion = Cohesion::jkr,
-                   .surface_energy_J_per_m2 = m == 3 ? 381.0 : 11.25 * (1 + m), .rolling = Rolling::constant_torque};
+    Interaction in{.restitution = 0.2,
+                   .static_friction = 0.4,
+                   .rolling_friction = 0.06,
+                   .cohesion = Cohesion::jkr,
+                   .surface_energy_J_per_m2 = m == 3 ? 381.0 : 11.25 * (1 + m),
+                   .rolling = Rolling::constant_torque};
     in.jkr_dashpot_from_overlap = m == 2;
     const PairCoefficients c = pair_coefficients(soil, m == 3 ? steel : soil, in);
     for (int i = 0; i < 20000; ++i) {
@@ -27,7 +32,8 @@ int main() {
       g.radius_i = 0.006 * (0.9 + 0.2 * U(rng));
       g.radius_j = g.wall ? 0 : 0.006 * (0.9 + 0.2 * U(rng));
       g.r_eff = g.wall ? g.radius_i : g.radius_i * g.radius_j / (g.radius_i + g.radius_j);
-      const double dc = contact::jkr_overlap(c.E_eff, g.r_eff, c.gamma, contact::jkr_critical_contact_radius(c.E_eff, g.r_eff, c.gamma));
+      const double dc = contact::jkr_overlap(c.E_eff, g.r_eff, c.gamma,
+                                             contact::jkr_critical_contact_radius(c.E_eff, g.r_eff, c.gamma));
       g.overlap = dc * 1.02 + (0.03 * g.r_eff - dc * 1.02) * U(rng) * U(rng);
       g.m_eff = 1e-3;
       g.arm_i = g.radius_i - 0.5 * g.overlap;
@@ -42,9 +48,10 @@ int main() {
       double plastic = 0;
       contact::History h{&shear, &roll, &touching, &plastic};
       const contact::Result r = contact::evaluate(c, g, h, 5e-5);
-      std::printf("%d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %d %.17g %.17g %.17g\n", r.active, r.force_i.x(),
-                  r.force_i.y(), r.force_i.z(), r.torque_i.x(), r.torque_i.y(), r.torque_i.z(), r.normal_force,
-                  r.tangential_stiffness, shear.x(), shear.y(), touching, std::abs(r.normal_force) + r.force_i.norm(), g.overlap / dc, r.force_i.norm());
+      std::printf("%d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %d %.17g %.17g %.17g\n",
+                  r.active, r.force_i.x(), r.force_i.y(), r.force_i.z(), r.torque_i.x(), r.torque_i.y(),
+                  r.torque_i.z(), r.normal_force, r.tangential_stiffness, shear.x(), shear.y(), touching,
+                  std::abs(r.normal_force) + r.force_i.norm(), g.overlap / dc, r.force_i.norm());
     }
   }
 }

@@ -91,7 +91,8 @@ TEST(JkrSolve, AgreesWithBisectionOverTheWholeBranch) {
       const double a = static_cast<double>(a_ref);
       const double terms = a * a / k.r_eff + std::sqrt(2 * std::numbers::pi * k.gamma * a / k.E_eff);
       const double slope = 2 * a / k.r_eff - 0.5 * std::sqrt(2 * std::numbers::pi * k.gamma / (k.E_eff * a));
-      const double curvature = 2 / k.r_eff + 0.25 * std::sqrt(2 * std::numbers::pi * k.gamma / k.E_eff) * std::pow(a, -1.5);
+      const double curvature =
+          2 / k.r_eff + 0.25 * std::sqrt(2 * std::numbers::pi * k.gamma / k.E_eff) * std::pow(a, -1.5);
       const double conditioning = std::min(eps * terms / slope, std::sqrt(2 * eps * terms / curvature));
       const double tol_a = 1e-13 * a + conditioning;
       EXPECT_NEAR(s.a, a, tol_a) << "delta " << delta;
@@ -100,8 +101,8 @@ TEST(JkrSolve, AgreesWithBisectionOverTheWholeBranch) {
       const double f_ref = static_cast<double>(reference_force(k, a_ref));
       const double tol_f = 1e-13 * (pull_off + std::abs(s.hertz_force)) + std::abs(dF_da) * conditioning;
       EXPECT_NEAR(s.force, f_ref, tol_f) << "delta " << delta;
-      EXPECT_NEAR(s.hertz_force, 4 * k.E_eff * a * a * a / (3 * k.r_eff), 1e-13 * std::abs(s.hertz_force) +
-                                                                            4 * k.E_eff * a * a / k.r_eff * conditioning);
+      EXPECT_NEAR(s.hertz_force, 4 * k.E_eff * a * a * a / (3 * k.r_eff),
+                  1e-13 * std::abs(s.hertz_force) + 4 * k.E_eff * a * a / k.r_eff * conditioning);
       worst_a = std::max(worst_a, std::abs(s.a - a) / tol_a);
       worst_f = std::max(worst_f, std::abs(s.force - f_ref) / tol_f);
     }
@@ -117,7 +118,8 @@ TEST(JkrSolve, BreaksAtTheCriticalOverlapAndPullsOffAtOnePointFivePiGammaR) {
   for (const Case& k : kCases) {
     SCOPED_TRACE(k.name);
     const double c = contact::jkr_overlap_coefficient(k.E_eff, k.gamma);
-    const double delta_c = jkr_overlap(k.E_eff, k.r_eff, k.gamma, contact::jkr_critical_contact_radius(k.E_eff, k.r_eff, k.gamma));
+    const double delta_c = jkr_overlap(k.E_eff, k.r_eff, k.gamma,
+                                       contact::jkr_critical_contact_radius(k.E_eff, k.r_eff, k.gamma));
     EXPECT_NEAR(jkr_critical_overlap(k.E_eff, k.r_eff, k.gamma), delta_c, 1e-14 * std::abs(delta_c));
     EXPECT_TRUE(jkr_state(c, k.r_eff, k.gamma, delta_c * (1 - 1e-12)).holds);
     EXPECT_FALSE(jkr_state(c, k.r_eff, k.gamma, delta_c * (1 + 1e-12)).holds);
@@ -140,8 +142,8 @@ TEST(JkrSolve, InverseCubeRootAndStartAreAsAccurateAsStated) {
   double worst_root = 0;
   for (double v = 1e-15; v < 1e-6; v *= 1.000123) {
     const long double ref = 1 / std::cbrt(static_cast<long double>(v));
-    worst_root =
-        std::max(worst_root, static_cast<double>(std::abs(contact::jkr_detail::inverse_cube_root(v) / ref - 1)));
+    worst_root = std::max(worst_root,
+                          static_cast<double>(std::abs(contact::jkr_detail::inverse_cube_root(v) / ref - 1)));
   }
   EXPECT_LT(worst_root, 2.5e-16);
   double worst_start = 0;
@@ -155,7 +157,8 @@ TEST(JkrSolve, InverseCubeRootAndStartAreAsAccurateAsStated) {
       if (mid <= lo || mid >= hi) break;
       (mid * mid * mid * mid - mid < t ? lo : hi) = mid;
     }
-    worst_start = std::max(worst_start, static_cast<double>(std::abs(contact::jkr_detail::initial_u(t) / lo - 1)));
+    worst_start =
+        std::max(worst_start, static_cast<double>(std::abs(contact::jkr_detail::initial_u(t) / lo - 1)));
   }
   EXPECT_LT(worst_start, 5e-7);
   std::printf("inverse cube root within %.3g, start within %.3g\n", worst_root, worst_start);

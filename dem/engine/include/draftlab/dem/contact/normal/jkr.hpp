@@ -13,9 +13,9 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <cmath>
 #include <numbers>
 
 namespace draftlab::dem::contact {
@@ -25,7 +25,8 @@ inline double jkr_attraction_coefficient(double E_eff, double gamma) {
 }
 
 inline double jkr_force(double E_eff, double r_eff, double gamma, double a) {
-  return (4.0 / 3.0) * E_eff * a * a * a / r_eff - jkr_attraction_coefficient(E_eff, gamma) * a * std::sqrt(a);
+  return (4.0 / 3.0) * E_eff * a * a * a / r_eff -
+         jkr_attraction_coefficient(E_eff, gamma) * a * std::sqrt(a);
 }
 
 inline double jkr_overlap(double E_eff, double r_eff, double gamma, double a) {
@@ -54,10 +55,10 @@ inline constexpr double kCriticalT = -0.472470393710577436787703977729;  // -3/4
 
 // v^(-1/3) of a positive normal double, inline (libm's cbrt is a call, with frexp and scalbn behind
 // it, that took a fifth of a cohesive heap's CPU; the reciprocal spares the law a division). The
-// start subtracts a third of v's bits from a constant (within 3.4 %); with q = v y^3 the [2/2] Pade
-// approximant of q^(-1/3) at q = 1 (error O((q-1)^5)) takes it to 2e-8, and the series
-// (1 - e)^(-1/3) = 1 + e/3 + 2e^2/9 + O(e^3), e = 1 - q, to 2e-16 without a second division
-// (jkr_solve_test).
+// start subtracts a third of v's bits from 4/3 of the exponent bias, lowered by 0.066 of a binade so
+// that its error (within 3.4 %) is balanced. With q = v y^3, the [2/2] Pade approximant of q^(-1/3)
+// at q = 1 (error O((q-1)^5)) takes it to 2e-8, and the series (1 - e)^(-1/3) = 1 + e/3 + 2e^2/9 +
+// O(e^3), e = 1 - q, to 2e-16 without a second division (jkr_solve_test).
 inline double inverse_cube_root(double v) {
   double y = std::bit_cast<double>(0x553EF10000000000ull - std::bit_cast<std::uint64_t>(v) / 3);
   const double q = v * y * y * y;
@@ -84,9 +85,13 @@ inline double jkr_equilibrium_contact_radius(double E_eff, double r_eff, double 
 
 // The law's reach: the largest gap (negative overlap) a formed contact holds at, -delta_c. It grows
 // with R*, so the neighbour lists take it at the largest sphere.
-inline double jkr_reach(double E_eff, double r_eff, double gamma) { return -jkr_critical_overlap(E_eff, r_eff, gamma); }
+inline double jkr_reach(double E_eff, double r_eff, double gamma) {
+  return -jkr_critical_overlap(E_eff, r_eff, gamma);
+}
 
-inline double jkr_pull_off_force(double r_eff, double gamma) { return 1.5 * std::numbers::pi * gamma * r_eff; }
+inline double jkr_pull_off_force(double r_eff, double gamma) {
+  return 1.5 * std::numbers::pi * gamma * r_eff;
+}
 
 namespace jkr_detail {
 
@@ -108,13 +113,13 @@ constexpr double solve_reference(double t) {
   return u;
 }
 
-// u against tau = t - t_c, tabulated in pieces a binade of tau split in kPerBinade, from 2^kLowBinade
-// to 2^kHighBinade (t = 63.5): the piece is read off tau's exponent and leading mantissa bits, with
-// no root or division, and the pieces shrink towards the critical point as the square-root turn of
-// u(tau) there needs. A cubic Hermite piece (values and du/dtau = 1 / (4 u^3 - 1) at both ends),
-// stored as a cubic in tau itself, starts within 5e-7 of the root (jkr_solve_test) and one Halley
-// step takes that to rounding.
-inline constexpr int kPerBinade = 8;  // a power of 2: the index takes log2 of it mantissa bits
+// u against tau = t - t_c, tabulated with each binade of tau split in kPerBinade pieces, from
+// 2^kLowBinade to 2^kHighBinade (t = 63.5). The piece is read off tau's exponent and leading
+// mantissa bits, with no root or division, and the pieces shrink towards the critical point as the
+// square-root turn of u(tau) there needs. A cubic Hermite piece (values and du/dtau = 1 / (4 u^3 - 1)
+// at both ends), stored as a cubic in tau itself, starts within 5e-7 of the root (jkr_solve_test)
+// and one Halley step takes that to rounding.
+inline constexpr int kPerBinade = 8;  // a power of 2: the index takes kMantissaBits = log2 of it
 inline constexpr int kMantissaBits = 3;
 inline constexpr int kLowBinade = -20, kHighBinade = 6;
 inline constexpr int kPieces = (kHighBinade - kLowBinade) * kPerBinade;
@@ -134,10 +139,13 @@ constexpr std::array<std::array<double, 4>, kPieces> make_table() {
     const double t0 = binade * (1 + double(k % kPerBinade) / kPerBinade);
     const double h = binade / kPerBinade;
     const double u0 = solve_reference(t0 + kCriticalT), u1 = solve_reference(t0 + h + kCriticalT);
-    const double d0 = h / (4 * u0 * u0 * u0 - 1), d1 = h / (4 * u1 * u1 * u1 - 1);  // du/dr, r = (tau - t0) / h
+    const double d0 = h / (4 * u0 * u0 * u0 - 1),
+                 d1 = h / (4 * u1 * u1 * u1 - 1);  // du/dr, r = (tau - t0) / h
     // The Hermite cubic in r, then in tau = t0 + h r.
-    const double c1 = d0 / h, c2 = (3 * (u1 - u0) - 2 * d0 - d1) / (h * h), c3 = (2 * (u0 - u1) + d0 + d1) / (h * h * h);
-    tab[k] = {u0 - c1 * t0 + c2 * t0 * t0 - c3 * t0 * t0 * t0, c1 - 2 * c2 * t0 + 3 * c3 * t0 * t0, c2 - 3 * c3 * t0, c3};
+    const double c1 = d0 / h, c2 = (3 * (u1 - u0) - 2 * d0 - d1) / (h * h),
+                 c3 = (2 * (u0 - u1) + d0 + d1) / (h * h * h);
+    tab[k] = {u0 - c1 * t0 + c2 * t0 * t0 - c3 * t0 * t0 * t0, c1 - 2 * c2 * t0 + 3 * c3 * t0 * t0,
+              c2 - 3 * c3 * t0, c3};
   }
   return tab;
 }
@@ -187,7 +195,8 @@ struct JkrState {
 };
 
 // The contact at overlap delta, c = jkr_overlap_coefficient(E*, gamma): an inverse cube root (one
-// division) and one division for the Halley step; a square root only within 1e-6 of t_c.
+// division) and one division for the Halley step; square roots only within 1e-6 of t_c and beyond
+// t = 63.5.
 inline JkrState jkr_state(double c, double r_eff, double gamma, double delta) {
   JkrState out;
   const double v = c * r_eff;

@@ -22,6 +22,11 @@ namespace {
 // (the `check` preset, docs/studies/2026-12-22-dem-cost.md). For planning, not a measurement of this run.
 constexpr double kBedSphereStepsPerCpuS = 1.3e6;
 constexpr double kPassSphereStepsPerCpuS = 2.0e6;
+// The steps a bed and a pass take per step of the preset's length: every loaded step is kept within
+// the contacts' stable step (keep_step_stable); measured at `check`, rake 45, 15 cm
+// (docs/studies/2026-12-22-time-step-rule.md). Deeper beds and tines are stiffer: a floor, not a bound.
+constexpr double kBedStepsPerPresetStep = 2.7;
+constexpr double kPassStepsPerPresetStep = 2.8;
 
 scenario::DemModelOptions dem_options_from(const QCommandLineParser& p) {
   scenario::DemModelOptions o;
@@ -142,14 +147,14 @@ DemCost dem_cost(const std::string& fidelity, const std::vector<Treatment>& trea
   DemCost c;
   const int per_soil = beds_per_soil.value_or(f.beds);
   c.beds = soils * per_soil;
-  c.bed_sphere_steps = spheres * (0.5 * fill_s + f.settle_time_s + f.relax_time_s) / dt;
+  c.bed_sphere_steps = kBedStepsPerPresetStep * spheres * (0.5 * fill_s + f.settle_time_s + f.relax_time_s) / dt;
   const auto distinct = distinct_treatments(treatments);
   c.treatments = static_cast<int>(distinct.size());
   for (const auto& t : distinct) {
     const double v = units::kph_to_m_per_s(t.speed_kph);
     if (!(v > 0)) continue;
     c.pass_sphere_steps +=
-        per_soil * spheres * scenario::pass_length_m(f, units::cm_to_m(t.working_depth_cm())) / v / dt;
+        kPassStepsPerPresetStep * per_soil * spheres * scenario::pass_length_m(f, units::cm_to_m(t.working_depth_cm())) / v / dt;
     c.passes += per_soil;
   }
   c.cpu_s = c.beds * c.bed_sphere_steps / kBedSphereStepsPerCpuS + c.pass_sphere_steps / kPassSphereStepsPerCpuS;

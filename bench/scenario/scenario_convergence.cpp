@@ -10,7 +10,8 @@
 //     speed_kph=3 rake_deg=45 depths_cm=25,40 threads=1 [series=FILE] [label=TEXT]
 //
 // Keys (defaults: the fast preset and the treatment above): preset (check, fast or thesis), step_fraction (of
-// the Rayleigh step, for the bed and the pass), radius_mm,
+// the Rayleigh step, the longest step of the bed and the pass), stable_fraction (of the contacts' stable
+// step, keep_step_stable; 1e9: the step never shortened), radius_mm,
 // length_m, width_m, height_m (bin), bed_height_m, speed_kph, rake_deg, depths_cm, threads,
 // settle_s, relax_s, and the fill's fill_rate_per_s (0: all at once), fill_velocity_m_per_s,
 // fill_solid_fraction, with the engine's overlap_limit, and the contact parameters
@@ -82,7 +83,7 @@ int main(int argc, char** argv) {
             "fill_velocity_m_per_s", "fill_solid_fraction", "overlap_limit", "surface_energy_J_per_m2",
             "restitution", "static_friction", "rolling_friction", "pass_surface_energy_J_per_m2",
             "pass_restitution", "pass_static_friction", "pass_rolling_friction", "pass_jkr_dashpot", "bed_seed", "half",
-            "frictionless_walls", "step_fraction"});
+            "frictionless_walls", "step_fraction", "stable_fraction"});
     if (!a.count("out")) throw std::invalid_argument("out=FILE is required");
     Fidelity f = fidelity_preset(a.count("preset") ? a.at("preset") : "fast");
     f.particle_radius_m = number(a, "radius_mm", f.particle_radius_m * 1000) / 1000;
@@ -101,6 +102,7 @@ int main(int argc, char** argv) {
     f.symmetric_half = number(a, "half", f.symmetric_half) != 0;
     f.frictionless_walls = number(a, "frictionless_walls", f.frictionless_walls) != 0;
     f.time_step_fraction = number(a, "step_fraction", f.time_step_fraction);  // of the Rayleigh step, bed and pass
+    f.stable_step_fraction = number(a, "stable_fraction", f.stable_step_fraction);  // of the contacts' stable step
     f.name = f.name + "-variant";
     const int threads = static_cast<int>(number(a, "threads", 1));
     Treatment t;
@@ -142,8 +144,11 @@ int main(int argc, char** argv) {
     Bed bed = make_bed(f, contact, threads);
     const double bed_wall = since(w0), bed_cpu = cpu_seconds() - cpu0;
     const BedInfo info = bed.info;
-    std::fprintf(stderr, "bed: %ld particles, surface %.4f m, %.0f kg/m3, %.1f s wall, %.1f s CPU\n", info.particles,
-                 info.surface_z_m, info.bulk_density_kg_per_m3, bed_wall, bed_cpu);
+    std::fprintf(stderr,
+                 "bed: %ld particles, surface %.4f m, %.0f kg/m3, %.1f s wall, %.1f s CPU; %ld steps, shortest %.3g s "
+                 "(preset %.3g s), step / stable step up to %.2f\n",
+                 info.particles, info.surface_z_m, info.bulk_density_kg_per_m3, bed_wall, bed_cpu, info.steps.steps,
+                 info.steps.min_step_s, bed_time_step_s(f), info.steps.max_stability_ratio);
     const auto ckpt = std::filesystem::temp_directory_path() /
                       ("scenario_convergence_" + std::to_string(::getpid()) + ".dlckpt");
     bed.system.write_checkpoint(ckpt);
@@ -155,7 +160,8 @@ int main(int argc, char** argv) {
                         "particles,spheres,surface_z_m,bulk_density_kg_per_m3,dt_s,pass_m,pass_s,steady,draft_kN,"
                         "ci_low_kN,ci_high_kN,window_begin_s,window_end_s,second_half_mean_kN,vertical_kN,"
                         "removed_for_slot,bed_wall_s,bed_cpu_s,tine_wall_s,tine_cpu_s,threads,preset_hash,reason,"
-                        "stretch_kN,stretch_ci_low_kN,stretch_ci_high_kN,stretch_drift,shank_kN");
+                        "stretch_kN,stretch_ci_low_kN,stretch_ci_high_kN,stretch_drift,shank_kN,bed_steps,bed_min_step_s,"
+                        "bed_max_stability_ratio,pass_steps,pass_min_step_s,pass_max_stability_ratio");
     std::optional<std::ofstream> series;
     if (a.count("series")) {
       write_header_if_new(a.at("series"), "label,radius_mm,bin_length_m,bin_width_m,depth_cm,t_s,draft_kN");
@@ -207,11 +213,15 @@ int main(int argc, char** argv) {
       double shank = 0;
       for (std::size_t k = 0; k < run.forces.part_names.size(); ++k)
         if (run.forces.part_names[k] == "shank") shank = run.stretch.part_mean_N[k];
-      o << shank / 1000 << "\n";
+      o << shank / 1000 << "," << info.steps.steps << "," << info.steps.min_step_s << ","
+        << info.steps.max_stability_ratio << "," << run.steps.steps << "," << run.steps.min_step_s << ","
+        << run.steps.max_stability_ratio << "\n";
       if (series)
         for (std::size_t i = 0; i < run.forces.t_s.size(); ++i)
           *series << label << "," << f.particle_radius_m * 1000 << "," << f.bin_length_m << "," << f.bin_width_m
                   << "," << d << "," << run.forces.t_s[i] << "," << run.forces.draft_N[i] / 1000 << "\n";
+      std::fprintf(stderr, "depth %.0f cm: %ld steps, shortest %.3g s, step / stable step up to %.2f\n", d,
+                   run.steps.steps, run.steps.min_step_s, run.steps.max_stability_ratio);
       std::fprintf(stderr, "depth %.0f cm: stretch %.3f kN [%.3f, %.3f] drift %.3f; detector %s %.3f kN, pass %.1f s wall %.1f s CPU %s\n", d,
                    run.stretch.mean_N / 1000, run.stretch.ci_low_N / 1000, run.stretch.ci_high_N / 1000,
                    run.stretch.drift_fraction,

@@ -110,9 +110,24 @@ TEST(Checkpoint, CorruptFileIsAnInputError) {
   const auto file = std::filesystem::path(DRAFTLAB_BINARY_DIR) / "tests" / "dem" / "corrupt.dlckpt";
   {
     std::ofstream out(file, std::ios::binary);
-    out << "DLDEMCK3 and then nothing useful";
+    out << "DLDEMCK4 and then nothing useful";
   }
   EXPECT_THROW(System::read_checkpoint(file), InputError);
+}
+
+// A checkpoint of an earlier format (its columns differ) is refused by name, not misread.
+TEST(Checkpoint, AnEarlierFormatIsRefusedByName) {
+  const auto file = std::filesystem::path(DRAFTLAB_BINARY_DIR) / "tests" / "dem" / "format3.dlckpt";
+  {
+    std::ofstream out(file, std::ios::binary);
+    out << "DLDEMCK3 and the columns of format 3";
+  }
+  try {
+    System::read_checkpoint(file);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("format 3"), std::string::npos) << e.what();
+  }
 }
 
 TEST(TimeStep, StepsAboveHalfTheRayleighStepAreRefused) {

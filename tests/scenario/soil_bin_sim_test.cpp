@@ -208,12 +208,30 @@ TEST(SoilBin, TineStandingStillFeelsNoNetTravelForce) {
 // particles the half draws 35 % more, so it is no test that can pass: docs/studies 2026-12-21 tine
 // geometry). The half's geometry: Tine.HalfTineIsClosedAndHalfTheVolume, PassPlan.StlCutAt*.
 
-TEST(SoilBin, FasterIsHigherAtFifteenCentimetres) {
-  // The soil ahead is accelerated to the tine's speed: an inertial term ~ rho v^2 (Godwin &
-  // O'Dogherty 2007) adds to the draft at 5 km/h over 3 km/h. Rake 45. (Draft against depth at
-  // every rake, and rake 75 against 45 at 40 cm: bench/scenario/tine_trends.sh, 12+ passes.)
+TEST(SoilBin, DeeperIsHigherBeyondTheShallowerPassesInterval) {
+  // Draft rises with working depth (thesis Appendix B at every rake and speed; Godwin & O'Dogherty
+  // 2007's depth-squared terms): at 15 cm beyond the 10 cm pass's 95 % interval, rake 45, 5 km/h.
+  // (Speed's inertial term, ~rho v^2 w d = 10 N from 3 to 5 km/h here, is below one check bed's
+  // interval, +-30-70 N: it and the rake trends are in bench/scenario/tine_trends.sh.)
   const DemDraftModel m = model();
-  EXPECT_GT(draft_kN(m, 5, 45, 15), draft_kN(m, 3, 45, 15));
+  const auto shallow = m.predict(treatment(5, 45, 10), {});
+  EXPECT_GT(draft_kN(m, 5, 45, 15), *shallow.draft_ci_high_kN);
+}
+
+// Every step of a pass is within the contacts' stable step (velocity Verlet's limit for a sphere's
+// damped rotation against its stiffest contacts, dem::System::contact_time_step_s, checked against
+// the exact limit by ContactTimeStep.*), and no step is longer than the preset's fraction of the
+// Rayleigh step. (The bed's fill, shot in at 20 m/s, can pass it for the one step of an impact
+// before the rule shortens the next: its ratio is reported, not asserted.)
+TEST(SoilBin, EveryStepOfThePassIsWithinTheContactsStableStep) {
+  const DemDraftModel m = model();
+  const auto p = m.predict(treatment(5, 45, 15), {});
+  std::printf("pass: step / stable step up to %.3f; bed: %.3f; shortest step %.3g s (preset %.3g s)\n",
+              p.details.at("pass_max_stability_ratio"), p.details.at("bed_max_stability_ratio"),
+              p.details.at("min_time_step_s"), bed_time_step_s(fidelity_preset("check")));
+  EXPECT_GT(p.details.at("pass_max_stability_ratio"), 0);
+  EXPECT_LT(p.details.at("pass_max_stability_ratio"), 1);
+  EXPECT_LE(p.details.at("min_time_step_s"), bed_time_step_s(fidelity_preset("check")));
 }
 
 // The effects the loop puts into the DEM, on the shared bed. Soil-tine adhesion adds to the draft
@@ -223,7 +241,7 @@ TEST(SoilBin, FasterIsHigherAtFifteenCentimetres) {
 // docs/studies/2026-12-22-dem-cost.md (at `check` it does not raise it), not asserted here.
 TEST(SoilBin, ToolAdhesionAddsToTheDraftAndALayeredBedTakesItsSoilBelowTheDepth) {
   const DemDraftModel plain = model();
-  const auto base = plain.predict(treatment(5, 45, 15), {});  // FasterIsHigher's pass, from the cache
+  const auto base = plain.predict(treatment(5, 45, 15), {});  // DeeperIsHigher's pass, from the cache
   DemModelOptions o;
   o.fidelity = "check";
   o.cache_dir = kCache;

@@ -9,7 +9,7 @@
 namespace draftlab::dem {
 namespace {
 
-constexpr char kMagic[8] = {'D', 'L', 'D', 'E', 'M', 'C', 'K', '3'};
+constexpr char kMagic[8] = {'D', 'L', 'D', 'E', 'M', 'C', 'K', '4'};
 
 class Writer {
  public:
@@ -117,7 +117,7 @@ void fields(IO& io, System::Impl& s) {
   }
   io.vec(s.body_index);
   io.pod(s.next_body_tag), io.pod(s.next_sphere_tag), io.pod(s.dt), io.pod(s.time), io.pod(s.steps);
-  io.pod(s.rebuilds), io.pod(s.lists_dirty), io.pod(s.forces_valid), io.pod(s.max_overlap);
+  io.pod(s.rebuilds), io.pod(s.lists_dirty), io.pod(s.forces_valid), io.pod(s.max_overlap), io.pod(s.max_tangential_rate);
   io.pod(s.active_pairs), io.pod(s.active_surface), io.pod(s.skin), io.pod(s.range);
 }
 
@@ -140,6 +140,9 @@ System System::read_checkpoint(const std::filesystem::path& file) {
   Reader r(file);
   char magic[8];
   for (char& c : magic) r.pod(c);
+  if (std::memcmp(magic, kMagic, 7) == 0 && magic[7] != kMagic[7])
+    throw InputError({.file = file.string()}, std::string("a DEM checkpoint of format ") + magic[7] + ", this draftlab reads format " +
+                                                  kMagic[7] + ": make it again");
   if (std::memcmp(magic, kMagic, 8) != 0) throw InputError({.file = file.string()}, "not a draftlab DEM checkpoint");
   System s;
   fields(r, *s.impl_);

@@ -256,7 +256,7 @@ struct System::Impl {
   bool loads_stale = false;
   bool step_checked = false;  // dt checked against the spheres present
   double max_overlap = 0;
-  double max_tangential_rate = 0;  // of the last force pass (PhaseStats); not checkpointed
+  double max_tangential_rate = 0;  // of the last force pass (PhaseStats); checkpointed, for the step rule
   std::size_t active_pairs = 0, active_surface = 0;
 
   // Derived when the lists are built.

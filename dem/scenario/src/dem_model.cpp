@@ -252,7 +252,8 @@ DraftPrediction DemDraftModel::predict(const Treatment& t, const Soil&) const {
     // The figure is the fixed stretch's mean; a stretch whose last third still differs from its
     // first by more than the preset's allowance is not a steady draft, and no number is made.
     double mean = 0, half_width_sq = 0, lo = 1e300, hi = -1e300, shank = 0, blade = 0, vertical = 0, lateral = 0,
-           drift = 0, density = 0, particles = 0, check = 0, t_begin = 0, t_end = 0;
+           drift = 0, density = 0, particles = 0, check = 0, t_begin = 0, t_end = 0, pass_stability = 0,
+           bed_stability = 0, min_step = 1e300;
     int found = 0;
     const double n = static_cast<double>(runs.size());
     for (std::size_t i = 0; i < runs.size(); ++i) {
@@ -281,6 +282,9 @@ DraftPrediction DemDraftModel::predict(const Treatment& t, const Soil&) const {
       t_begin += m.t_begin_s / n;
       t_end += m.t_end_s / n;
       if (runs[i].steady.window) check += runs[i].steady.window->mean, ++found;
+      pass_stability = std::max(pass_stability, runs[i].steps.max_stability_ratio);
+      bed_stability = std::max(bed_stability, infos[i].steps.max_stability_ratio);
+      min_step = std::min({min_step, runs[i].steps.min_step_s, infos[i].steps.min_step_s});
     }
     double sd = 0;
     for (const TineRun& one : runs) sd += runs.size() > 1 ? std::pow(one.stretch.mean_N - mean, 2) / (n - 1) : 0.0;
@@ -306,6 +310,9 @@ DraftPrediction DemDraftModel::predict(const Treatment& t, const Soil&) const {
                                       {"lateral_kN", units::N_to_kN(lateral)},
                                       {"bed_bulk_density_kg_per_m3", density},
                                       {"bed_particles", particles},
+                                      {"pass_max_stability_ratio", pass_stability},
+                                      {"bed_max_stability_ratio", bed_stability},
+                                      {"min_time_step_s", min_step},
                                       {"wall_s", wall}};
     cache.store(key, *v);
     ++state_->stats.computed;
@@ -318,7 +325,8 @@ DraftPrediction DemDraftModel::predict(const Treatment& t, const Soil&) const {
   for (const char* k : {"window_begin_s", "window_end_s", "vertical_kN", "lateral_kN", "bed_bulk_density_kg_per_m3",
                         "bed_particles", "beds", "bed_sd_kN", "bed_min_kN", "bed_max_kN", "blade_kN", "shank_kN",
                         "stretch_drift_fraction", "measure_from_m", "measure_to_m", "steady_check_beds",
-                        "steady_check_kN"})
+                        "steady_check_kN", "pass_max_stability_ratio", "bed_max_stability_ratio",
+                        "min_time_step_s"})
     p.details[k] = v->at(k);
   return p;
 }

@@ -152,6 +152,7 @@ std::string describe_bed(const Fidelity& f) {
   if (f.particle_density_kg_per_m3 != 1818) n("particle_density_kg_per_m3", f.particle_density_kg_per_m3);  // keys as before
   n("scale_surface_energy", f.scale_surface_energy);
   n("time_step_fraction", f.time_step_fraction);
+  n("stable_step_fraction", f.stable_step_fraction);
   n("overlap_limit", f.overlap_limit);
   if (f.max_rayleigh_fraction != 0.5) n("max_rayleigh_fraction", f.max_rayleigh_fraction);  // keys as before
   n("bin_length_m", f.bin_length_m);

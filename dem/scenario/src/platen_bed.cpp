@@ -91,10 +91,11 @@ struct PlatenGauge {
   double area_m2;
   long& sphere_steps;
   double preset_step_s;
+  double stable_step_fraction;
   double stress_kPa = 0;
   double peak_kPa = 0;
   void step() {
-    keep_step_stable(s, preset_step_s);
+    keep_step_stable(s, preset_step_s, stable_step_fraction);
     s.step();
     sphere_steps += static_cast<long>(s.sphere_count());
     const double a = std::min(1.0, s.time_step_s() / 5e-4);
@@ -151,12 +152,6 @@ dem::Interaction smooth_lab_wall(const ContactParameters& p, const Fidelity& f, 
 }
 
 double lab_time_step_s(const Fidelity& f) { return bed_time_step_s(f); }
-
-void keep_step_stable(dem::System& s, double preset_step_s) {
-  const double stable = s.contact_time_step_s(), dt = s.time_step_s();
-  if (dt > 0.85 * stable) s.set_time_step(0.7 * stable);
-  else if (dt < preset_step_s && dt < 0.5 * stable) s.set_time_step(std::min(preset_step_s, 0.7 * stable));
-}
 
 double platen_stress_kPa(const dem::System& s, int platen, double area_m2) {
   return s.surface_load(platen).force.z() / area_m2 / 1000;
@@ -240,7 +235,7 @@ PreparedSample prepare_sample(const Fidelity& f, const ContactParameters& p, con
   out.platen = s.add_plane({{c.length_m / 2, c.width_m / 2, highest_top_m(s) + 0.1 * rb}, {0, 0, -1}}, out.wall, {},
                            "platen");
   const double M = total_mass_kg(s);
-  PlatenGauge g{s, out.platen, area, out.sphere_steps, lab_time_step_s(f)};
+  PlatenGauge g{s, out.platen, area, out.sphere_steps, lab_time_step_s(f), f.stable_step_fraction};
   const double v = prep.platen_speed_m_per_s;
   const double max_time_s = 20.0 * c.sample_height_m / v;  // per loading: far more than any compression needs
   auto unload = [&] {

@@ -1,5 +1,6 @@
 #include "draftlab/scenario/soil.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -140,6 +141,21 @@ dem::BodyId add_particle(dem::System& s, const Fidelity& f, double sphere_radius
   if (f.spheres_per_particle == 1) return s.add_sphere(p.centre, sphere_radius_m * p.scale, material, p.velocity);
   return s.add_clump(thesis_clump(sphere_radius_m, p.scale, f.particle_density_kg_per_m3), p.centre,
                      p.orientation, material, p.velocity);
+}
+
+void keep_step_stable(dem::System& s, double preset_step_s, double fraction) {
+  const double target = fraction * s.contact_time_step_s(), dt = s.time_step_s();
+  if (dt > 0.85 / 0.7 * target) s.set_time_step(target);
+  else if (dt < preset_step_s && dt < 0.5 / 0.7 * target) s.set_time_step(std::min(preset_step_s, target));
+}
+
+void StepLog::step(dem::System& s, double preset_step_s, double fraction) {
+  keep_step_stable(s, preset_step_s, fraction);
+  const double dt = s.time_step_s();
+  s.step();
+  min_step_s = steps == 0 ? dt : std::min(min_step_s, dt);
+  max_stability_ratio = std::max(max_stability_ratio, dt / s.contact_time_step_s());
+  ++steps;
 }
 
 }  // namespace draftlab::scenario

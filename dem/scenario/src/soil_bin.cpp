@@ -37,14 +37,16 @@ double mean_scale_cubed(const Fidelity& f) {
   return s / 20000;
 }
 
-void run_for(dem::System& s, double seconds, long& sphere_steps, const Progress& progress, const std::string& stage) {
-  const long steps = static_cast<long>(std::ceil(seconds / s.time_step_s()));
-  const long chunk = std::max(1L, steps / 20);
-  for (long done = 0; done < steps; done += chunk) {
-    const long n = std::min(chunk, steps - done);
-    s.run(n);
-    sphere_steps += n * static_cast<long>(s.sphere_count());
-    if (progress) progress(stage, static_cast<double>(done + n) / static_cast<double>(steps));
+// Steps for `seconds`, each step within the contacts' stable step and at most the preset's.
+void run_for(dem::System& s, const Fidelity& f, double seconds, BedInfo& info, const Progress& progress,
+             const std::string& stage) {
+  const double t0 = s.time_s(), t_end = t0 + seconds, preset_step_s = bed_time_step_s(f);
+  double reported = 0;
+  while (s.time_s() < t_end - 0.5 * s.time_step_s()) {
+    info.steps.step(s, preset_step_s, f.stable_step_fraction);
+    info.sphere_steps += static_cast<long>(s.sphere_count());
+    const double done = (s.time_s() - t0) / seconds;
+    if (progress && done >= reported + 0.05) progress(stage, std::min(1.0, done)), reported = done;
   }
 }
 
@@ -173,32 +175,33 @@ void record_forces(dem::System& s, int tine, const PlacedTine& placed, const Fid
                    const Progress& progress, TineRun& run) {
   const std::vector<int> facing = facing_of(*s.mesh(tine));
   const double whole = f.symmetric_half ? 2.0 : 1.0;
-  const long steps = static_cast<long>(std::ceil(duration_s / s.time_step_s()));
-  const long per_sample = std::max(1L, static_cast<long>(std::lround(f.force_sample_interval_s / s.time_step_s())));
+  const double preset_step_s = bed_time_step_s(f);
   std::optional<dem::io::FrameWriter> frames;
   if (vtk_dir) frames.emplace(*vtk_dir);
-  const long per_frame = std::max(1L, static_cast<long>(std::lround(0.02 / s.time_step_s())));
-  const double t_start = s.time_s();
+  constexpr double kFrameInterval_s = 0.02;
+  const double t_start = s.time_s(), t_end = t_start + duration_s;
   const std::size_t parts = placed.part_names.size();
   run.forces.part_names = placed.part_names;
   run.forces.part_draft_N.assign(parts, {});
+  // Each sample is the time-weighted mean over its interval: the step changes under keep_step_stable.
   dem::Vec3 sum = dem::Vec3::Zero();
-  double front_fx = 0, back_fx = 0;
+  double front_fx = 0, back_fx = 0, in_sample_s = 0, next_frame_s = kFrameInterval_s;
   std::vector<double> part_fx(parts, 0.0);
-  long in_sample = 0;
-  for (long k = 1; k <= steps; ++k) {
-    s.step();
+  while (s.time_s() < t_end - 0.5 * s.time_step_s()) {
+    run.steps.step(s, preset_step_s, f.stable_step_fraction);
+    const double w = s.time_step_s();  // the step just taken
     const dem::SurfaceLoad& load = s.surface_load(tine);
-    sum += load.force;
+    sum += w * load.force;
     for (std::size_t i = 0; i < load.triangle_force.size() && i < facing.size(); ++i) {
-      const double fx = load.triangle_force[i].x();
+      const double fx = w * load.triangle_force[i].x();
       if (facing[i] > 0) front_fx += fx;
       if (facing[i] < 0) back_fx += fx;
       part_fx[static_cast<std::size_t>(placed.part_of[i])] += fx;
     }
+    in_sample_s += w;
     run.max_overlap_ratio = std::max(run.max_overlap_ratio, s.max_overlap_ratio());
-    if (++in_sample == per_sample) {
-      const double n = static_cast<double>(in_sample);
+    if (in_sample_s >= f.force_sample_interval_s - 0.5 * w) {
+      const double n = in_sample_s;
       run.forces.t_s.push_back(s.time_s() - t_start);
       run.forces.travel_m.push_back(speed_m_per_s * (s.time_s() - t_start));
       run.forces.draft_N.push_back(-whole * sum.x() / n);
@@ -208,14 +211,13 @@ void record_forces(dem::System& s, int tine, const PlacedTine& placed, const Fid
       run.forces.draft_back_N.push_back(-whole * back_fx / n);
       for (std::size_t p = 0; p < parts; ++p) run.forces.part_draft_N[p].push_back(-whole * part_fx[p] / n);
       sum.setZero();
-      front_fx = back_fx = 0;
+      front_fx = back_fx = in_sample_s = 0;
       std::fill(part_fx.begin(), part_fx.end(), 0.0);
-      in_sample = 0;
+      if (progress && run.forces.t_s.size() % 10 == 0) progress("tine", (s.time_s() - t_start) / duration_s);
     }
-    if (frames && k % per_frame == 0) frames->write(s);
-    if (progress && k % (per_sample * 10) == 0) progress("tine", static_cast<double>(k) / steps);
+    if (frames && s.time_s() - t_start >= next_frame_s - 0.5 * w) frames->write(s), next_frame_s += kFrameInterval_s;
   }
-  run.sphere_steps = steps * static_cast<long>(s.sphere_count());
+  run.sphere_steps = run.steps.steps * static_cast<long>(s.sphere_count());
   run.contacts_at_end = s.surface_load(tine).contacts;
   run.stretch = measure_stretch(run.forces, stretch);
   run.steady = find_steady_window(run.forces.t_s, run.forces.draft_N, steady);
@@ -238,6 +240,7 @@ struct SavedBed {
   long sphere_steps = 0;
   double wall_s = 0;
   FactoryState factory;
+  StepLog steps;
 };
 
 std::filesystem::path saved_checkpoint(const std::filesystem::path& stem, int generation) {
@@ -250,10 +253,11 @@ void write_saved_bed(const std::filesystem::path& stem, const dem::System& s, co
   s.write_checkpoint(saved_checkpoint(stem, b.generation));
   std::ostringstream out;
   out.precision(17);
-  out << "draftlab-bed-progress/1\nstage=" << b.stage << "\ngeneration=" << b.generation << "\ntime_s=" << b.time_s
+  out << "draftlab-bed-progress/2\nstage=" << b.stage << "\ngeneration=" << b.generation << "\ntime_s=" << b.time_s
       << "\nbodies=" << b.bodies << "\nsphere_steps=" << b.sphere_steps << "\nwall_s=" << b.wall_s
       << "\nfactory_created=" << b.factory.created << "\nfactory_failed=" << b.factory.failed
-      << "\nfactory_rng=" << b.factory.rng << "\n";
+      << "\nfactory_rng=" << b.factory.rng << "\nsteps=" << b.steps.steps << "\nmin_step_s=" << b.steps.min_step_s
+      << "\nmax_stability_ratio=" << b.steps.max_stability_ratio << "\n";
   write_file_replacing(saved_state(stem), out.str());
 }
 
@@ -262,7 +266,7 @@ void write_saved_bed(const std::filesystem::path& stem, const dem::System& s, co
 std::optional<std::pair<SavedBed, dem::System>> read_saved_bed(const std::filesystem::path& stem) {
   std::ifstream in(saved_state(stem));
   std::string line;
-  if (!in || !std::getline(in, line) || line != "draftlab-bed-progress/1") return std::nullopt;
+  if (!in || !std::getline(in, line) || line != "draftlab-bed-progress/2") return std::nullopt;
   std::map<std::string, std::string> v;
   while (std::getline(in, line)) {
     const auto eq = line.find('=');
@@ -278,6 +282,7 @@ std::optional<std::pair<SavedBed, dem::System>> read_saved_bed(const std::filesy
     b.sphere_steps = std::stol(v.at("sphere_steps"));
     b.wall_s = std::stod(v.at("wall_s"));
     b.factory = {v.at("factory_rng"), std::stol(v.at("factory_created")), std::stol(v.at("factory_failed"))};
+    b.steps = {std::stol(v.at("steps")), std::stod(v.at("min_step_s")), std::stod(v.at("max_stability_ratio"))};
     if ((b.stage != "fill" && b.stage != "settled") || (b.generation != 0 && b.generation != 1)) return std::nullopt;
     dem::System s = dem::System::read_checkpoint(saved_checkpoint(stem, b.generation));
     if (s.time_s() != b.time_s || static_cast<long>(s.body_count()) != b.bodies) return std::nullopt;
@@ -357,7 +362,7 @@ Bed make_bed_around(const Fidelity& f, const ContactParameters& p, int threads, 
   auto last_save = std::chrono::steady_clock::now();
   auto save = [&](const std::string& stage) {
     saved = {stage, 1 - saved.generation, s.time_s(), static_cast<long>(s.body_count()), bed.info.sphere_steps,
-             wall_before + seconds_since(t0), factory.state()};
+             wall_before + seconds_since(t0), factory.state(), bed.info.steps};
     write_saved_bed(saves->stem, s, saved);
     last_save = std::chrono::steady_clock::now();
   };
@@ -375,6 +380,7 @@ Bed make_bed_around(const Fidelity& f, const ContactParameters& p, int threads, 
     s = std::move(resumed->second);
     s.set_threads(threads);
     bed.info.sphere_steps = saved.sphere_steps;
+    bed.info.steps = saved.steps;
     wall_before = saved.wall_s;
     if (progress) progress("resume", static_cast<double>(factory.created() + factory.failed()) / count);
   } else {
@@ -389,14 +395,14 @@ Bed make_bed_around(const Fidelity& f, const ContactParameters& p, int threads, 
     const double clear_s = f.fill_velocity_m_per_s > 0 ? 2 * rb / f.fill_velocity_m_per_s : 0.01;
     const double interval = std::clamp(clear_s, s.time_step_s(), 0.01);
     while (!factory.finished()) {
-      run_for(s, interval, bed.info.sphere_steps, {}, "fill");
+      run_for(s, f, interval, bed.info, {}, "fill");
       add_due(s.time_s());
       if (saves && seconds_since(last_save) >= saves->every_s) save("fill");
       if (progress) progress("fill", static_cast<double>(factory.created() + factory.failed()) / count);
     }
   }
   if (!settled) {
-    run_for(s, f.settle_time_s, bed.info.sphere_steps, progress, "settle");
+    run_for(s, f, f.settle_time_s, bed.info, progress, "settle");
     if (saves) save("settled");
   }
   const double top = bed_top_m(s, f);
@@ -405,7 +411,7 @@ Bed make_bed_around(const Fidelity& f, const ContactParameters& p, int threads, 
                              std::to_string(f.bed_height_m) + " m (" + std::to_string(s.body_count()) + " particles in the bin, " +
                              std::to_string(count) + " planned, " + std::to_string(factory.failed()) + " not placed)");
   s.remove_bodies([&](const dem::BodyState& b) { return b.position.z() > f.bed_height_m; });
-  run_for(s, f.relax_time_s, bed.info.sphere_steps, progress, "relax");
+  run_for(s, f, f.relax_time_s, bed.info, progress, "relax");
   bed.info.surface_z_m = bed_top_m(s, f);
   bed.info.bulk_density_kg_per_m3 = core_bulk_density(s, f, bed.info.surface_z_m);
   bed.info.particles = static_cast<long>(s.body_count());
@@ -445,7 +451,7 @@ Bed with_layer(Bed bed, const Fidelity& f, const Progress& progress) {
   bed.layer = add_layer_soil(bed.system, bed.contact, f, f.particle_radius_m, {bed.soil, bed.steel});
   const double below_z = bed.info.surface_z_m - f.layer_depth_m;
   bed.system.set_material([&](const dem::BodyState& b) { return b.position.z() < below_z; }, bed.layer);
-  run_for(bed.system, f.relax_time_s, bed.info.sphere_steps, progress, "relax");
+  run_for(bed.system, f, f.relax_time_s, bed.info, progress, "relax");
   bed.info.surface_z_m = bed_top_m(bed.system, f);
   bed.info.bulk_density_kg_per_m3 = core_bulk_density(bed.system, f, bed.info.surface_z_m);
   return bed;
@@ -466,7 +472,7 @@ void remove_saved_bed(const std::filesystem::path& stem) {
 
 Bed bed_from_cache(const std::filesystem::path& dir, const Fidelity& f, const ContactParameters& p, int threads,
                    const Progress& progress, double save_every_s) {
-  const std::string key = cache_key({{"bed", describe_bed(f)}, {"contact", contact_text(p)}, {"version", "bed/3"},
+  const std::string key = cache_key({{"bed", describe_bed(f)}, {"contact", contact_text(p)}, {"version", "bed/4"},
                                      {"model_source", model_source_id()}});
   const std::filesystem::path ckpt = dir / ("bed_" + fnv1a_hex(key) + ".dlckpt");
   PredictionCache info_cache(dir);
@@ -482,6 +488,7 @@ Bed bed_from_cache(const std::filesystem::path& dir, const Fidelity& f, const Co
     bed.info.particles = static_cast<long>(info->at("particles"));
     bed.info.spheres = static_cast<long>(info->at("spheres"));
     bed.info.factory_failed = static_cast<long>(info->at("factory_failed"));
+    bed.info.steps = {static_cast<long>(info->at("steps")), info->at("min_step_s"), info->at("max_stability_ratio")};
     return bed;
   }
   // A bed of the `thesis` preset fills for tens of hours: saved as it goes, a killed run resumes.
@@ -502,7 +509,10 @@ Bed bed_from_cache(const std::filesystem::path& dir, const Fidelity& f, const Co
                          {"spheres", static_cast<double>(bed.info.spheres)},
                          {"factory_failed", static_cast<double>(bed.info.factory_failed)},
                          {"wall_s", bed.info.wall_s},
-                         {"sphere_steps", static_cast<double>(bed.info.sphere_steps)}};
+                         {"sphere_steps", static_cast<double>(bed.info.sphere_steps)},
+                         {"steps", static_cast<double>(bed.info.steps.steps)},
+                         {"min_step_s", bed.info.steps.min_step_s},
+                         {"max_stability_ratio", bed.info.steps.max_stability_ratio}};
   if (bed.layer >= 0) info["layer"] = bed.layer;
   info_cache.store(key, info);
   remove_saved_bed(stem);

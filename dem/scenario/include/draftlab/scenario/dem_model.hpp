@@ -22,7 +22,7 @@ namespace draftlab::scenario {
 
 // Bumped when a change to the scenarios or the engine changes results, so old cache entries
 // are not served.
-inline constexpr const char* kScenarioVersion = "scenario/2";
+inline constexpr const char* kScenarioVersion = "scenario/3";
 
 // Where a study stands while a treatment is simulated, for a display the caller owns (app/'s
 // progress line): the library reports, it never draws.

@@ -23,7 +23,9 @@ struct Fidelity {
   // Surface energy is multiplied by (R / 4 mm)^2 so that the ratio of JKR pull-off (~R) to
   // weight (~R^3) stays the thesis's for coarser particles (the granular Bond number).
   bool scale_surface_energy = true;
-  double time_step_fraction = 0.2;  // of the Rayleigh step (Table 5.9)
+  double time_step_fraction = 0.2;  // of the Rayleigh step (Table 5.9): the longest step
+  // Each loaded step is kept near this fraction of the contacts' stable step (keep_step_stable).
+  double stable_step_fraction = 0.7;
   // The engine aborts a run when an overlap exceeds this fraction of the smaller radius (its
   // guard against a blow-up; dem::Settings::overlap_limit).
   double overlap_limit = 0.25;

@@ -74,14 +74,6 @@ dem::Interaction smooth_lab_wall(const ContactParameters& p, const Fidelity& f, 
 // the preset's particle density).
 double lab_time_step_s(const Fidelity& f);
 
-// Under a platen or a lab's stresses the Hertz contacts stiffen until the preset's step (a
-// fraction of the Rayleigh step, which knows nothing of the stress) no longer holds the spheres'
-// damped rotation stable: they spin up and a frictional packing shears like a frictionless one.
-// Called before each step of a loaded sample: when the step exceeds 85 % of the contacts' stable
-// step (dem::System::contact_time_step_s), it is lowered to 70 % of it; when it is below half of
-// it, raised to 70 % of it, never above the preset's step.
-void keep_step_stable(dem::System& s, double preset_step_s);
-
 // Rains the preset's particles into the container, settles, compresses and unloads. Throws
 // std::runtime_error when the target cannot be reached (stress above max_stress_kPa).
 PreparedSample prepare_sample(const Fidelity& f, const ContactParameters& p, const Preparation& prep,

@@ -49,6 +49,25 @@ double tool_surface_energy_for_adhesion_J_per_m2(double adhesion_kPa, const Fide
 // holds 2.83314e-7 m3 as EDEM computed; scaled by `scale`. Mass from the union volume.
 dem::ClumpTemplate thesis_clump(double sphere_radius_m, double scale, double density_kg_per_m3);
 
+// The soil's step rule, for every loaded sample and bed (the lab's, the bin's fill and pass): under
+// stress the Hertz contacts stiffen until the preset's step (a fraction of the Rayleigh step, which
+// knows nothing of the stress) no longer holds the spheres' damped rotation stable; they spin up
+// and a frictional packing shears like a frictionless one (docs/studies/2026-12-21-soil-lab-tests.md).
+// Called before each step: when the step exceeds 85/70 of `fraction` (Fidelity::stable_step_fraction)
+// of the contacts' stable step (dem::System::contact_time_step_s), it is lowered to that fraction of
+// it; when it is below 50/70 of the fraction, raised to it, never above the preset's step.
+void keep_step_stable(dem::System& s, double preset_step_s, double fraction = 0.7);
+
+// The steps a run took under keep_step_stable: how many, the shortest, and the largest ratio of a
+// step to the stable step of the contacts it made (below 1: every step was stable).
+struct StepLog {
+  long steps = 0;
+  double min_step_s = 0;
+  double max_stability_ratio = 0;
+  // One stable step of s (keep_step_stable, then the step), logged.
+  void step(dem::System& s, double preset_step_s, double fraction);
+};
+
 // Radius of the sphere enclosing one particle of the preset at scale 1.
 double bounding_radius_m(const Fidelity& f, double sphere_radius_m);
 

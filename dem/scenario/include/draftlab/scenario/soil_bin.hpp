@@ -14,6 +14,7 @@
 #include "draftlab/dem/system.hpp"
 #include "draftlab/scenario/calibration.hpp"
 #include "draftlab/scenario/fidelity.hpp"
+#include "draftlab/scenario/soil.hpp"
 #include "draftlab/scenario/steady_state.hpp"
 #include "draftlab/scenario/tine.hpp"
 
@@ -29,6 +30,7 @@ struct BedInfo {
   long factory_failed = 0;           // particles the factory could not place
   double wall_s = 0;                 // to make it (0 when read from the checkpoint)
   long sphere_steps = 0;
+  StepLog steps;                     // the making's steps (keep_step_stable), also from the cache
 };
 
 struct Bed {
@@ -51,7 +53,8 @@ double mean_particle_volume_m3(const Fidelity& f);
 // Fidelity::fill_solid_fraction, with 8 % spare to skim.
 long planned_bed_particles(const Fidelity& f);
 
-// The bed's time step: the preset's fraction of the smallest particle's Rayleigh step (Table 5.9).
+// The bed's and the pass's longest time step: the preset's fraction of the smallest particle's
+// Rayleigh step (Table 5.9); each step is kept within the contacts' stable step (keep_step_stable).
 double bed_time_step_s(const Fidelity& f);
 
 // Where a bed being made is saved, so that a killed run resumes: STEM.state and two alternating
@@ -159,6 +162,7 @@ struct TineRun {
   long removed_for_slot = 0;  // particles taken out where the tine is put in (those it would overlap)
   int contacts_at_end = 0;    // particle contacts on the tine in the last step
   double max_overlap_ratio = 0;  // largest overlap / radius of any contact during the run
+  StepLog steps;                 // the pass's steps, each within the contacts' stable step
 };
 
 // Validates the treatment against the bed (InputError naming depth_cm, speed_kph or rake_deg),

@@ -1,7 +1,5 @@
 #include "ranks.hpp"
 
-#include <unistd.h>
-
 #include <chrono>
 #include <functional>
 #include <cmath>
@@ -11,20 +9,13 @@
 #include <sstream>
 #include <string>
 
+#include "draftlab/core/time.hpp"
 #include "draftlab/scenario/cache.hpp"
+#include "progress.hpp"
 
 namespace draftlab::app {
 
 namespace {
-
-std::string seconds_text(double s) {
-  std::ostringstream o;
-  const long t = std::lround(s);
-  if (t >= 3600) o << t / 3600 << " h " << (t % 3600) / 60 << " min";
-  else if (t >= 60) o << t / 60 << " min " << t % 60 << " s";
-  else o << t << " s";
-  return o.str();
-}
 
 std::string treatment_text(const Treatment& t) {
   std::ostringstream o;
@@ -68,7 +59,7 @@ class DemJobs : public dist::Jobs {
       bed_s += models_[i]->stats().bed_wall_s - start_[i].bed_wall_s;
       pass_s += models_[i]->stats().pass_wall_s - start_[i].pass_wall_s;
     }
-    return "making beds " + seconds_text(bed_s) + ", passes " + seconds_text(pass_s);
+    return "making beds " + duration_text(bed_s) + ", passes " + duration_text(pass_s);
   }
   const Treatment& at(int job) const { return jobs_.at(static_cast<std::size_t>(job)).second; }
   const scenario::DemDraftModel& model_of(int job) const { return *jobs_.at(static_cast<std::size_t>(job)).first; }
@@ -96,21 +87,22 @@ class StudyLine {
     } else if (e.kind == K::finished) {
       running_.erase(e.rank);
       ++done_, ++ran_, run_s_ += e.seconds;
-      what << "rank " << e.rank << " simulated " << label_(e.job) << " in " << seconds_text(e.seconds);
+      what << "rank " << e.rank << " simulated " << label_(e.job) << " in " << duration_text(e.seconds);
     } else {
       running_.erase(e.rank);
       what << "rank " << e.rank << " failed: " << e.text;
     }
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     std::ostringstream line;
-    line << (tty_ ? "\r" : "") << "[" << what_ << " " << done_ << "/" << count_ << ", " << size_ << " ranks, "
-         << running_.size() << " running] " << what.str() << "; elapsed " << seconds_text(elapsed);
+    line << "[" << what_ << " " << done_ << "/" << count_ << ", " << size_ << " ranks, " << running_.size()
+         << " running] " << what.str() << "; elapsed " << duration_text(elapsed);
     const int left = count_ - done_;
     if (ran_ > 0 && left > 0)
-      line << ", ETA " << seconds_text(run_s_ / ran_ * std::ceil(static_cast<double>(left) / size_));
-    line << (tty_ ? "\x1b[K" : "\n");
-    if (tty_ || e.kind != K::started) {
-      std::fputs(line.str().c_str(), stderr);
+      line << ", ETA " << duration_text(run_s_ / ran_ * std::ceil(static_cast<double>(left) / size_));
+    if (status_.drawing()) {
+      status_.show(line.str());
+    } else if (e.kind != K::started) {
+      std::fprintf(stderr, "%s\n", line.str().c_str());
       std::fflush(stderr);
     }
   }
@@ -124,7 +116,7 @@ class StudyLine {
   int ran_ = 0;
   double run_s_ = 0;
   std::map<int, int> running_;
-  bool tty_ = isatty(fileno(stderr)) != 0;
+  ProgressLine status_{stderr};
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
@@ -174,10 +166,10 @@ void print_rank_reports(std::FILE* to, const std::string& what, const dist::Shar
   if (!to) return;
   for (const auto& one : r.ranks)
     std::fprintf(to, "[%s] rank %d (%s): %zu simulated in %s%s%s%s; %s%swaiting at the end %s, %s in all%s%s\n",
-                 what.c_str(), one.rank, one.host.c_str(), one.jobs_run.size(), seconds_text(one.run_s).c_str(),
+                 what.c_str(), one.rank, one.host.c_str(), one.jobs_run.size(), duration_text(one.run_s).c_str(),
                  one.note.empty() ? "" : " (", one.note.c_str(), one.note.empty() ? "" : ")",
-                 what == "dem" ? "beds phase " : "", what == "dem" ? (seconds_text(one.prepare_s) + ", ").c_str() : "",
-                 seconds_text(one.wait_s).c_str(), seconds_text(one.wall_s).c_str(),
+                 what == "dem" ? "beds phase " : "", what == "dem" ? (duration_text(one.prepare_s) + ", ").c_str() : "",
+                 duration_text(one.wait_s).c_str(), duration_text(one.wall_s).c_str(),
                  one.failure.empty() ? "" : "; failed: ", one.failure.c_str());
   for (const int silent : r.silent_ranks)
     std::fprintf(to, "[%s] rank %d sent no report (it died?): rank 0 simulated what it left\n", what.c_str(), silent);
@@ -206,10 +198,10 @@ void DemShare::share(const std::vector<DemWork>& work, const Soil& soil, bool ev
 
 void DemShare::report(std::FILE* to, OneRank one_rank) const {
   if (!model_.dem || !to) return;
-  const bool tty = isatty(fileno(to)) != 0;
+  const char* clear = ProgressLine(to).clear_prefix();
   if (team().size() == 1) {
     if (one_rank == OneRank::summary_and_cache_use)
-      std::fprintf(to, "%s[dem] %s\n", tty ? "\r\x1b[K" : "", model_.dem->summary().c_str());
+      std::fprintf(to, "%s[dem] %s\n", clear, model_.dem->summary().c_str());
     if (one_rank != OneRank::nothing) report_cache_use(model_, command_, to);
     return;
   }
@@ -221,8 +213,8 @@ void DemShare::report(std::FILE* to, OneRank one_rank) const {
   double wall = 0;
   for (const auto& r : result_.ranks) wall = std::max(wall, r.wall_s);
   std::fprintf(to, "%s[dem] %d treatments (%d %s each) on %d ranks: %d simulated, %d cached; done in %s\n",
-               tty ? "\r\x1b[K" : "", treatments_, model_.dem->beds(), model_.dem->beds() == 1 ? "bed" : "beds",
-               team().size(), simulated, result_.stored_at_start, seconds_text(wall).c_str());
+               clear, treatments_, model_.dem->beds(), model_.dem->beds() == 1 ? "bed" : "beds",
+               team().size(), simulated, result_.stored_at_start, duration_text(wall).c_str());
   print_rank_reports(to, "dem", result_);
   std::fprintf(to, "draftlab %s: dem: %d simulated, %d from the cache\n", command_, simulated,
                treatments_ - simulated);

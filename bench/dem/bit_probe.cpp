@@ -16,10 +16,10 @@ int main(int argc, char** argv) {
   int soil = s.add_material({"soil", 1e7, 0.25, 1818});
   int clay = s.add_material({"clay", 5e6, 0.3, 1500});
   int steel = s.add_material({"steel", 7e10, 0.3, 7850});
-  s.set_interaction(soil, soil, {.restitution = 0.3, .static_friction = 0.4, .rolling_friction = 0.05, .cohesion = Cohesion::jkr, .surface_energy_J_per_m2 = 5.0, .rolling = Rolling::constant_torque});
+  s.set_interaction(soil, soil, {.restitution = 0.3, .static_friction = 0.4, .rolling_friction = 0.05, .surface_energy_J_per_m2 = 5.0, .rolling = Rolling::constant_torque, .normal = NormalLaw::jkr});
   s.set_interaction(clay, clay, {.restitution = 0.2, .static_friction = 0.5, .rolling_friction = 0.06, .cohesion = Cohesion::sjkr, .cohesion_energy_density_J_per_m3 = 5e4, .rolling = Rolling::epsd2});
   s.set_interaction(soil, clay, {.restitution = 0.4, .static_friction = 0.3});
-  s.set_interaction(soil, steel, {.restitution = 0.3, .static_friction = 0.4, .cohesion = Cohesion::jkr, .surface_energy_J_per_m2 = 3.0});
+  s.set_interaction(soil, steel, {.restitution = 0.3, .static_friction = 0.4, .surface_energy_J_per_m2 = 3.0, .normal = NormalLaw::jkr});
   s.set_interaction(clay, steel, {.restitution = 0.3, .static_friction = 0.4, .rolling_friction = 0.05, .cohesion = Cohesion::sjkr, .cohesion_energy_density_J_per_m3 = 2e4, .rolling = Rolling::epsd2});
   s.set_interaction(steel, steel, {});
   s.add_box({-0.05, -0.03, 0}, {0.05, 0.03, 0.2}, steel, true);

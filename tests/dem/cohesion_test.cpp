@@ -20,22 +20,20 @@ constexpr double kR = 0.004;
 constexpr double kGamma = 5.0;  // thesis surface energy, J/m2 (Appendix C choice)
 
 Interaction jkr(double e) {
-  return {.restitution = e, .static_friction = 0.4, .rolling_friction = 0, .cohesion = Cohesion::jkr,
-          .surface_energy_J_per_m2 = kGamma};
+  return {.restitution = e, .static_friction = 0.4, .rolling_friction = 0, .surface_energy_J_per_m2 = kGamma,
+          .normal = NormalLaw::jkr};
 }
 
-// JKR is a normal law (NormalLaw::jkr); Cohesion::jkr, the older spelling, selects the same law,
-// its reach is the critical gap -delta_c, and a cohesion law beside it is refused.
+// JKR is a normal law (NormalLaw::jkr), not a cohesion added to Hertz: its reach is the critical
+// gap -delta_c, and a cohesion law beside it is refused.
 TEST(Jkr, IsANormalLawWithItsOwnReach) {
   const Material soil{"soil", 1e7, 0.25, 1818};
   Interaction as_normal{.restitution = 0.3};
   as_normal.normal = NormalLaw::jkr;
   as_normal.surface_energy_J_per_m2 = kGamma;
   const PairCoefficients a = pair_coefficients(soil, soil, as_normal);
-  const PairCoefficients b = pair_coefficients(soil, soil, jkr(0.3));
   EXPECT_EQ(a.normal, NormalLaw::jkr);
-  EXPECT_EQ(b.normal, NormalLaw::jkr);
-  EXPECT_EQ(b.cohesion, Cohesion::none);
+  EXPECT_EQ(a.cohesion, Cohesion::none);
   EXPECT_EQ(contact::reach(a, kR), -contact::jkr_critical_overlap(a.E_eff, kR, kGamma));
   EXPECT_GT(contact::reach(a, kR), 0.0);
   EXPECT_EQ(contact::reach(pair_coefficients(soil, soil, {}), kR), 0.0);  // Hertz acts only in contact
@@ -179,8 +177,8 @@ namespace draftlab::dem {
 // part is the dashpot, 2 sqrt(5/6) |beta| sqrt(S_n m*) v (EDEM's Hertz-Mindlin damping).
 TEST(Jkr, DashpotStiffnessFromTheContactRadiusOrTheOverlap) {
   const Material soil{"soil", 1e7, 0.25, 1818};
-  Interaction in{.restitution = 0.2, .static_friction = 0.4, .cohesion = Cohesion::jkr,
-                 .surface_energy_J_per_m2 = 48.8};
+  Interaction in{.restitution = 0.2, .static_friction = 0.4, .surface_energy_J_per_m2 = 48.8,
+                 .normal = NormalLaw::jkr};
   const double r_eff = 0.00625, m_eff = 0.0075, v = 0.1;
   for (bool from_overlap : {false, true}) {
     in.jkr_dashpot_from_overlap = from_overlap;

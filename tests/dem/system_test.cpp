@@ -26,8 +26,8 @@ System make_pile(int threads) {
   const int soil = s.add_material(testing::soil());
   const int steel = s.add_material(testing::steel());
   s.set_interaction(soil, soil, {.restitution = 0.2, .static_friction = 0.4, .rolling_friction = 0.06,
-                                 .cohesion = Cohesion::jkr, .surface_energy_J_per_m2 = 5.0,
-                                 .rolling = Rolling::constant_torque});
+                                 .surface_energy_J_per_m2 = 5.0, .rolling = Rolling::constant_torque,
+                                 .normal = NormalLaw::jkr});
   s.set_interaction(soil, steel, {.restitution = 0.3, .static_friction = 0.5, .rolling_friction = 0.05,
                                   .cohesion = Cohesion::sjkr, .cohesion_energy_density_J_per_m3 = 5e4,
                                   .rolling = Rolling::epsd2});
@@ -113,6 +113,23 @@ TEST(Checkpoint, CorruptFileIsAnInputError) {
     out << "DLDEMCK3 and then nothing useful";
   }
   EXPECT_THROW(System::read_checkpoint(file), InputError);
+}
+
+// A checkpoint from a build that also spelt JKR as a cohesion (material.hpp: Cohesion value 1
+// beside a Hertz normal, the bytes every cohesive bed was written with) reads as NormalLaw::jkr.
+TEST(Checkpoint, JkrWrittenAsACohesionReadsAsTheJkrNormalLaw) {
+  Interaction old_spelling{.surface_energy_J_per_m2 = 5.0};
+  old_spelling.cohesion = static_cast<Cohesion>(1);
+  auto t = testing::make_system(old_spelling);
+  const auto file = std::filesystem::path(DRAFTLAB_BINARY_DIR) / "tests" / "dem" / "old_jkr.dlckpt";
+  t.system.write_checkpoint(file);
+  const System read = System::read_checkpoint(file);
+  const auto in = read.interaction(t.soil, t.soil);
+  ASSERT_TRUE(in.has_value());
+  EXPECT_EQ(in->normal, NormalLaw::jkr);
+  EXPECT_EQ(in->cohesion, Cohesion::none);
+  EXPECT_EQ(read.coefficients(t.soil, t.steel).normal, NormalLaw::jkr);
+  EXPECT_EQ(read.coefficients(t.soil, t.steel).gamma, 5.0);
 }
 
 TEST(TimeStep, StepsAboveHalfTheRayleighStepAreRefused) {
@@ -210,7 +227,7 @@ TEST(Setup, RemovedBodiesLeaveTheOthersAndTheirIds) {
 // after 100 empty steps then falls freely: z - z0 = -g t^2 / 2 from its own start (velocity
 // Verlet is exact for constant acceleration).
 TEST(Setup, AnEmptySystemStepsAndTakesParticlesLater) {
-  auto t = testing::make_system({.cohesion = Cohesion::jkr, .surface_energy_J_per_m2 = 5.0}, {0, 0, -9.81});
+  auto t = testing::make_system({.surface_energy_J_per_m2 = 5.0, .normal = NormalLaw::jkr}, {0, 0, -9.81});
   t.system.add_box({-0.1, -0.1, -1}, {0.1, 0.1, 0.1}, t.steel);
   t.system.set_time_step(1e-5);
   t.system.run(100);

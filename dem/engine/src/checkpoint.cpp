@@ -74,6 +74,15 @@ class Reader {
   std::string file_;
 };
 
+// Checkpoints written while JKR was also spelt as a cohesion (Cohesion value 1 beside a Hertz
+// normal) hold the same pair as NormalLaw::jkr: read so, the bed goes on as the one written.
+void read_old_jkr_spelling(Interaction& in) {
+  if (static_cast<int>(in.cohesion) == 1) {
+    in.cohesion = Cohesion::none;
+    in.normal = NormalLaw::jkr;
+  }
+}
+
 // One list of every field, used for both directions so that writing and reading cannot diverge.
 template <class IO>
 void fields(IO& io, System::Impl& s) {
@@ -96,6 +105,7 @@ void fields(IO& io, System::Impl& s) {
       if (has) {
         if (!in) in = Interaction{};
         io.pod(*in);
+        if constexpr (std::is_same_v<IO, Reader>) read_old_jkr_spelling(*in);
       } else {
         in.reset();
       }

@@ -58,8 +58,8 @@ PairCoefficients pair_coefficients(const Material& a, const Material& b, const I
   c.tangential_ratio = std::sqrt(4.0 * c.G_eff / c.E_eff);
   c.mu_s = in.static_friction;
   c.mu_r = in.rolling_friction;
-  c.normal = in.cohesion == Cohesion::jkr ? NormalLaw::jkr : in.normal;
-  c.cohesion = in.cohesion == Cohesion::sjkr ? Cohesion::sjkr : Cohesion::none;
+  c.normal = in.normal;
+  c.cohesion = in.cohesion;
   c.gamma = in.surface_energy_J_per_m2;
   c.k_cohesion = in.cohesion_energy_density_J_per_m3;
   c.rolling = in.rolling_friction > 0 ? in.rolling : Rolling::none;

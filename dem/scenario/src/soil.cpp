@@ -4,6 +4,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "draftlab/core/error.hpp"
+
 namespace draftlab::scenario {
 namespace {
 
@@ -30,7 +32,7 @@ dem::Interaction soil_interaction(const ContactParameters& p, const Fidelity& f,
   in.static_friction = p.static_friction;
   in.rolling_friction = p.rolling_friction;
   in.rolling = dem::Rolling::constant_torque;
-  in.cohesion = p.surface_energy_J_per_m2 > 0 ? dem::Cohesion::jkr : dem::Cohesion::none;
+  if (p.surface_energy_J_per_m2 > 0) in.normal = dem::NormalLaw::jkr;
   const double k = particle_radius_m / kThesisRadius;
   in.surface_energy_J_per_m2 = p.surface_energy_J_per_m2 * (f.scale_surface_energy ? k * k : 1.0);
   if (p.normal_law == "eepa") {
@@ -89,7 +91,11 @@ int add_tine_material(dem::System& s, const ContactParameters& p, const Fidelity
   const int tine = s.add_material(m);
   dem::Interaction in = soil_interaction(p, f, particle_radius_m);
   in.surface_energy_J_per_m2 = f.tool_surface_energy_J_per_m2;  // at the particles' size, not scaled again
-  in.cohesion = in.surface_energy_J_per_m2 > 0 ? dem::Cohesion::jkr : dem::Cohesion::none;
+  // The tine's adhesion is JKR's surface energy; an EEPA soil carries its own adhesion and takes none beside it.
+  if (in.normal == dem::NormalLaw::eepa && in.surface_energy_J_per_m2 > 0)
+    throw InputError({.field = "tool_adhesion"}, "EEPA carries its own adhesion: a tine surface energy cannot be set beside it");
+  in.normal = in.surface_energy_J_per_m2 > 0 ? dem::NormalLaw::jkr
+              : in.normal == dem::NormalLaw::jkr ? dem::NormalLaw::hertz : in.normal;
   s.set_interaction(ids.soil, tine, in);
   if (layer >= 0) s.set_interaction(layer, tine, in);
   dem::Interaction steel = in;

@@ -19,11 +19,11 @@ enum class NormalLaw {
   eepa,   // Edinburgh Elasto-Plastic Adhesion (Thakur et al. 2014): plastic loading, adhesion growing with it
 };
 
-// An attraction added to the normal law (contact/cohesion/).
+// An attraction added to the normal law (contact/cohesion/). The values are a checkpoint's bytes:
+// 1, once JKR, is read as NormalLaw::jkr (checkpoint.cpp) and never reused.
 enum class Cohesion {
-  none,
-  jkr,   // the same as normal = NormalLaw::jkr (JKR is a normal law; kept for existing callers)
-  sjkr,  // LIGGGHTS's simplified JKR: F = k A (cohesion energy density times contact area)
+  none = 0,
+  sjkr = 2,  // LIGGGHTS's simplified JKR: F = k A (cohesion energy density times contact area)
 };
 
 enum class Rolling {
@@ -76,7 +76,7 @@ struct PairCoefficients {
   double mu_s = 0;
   double mu_r = 0;
   NormalLaw normal = NormalLaw::hertz;
-  Cohesion cohesion = Cohesion::none;  // none or sjkr (JKR is a normal law here)
+  Cohesion cohesion = Cohesion::none;
   double gamma = 0;        // surface energy (JKR)
   double k_cohesion = 0;   // cohesion energy density (SJKR)
   Rolling rolling = Rolling::none;

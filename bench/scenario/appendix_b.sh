@@ -15,18 +15,11 @@
 # WORK (default /tmp/draftlab-appendix-b), so an interrupted run resumes; delete it to start again.
 # When the calibration finds no parameter set or a treatment gives no steady state, the row for
 # the DEM says so (no number is made up) and the script exits 1.
-set -euo pipefail
-cd "$(dirname "$0")/../.."
-build=${1:-build}
-exe=$build/app/draftlab
-read -ra launch <<< "${LAUNCH:-}"  # e.g. mpirun -np 4: the ranks share the DEM's treatments (docs/reference/mpi.md)
-[ -x "$exe" ] || { echo "build $exe first" >&2; exit 2; }
-fidelity=${FIDELITY:-fast}
+source "$(dirname "$0")/common.sh"  # exe, launch, fidelity, results (at the repository root)
 threads=${THREADS:-1}
 work=${WORK:-/tmp/draftlab-appendix-b}
 data=data/thesis/thesis_appendix_b_specific_draft.csv
-results=bench/scenario/results
-mkdir -p "$results" "$work"
+mkdir -p "$work"
 summary=$results/appendix_b.csv
 calibration=${CALIBRATION:-$work/calibration-$fidelity.txt}
 

@@ -10,17 +10,10 @@
 # Writes bench/scenario/results/tine_trends_FIDELITY.csv (the predict output) and _run.txt; the
 # cache in WORK (default /tmp/draftlab-tine-trends) lets an interrupted run resume. Exit 1 when a
 # trend does not hold (the rows are kept).
-set -euo pipefail
-cd "$(dirname "$0")/../.."
-build=${1:-build}
-exe=$build/app/draftlab
-read -ra launch <<< "${LAUNCH:-}"  # e.g. mpirun -np 4: the ranks share the DEM's treatments (docs/reference/mpi.md)
-[ -x "$exe" ] || { echo "build $exe first" >&2; exit 2; }
-fidelity=${FIDELITY:-fast}
+source "$(dirname "$0")/common.sh"  # exe, launch, fidelity, results (at the repository root)
 speed=${SPEED:-5}
 work=${WORK:-/tmp/draftlab-tine-trends}
-results=bench/scenario/results
-mkdir -p "$results" "$work"
+mkdir -p "$work"
 sheet=$work/sheet.csv
 echo "block,speed_kph,rake_deg,depth_cm" > "$sheet"
 for rake in 30 45 60 75; do for depth in 15 25 40; do echo "1,$speed,$rake,$depth" >> "$sheet"; done; done

@@ -2,10 +2,15 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <filesystem>
+#include <map>
+#include <optional>
 #include <set>
 
 #include "command.hpp"
+#include "ranks.hpp"
 #include "draftlab/core/error.hpp"
+#include "draftlab/dist/share.hpp"
 #include "draftlab/scenario/cache.hpp"
 #include "draftlab/scenario/soil_lab_report.hpp"
 
@@ -37,6 +42,109 @@ std::string figures_json(const scenario::SoilFigures& f) {
   return indented;
 }
 
+std::string numbers_text(const std::vector<double>& v) {
+  std::string s;
+  for (double x : v) {
+    if (!s.empty()) s += ',';
+    s += scenario::key_number(x);
+  }
+  return s;
+}
+
+// The lab runs of one calibration (every test the targets need, for one parameter set), kept in
+// the prediction cache (--cache) under every input that shapes them, so that a rerun resumes and
+// mpirun's ranks share the screen: its sets are independent (the optimiser's follow each other).
+class SoilLabRuns : public dist::Jobs {
+ public:
+  SoilLabRuns(const scenario::Calibration& cal, std::set<std::string> wanted, int threads,
+              std::optional<std::filesystem::path> dir, std::vector<scenario::ContactParameters> screen)
+      : cal_(cal), plan_(scenario::lab_plan_from(cal)), wanted_(std::move(wanted)), threads_(threads),
+        dir_(std::move(dir)), screen_(std::move(screen)) {}
+  struct Run {
+    scenario::SoilFigures figures;
+    double wall_s = 0;  // of the simulation, also when read back from the cache
+  };
+  Run result(const scenario::ContactParameters& c) const {
+    if (dir_)
+      if (auto v = scenario::PredictionCache(*dir_).find(key(c))) return from_values(*v);
+    scenario::Calibration trial = cal_;
+    trial.contact = c;
+    scenario::LabSetup setup = scenario::lab_setup_from(trial);
+    setup.threads = threads_;
+    const auto t0 = std::chrono::steady_clock::now();
+    Run r{scenario::run_soil_lab(setup, plan_, wanted_), 0};
+    r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (dir_) scenario::PredictionCache(*dir_).store(key(c), to_values(r));
+    return r;
+  }
+  int count() const override { return static_cast<int>(screen_.size()); }
+  bool stored(int job) const override { return scenario::PredictionCache(*dir_).find(key(set(job))).has_value(); }
+  std::filesystem::path lock_file(int job) const override {
+    auto p = scenario::PredictionCache(*dir_).entry_path(key(set(job)));
+    p += ".lock";
+    return p;
+  }
+  void run(int job) override { (void)result(set(job)); }
+  void prepare(int, int) override { std::filesystem::create_directories(*dir_); }
+  const scenario::ContactParameters& set(int job) const { return screen_.at(static_cast<std::size_t>(job)); }
+
+ private:
+  std::string key(const scenario::ContactParameters& c) const {
+    std::string wanted;
+    for (const auto& w : wanted_) {
+      if (!wanted.empty()) wanted += ',';
+      wanted += w;
+    }
+    return scenario::cache_key({{"kind", "soil-lab/1"},
+                                {"fidelity", scenario::describe(scenario::fidelity_preset(cal_.fidelity))},
+                                {"particle_density_kg_per_m3", scenario::key_number(cal_.particle_density_kg_per_m3)},
+                                {"lab_size", cal_.lab_size},
+                                {"preparation", cal_.bed_preparation},
+                                {"seed", std::to_string(cal_.lab_seed)},
+                                {"strength_test", plan_.strength_test},
+                                {"normal_stresses_kPa", numbers_text(plan_.normal_stresses_kPa)},
+                                {"confining_kPa", numbers_text(plan_.confining_kPa)},
+                                {"figures", wanted},
+                                {"contact", scenario::contact_text(c)},
+                                {"engine", DRAFTLAB_VERSION},
+                                {"model_source", scenario::model_source_id()}});
+  }
+  // A figure's value under its name, its standard error (when it has one) under NAME:se.
+  static std::map<std::string, double> to_values(const Run& r) {
+    std::map<std::string, double> v{{"wall_s", r.wall_s}};
+    for (const auto& [name, f] : r.figures) {
+      v["figure:" + name] = f.value;
+      if (f.has_standard_error) v["figure:" + name + ":se"] = f.standard_error;
+    }
+    return v;
+  }
+  static Run from_values(const std::map<std::string, double>& v) {
+    Run r;
+    r.wall_s = v.at("wall_s");
+    for (const auto& [k, x] : v) {
+      if (k.rfind("figure:", 0) != 0 || k.ends_with(":se")) continue;
+      const std::string name = k.substr(7);
+      scenario::Figure f{x, 0, false};
+      if (const auto se = v.find(k + ":se"); se != v.end()) f.standard_error = se->second, f.has_standard_error = true;
+      r.figures[name] = f;
+    }
+    return r;
+  }
+  scenario::Calibration cal_;
+  scenario::SoilLabPlan plan_;
+  std::set<std::string> wanted_;
+  int threads_;
+  std::optional<std::filesystem::path> dir_;
+  std::vector<scenario::ContactParameters> screen_;
+};
+
+std::string describe_run(const scenario::ContactParameters& c) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "gamma %g e %g mu_s %g mu_r %g", c.surface_energy_J_per_m2, c.restitution,
+                c.static_friction, c.rolling_friction);
+  return buf;
+}
+
 }  // namespace
 
 int cmd_calibrate_soil(const QStringList& args) {
@@ -61,6 +169,10 @@ int cmd_calibrate_soil(const QStringList& args) {
   p.addOption({"max-runs", "most simulations (each: every test the targets need)", "n", "30"});
   p.addOption({"seed", "the samples' factory seed", "n", "1"});
   p.addOption({"threads", "OpenMP threads (0: the default)", "n", "0"});
+  p.addOption({"cache",
+               "keep each run's figures in this folder, so that a rerun resumes and the ranks of mpirun share "
+               "the screen (needed with several ranks)",
+               "dir"});
   int status = 0;
   if (!parse_or_exit(p, args,
                      "Calibrate the DEM soil on lab targets (bulk density, cone index, cohesion, friction angle, angle "
@@ -117,27 +229,31 @@ int cmd_calibrate_soil(const QStringList& args) {
     if (search.max_simulations < 1) throw InputError({.field = "--max-runs"}, "must be at least 1");
     if (search.screen < 1) throw InputError({.field = "--screen"}, "must be at least 1");
     const int threads = static_cast<int>(number_value(p, "threads"));
-    const scenario::SoilLabPlan plan = scenario::lab_plan_from(cal);
+    if (team().size() > 1 && !p.isSet("cache"))
+      throw InputError({.field = "--cache"}, "several ranks share the screen's runs through --cache DIR (a folder "
+                                             "every rank sees)");
+    std::optional<std::filesystem::path> cache_dir;
+    if (p.isSet("cache")) cache_dir = to_std(p.value("cache"));
+    SoilLabRuns lab_runs(cal, wanted, threads, cache_dir, scenario::soil_screen(search));
+    if (team().size() > 1) {
+      // The screen on every rank; rank 0 then searches on, reading the screen from the cache.
+      const auto shared = share_jobs(lab_runs, "soil", [&](int j) { return describe_run(lab_runs.set(j)); });
+      if (!team().root()) return 0;
+      print_rank_reports(stderr, "soil", shared);
+    }
 
     int run_no = 0;
     auto lab = [&](const scenario::ContactParameters& c) {
       ++run_no;
-      scenario::Calibration trial = cal;
-      trial.contact = c;
-      scenario::LabSetup setup = scenario::lab_setup_from(trial);
-      setup.threads = threads;
-      const auto t0 = std::chrono::steady_clock::now();
-      const scenario::SoilFigures f = scenario::run_soil_lab(setup, plan, wanted);
+      const SoilLabRuns::Run r = lab_runs.result(c);
       std::string figs;
-      for (const auto& [n, fig] : f) {
+      for (const auto& [n, fig] : r.figures) {
         char one[96];
         std::snprintf(one, sizeof one, " %s %.4g", n.c_str(), fig.value);
         figs += one;
       }
-      std::fprintf(stderr, "run %d: gamma %g e %g mu_s %g mu_r %g ->%s (%.0f s)\n", run_no, c.surface_energy_J_per_m2,
-                   c.restitution, c.static_friction, c.rolling_friction, figs.c_str(),
-                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-      return f;
+      std::fprintf(stderr, "run %d: %s ->%s (%.0f s)\n", run_no, describe_run(c).c_str(), figs.c_str(), r.wall_s);
+      return r.figures;
     };
     const scenario::SoilCalibrationOutcome outcome = scenario::calibrate_soil(lab, targets, search);
 

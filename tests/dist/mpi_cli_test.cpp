@@ -1,7 +1,8 @@
 // `mpirun -np 2 draftlab predict --model dem` end to end on a small study at the `check` preset
 // (one small bed, the suite's): the two ranks' CSV is byte for byte the one rank's, and a
 // study whose rank is killed mid-treatment is completed by a rerun that simulates only what the
-// killed run had not stored. Built only with -DDRAFTLAB_MPI=ON.
+// killed run had not stored. The calibrations' shared runs likewise (repose --grid, soil's
+// screen). Built only with -DDRAFTLAB_MPI=ON.
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -155,6 +156,35 @@ TEST_F(MpiPredict, CalibrateGridOnTwoRanksWritesTheOneRanksFiles) {
   EXPECT_EQ(slurp_file((kScratch / "grid_two.csv").string()), slurp_file((kScratch / "grid_one.csv").string()));
   EXPECT_EQ(slurp_file((kScratch / "cal_two.txt").string()), slurp_file((kScratch / "cal_one.txt").string()));
   EXPECT_NE(two.err.find("[repose] rank 1 ("), std::string::npos) << two.err;
+  // Without --cache the ranks could not share: refused before any run (exit 2, the option named).
+  const auto refused = run_process(DRAFTLAB_MPIEXEC, mpirun(2, args("none", false)));
+  EXPECT_NE(refused.exit_status, 0);
+  EXPECT_NE(refused.err.find("--cache"), std::string::npos) << refused.err;
+}
+
+// calibrate soil: the ranks share the screen's runs (independent parameter sets) through
+// --cache; rank 0's search then reads them back, and the calibration file is the one rank's,
+// byte for byte. The cheapest lab: a bulk density target on the small lab at `check`, a screen
+// of two (about 10 s a run on this machine).
+TEST_F(MpiPredict, CalibrateSoilScreenOnTwoRanksWritesTheOneRanksFile) {
+  const auto targets = kScratch / "soil_targets.csv";
+  std::ofstream(targets, std::ios::trunc) << "target,value,uncertainty,source\nbulk_density_kg_per_m3,1300,30,test\n";
+  const auto args = [&](const std::string& tag, bool cache) {
+    std::vector<std::string> a = {"calibrate", "soil", "--targets", targets.string(), "--fidelity", kFidelity,
+                                  "--lab-size", "small", "--particle-density", "2200", "--screen", "2",
+                                  "--max-runs", "2", "--out", (kScratch / ("soil_" + tag + ".txt")).string(),
+                                  "--threads", "1"};
+    if (cache) a.insert(a.end(), {"--cache", (kScratch / ("soil_cache_" + tag)).string()});
+    return a;
+  };
+  fs::remove_all(kScratch / "soil_cache_two");
+  const auto one = run_process(DRAFTLAB_EXE, args("one", false));
+  ASSERT_EQ(one.exit_status, 0) << one.err;
+  const auto two = run_process(DRAFTLAB_MPIEXEC, mpirun(2, args("two", true)));
+  ASSERT_EQ(two.exit_status, 0) << two.err;
+  EXPECT_EQ(slurp_file((kScratch / "soil_two.txt").string()), slurp_file((kScratch / "soil_one.txt").string()));
+  EXPECT_NE(two.err.find("[soil] rank 1 ("), std::string::npos) << two.err;
+  EXPECT_NE(two.err.find("[soil] rank 0 ("), std::string::npos) << two.err;
   // Without --cache the ranks could not share: refused before any run (exit 2, the option named).
   const auto refused = run_process(DRAFTLAB_MPIEXEC, mpirun(2, args("none", false)));
   EXPECT_NE(refused.exit_status, 0);

@@ -260,3 +260,31 @@ TEST(SoilLab, CalibrationMeetsConsistentTargetsAndNamesAConflict) {
   // The table is the best run's figures against the targets.
   EXPECT_DOUBLE_EQ(bad.table[0].achieved.value, model(bad.best)["friction_angle_deg"].value);
 }
+
+// The screen soil_screen hands to mpirun's ranks is the one calibrate_soil runs first, in its
+// order: the start, then Halton points (bases 2, 3, 5: k = 1 is 1/2, 1/3, 1/5 of the box), as
+// many as --screen and the budget allow.
+TEST(SoilLab, TheSharedScreenIsTheOneTheSearchRunsFirst) {
+  std::vector<ContactParameters> ran;
+  auto lab = [&](const ContactParameters& p) {
+    ran.push_back(p);
+    SoilFigures f;
+    f["friction_angle_deg"] = {50 * p.static_friction, 0.5, true};
+    return f;
+  };
+  SoilCalibrationSearch s;
+  s.screen = 4;
+  s.max_simulations = 9;
+  const auto screen = soil_screen(s);
+  ASSERT_EQ(screen.size(), 4u);
+  (void)calibrate_soil(lab, {{"friction_angle_deg", 30, 1, "", 2}}, s);
+  ASSERT_GT(ran.size(), screen.size());  // the optimiser ran after it
+  for (std::size_t k = 0; k < screen.size(); ++k) EXPECT_EQ(contact_text(screen[k]), contact_text(ran[k])) << k;
+  EXPECT_EQ(contact_text(screen[0]), contact_text(s.start));
+  const SoilParameterBox b;
+  EXPECT_DOUBLE_EQ(screen[1].surface_energy_J_per_m2, b.gamma_lo + (b.gamma_hi - b.gamma_lo) / 2);
+  EXPECT_DOUBLE_EQ(screen[1].static_friction, b.mu_s_lo + (b.mu_s_hi - b.mu_s_lo) / 3);
+  EXPECT_DOUBLE_EQ(screen[1].rolling_friction, b.mu_r_lo + (b.mu_r_hi - b.mu_r_lo) / 5);
+  s.max_simulations = 2;  // the budget cuts the screen
+  EXPECT_EQ(soil_screen(s).size(), 2u);
+}

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <set>
 #include <sstream>
 
 #include "draftlab/core/csv.hpp"
@@ -155,6 +156,30 @@ std::vector<TargetRow> target_table(const std::vector<SoilTarget>& targets, cons
   return rows;
 }
 
+namespace {
+
+// The screen's points in the unit box: the start's, then Halton's, as many as the budget allows.
+std::vector<std::vector<double>> screen_points(const SoilCalibrationSearch& search) {
+  const int screen = std::min(std::max(1, search.screen), search.max_simulations);
+  std::vector<std::vector<double>> u{to_box(search.start, search.box)};
+  for (int k = 1; k < screen; ++k) u.push_back(halton(k));
+  return u;
+}
+
+ContactParameters parameters_at(const std::vector<double>& u, const SoilCalibrationSearch& search) {
+  return u == to_box(search.start, search.box) ? search.start : from_box(u, search.box, search.start.restitution);
+}
+
+}  // namespace
+
+std::vector<ContactParameters> soil_screen(const SoilCalibrationSearch& search) {
+  std::vector<ContactParameters> out;
+  std::set<std::vector<double>> seen;
+  for (const auto& u : screen_points(search))
+    if (seen.insert(u).second) out.push_back(parameters_at(u, search));
+  return out;
+}
+
 SoilCalibrationOutcome calibrate_soil(const SoilLabRunner& lab, const std::vector<SoilTarget>& targets,
                                       const SoilCalibrationSearch& search) {
   if (search.max_simulations < 1) throw InputError({.field = "--max-runs"}, "must be at least 1");
@@ -165,21 +190,20 @@ SoilCalibrationOutcome calibrate_soil(const SoilLabRunner& lab, const std::vecto
   auto objective = [&](const std::vector<double>& u) {
     if (const auto it = seen.find(u); it != seen.end()) return it->second;
     if (static_cast<int>(out.runs.size()) >= search.max_simulations) return 1e300;
-    const ContactParameters p = u == u0 ? search.start : from_box(u, box, search.start.restitution);
+    const ContactParameters p = parameters_at(u, search);
     SoilRun run{p, lab(p), 0};
     for (const TargetRow& r : target_table(targets, run.figures)) run.objective += r.z * r.z;
     out.runs.push_back(run);
     seen[u] = run.objective;
     return run.objective;
   };
-  // Screen: the start, then Halton points, as many as the budget allows.
-  const int screen = std::min(std::max(1, search.screen), search.max_simulations);
+  // Screen: the start, then Halton points, as many as the budget allows (soil_screen).
+  const auto screen = screen_points(search);
   std::vector<double> best_u = u0;
   double best_f = objective(u0);
-  for (int k = 1; k < screen; ++k) {
-    const std::vector<double> u = halton(k);
-    const double v = objective(u);
-    if (v < best_f) best_f = v, best_u = u;
+  for (std::size_t k = 1; k < screen.size(); ++k) {
+    const double v = objective(screen[k]);
+    if (v < best_f) best_f = v, best_u = screen[k];
   }
   // Then the optimiser from the best screened point, with what is left of the budget.
   const int left = search.max_simulations - static_cast<int>(out.runs.size());

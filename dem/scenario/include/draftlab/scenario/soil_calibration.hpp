@@ -85,6 +85,10 @@ struct SoilCalibrationOutcome {
   std::string statement;  // which targets were met together and which could not be
 };
 
+// The screen's parameter sets in the order calibrate_soil runs them (the start, then the Halton
+// points the budget allows, each once): independent runs, which mpirun's ranks can share.
+std::vector<ContactParameters> soil_screen(const SoilCalibrationSearch& search);
+
 using SoilLabRunner = std::function<SoilFigures(const ContactParameters&)>;
 SoilCalibrationOutcome calibrate_soil(const SoilLabRunner& lab, const std::vector<SoilTarget>& targets,
                                       const SoilCalibrationSearch& search);

@@ -14,7 +14,7 @@ namespace fs = std::filesystem;
 namespace {
 
 store::Store fresh(const std::string& name) {
-  auto dir = fs::path(DRAFTLAB_BINARY_DIR) / "tests" / "daq_runs" / "tmp";
+  auto dir = fs::path(DRAFTLAB_BINARY_DIR) / "tests" / "runs" / "tmp";
   fs::create_directories(dir);
   auto p = dir / (name + ".db");
   for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(p.string() + suffix);

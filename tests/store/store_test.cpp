@@ -19,7 +19,7 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string fresh_path(const std::string& name) {
-  auto dir = fs::path(DRAFTLAB_BINARY_DIR) / "tests" / "daq_store" / "tmp";
+  auto dir = fs::path(DRAFTLAB_BINARY_DIR) / "tests" / "store" / "tmp";
   fs::create_directories(dir);
   auto p = dir / (name + ".db");
   for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(p.string() + suffix);
@@ -253,7 +253,7 @@ TEST(StoreOpening, ASecondWriterIsRefusedNamingTheHolderWhileReadersRead) {
     const std::string m = e.what();
     EXPECT_NE(m.find(path), std::string::npos) << m;
     EXPECT_NE(m.find("pid " + std::to_string(holder)), std::string::npos) << m;
-    EXPECT_NE(m.find("test_daq_store"), std::string::npos) << m;  // the holder's command
+    EXPECT_NE(m.find("test_store"), std::string::npos) << m;  // the holder's command
   }
   EXPECT_THROW(Store::open_existing(path), StoreLocked);
   {

@@ -8,7 +8,7 @@
 namespace replay_test {
 
 inline std::filesystem::path fresh_dir(const std::string& name) {
-  auto dir = std::filesystem::path(DRAFTLAB_BINARY_DIR) / "tests" / "daq_replay" / "tmp" / name;
+  auto dir = std::filesystem::path(DRAFTLAB_BINARY_DIR) / "tests" / "replay" / "tmp" / name;
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;

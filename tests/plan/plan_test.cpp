@@ -74,7 +74,7 @@ TEST(Plan, DrawIsUniformOverItsRange) {
 }
 
 TEST(PlanCommand, WritesTheSheetAndRefusesBadLevels) {
-  const std::string out = std::string(DRAFTLAB_BINARY_DIR) + "/tests/daq_plan/plan.csv";
+  const std::string out = std::string(DRAFTLAB_BINARY_DIR) + "/tests/plan/plan.csv";
   auto r = draftlab::testing::run_process(DRAFTLAB_EXE, {"plan", "--out", out, "--seed", "5"});
   ASSERT_EQ(r.exit_status, 0) << r.err;
   std::ifstream in(out);

@@ -16,7 +16,7 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string fresh_path(const std::string& name) {
-  auto dir = fs::path(DRAFTLAB_BINARY_DIR) / "tests" / "daq_runs" / "tmp";
+  auto dir = fs::path(DRAFTLAB_BINARY_DIR) / "tests" / "runs" / "tmp";
   fs::create_directories(dir);
   auto p = dir / (name + ".db");
   for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(p.string() + suffix);

@@ -1,1 +1,0 @@
-draftlab_test(daq_msi SOURCES parser_test.cpp formats_test.cpp DEPS draftlab::msi)

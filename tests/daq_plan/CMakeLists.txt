@@ -1,2 +1,0 @@
-draftlab_test(daq_plan SOURCES plan_test.cpp walker_test.cpp sheet_test.cpp DEPS draftlab::plan draftlab::core draftlab_testing)
-add_dependencies(test_daq_plan draftlab)

@@ -1,1 +1,0 @@
-draftlab_test(daq_runs SOURCES robust_test.cpp summary_test.cpp excluded_test.cpp DEPS draftlab::runs draftlab::store draftlab::core)

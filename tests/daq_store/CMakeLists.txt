@@ -1,1 +1,0 @@
-draftlab_test(daq_store SOURCES store_test.cpp DEPS draftlab::store SQLite::SQLite3 draftlab_testing)

@@ -1,0 +1,1 @@
+draftlab_test(msi SOURCES parser_test.cpp formats_test.cpp DEPS draftlab::msi)

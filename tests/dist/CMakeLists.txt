@@ -1,5 +1,5 @@
 # The sharing of a study's jobs among ranks, in one process: threads as ranks over a mailbox.
-draftlab_test(dist SOURCES share_test.cpp DEPS draftlab::dist)
+draftlab_test(dist SOURCES share_test.cpp DEPS draftlab::dist draftlab_testing)
 # mpirun -np 2 on the command line (the MPI build only): a small `check` study, about a minute
 # of CPU, beside the other simulations' lock.
 if(DRAFTLAB_MPI)

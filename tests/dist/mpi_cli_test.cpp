@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <thread>
 
@@ -134,59 +135,62 @@ TEST_F(MpiPredict, TwoRanksWriteTheOneRanksCsvAndAKilledStudyResumes) {
   EXPECT_EQ(results_in(cache), 2);
 }
 
-// calibrate repose --grid: the ranks share the grid's runs through --cache; the grid CSV and the
-// calibration file are the one rank's, byte for byte. Two cohesionless sets (their heaps collapse
-// at once: seconds each at `check`).
-TEST_F(MpiPredict, CalibrateGridOnTwoRanksWritesTheOneRanksFiles) {
-  const auto grid = kScratch / "grid.csv";
-  std::ofstream(grid, std::ios::trunc) << "sim_no,surface_energy_J_m2,restitution,static_friction,rolling_friction,"
-                                          "angle_of_repose_deg\n1,0,0.1,0.4,0.06,20\n2,0,0.2,0.4,0.06,21\n";
-  const auto args = [&](const std::string& tag, bool cache) {
-    std::vector<std::string> a = {"calibrate", "repose", "--fidelity", kFidelity, "--target", "34", "--grid",
-                                  "--appendix-c", grid.string(), "--grid-out", (kScratch / ("grid_" + tag + ".csv")).string(),
-                                  "--out", (kScratch / ("cal_" + tag + ".txt")).string(), "--threads", "1"};
-    if (cache) a.insert(a.end(), {"--cache", (kScratch / ("grid_cache_" + tag)).string()});
-    return a;
-  };
-  fs::remove_all(kScratch / "grid_cache_two");
-  const auto one = run_process(DRAFTLAB_EXE, args("one", false));
+namespace {
+
+// A calibration whose independent runs the ranks share through --cache: one rank without a
+// cache, then two ranks with a fresh one; every file files(TAG) names is the one rank's, byte
+// for byte, and each rank reported on `what`. Two ranks without --cache are refused before any
+// run (exit 2, the option named). args(TAG) names the run's output files by TAG.
+using ArgsOf = std::function<std::vector<std::string>(const std::string& tag)>;
+using FilesOf = std::function<std::vector<fs::path>(const std::string& tag)>;
+void expect_two_ranks_write_the_one_ranks_files(const std::string& what, const ArgsOf& args, const FilesOf& files) {
+  const fs::path cache = kScratch / (what + "_cache_two");
+  fs::remove_all(cache);
+  const auto one = run_process(DRAFTLAB_EXE, args("one"));
   ASSERT_EQ(one.exit_status, 0) << one.err;
-  const auto two = run_process(DRAFTLAB_MPIEXEC, mpirun(2, args("two", true)));
+  auto shared = args("two");
+  shared.insert(shared.end(), {"--cache", cache.string()});
+  const auto two = run_process(DRAFTLAB_MPIEXEC, mpirun(2, shared));
   ASSERT_EQ(two.exit_status, 0) << two.err;
-  EXPECT_EQ(slurp_file((kScratch / "grid_two.csv").string()), slurp_file((kScratch / "grid_one.csv").string()));
-  EXPECT_EQ(slurp_file((kScratch / "cal_two.txt").string()), slurp_file((kScratch / "cal_one.txt").string()));
-  EXPECT_NE(two.err.find("[repose] rank 1 ("), std::string::npos) << two.err;
-  // Without --cache the ranks could not share: refused before any run (exit 2, the option named).
-  const auto refused = run_process(DRAFTLAB_MPIEXEC, mpirun(2, args("none", false)));
+  const auto ones = files("one"), twos = files("two");
+  for (std::size_t k = 0; k < ones.size(); ++k)
+    EXPECT_EQ(slurp_file(twos[k].string()), slurp_file(ones[k].string())) << twos[k];
+  for (const char* rank : {"0", "1"})
+    EXPECT_NE(two.err.find("[" + what + "] rank " + rank + " ("), std::string::npos) << two.err;
+  const auto refused = run_process(DRAFTLAB_MPIEXEC, mpirun(2, args("none")));
   EXPECT_NE(refused.exit_status, 0);
   EXPECT_NE(refused.err.find("--cache"), std::string::npos) << refused.err;
 }
 
-// calibrate soil: the ranks share the screen's runs (independent parameter sets) through
-// --cache; rank 0's search then reads them back, and the calibration file is the one rank's,
-// byte for byte. The cheapest lab: a bulk density target on the small lab at `check`, a screen
-// of two (about 10 s a run on this machine).
+}  // namespace
+
+// calibrate repose --grid: the ranks share the grid's runs; the grid CSV and the calibration
+// file are the one rank's. Two cohesionless sets (their heaps collapse at once: seconds each at
+// `check`).
+TEST_F(MpiPredict, CalibrateGridOnTwoRanksWritesTheOneRanksFiles) {
+  const auto grid = kScratch / "grid.csv";
+  std::ofstream(grid, std::ios::trunc) << "sim_no,surface_energy_J_m2,restitution,static_friction,rolling_friction,"
+                                          "angle_of_repose_deg\n1,0,0.1,0.4,0.06,20\n2,0,0.2,0.4,0.06,21\n";
+  const auto files = [](const std::string& tag) -> std::vector<fs::path> {
+    return {kScratch / ("grid_" + tag + ".csv"), kScratch / ("cal_" + tag + ".txt")};
+  };
+  expect_two_ranks_write_the_one_ranks_files("repose", [&](const std::string& tag) -> std::vector<std::string> {
+    return {"calibrate", "repose", "--fidelity", kFidelity, "--target", "34", "--grid", "--appendix-c", grid.string(),
+            "--grid-out", files(tag)[0].string(), "--out", files(tag)[1].string(), "--threads", "1"};
+  }, files);
+}
+
+// calibrate soil: the ranks share the screen's runs (independent parameter sets); rank 0's
+// search then reads them back, and the calibration file is the one rank's. The cheapest lab: a
+// bulk density target on the small lab at `check`, a screen of two (about 10 s a run on this
+// machine).
 TEST_F(MpiPredict, CalibrateSoilScreenOnTwoRanksWritesTheOneRanksFile) {
   const auto targets = kScratch / "soil_targets.csv";
   std::ofstream(targets, std::ios::trunc) << "target,value,uncertainty,source\nbulk_density_kg_per_m3,1300,30,test\n";
-  const auto args = [&](const std::string& tag, bool cache) {
-    std::vector<std::string> a = {"calibrate", "soil", "--targets", targets.string(), "--fidelity", kFidelity,
-                                  "--lab-size", "small", "--particle-density", "2200", "--screen", "2",
-                                  "--max-runs", "2", "--out", (kScratch / ("soil_" + tag + ".txt")).string(),
-                                  "--threads", "1"};
-    if (cache) a.insert(a.end(), {"--cache", (kScratch / ("soil_cache_" + tag)).string()});
-    return a;
-  };
-  fs::remove_all(kScratch / "soil_cache_two");
-  const auto one = run_process(DRAFTLAB_EXE, args("one", false));
-  ASSERT_EQ(one.exit_status, 0) << one.err;
-  const auto two = run_process(DRAFTLAB_MPIEXEC, mpirun(2, args("two", true)));
-  ASSERT_EQ(two.exit_status, 0) << two.err;
-  EXPECT_EQ(slurp_file((kScratch / "soil_two.txt").string()), slurp_file((kScratch / "soil_one.txt").string()));
-  EXPECT_NE(two.err.find("[soil] rank 1 ("), std::string::npos) << two.err;
-  EXPECT_NE(two.err.find("[soil] rank 0 ("), std::string::npos) << two.err;
-  // Without --cache the ranks could not share: refused before any run (exit 2, the option named).
-  const auto refused = run_process(DRAFTLAB_MPIEXEC, mpirun(2, args("none", false)));
-  EXPECT_NE(refused.exit_status, 0);
-  EXPECT_NE(refused.err.find("--cache"), std::string::npos) << refused.err;
+  const auto files = [](const std::string& tag) -> std::vector<fs::path> { return {kScratch / ("soil_" + tag + ".txt")}; };
+  expect_two_ranks_write_the_one_ranks_files("soil", [&](const std::string& tag) -> std::vector<std::string> {
+    return {"calibrate", "soil", "--targets", targets.string(), "--fidelity", kFidelity, "--lab-size", "small",
+            "--particle-density", "2200", "--screen", "2", "--max-runs", "2", "--out", files(tag)[0].string(),
+            "--threads", "1"};
+  }, files);
 }

@@ -18,6 +18,7 @@
 
 #include "draftlab/core/file.hpp"
 #include "draftlab/dist/share.hpp"
+#include "scratch.hpp"
 
 namespace fs = std::filesystem;
 using draftlab::dist::Event;
@@ -26,12 +27,7 @@ using draftlab::dist::RankReport;
 
 namespace {
 
-fs::path fresh_dir(const std::string& name) {
-  auto dir = fs::path(DRAFTLAB_BINARY_DIR) / "test_scratch" / "dist" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path fresh_dir(const std::string& name) { return draftlab::testing::fresh_scratch_dir("dist/" + name); }
 
 struct Mailbox {
   std::mutex m;
@@ -108,24 +104,31 @@ class FileJobs : public draftlab::dist::Jobs {
   int started_ = 0;
 };
 
+// Two ranks (threads of this process) on one mailbox, each with its own view of the same n jobs
+// in dir; runs counts every job's starts over both.
+struct TwoRanks {
+  TwoRanks(const fs::path& dir, int n, std::vector<std::atomic<int>>& runs) : j0(dir, n, runs), j1(dir, n, runs) {}
+  Mailbox box;
+  FakeTeam t0{box, 0, 2}, t1{box, 1, 2};
+  FileJobs j0, j1;
+};
+
 }  // namespace
 
 TEST(Share, TwoRanksRunEveryJobOnceAndRankZeroHearsBoth) {
   const auto dir = fresh_dir("once");
   const int n = 9;
   std::vector<std::atomic<int>> runs(n);
-  Mailbox box;
-  FakeTeam t0(box, 0, 2), t1(box, 1, 2);
-  FileJobs j0(dir, n, runs), j1(dir, n, runs);
+  TwoRanks two(dir, n, runs);
   std::vector<Event> heard;
   draftlab::dist::ShareResult r1;
-  std::thread rank1([&] { r1 = draftlab::dist::share(t1, j1); });
-  const auto r0 = draftlab::dist::share(t0, j0, [&](const Event& e) { heard.push_back(e); });
+  std::thread rank1([&] { r1 = draftlab::dist::share(two.t1, two.j1); });
+  const auto r0 = draftlab::dist::share(two.t0, two.j0, [&](const Event& e) { heard.push_back(e); });
   rank1.join();
   std::set<int> done;
   for (int j = 0; j < n; ++j) {
     EXPECT_EQ(runs[static_cast<std::size_t>(j)], 1) << "job " << j;
-    EXPECT_TRUE(j0.stored(j));
+    EXPECT_TRUE(two.j0.stored(j));
   }
   ASSERT_EQ(r0.ranks.size(), 2u);
   EXPECT_TRUE(r0.silent_ranks.empty());
@@ -139,8 +142,8 @@ TEST(Share, TwoRanksRunEveryJobOnceAndRankZeroHearsBoth) {
   // Each rank starts with its own jobs (i mod 2).
   EXPECT_EQ(r0.ranks[0].jobs_run.front(), 0);
   EXPECT_EQ(r0.ranks[1].jobs_run.front(), 1);
-  EXPECT_EQ(j0.prepared_, std::make_pair(0, 2));
-  EXPECT_EQ(j1.prepared_, std::make_pair(1, 2));
+  EXPECT_EQ(two.j0.prepared_, std::make_pair(0, 2));
+  EXPECT_EQ(two.j1.prepared_, std::make_pair(1, 2));
   int finished = 0;
   std::set<int> from;
   for (const auto& e : heard)
@@ -154,11 +157,9 @@ TEST(Share, StoredJobsAreNotRunAgain) {
   const int n = 6;
   std::vector<std::atomic<int>> runs(n);
   for (int j : {0, 1, 4}) std::ofstream(dir / (std::to_string(j) + ".txt")) << "result\n";
-  Mailbox box;
-  FakeTeam t0(box, 0, 2), t1(box, 1, 2);
-  FileJobs j0(dir, n, runs), j1(dir, n, runs);
-  std::thread rank1([&] { (void)draftlab::dist::share(t1, j1); });
-  const auto r0 = draftlab::dist::share(t0, j0);
+  TwoRanks two(dir, n, runs);
+  std::thread rank1([&] { (void)draftlab::dist::share(two.t1, two.j1); });
+  const auto r0 = draftlab::dist::share(two.t0, two.j0);
   rank1.join();
   EXPECT_EQ(r0.stored_at_start, 3);
   for (int j = 0; j < n; ++j) EXPECT_EQ(runs[static_cast<std::size_t>(j)], (j == 0 || j == 1 || j == 4) ? 0 : 1);
@@ -168,27 +169,25 @@ TEST(Share, ARankThatDiesLosesOnlyItsCurrentJobWhichRankZeroTakesOver) {
   const auto dir = fresh_dir("death");
   const int n = 8;
   std::vector<std::atomic<int>> runs(n);
-  Mailbox box;
-  FakeTeam t0(box, 0, 2), t1(box, 1, 2);
-  FileJobs j0(dir, n, runs), j1(dir, n, runs);
-  j1.die_on_ = 2;  // rank 1 dies in its second job (its own are 1, 3, 5, 7)
+  TwoRanks two(dir, n, runs);
+  two.j1.die_on_ = 2;  // rank 1 dies in its second job (its own are 1, 3, 5, 7)
   std::thread rank1([&] {
     try {
-      (void)draftlab::dist::share(t1, j1);
+      (void)draftlab::dist::share(two.t1, two.j1);
     } catch (const Death&) {
     }
   });
-  const auto r0 = draftlab::dist::share(t0, j0, {}, 0.5);
+  const auto r0 = draftlab::dist::share(two.t0, two.j0, {}, 0.5);
   rank1.join();
-  ASSERT_GE(j1.died_in_, 0);
+  ASSERT_GE(two.j1.died_in_, 0);
   EXPECT_EQ(r0.silent_ranks, std::vector<int>{1});
   // The dead rank's lock went with it: rank 0, coming round to its jobs, ran that one again.
   for (int j = 0; j < n; ++j) {
-    EXPECT_TRUE(j0.stored(j)) << "job " << j;
-    EXPECT_EQ(runs[static_cast<std::size_t>(j)], j == j1.died_in_ ? 2 : 1) << "job " << j;
+    EXPECT_TRUE(two.j0.stored(j)) << "job " << j;
+    EXPECT_EQ(runs[static_cast<std::size_t>(j)], j == two.j1.died_in_ ? 2 : 1) << "job " << j;
   }
   const auto& mine = r0.ranks.at(0).jobs_run;
-  EXPECT_NE(std::find(mine.begin(), mine.end(), j1.died_in_), mine.end());
+  EXPECT_NE(std::find(mine.begin(), mine.end(), two.j1.died_in_), mine.end());
 }
 
 // As under mpirun, which ends every rank when one dies: a rerun runs only what was not stored.
@@ -197,34 +196,30 @@ TEST(Share, ARerunAfterEveryRankDiedRunsOnlyTheInterruptedJobs) {
   const int n = 8;
   std::vector<std::atomic<int>> runs(n);
   {
-    Mailbox box;
-    FakeTeam t0(box, 0, 2), t1(box, 1, 2);
-    FileJobs j0(dir, n, runs), j1(dir, n, runs);
-    j0.die_on_ = 3;
-    j1.die_on_ = 3;
+    TwoRanks two(dir, n, runs);
+    two.j0.die_on_ = 3;
+    two.j1.die_on_ = 3;
     std::thread rank1([&] {
       try {
-        (void)draftlab::dist::share(t1, j1);
+        (void)draftlab::dist::share(two.t1, two.j1);
       } catch (const Death&) {
       }
     });
-    EXPECT_THROW((void)draftlab::dist::share(t0, j0, {}, 0.1), Death);
+    EXPECT_THROW((void)draftlab::dist::share(two.t0, two.j0, {}, 0.1), Death);
     rank1.join();
   }
   int stored = 0;
   for (int j = 0; j < n; ++j) stored += fs::exists(dir / (std::to_string(j) + ".txt")) ? 1 : 0;
   EXPECT_EQ(stored, 4);  // two jobs each before the third killed them
   const std::vector<int> first(runs.begin(), runs.end());
-  Mailbox box;
-  FakeTeam u0(box, 0, 2), u1(box, 1, 2);
-  FileJobs k0(dir, n, runs), k1(dir, n, runs);
-  std::thread again([&] { (void)draftlab::dist::share(u1, k1); });
-  const auto rerun = draftlab::dist::share(u0, k0);
+  TwoRanks rerun_ranks(dir, n, runs);
+  std::thread again([&] { (void)draftlab::dist::share(rerun_ranks.t1, rerun_ranks.j1); });
+  const auto rerun = draftlab::dist::share(rerun_ranks.t0, rerun_ranks.j0);
   again.join();
   EXPECT_EQ(rerun.stored_at_start, 4);
   int interrupted = 0;
   for (int j = 0; j < n; ++j) {
-    EXPECT_TRUE(k0.stored(j)) << "job " << j;
+    EXPECT_TRUE(rerun_ranks.j0.stored(j)) << "job " << j;
     const int before = first[static_cast<std::size_t>(j)];
     const int now = runs[static_cast<std::size_t>(j)];
     // A job stored by the first run is never run again; an interrupted one (started, not

@@ -14,6 +14,7 @@
 #include "draftlab/scenario/dem_model.hpp"
 #include "child.hpp"
 #include "run_process.hpp"
+#include "scratch.hpp"
 
 using draftlab::testing::run_process;
 using draftlab::testing::slurp_file;
@@ -26,9 +27,7 @@ const fs::path kScratch = fs::path(DRAFTLAB_BINARY_DIR) / "test_scratch" / "cli_
 const fs::path kCache = fs::path(DRAFTLAB_BINARY_DIR) / "test_scratch" / "dem_cache";
 
 std::string scratch(const std::string& name, const std::string& content) {
-  fs::create_directories(kScratch);
-  std::ofstream(kScratch / name, std::ios::trunc) << content;
-  return (kScratch / name).string();
+  return draftlab::testing::scratch_file("cli_dem_sim", name, content);
 }
 
 double column_value(const std::string& csv_path, const std::string& column, std::size_t row) {

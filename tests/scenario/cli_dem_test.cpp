@@ -9,6 +9,7 @@
 
 #include "child.hpp"
 #include "run_process.hpp"
+#include "scratch.hpp"
 
 using draftlab::testing::run_process;
 using draftlab::testing::slurp_file;
@@ -16,10 +17,7 @@ using draftlab::testing::slurp_file;
 namespace {
 
 std::string scratch(const std::string& name, const std::string& content) {
-  const auto d = std::filesystem::path(DRAFTLAB_BINARY_DIR) / "test_scratch" / "cli_dem";
-  std::filesystem::create_directories(d);
-  std::ofstream(d / name, std::ios::trunc) << content;
-  return (d / name).string();
+  return draftlab::testing::scratch_file("cli_dem", name, content);
 }
 
 }  // namespace

@@ -8,17 +8,14 @@
 
 #include "child.hpp"
 #include "run_process.hpp"
+#include "scratch.hpp"
 
 using draftlab::testing::run_process;
 using draftlab::testing::slurp_file;
 
 namespace {
 
-std::filesystem::path scratch_dir() {
-  const auto d = std::filesystem::path(DRAFTLAB_BINARY_DIR) / "test_scratch" / "cli_soil_lab_sim";
-  std::filesystem::create_directories(d);
-  return d;
-}
+std::filesystem::path scratch_dir() { return draftlab::testing::scratch_dir("cli_soil_lab_sim"); }
 
 // The number after "KEY": in a JSON text (the first one).
 double json_number(const std::string& text, const std::string& key) {

@@ -6,16 +6,14 @@
 #include <fstream>
 
 #include "run_process.hpp"
+#include "scratch.hpp"
 
 using draftlab::testing::run_process;
 
 namespace {
 
 std::string scratch(const std::string& name, const std::string& content) {
-  const auto d = std::filesystem::path(DRAFTLAB_BINARY_DIR) / "test_scratch" / "cli_soil_lab";
-  std::filesystem::create_directories(d);
-  std::ofstream(d / name, std::ios::trunc) << content;
-  return (d / name).string();
+  return draftlab::testing::scratch_file("cli_soil_lab", name, content);
 }
 
 }  // namespace

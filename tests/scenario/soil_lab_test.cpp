@@ -15,6 +15,7 @@
 #include "draftlab/scenario/soil_lab_report.hpp"
 #include "draftlab/scenario/soil.hpp"
 #include "draftlab/scenario/platen_bed.hpp"
+#include "scratch.hpp"
 
 using namespace draftlab::scenario;
 using draftlab::InputError;
@@ -24,10 +25,7 @@ namespace {
 constexpr double kDeg = std::numbers::pi / 180;
 
 std::string scratch(const std::string& name, const std::string& content) {
-  const auto d = std::filesystem::path(DRAFTLAB_BINARY_DIR) / "test_scratch" / "soil_lab";
-  std::filesystem::create_directories(d);
-  std::ofstream(d / name, std::ios::trunc) << content;
-  return (d / name).string();
+  return draftlab::testing::scratch_file("soil_lab", name, content);
 }
 
 // The InputError's location, or a failure when nothing was thrown.

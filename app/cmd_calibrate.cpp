@@ -39,33 +39,26 @@ scenario::ContactParameters parse_start(const std::string& text) {
 
 // A grid run's result in the prediction cache (--cache): the angle and what its log line shows,
 // keyed by every input that shapes it, so that a rerun resumes and mpirun's ranks share the grid.
-class ReposeRuns : public dist::Jobs {
+class ReposeRuns : public CachedJobs {
  public:
   ReposeRuns(const scenario::Fidelity& f, std::optional<std::filesystem::path> dir,
              std::vector<scenario::ContactParameters> sets, scenario::ReposeOptions o)
-      : fidelity_(f), dir_(std::move(dir)), sets_(std::move(sets)), options_(std::move(o)) {}
+      : CachedJobs(std::move(dir)), fidelity_(f), sets_(std::move(sets)), options_(std::move(o)) {}
   // The result, from the cache when it is there (and stored there when simulated).
   scenario::ReposeResult result(const scenario::ContactParameters& c) const {
-    if (dir_)
-      if (auto v = scenario::PredictionCache(*dir_).find(key(c))) return from_values(*v);
+    if (auto v = find(key_of(c))) return from_values(*v);
     const scenario::ReposeResult r = scenario::run_repose(fidelity_, c, options_);
-    if (dir_) scenario::PredictionCache(*dir_).store(key(c), to_values(r));
+    store(key_of(c), to_values(r));
     return r;
   }
   int count() const override { return static_cast<int>(sets_.size()); }
-  bool stored(int job) const override { return scenario::PredictionCache(*dir_).find(key(set(job))).has_value(); }
-  std::filesystem::path lock_file(int job) const override {
-    auto p = scenario::PredictionCache(*dir_).entry_path(key(set(job)));
-    p += ".lock";
-    return p;
-  }
   void run(int job) override { (void)result(set(job)); }
-  void prepare(int, int) override { std::filesystem::create_directories(*dir_); }
   const scenario::ContactParameters& set(int job) const { return sets_.at(static_cast<std::size_t>(job)); }
   scenario::ReposeOptions& options() { return options_; }
 
  private:
-  std::string key(const scenario::ContactParameters& c) const {
+  std::string key(int job) const override { return key_of(set(job)); }
+  std::string key_of(const scenario::ContactParameters& c) const {
     return scenario::cache_key({{"kind", "repose/1"},
                                 {"fidelity", scenario::describe(fidelity_)},
                                 {"repeats", std::to_string(fidelity_.repose_repeats)},
@@ -108,7 +101,6 @@ class ReposeRuns : public dist::Jobs {
     return r;
   }
   scenario::Fidelity fidelity_;
-  std::optional<std::filesystem::path> dir_;
   std::vector<scenario::ContactParameters> sets_;
   scenario::ReposeOptions options_;
 };

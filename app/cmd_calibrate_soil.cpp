@@ -54,19 +54,18 @@ std::string numbers_text(const std::vector<double>& v) {
 // The lab runs of one calibration (every test the targets need, for one parameter set), kept in
 // the prediction cache (--cache) under every input that shapes them, so that a rerun resumes and
 // mpirun's ranks share the screen: its sets are independent (the optimiser's follow each other).
-class SoilLabRuns : public dist::Jobs {
+class SoilLabRuns : public CachedJobs {
  public:
   SoilLabRuns(const scenario::Calibration& cal, std::set<std::string> wanted, int threads,
               std::optional<std::filesystem::path> dir, std::vector<scenario::ContactParameters> screen)
-      : cal_(cal), plan_(scenario::lab_plan_from(cal)), wanted_(std::move(wanted)), threads_(threads),
-        dir_(std::move(dir)), screen_(std::move(screen)) {}
+      : CachedJobs(std::move(dir)), cal_(cal), plan_(scenario::lab_plan_from(cal)), wanted_(std::move(wanted)),
+        threads_(threads), screen_(std::move(screen)) {}
   struct Run {
     scenario::SoilFigures figures;
     double wall_s = 0;  // of the simulation, also when read back from the cache
   };
   Run result(const scenario::ContactParameters& c) const {
-    if (dir_)
-      if (auto v = scenario::PredictionCache(*dir_).find(key(c))) return from_values(*v);
+    if (auto v = find(key_of(c))) return from_values(*v);
     scenario::Calibration trial = cal_;
     trial.contact = c;
     scenario::LabSetup setup = scenario::lab_setup_from(trial);
@@ -74,22 +73,16 @@ class SoilLabRuns : public dist::Jobs {
     const auto t0 = std::chrono::steady_clock::now();
     Run r{scenario::run_soil_lab(setup, plan_, wanted_), 0};
     r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (dir_) scenario::PredictionCache(*dir_).store(key(c), to_values(r));
+    store(key_of(c), to_values(r));
     return r;
   }
   int count() const override { return static_cast<int>(screen_.size()); }
-  bool stored(int job) const override { return scenario::PredictionCache(*dir_).find(key(set(job))).has_value(); }
-  std::filesystem::path lock_file(int job) const override {
-    auto p = scenario::PredictionCache(*dir_).entry_path(key(set(job)));
-    p += ".lock";
-    return p;
-  }
   void run(int job) override { (void)result(set(job)); }
-  void prepare(int, int) override { std::filesystem::create_directories(*dir_); }
   const scenario::ContactParameters& set(int job) const { return screen_.at(static_cast<std::size_t>(job)); }
 
  private:
-  std::string key(const scenario::ContactParameters& c) const {
+  std::string key(int job) const override { return key_of(set(job)); }
+  std::string key_of(const scenario::ContactParameters& c) const {
     std::string wanted;
     for (const auto& w : wanted_) {
       if (!wanted.empty()) wanted += ',';
@@ -134,7 +127,6 @@ class SoilLabRuns : public dist::Jobs {
   scenario::SoilLabPlan plan_;
   std::set<std::string> wanted_;
   int threads_;
-  std::optional<std::filesystem::path> dir_;
   std::vector<scenario::ContactParameters> screen_;
 };
 

@@ -122,6 +122,23 @@ class StudyLine {
 
 }  // namespace
 
+std::filesystem::path CachedJobs::lock_file(int job) const {
+  auto p = scenario::PredictionCache(*dir_).entry_path(key(job));
+  p += ".lock";
+  return p;
+}
+
+void CachedJobs::prepare(int, int) { std::filesystem::create_directories(*dir_); }
+
+std::optional<CachedJobs::Values> CachedJobs::find(const std::string& k) const {
+  if (!dir_) return std::nullopt;
+  return scenario::PredictionCache(*dir_).find(k);
+}
+
+void CachedJobs::store(const std::string& k, const Values& values) const {
+  if (dir_) scenario::PredictionCache(*dir_).store(k, values);
+}
+
 dist::Team& team() {
   static const std::unique_ptr<dist::Team> t = [] {
 #ifdef DRAFTLAB_MPI

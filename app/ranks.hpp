@@ -4,7 +4,10 @@
 // (draftlab/dist/share.hpp); rank 0 then writes the output from the cache as one rank would.
 // A run not started by mpirun or srun, or the MPI-free build, is one rank and shares nothing.
 #include <cstdio>
+#include <filesystem>
 #include <functional>
+#include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,6 +28,26 @@ std::FILE* rank0_stderr();
 struct DemWork {
   const scenario::DemDraftModel* model = nullptr;
   std::vector<Treatment> treatments;
+};
+
+// Jobs whose results are prediction cache entries (the calibrations' runs, --cache DIR): a job is
+// stored when the entry of its key is, and its lock lies beside the entry. Without a folder (one
+// rank, no --cache) nothing is found or kept.
+class CachedJobs : public dist::Jobs {
+ public:
+  explicit CachedJobs(std::optional<std::filesystem::path> dir) : dir_(std::move(dir)) {}
+  bool stored(int job) const override { return find(key(job)).has_value(); }
+  std::filesystem::path lock_file(int job) const override;
+  void prepare(int, int) override;
+
+ protected:
+  using Values = std::map<std::string, double>;
+  virtual std::string key(int job) const = 0;
+  std::optional<Values> find(const std::string& key) const;
+  void store(const std::string& key, const Values& values) const;
+
+ private:
+  std::optional<std::filesystem::path> dir_;
 };
 
 // Shares any jobs (the calibrate grid's runs) with rank 0's study line ("[WHAT k/n, ...]",

@@ -18,6 +18,7 @@
 #include "cmd_log.hpp"
 #include "command.hpp"
 #include "model_catalogue.hpp"
+#include "progress.hpp"
 #include "draftlab/core/csv.hpp"
 #include "draftlab/core/error.hpp"
 #include "draftlab/core/treatment.hpp"
@@ -265,7 +266,9 @@ int cmd_log(const QStringList& args) {
     const std::string when = to_std(p.value("status"));
     if (when != "auto" && when != "always" && when != "never")
       throw option_error("status", "'" + when + "' is not auto, always or never");
-    const bool show_status = when == "always" || (when == "auto" && isatty(STDERR_FILENO));
+    const ProgressLine status_lines(when == "never" ? nullptr : stderr,
+                                    when == "always" ? ProgressLine::When::always : ProgressLine::When::terminal);
+    const bool show_status = status_lines.drawing();
     if (p.isSet("predicted") && p.isSet("model"))
       throw option_error("model", "give either --predicted or --model, not both");
     Predictor predict;
@@ -306,8 +309,7 @@ int cmd_log(const QStringList& args) {
     bool status_drawn = false;
     auto clear_status = [&] {
       if (!status_drawn) return;
-      std::fputs("\r\x1b[K\n\x1b[K\x1b[A\r", stderr);
-      std::fflush(stderr);
+      status_lines.clear_two();
       status_drawn = false;
     };
     serial::FieldOutput output;
@@ -331,8 +333,7 @@ int cmd_log(const QStringList& args) {
     if (show_status) {
       options.on_status = [&] {
         const auto lines = session.status(std::chrono::system_clock::now());
-        std::fprintf(stderr, "\r%s\x1b[K\n%s\x1b[K\x1b[A\r", lines.first.c_str(), lines.second.c_str());
-        std::fflush(stderr);
+        status_lines.show_two(lines.first, lines.second);
         status_drawn = true;
       };
     }

@@ -6,7 +6,8 @@
 
 namespace draftlab::app {
 
-ProgressLine::ProgressLine(std::FILE* out) : out_(out && isatty(fileno(out)) ? out : nullptr) {}
+ProgressLine::ProgressLine(std::FILE* out, When when)
+    : out_(out && (when == When::always || isatty(fileno(out))) ? out : nullptr) {}
 
 void ProgressLine::show(const std::string& text) const {
   if (!out_) return;
@@ -20,6 +21,15 @@ void ProgressLine::clear() const {
   std::fputs("\r\x1b[K", out_);
   std::fflush(out_);
 }
+
+void ProgressLine::show_two(const std::string& first, const std::string& second) const {
+  if (!out_) return;
+  // Each line erased past its text (EL), then the cursor up one line (ECMA-48 CUU) and to column 0.
+  std::fprintf(out_, "\r%s\x1b[K\n%s\x1b[K\x1b[A\r", first.c_str(), second.c_str());
+  std::fflush(out_);
+}
+
+void ProgressLine::clear_two() const { show_two("", ""); }
 
 std::string dem_progress_text(const scenario::DemProgress& p) {
   if (p.done)

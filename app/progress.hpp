@@ -11,11 +11,16 @@ namespace draftlab::app {
 
 class ProgressLine {
  public:
-  // Draws on out only when it is a terminal; on a file or a pipe every call is a no-op, so
-  // captured output holds results, not redraws.
-  explicit ProgressLine(std::FILE* out = stderr);
+  // terminal: draws on out only when it is a terminal; on a file or a pipe every call is a no-op,
+  // so captured output holds results, not redraws. always: draws wherever out goes (a user who
+  // watches a log through a pipe, `draftlab log --status always`).
+  enum class When { terminal, always };
+  explicit ProgressLine(std::FILE* out = stderr, When when = When::terminal);
   bool drawing() const { return out_ != nullptr; }
   void show(const std::string& text) const;  // replaces the line
+  // A status of two lines, redrawn in place: the cursor is left at the start of the first.
+  void show_two(const std::string& first, const std::string& second) const;
+  void clear_two() const;
   // Before a line of results: the status line is cleared so the text starts at its column 0.
   // "" when not drawing, so it can prefix any message.
   const char* clear_prefix() const { return out_ ? "\r\x1b[K" : ""; }

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <string>
 
 #include "draftlab/core/time.hpp"
 
@@ -60,6 +61,24 @@ TEST(ProgressLine, DrawsNothingOnAFile) {
   EXPECT_FALSE(dem_progress_line(f));  // no reports asked of the DEM at all
   EXPECT_EQ(std::ftell(f), 0);
   std::fclose(f);
+}
+
+// `draftlab log --status always` draws its two-line status into a pipe or file too. The bytes are
+// ECMA-48's: CR, the text, EL (ESC [ K) to erase what a longer text left, LF, the second line, EL,
+// CUU (ESC [ A) back up to the first line, CR; clearing draws two empty lines the same way.
+TEST(ProgressLine, TwoLineStatusDrawnAlwaysEvenOnAFile) {
+  std::FILE* f = std::tmpfile();
+  ASSERT_NE(f, nullptr);
+  const ProgressLine status(f, ProgressLine::When::always);
+  EXPECT_TRUE(status.drawing());
+  status.show_two("run 3/24", "12.5 kN");
+  status.clear_two();
+  std::rewind(f);
+  char buf[128] = {};
+  const std::size_t n = std::fread(buf, 1, sizeof buf - 1, f);
+  EXPECT_EQ(std::string(buf, n), "\rrun 3/24\x1b[K\n12.5 kN\x1b[K\x1b[A\r\r\x1b[K\n\x1b[K\x1b[A\r");
+  std::fclose(f);
+  EXPECT_FALSE(ProgressLine(nullptr, ProgressLine::When::always).drawing());  // --status never
 }
 
 }  // namespace

@@ -26,8 +26,8 @@ System make_pile(int threads) {
   const int soil = s.add_material(testing::soil());
   const int steel = s.add_material(testing::steel());
   s.set_interaction(soil, soil, {.restitution = 0.2, .static_friction = 0.4, .rolling_friction = 0.06,
-                                 .cohesion = Cohesion::jkr, .surface_energy_J_per_m2 = 5.0,
-                                 .rolling = Rolling::constant_torque});
+                                 .surface_energy_J_per_m2 = 5.0, .rolling = Rolling::constant_torque,
+                                 .normal = NormalLaw::jkr});
   s.set_interaction(soil, steel, {.restitution = 0.3, .static_friction = 0.5, .rolling_friction = 0.05,
                                   .cohesion = Cohesion::sjkr, .cohesion_energy_density_J_per_m3 = 5e4,
                                   .rolling = Rolling::epsd2});
@@ -225,7 +225,7 @@ TEST(Setup, RemovedBodiesLeaveTheOthersAndTheirIds) {
 // after 100 empty steps then falls freely: z - z0 = -g t^2 / 2 from its own start (velocity
 // Verlet is exact for constant acceleration).
 TEST(Setup, AnEmptySystemStepsAndTakesParticlesLater) {
-  auto t = testing::make_system({.cohesion = Cohesion::jkr, .surface_energy_J_per_m2 = 5.0}, {0, 0, -9.81});
+  auto t = testing::make_system({.surface_energy_J_per_m2 = 5.0, .normal = NormalLaw::jkr}, {0, 0, -9.81});
   t.system.add_box({-0.1, -0.1, -1}, {0.1, 0.1, 0.1}, t.steel);
   t.system.set_time_step(1e-5);
   t.system.run(100);

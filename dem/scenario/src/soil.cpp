@@ -1,8 +1,11 @@
 #include "draftlab/scenario/soil.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+
+#include "draftlab/core/error.hpp"
 
 namespace draftlab::scenario {
 namespace {
@@ -30,7 +33,7 @@ dem::Interaction soil_interaction(const ContactParameters& p, const Fidelity& f,
   in.static_friction = p.static_friction;
   in.rolling_friction = p.rolling_friction;
   in.rolling = dem::Rolling::constant_torque;
-  in.cohesion = p.surface_energy_J_per_m2 > 0 ? dem::Cohesion::jkr : dem::Cohesion::none;
+  if (p.surface_energy_J_per_m2 > 0) in.normal = dem::NormalLaw::jkr;
   const double k = particle_radius_m / kThesisRadius;
   in.surface_energy_J_per_m2 = p.surface_energy_J_per_m2 * (f.scale_surface_energy ? k * k : 1.0);
   if (p.normal_law == "eepa") {
@@ -89,7 +92,11 @@ int add_tine_material(dem::System& s, const ContactParameters& p, const Fidelity
   const int tine = s.add_material(m);
   dem::Interaction in = soil_interaction(p, f, particle_radius_m);
   in.surface_energy_J_per_m2 = f.tool_surface_energy_J_per_m2;  // at the particles' size, not scaled again
-  in.cohesion = in.surface_energy_J_per_m2 > 0 ? dem::Cohesion::jkr : dem::Cohesion::none;
+  // The tine's adhesion is JKR's surface energy; an EEPA soil carries its own adhesion and takes none beside it.
+  if (in.normal == dem::NormalLaw::eepa && in.surface_energy_J_per_m2 > 0)
+    throw InputError({.field = "tool_adhesion"}, "EEPA carries its own adhesion: a tine surface energy cannot be set beside it");
+  in.normal = in.surface_energy_J_per_m2 > 0 ? dem::NormalLaw::jkr
+              : in.normal == dem::NormalLaw::jkr ? dem::NormalLaw::hertz : in.normal;
   s.set_interaction(ids.soil, tine, in);
   if (layer >= 0) s.set_interaction(layer, tine, in);
   dem::Interaction steel = in;
@@ -140,6 +147,21 @@ dem::BodyId add_particle(dem::System& s, const Fidelity& f, double sphere_radius
   if (f.spheres_per_particle == 1) return s.add_sphere(p.centre, sphere_radius_m * p.scale, material, p.velocity);
   return s.add_clump(thesis_clump(sphere_radius_m, p.scale, f.particle_density_kg_per_m3), p.centre,
                      p.orientation, material, p.velocity);
+}
+
+void keep_step_stable(dem::System& s, double preset_step_s, double fraction) {
+  const double target = fraction * s.contact_time_step_s(), dt = s.time_step_s();
+  if (dt > 0.85 / 0.7 * target) s.set_time_step(target);
+  else if (dt < preset_step_s && dt < 0.5 / 0.7 * target) s.set_time_step(std::min(preset_step_s, target));
+}
+
+void StepLog::step(dem::System& s, double preset_step_s, double fraction) {
+  keep_step_stable(s, preset_step_s, fraction);
+  const double dt = s.time_step_s();
+  s.step();
+  min_step_s = steps == 0 ? dt : std::min(min_step_s, dt);
+  max_stability_ratio = std::max(max_stability_ratio, dt / s.contact_time_step_s());
+  ++steps;
 }
 
 }  // namespace draftlab::scenario

@@ -25,9 +25,9 @@ int main() {
                     {.restitution = 0.3,
                      .static_friction = 0.4,
                      .rolling_friction = 0.05,
-                     .cohesion = Cohesion::jkr,
                      .surface_energy_J_per_m2 = 5.0,
-                     .rolling = Rolling::constant_torque});
+                     .rolling = Rolling::constant_torque,
+                     .normal = NormalLaw::jkr});
   s.set_interaction(clay, clay,
                     {.restitution = 0.2,
                      .static_friction = 0.5,
@@ -39,8 +39,8 @@ int main() {
   s.set_interaction(soil, steel,
                     {.restitution = 0.3,
                      .static_friction = 0.4,
-                     .cohesion = Cohesion::jkr,
-                     .surface_energy_J_per_m2 = 3.0});
+                     .surface_energy_J_per_m2 = 3.0,
+                     .normal = NormalLaw::jkr});
   s.set_interaction(clay, steel,
                     {.restitution = 0.3,
                      .static_friction = 0.4,

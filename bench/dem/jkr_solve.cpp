@@ -72,7 +72,7 @@ void solve_part(const std::map<std::string, std::string>& args) {
   const double top = number(args, "overlap_pct", 5) / 100;
   const dem::Material soil{"soil", 1e7, 0.25, 1818};
   dem::Interaction in;
-  in.cohesion = dem::Cohesion::jkr;
+  in.normal = dem::NormalLaw::jkr;
   in.surface_energy_J_per_m2 = 5.0 * (radius / 0.004) * (radius / 0.004);
   const dem::PairCoefficients pc = dem::pair_coefficients(soil, soil, in);
   const double E = pc.E_eff, gamma = pc.gamma, c = dem::contact::jkr_overlap_coefficient(E, gamma);

@@ -20,9 +20,9 @@ int main() {
     Interaction in{.restitution = 0.2,
                    .static_friction = 0.4,
                    .rolling_friction = 0.06,
-                   .cohesion = Cohesion::jkr,
                    .surface_energy_J_per_m2 = m == 3 ? 381.0 : 11.25 * (1 + m),
-                   .rolling = Rolling::constant_torque};
+                   .rolling = Rolling::constant_torque,
+                   .normal = NormalLaw::jkr};
     in.jkr_dashpot_from_overlap = m == 2;
     const PairCoefficients c = pair_coefficients(soil, m == 3 ? steel : soil, in);
     for (int i = 0; i < 20000; ++i) {

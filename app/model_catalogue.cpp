@@ -17,11 +17,12 @@ namespace draftlab::app {
 
 namespace {
 
-// The engine's throughput on this class of machine, on a quiet machine: a bed's fill and settle 1.3e6
-// sphere-steps per CPU s (shot in at 20 m/s the lists are rebuilt every few steps), a tine pass 2.0e6
-// (the `check` preset, docs/studies/2026-12-22-dem-cost.md). For planning, not a measurement of this run.
-constexpr double kBedSphereStepsPerCpuS = 1.3e6;
-constexpr double kPassSphereStepsPerCpuS = 2.0e6;
+// The engine's throughput on this class of machine, quiet, one thread, in the sphere-steps this
+// estimate plans (the planned fill's spheres, the steps below): a `check` predict from cold took 32 s
+// for its bed (1.1e8 planned) and 6 s for a 5 km/h pass (5.5e7), with the JKR law's tabulated solve
+// (docs/studies/2026-12-22-time-step-rule.md). For planning, not a measurement of this run.
+constexpr double kBedSphereStepsPerCpuS = 3.4e6;
+constexpr double kPassSphereStepsPerCpuS = 9.0e6;
 // The steps a bed and a pass take per step of the preset's length: every loaded step is kept within
 // the contacts' stable step (keep_step_stable); measured at `check`, rake 45, 15 cm
 // (docs/studies/2026-12-22-time-step-rule.md). Deeper beds and tines are stiffer: a floor, not a bound.

@@ -235,10 +235,10 @@ TEST(SoilBin, EveryStepOfThePassIsWithinTheContactsStableStep) {
 }
 
 // The effects the loop puts into the DEM, on the shared bed. Soil-tine adhesion adds to the draft
-// (an adhesion term adds to a tine's draft, McKyes 1985; "more" is beyond the plain pass's 95 %
-// interval). The layered bed is the shared bed with every particle whose centre lies deeper than
-// the layer's depth given the layer's soil: what a stronger layer does to the draft is measured in
-// docs/studies/2026-12-22-dem-cost.md (at `check` it does not raise it), not asserted here.
+// (an adhesion term adds to a tine's draft, McKyes 1985), and so does a layer bonding twice as
+// strongly below 8 cm (a cohesion term in every failure-wedge model, Godwin & O'Dogherty 2007):
+// "more" is beyond the plain pass's 95 % interval. The layered bed is the shared bed with every
+// particle whose centre lies deeper than the layer's depth given the layer's soil.
 TEST(SoilBin, ToolAdhesionAddsToTheDraftAndALayeredBedTakesItsSoilBelowTheDepth) {
   const DemDraftModel plain = model();
   const auto base = plain.predict(treatment(5, 45, 15), {});  // DeeperIsHigher's pass, from the cache
@@ -251,6 +251,11 @@ TEST(SoilBin, ToolAdhesionAddsToTheDraftAndALayeredBedTakesItsSoilBelowTheDepth)
   std::printf("plain %.4f kN [%.4f, %.4f]; tool adhesion 10 kPa: %.4f kN\n", base.draft_kN, *base.draft_ci_low_kN,
               *base.draft_ci_high_kN, sticky.draft_kN);
   EXPECT_GT(sticky.draft_kN, *base.draft_ci_high_kN);
+  o.tool_adhesion_kPa.reset();
+  o.layer = DemModelOptions::Layer{8, 2};
+  const auto layered_draft = DemDraftModel(o).predict(treatment(5, 45, 15), {});
+  std::printf("layer x2 below 8 cm: %.4f kN\n", layered_draft.draft_kN);
+  EXPECT_GT(layered_draft.draft_kN, *base.draft_ci_high_kN);
 
   Fidelity f = fidelity_preset("check");
   const Bed one_soil = bed_from_cache(kCache, f, plain.contact());
@@ -270,6 +275,7 @@ TEST(SoilBin, ToolAdhesionAddsToTheDraftAndALayeredBedTakesItsSoilBelowTheDepth)
   EXPECT_EQ(m.size(), z.size());
 
   // A layer outside the bed, and negative adhesion, are refused naming the field.
+  o.layer.reset();
   o.tool_adhesion_kPa = -1;
   EXPECT_THROW(DemDraftModel{o}, draftlab::InputError);
   o.tool_adhesion_kPa.reset();

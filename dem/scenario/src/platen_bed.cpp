@@ -90,12 +90,11 @@ struct PlatenGauge {
   int platen;
   double area_m2;
   long& sphere_steps;
-  double preset_step_s;
-  double stable_step_fraction;
+  const Fidelity& f;
   double stress_kPa = 0;
   double peak_kPa = 0;
   void step() {
-    keep_step_stable(s, preset_step_s, stable_step_fraction);
+    keep_step_stable(s, f);
     s.step();
     sphere_steps += static_cast<long>(s.sphere_count());
     const double a = std::min(1.0, s.time_step_s() / 5e-4);
@@ -151,8 +150,6 @@ dem::Interaction smooth_lab_wall(const ContactParameters& p, const Fidelity& f, 
   return in;
 }
 
-double lab_time_step_s(const Fidelity& f) { return bed_time_step_s(f); }
-
 double platen_stress_kPa(const dem::System& s, int platen, double area_m2) {
   return s.surface_load(platen).force.z() / area_m2 / 1000;
 }
@@ -202,7 +199,7 @@ PreparedSample prepare_sample(const Fidelity& f, const ContactParameters& p, con
     for (const Placement& pl : factory.place_due(t, pos, rad)) add_particle(s, f, R, ids.soil, pl);
   };
   add_due(0);
-  s.set_time_step(lab_time_step_s(f));
+  s.set_time_step(bed_time_step_s(f));
   auto run_s = [&](double seconds) {
     const long n = static_cast<long>(std::ceil(seconds / s.time_step_s()));
     s.run(n);
@@ -235,7 +232,7 @@ PreparedSample prepare_sample(const Fidelity& f, const ContactParameters& p, con
   out.platen = s.add_plane({{c.length_m / 2, c.width_m / 2, highest_top_m(s) + 0.1 * rb}, {0, 0, -1}}, out.wall, {},
                            "platen");
   const double M = total_mass_kg(s);
-  PlatenGauge g{s, out.platen, area, out.sphere_steps, lab_time_step_s(f), f.stable_step_fraction};
+  PlatenGauge g{s, out.platen, area, out.sphere_steps, f};
   const double v = prep.platen_speed_m_per_s;
   const double max_time_s = 20.0 * c.sample_height_m / v;  // per loading: far more than any compression needs
   auto unload = [&] {

@@ -149,14 +149,19 @@ dem::BodyId add_particle(dem::System& s, const Fidelity& f, double sphere_radius
                      p.orientation, material, p.velocity);
 }
 
-void keep_step_stable(dem::System& s, double preset_step_s, double fraction) {
-  const double target = fraction * s.contact_time_step_s(), dt = s.time_step_s();
-  if (dt > 0.85 / 0.7 * target) s.set_time_step(target);
-  else if (dt < preset_step_s && dt < 0.5 / 0.7 * target) s.set_time_step(std::min(preset_step_s, target));
+double bed_time_step_s(const Fidelity& f) {
+  const double r_min = f.particle_radius_m * (f.size.kind == SizeKind::fixed ? f.size.scale : f.size.min_scale);
+  return f.time_step_fraction * dem::rayleigh_time_step(r_min, soil_material(f.particle_density_kg_per_m3));
 }
 
-void StepLog::step(dem::System& s, double preset_step_s, double fraction) {
-  keep_step_stable(s, preset_step_s, fraction);
+void keep_step_stable(dem::System& s, const Fidelity& f) {
+  const double target = f.stable_step_fraction * s.contact_time_step_s(), dt = s.time_step_s();
+  if (dt > 0.85 / 0.7 * target) s.set_time_step(target);
+  else if (dt < 0.5 / 0.7 * target && dt < bed_time_step_s(f)) s.set_time_step(std::min(bed_time_step_s(f), target));
+}
+
+void StepLog::step(dem::System& s, const Fidelity& f) {
+  keep_step_stable(s, f);
   const double dt = s.time_step_s();
   s.step();
   min_step_s = steps == 0 ? dt : std::min(min_step_s, dt);

@@ -40,10 +40,10 @@ double mean_scale_cubed(const Fidelity& f) {
 // Steps for `seconds`, each step within the contacts' stable step and at most the preset's.
 void run_for(dem::System& s, const Fidelity& f, double seconds, BedInfo& info, const Progress& progress,
              const std::string& stage) {
-  const double t0 = s.time_s(), t_end = t0 + seconds, preset_step_s = bed_time_step_s(f);
+  const double t0 = s.time_s(), t_end = t0 + seconds;
   double reported = 0;
   while (s.time_s() < t_end - 0.5 * s.time_step_s()) {
-    info.steps.step(s, preset_step_s, f.stable_step_fraction);
+    info.steps.step(s, f);
     info.sphere_steps += static_cast<long>(s.sphere_count());
     const double done = (s.time_s() - t0) / seconds;
     if (progress && done >= reported + 0.05) progress(stage, std::min(1.0, done)), reported = done;
@@ -175,7 +175,6 @@ void record_forces(dem::System& s, int tine, const PlacedTine& placed, const Fid
                    const Progress& progress, TineRun& run) {
   const std::vector<int> facing = facing_of(*s.mesh(tine));
   const double whole = f.symmetric_half ? 2.0 : 1.0;
-  const double preset_step_s = bed_time_step_s(f);
   std::optional<dem::io::FrameWriter> frames;
   if (vtk_dir) frames.emplace(*vtk_dir);
   constexpr double kFrameInterval_s = 0.02;
@@ -188,7 +187,7 @@ void record_forces(dem::System& s, int tine, const PlacedTine& placed, const Fid
   double front_fx = 0, back_fx = 0, in_sample_s = 0, next_frame_s = kFrameInterval_s;
   std::vector<double> part_fx(parts, 0.0);
   while (s.time_s() < t_end - 0.5 * s.time_step_s()) {
-    run.steps.step(s, preset_step_s, f.stable_step_fraction);
+    run.steps.step(s, f);
     const double w = s.time_step_s();  // the step just taken
     const dem::SurfaceLoad& load = s.surface_load(tine);
     sum += w * load.force;
@@ -680,11 +679,6 @@ double mean_particle_volume_m3(const Fidelity& f) { return particle_volume_m3(f)
 long planned_bed_particles(const Fidelity& f) {
   return static_cast<long>(f.bin_length_m * f.bin_width_m * f.bed_height_m * f.fill_solid_fraction * 1.08 /
                            mean_particle_volume_m3(f));
-}
-
-double bed_time_step_s(const Fidelity& f) {
-  const double r_min = f.particle_radius_m * (f.size.kind == SizeKind::fixed ? f.size.scale : f.size.min_scale);
-  return f.time_step_fraction * dem::rayleigh_time_step(r_min, soil_material(f.particle_density_kg_per_m3));
 }
 
 }  // namespace draftlab::scenario

@@ -258,7 +258,7 @@ ShearResult run_shear_test(const LabSetup& setup, const std::vector<double>& nor
     double within = 0;
     for (double t = 0; t < 1.0 && within < 0.03; t += s.time_step_s()) {
       platen.drive(s, target, setup.preparation.platen_speed_m_per_s);
-      keep_step_stable(s, lab_time_step_s(setup.fidelity), setup.fidelity.stable_step_fraction);
+      keep_step_stable(s, setup.fidelity);
       s.step();
       out.sphere_steps += static_cast<long>(s.sphere_count());
       platen.measure(s, L * L);
@@ -274,7 +274,7 @@ ShearResult run_shear_test(const LabSetup& setup, const std::vector<double>& nor
       const double t0 = s.time_s(), t_end = t0 + sample_s;
       while (s.time_s() < t_end - 0.5 * s.time_step_s()) {
         platen.drive(s, target, v_servo, dem::Vec3(v, 0, 0));
-        keep_step_stable(s, lab_time_step_s(setup.fidelity), setup.fidelity.stable_step_fraction);
+        keep_step_stable(s, setup.fidelity);
         s.step();
         out.sphere_steps += static_cast<long>(s.sphere_count());
         platen.measure(s, L * L);
@@ -369,7 +369,7 @@ TriaxialResult run_triaxial_test(const LabSetup& setup, const std::vector<double
     for (double t = 0; t < 1.0 && within < 0.03; t += s.time_step_s()) {
       for (Servo& w : sides) w.drive(s, sigma3, setup.preparation.platen_speed_m_per_s);
       top.drive(s, sigma3, setup.preparation.platen_speed_m_per_s);
-      keep_step_stable(s, lab_time_step_s(setup.fidelity), setup.fidelity.stable_step_fraction);
+      keep_step_stable(s, setup.fidelity);
       s.step();
       out.sphere_steps += static_cast<long>(s.sphere_count());
       measure();
@@ -390,7 +390,7 @@ TriaxialResult run_triaxial_test(const LabSetup& setup, const std::vector<double
       const double t0 = s.time_s(), t_end = t0 + sample_s;
       while (s.time_s() < t_end - 0.5 * s.time_step_s()) {
         for (Servo& w : sides) w.drive(s, sigma3, v_servo);
-        keep_step_stable(s, lab_time_step_s(setup.fidelity), setup.fidelity.stable_step_fraction);
+        keep_step_stable(s, setup.fidelity);
         s.step();
         out.sphere_steps += static_cast<long>(s.sphere_count());
         measure();
@@ -480,7 +480,7 @@ ConeResult run_cone_test(const LabSetup& setup) {
     double fz = 0;
     const double t0 = s.time_s(), t_end = t0 + interval_s;
     while (s.time_s() < t_end - 0.5 * s.time_step_s()) {
-      keep_step_stable(s, lab_time_step_s(setup.fidelity), setup.fidelity.stable_step_fraction);
+      keep_step_stable(s, setup.fidelity);
       s.step();
       out.sphere_steps += static_cast<long>(s.sphere_count());
       fz += s.surface_load(cone_id).force.z() * s.time_step_s();

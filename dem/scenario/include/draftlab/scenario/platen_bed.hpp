@@ -70,10 +70,6 @@ struct PreparedSample {
 // soil's own contacts (the repose test's tube is the same).
 dem::Interaction smooth_lab_wall(const ContactParameters& p, const Fidelity& f, double particle_radius_m);
 
-// The step a preset's particles use (its fraction of the smallest particle's Rayleigh step, at
-// the preset's particle density).
-double lab_time_step_s(const Fidelity& f);
-
 // Rains the preset's particles into the container, settles, compresses and unloads. Throws
 // std::runtime_error when the target cannot be reached (stress above max_stress_kPa).
 PreparedSample prepare_sample(const Fidelity& f, const ContactParameters& p, const Preparation& prep,

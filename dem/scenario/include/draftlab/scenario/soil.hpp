@@ -53,10 +53,14 @@ dem::ClumpTemplate thesis_clump(double sphere_radius_m, double scale, double den
 // stress the Hertz contacts stiffen until the preset's step (a fraction of the Rayleigh step, which
 // knows nothing of the stress) no longer holds the spheres' damped rotation stable; they spin up
 // and a frictional packing shears like a frictionless one (docs/studies/2026-12-21-soil-lab-tests.md).
-// Called before each step: when the step exceeds 85/70 of `fraction` (Fidelity::stable_step_fraction)
-// of the contacts' stable step (dem::System::contact_time_step_s), it is lowered to that fraction of
-// it; when it is below 50/70 of the fraction, raised to it, never above the preset's step.
-void keep_step_stable(dem::System& s, double preset_step_s, double fraction = 0.7);
+// Called before each step: when the step exceeds 85/70 of Fidelity::stable_step_fraction of the
+// contacts' stable step (dem::System::contact_time_step_s), it is lowered to that fraction of it;
+// when it is below 50/70 of the fraction, raised to it, never above the preset's step (bed_time_step_s).
+void keep_step_stable(dem::System& s, const Fidelity& f);
+
+// A preset's longest time step (the lab's, the bed's and the pass's): its fraction of the smallest
+// particle's Rayleigh step (Table 5.9).
+double bed_time_step_s(const Fidelity& f);
 
 // The steps a run took under keep_step_stable: how many, the shortest, and the largest ratio of a
 // step to the stable step of the contacts it made (below 1: every step was stable).
@@ -65,7 +69,7 @@ struct StepLog {
   double min_step_s = 0;
   double max_stability_ratio = 0;
   // One stable step of s (keep_step_stable, then the step), logged.
-  void step(dem::System& s, double preset_step_s, double fraction);
+  void step(dem::System& s, const Fidelity& f);
 };
 
 // Radius of the sphere enclosing one particle of the preset at scale 1.

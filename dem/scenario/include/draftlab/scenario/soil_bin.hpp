@@ -53,10 +53,6 @@ double mean_particle_volume_m3(const Fidelity& f);
 // Fidelity::fill_solid_fraction, with 8 % spare to skim.
 long planned_bed_particles(const Fidelity& f);
 
-// The bed's and the pass's longest time step: the preset's fraction of the smallest particle's
-// Rayleigh step (Table 5.9); each step is kept within the contacts' stable step (keep_step_stable).
-double bed_time_step_s(const Fidelity& f);
-
 // Where a bed being made is saved, so that a killed run resumes: STEM.state and two alternating
 // checkpoints STEM.0.dlckpt / STEM.1.dlckpt, written at the first fill batch after every `every_s`
 // seconds of wall time and once the bed has settled (before the skim). A save that is missing,

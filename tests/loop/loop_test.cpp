@@ -153,6 +153,18 @@ TEST(Loop, FindsAStrongerLayerBelowAtTwoSizes) {
   }
 }
 
+// Two depths only: the layer's depth anywhere between them fits alike, so its standard error is
+// large and the ratio's, with the depth free, is too. A layer the F test and the cross-validation
+// find must still be named: its ratio is tested with the depth held at its fit (Davies 1987).
+TEST(Loop, FindsAStrongerLayerBelowWithOnlyTwoDepths) {
+  testing::Design d;
+  d.depths_cm = {10, 30};
+  const auto o = run(testing::make_design(d), layered(20.0, 2.0), noisy());
+  print(o.result);
+  expect_only(o.result, "soil_layer");
+  EXPECT_LT(o.result.after.metrics.cv_rmse, 0.7 * o.result.calibrated->metrics.cv_rmse);
+}
+
 TEST(Loop, AWeakerLayerBelowIsResidualStructureTheVocabularyDoesNotExplain) {
   // Loose soil below 17 cm (x0.6): no soil the vocabulary knows (a layer is stronger or
   // denser below). The loop must not name soil_layer with a ratio below 1, nor any effect in

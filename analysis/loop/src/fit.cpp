@@ -229,4 +229,27 @@ FitResult fit(const FitProblem& problem) {
   return out;
 }
 
+std::vector<double> standard_errors_holding(const FitResult& result, const std::vector<bool>& held) {
+  const std::size_t m = result.theta.size(), n = result.residuals.size();
+  std::vector<double> se(m, std::numeric_limits<double>::quiet_NaN());
+  if (m == 0 || n <= m || result.jacobian.size() != n * m || held.size() != m) return se;
+  std::vector<long> free;
+  for (std::size_t j = 0; j < m; ++j)
+    if (!held[j]) free.push_back(static_cast<long>(j));
+  if (free.empty()) return se;
+  const Eigen::Map<const Eigen::MatrixXd> J(result.jacobian.data(), static_cast<long>(n), static_cast<long>(m));
+  Eigen::MatrixXd Jf(static_cast<long>(n), static_cast<long>(free.size()));
+  for (std::size_t k = 0; k < free.size(); ++k) Jf.col(static_cast<long>(k)) = J.col(free[k]);
+  const Eigen::Map<const Eigen::VectorXd> w(result.weights.data(), static_cast<long>(n));
+  const Eigen::MatrixXd A = Jf.transpose() * w.asDiagonal() * Jf;
+  // The residual variance as the full fit's: holding a parameter changes its test, not the noise.
+  const double s2 = weighted_ss(result.residuals, result.weights) / static_cast<double>(n - m);
+  Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(A);
+  if (cod.rank() != static_cast<long>(free.size())) return se;
+  const Eigen::MatrixXd cov = s2 * cod.pseudoInverse();
+  for (std::size_t k = 0; k < free.size(); ++k)
+    se[static_cast<std::size_t>(free[k])] = std::sqrt(std::max(0.0, cov(static_cast<long>(k), static_cast<long>(k))));
+  return se;
+}
+
 }  // namespace draftlab::loop

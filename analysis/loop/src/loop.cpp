@@ -258,10 +258,16 @@ class StageFitter {
   void fill(Stage& st, const std::vector<const Effect*>& effects, const std::vector<ParameterSpec>& specs,
             const std::vector<double>& theta, const std::optional<FitResult>& result) const {
     std::size_t at = 0;
+    std::vector<double> wald_se;
+    if (result) {
+      std::vector<bool> held(specs.size());
+      for (std::size_t j = 0; j < specs.size(); ++j) held[j] = !std::isfinite(specs[j].null_value);
+      wald_se = standard_errors_holding(*result, held);
+    }
     auto take = [&](std::size_t count) {
       std::vector<FittedParameter> out;
       for (std::size_t k = 0; k < count; ++k, ++at)
-        out.push_back({specs[at].name, specs[at].unit, theta[at], result->standard_error[at], result->at_bound[at]});
+        out.push_back({specs[at].name, specs[at].unit, theta[at], result->standard_error[at], wald_se[at], result->at_bound[at]});
       return out;
     };
     if (calibrate_ && !specs.empty()) st.calibration = take(baseline_.calibration().size());
@@ -465,8 +471,8 @@ LoopResult run_loop(const stats::MeasuredDataset& data, const Baseline& baseline
         if (name == c.effect->name())
           for (std::size_t j = 0; j < params.size(); ++j) {
             const double null = c.effect->parameters()[j].null_value;
-            if (std::isfinite(null) && std::isfinite(params[j].standard_error) && params[j].standard_error > 0.0)
-              c.wald_z = std::max(c.wald_z, std::abs(params[j].value - null) / params[j].standard_error);
+            const double se = params[j].wald_standard_error;
+            if (std::isfinite(null) && std::isfinite(se) && se > 0.0) c.wald_z = std::max(c.wald_z, std::abs(params[j].value - null) / se);
           }
       c.pays = c.p < options.max_p && c.aicc < c.aicc_current - options.min_aicc_drop &&
                c.score < current_score * (1.0 - options.min_cv_gain) && c.wald_z >= options.min_wald_z;

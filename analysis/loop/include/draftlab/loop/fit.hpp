@@ -43,6 +43,12 @@ struct FitResult {
 
 FitResult fit(const FitProblem& problem);
 
+// Standard errors with the parameters marked `held` fixed at the optimum (theirs NaN): sigma^2
+// times the inverse of the free parameters' block of J'WJ. A parameter that exists only under the
+// alternative (a layer's depth) is held so the others are tested at its fitted value, as Davies's
+// test of such a hypothesis does (Biometrika 74, 1987); NaN throughout where not computed.
+std::vector<double> standard_errors_holding(const FitResult& result, const std::vector<bool>& held);
+
 // 1.4826 x the median absolute deviation about the median: sigma for normal residuals.
 double robust_scale(std::span<const double> residuals);
 

@@ -48,6 +48,9 @@ struct FittedParameter {
   std::string name, unit;
   double value = 0.0;
   double standard_error = 0.0;  // NaN where the data do not identify it
+  // The Wald test's: with the stage's parameters that have no null (a layer's depth) held at
+  // their fit (fit.hpp, standard_errors_holding).
+  double wald_standard_error = 0.0;
   bool at_bound = false;
 };
 

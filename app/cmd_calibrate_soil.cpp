@@ -12,6 +12,7 @@
 #include "draftlab/core/error.hpp"
 #include "draftlab/dist/share.hpp"
 #include "draftlab/scenario/cache.hpp"
+#include "draftlab/scenario/platen_bed.hpp"
 #include "draftlab/scenario/soil_lab_report.hpp"
 
 namespace draftlab::app {
@@ -61,8 +62,9 @@ class SoilLabRuns : public CachedJobs {
       : CachedJobs(std::move(dir)), cal_(cal), plan_(scenario::lab_plan_from(cal)), wanted_(std::move(wanted)),
         threads_(threads), screen_(std::move(screen)) {}
   struct Run {
-    scenario::SoilFigures figures;
+    scenario::SoilFigures figures;  // none when its bed could not be made
     double wall_s = 0;  // of the simulation, also when read back from the cache
+    std::string unmade;  // why its bed could not be made: a run that misses every target
   };
   Run result(const scenario::ContactParameters& c) const {
     if (auto v = find(key_of(c))) return from_values(*v);
@@ -71,7 +73,12 @@ class SoilLabRuns : public CachedJobs {
     scenario::LabSetup setup = scenario::lab_setup_from(trial);
     setup.threads = threads_;
     const auto t0 = std::chrono::steady_clock::now();
-    Run r{scenario::run_soil_lab(setup, plan_, wanted_), 0};
+    Run r;
+    try {
+      r.figures = scenario::run_soil_lab(setup, plan_, wanted_);
+    } catch (const scenario::PreparationOutOfReach& e) {
+      r.unmade = e.what();
+    }
     r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     store(key_of(c), to_values(r));
     return r;
@@ -105,6 +112,7 @@ class SoilLabRuns : public CachedJobs {
   // A figure's value under its name, its standard error (when it has one) under NAME:se.
   static std::map<std::string, double> to_values(const Run& r) {
     std::map<std::string, double> v{{"wall_s", r.wall_s}};
+    if (!r.unmade.empty()) v["unmade"] = 1;
     for (const auto& [name, f] : r.figures) {
       v["figure:" + name] = f.value;
       if (f.has_standard_error) v["figure:" + name + ":se"] = f.standard_error;
@@ -114,6 +122,7 @@ class SoilLabRuns : public CachedJobs {
   static Run from_values(const std::map<std::string, double>& v) {
     Run r;
     r.wall_s = v.at("wall_s");
+    if (v.count("unmade")) r.unmade = "its bed could not be made (cached; the first attempt's log says why)";
     for (const auto& [k, x] : v) {
       if (k.rfind("figure:", 0) != 0 || k.ends_with(":se")) continue;
       const std::string name = k.substr(7);
@@ -244,7 +253,9 @@ int cmd_calibrate_soil(const QStringList& args) {
         std::snprintf(one, sizeof one, " %s %.4g", n.c_str(), fig.value);
         figs += one;
       }
+      if (!r.unmade.empty()) figs = " not made: " + r.unmade;
       std::fprintf(stderr, "run %d: %s ->%s (%.0f s)\n", run_no, describe_run(c).c_str(), figs.c_str(), r.wall_s);
+      if (!r.unmade.empty()) throw scenario::PreparationOutOfReach(r.unmade);
       return r.figures;
     };
     const scenario::SoilCalibrationOutcome outcome = scenario::calibrate_soil(lab, targets, search);
@@ -294,6 +305,7 @@ int cmd_calibrate_soil(const QStringList& args) {
             .number("static_friction", r.contact.static_friction)
             .number("rolling_friction", r.contact.rolling_friction)
             .number("objective", r.objective)
+            .text("unmade", r.unmade)
             .raw("figures", figures_json(r.figures));
         std::string one = o.str();
         one.pop_back();

@@ -259,6 +259,32 @@ TEST(SoilLab, CalibrationMeetsConsistentTargetsAndNamesAConflict) {
   EXPECT_DOUBLE_EQ(bad.table[0].achieved.value, model(bad.best)["friction_angle_deg"].value);
 }
 
+// A set whose bed cannot be made (the platen's PreparationOutOfReach) is a run that misses
+// every target, not the end of the calibration: the search goes on and the best made run wins.
+// The lab here is a line, phi = 50 mu_s, whose beds cannot be made above mu_s 0.5.
+TEST(SoilLab, ASetWhoseBedCannotBeMadeIsARunThatMisses) {
+  auto lab = [&](const ContactParameters& p) {
+    if (p.static_friction > 0.5) throw PreparationOutOfReach("too stiff to compress");
+    SoilFigures f;
+    f["friction_angle_deg"] = {50 * p.static_friction, 0.5, true};
+    return f;
+  };
+  SoilCalibrationSearch s;
+  s.screen = 4;
+  s.max_simulations = 20;
+  const auto out = calibrate_soil(lab, {{"friction_angle_deg", 20, 1, "", 2}}, s);
+  int unmade = 0;
+  for (const auto& r : out.runs)
+    if (!r.unmade.empty()) {
+      ++unmade;
+      EXPECT_TRUE(std::isinf(r.objective));
+      EXPECT_EQ(r.unmade, "too stiff to compress");
+    }
+  EXPECT_GT(unmade, 0);  // the screen's Halton points reach mu_s 0.5 and beyond
+  EXPECT_TRUE(out.runs[static_cast<std::size_t>(out.best_run - 1)].unmade.empty());
+  EXPECT_TRUE(out.table[0].met) << out.statement;  // phi 20 at mu_s 0.4, inside the makeable half
+}
+
 // The screen soil_screen hands to mpirun's ranks is the one calibrate_soil runs first, in its
 // order: the start, then Halton points (bases 2, 3, 5: k = 1 is 1/2, 1/3, 1/5 of the box), as
 // many as --screen and the budget allow.

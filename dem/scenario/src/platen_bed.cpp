@@ -263,7 +263,7 @@ PreparedSample prepare_sample(const Fidelity& f, const ContactParameters& p, con
     auto cycle = [&](PlatenMode mode, double command) {
       // Loading, slowing down near the command so it is not overshot by the approach.
       for (double t = 0;; t += s.time_step_s()) {
-        if (t > max_time_s) throw std::runtime_error("the platen did not reach its target in " + key_number(t) + " s");
+        if (t > max_time_s) throw PreparationOutOfReach("the platen did not reach its target in " + key_number(t) + " s");
         double remaining = 0;
         if (mode == PlatenMode::bulk_density) {
           const double rho = M / (area * plane_z_m(s, out.platen));
@@ -274,7 +274,7 @@ PreparedSample prepare_sample(const Fidelity& f, const ContactParameters& p, con
           remaining = (command - g.stress_kPa) / command / 0.2;
         }
         if (g.stress_kPa > prep.max_stress_kPa || s.max_overlap_ratio() > prep.max_overlap_ratio)
-          throw std::runtime_error("the platen bed is out of reach: at " + key_number(std::round(g.stress_kPa)) +
+          throw PreparationOutOfReach("the platen bed is out of reach: at " + key_number(std::round(g.stress_kPa)) +
                                    " kPa (limit " + key_number(prep.max_stress_kPa) + ") overlaps reach " +
                                    key_number(std::round(100 * s.max_overlap_ratio())) + " % of a radius (limit " +
                                    key_number(100 * prep.max_overlap_ratio) + " %) short of " + to_string(prep) +

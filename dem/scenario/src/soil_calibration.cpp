@@ -1,5 +1,7 @@
 #include "draftlab/scenario/soil_calibration.hpp"
 
+#include "draftlab/scenario/platen_bed.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -10,6 +12,7 @@
 #include "draftlab/core/error.hpp"
 #include "draftlab/scenario/cache.hpp"
 #include "draftlab/scenario/optimiser.hpp"
+#include "draftlab/scenario/platen_bed.hpp"
 #include "draftlab/scenario/repose.hpp"
 
 namespace draftlab::scenario {
@@ -191,7 +194,12 @@ SoilCalibrationOutcome calibrate_soil(const SoilLabRunner& lab, const std::vecto
     if (const auto it = seen.find(u); it != seen.end()) return it->second;
     if (static_cast<int>(out.runs.size()) >= search.max_simulations) return 1e300;
     const ContactParameters p = parameters_at(u, search);
-    SoilRun run{p, lab(p), 0};
+    SoilRun run{p, {}, 0, {}};
+    try {
+      run.figures = lab(p);
+    } catch (const PreparationOutOfReach& e) {
+      run.unmade = e.what();  // a set whose bed cannot be made misses every target
+    }
     for (const TargetRow& r : target_table(targets, run.figures)) run.objective += r.z * r.z;
     out.runs.push_back(run);
     seen[u] = run.objective;

@@ -7,6 +7,7 @@
 // Used by the virtual lab tests (soil_lab.hpp) for their samples, and available for a bin.
 #include <cstdint>
 #include <functional>
+#include <stdexcept>
 #include <string>
 
 #include "draftlab/dem/system.hpp"
@@ -70,8 +71,14 @@ struct PreparedSample {
 // soil's own contacts (the repose test's tube is the same).
 dem::Interaction smooth_lab_wall(const ContactParameters& p, const Fidelity& f, double particle_radius_m);
 
+// A target these particles cannot be brought to (too stiff to compress, or too slow): a property
+// of the contact parameters, which a calibration records as a run that missed.
+struct PreparationOutOfReach : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 // Rains the preset's particles into the container, settles, compresses and unloads. Throws
-// std::runtime_error when the target cannot be reached (stress above max_stress_kPa).
+// PreparationOutOfReach when the target cannot be reached (stress above max_stress_kPa).
 PreparedSample prepare_sample(const Fidelity& f, const ContactParameters& p, const Preparation& prep,
                               const Container& c, std::uint64_t seed = 1, int threads = 0);
 

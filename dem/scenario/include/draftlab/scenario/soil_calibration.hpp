@@ -73,7 +73,8 @@ struct TargetRow {
 struct SoilRun {
   ContactParameters contact;
   SoilFigures figures;
-  double objective = 0;  // sum of z^2 over the targets
+  double objective = 0;  // sum of z^2 over the targets; infinite when unmade
+  std::string unmade;    // why the lab could not prepare its bed (PreparationOutOfReach), else empty
 };
 
 struct SoilCalibrationOutcome {

@@ -83,6 +83,7 @@ struct SimulatedStage {
   loop::Metrics metrics;  // in sample: the scale and effect sizes were fitted on these runs
   std::vector<std::string> simulated, not_simulated, kept;
   int computed = 0, reused = 0;
+  std::string not_ready;  // a re-simulated pass that is not steady: the stage has no figures
 };
 
 // What makes one DEM model of the simulated stage: its bed (strength, layer) and its tine's adhesion.
@@ -186,6 +187,7 @@ std::optional<SimulatedStage> simulate_effects(const SelectedModel& m, const loo
   DemShare shared(m, "loop");
   shared.run_all(work, m.soil);
   std::size_t stage = 0;
+  try {
   for (const auto& [variant, runs] : by_variant) {
     const auto& model = models[stage];
     const auto& ts = work[stage++].treatments;
@@ -199,6 +201,10 @@ std::optional<SimulatedStage> simulate_effects(const SelectedModel& m, const loo
       out.reused += d->stats().reused;
     }
   }
+  } catch (const scenario::UnsteadyDraft& e) {
+    out.not_ready = e.what();
+    return out;
+  }
   shared.report(rank0_stderr(), DemShare::OneRank::nothing);
   out.metrics = loop::metrics_of(data, out.predicted, out.predicted);
   return out;
@@ -208,10 +214,14 @@ std::optional<SimulatedStage> simulate_effects(const SelectedModel& m, const loo
 std::string with_simulated(const std::string& json, const SimulatedStage& s) {
   QJsonObject o = QJsonDocument::fromJson(QByteArray::fromStdString(json)).object();
   QJsonObject x;
-  x["rmse"] = s.metrics.rmse;
-  x["mae"] = s.metrics.mae;
-  x["bias"] = s.metrics.bias;
-  x["r2"] = s.metrics.r2;
+  if (!s.not_ready.empty()) {
+    x["not_ready"] = QString::fromStdString(s.not_ready);
+  } else {
+    x["rmse"] = s.metrics.rmse;
+    x["mae"] = s.metrics.mae;
+    x["bias"] = s.metrics.bias;
+    x["r2"] = s.metrics.r2;
+  }
   x["note"] = "in sample: the DEM re-simulated with the effects fitted on its table, times the table's strength scale";
   QJsonArray sim, not_sim, kept;
   for (const auto& v : s.simulated) sim.append(QString::fromStdString(v));
@@ -222,9 +232,11 @@ std::string with_simulated(const std::string& json, const SimulatedStage& s) {
   x["kept_as_fitted"] = kept;
   x["dem_runs_simulated"] = s.computed;
   x["dem_runs_from_cache"] = s.reused;
-  QJsonArray predicted;
-  for (double v : s.predicted) predicted.append(v);
-  x["predicted"] = predicted;
+  if (s.not_ready.empty()) {
+    QJsonArray predicted;
+    for (double v : s.predicted) predicted.append(v);
+    x["predicted"] = predicted;
+  }
   o["simulated"] = x;
   return QJsonDocument(o).toJson(QJsonDocument::Indented).toStdString();
 }
@@ -330,7 +342,10 @@ int cmd_loop(const QStringList& args) {
       loop::write_html(result, data, to_std(p.value("html")));
     }
     print_summary(result);
-    if (simulated) {
+    if (simulated && !simulated->not_ready.empty()) {
+      std::printf("simulated   not ready: %s\n", simulated->not_ready.c_str());
+      for (const auto& s : simulated->simulated) std::printf("  asked: %s\n", s.c_str());
+    } else if (simulated) {
       const auto& m = simulated->metrics;
       std::printf("simulated   rmse %.4f  mae %.4f  bias %+.4f  r2 %.4f (in sample; dem %d simulated, %d cached)\n",
                   m.rmse, m.mae, m.bias, m.r2, simulated->computed, simulated->reused);

@@ -262,7 +262,7 @@ DraftPrediction DemDraftModel::predict(const Treatment& t, const Soil&) const {
         throw std::runtime_error("DEM draft for " + describe(t) + ": its measuring stretch holds " +
                                  std::to_string(m.samples) + " force samples (at least 20 needed)");
       if (std::abs(m.drift_fraction) > fidelity_.steady_drift_fraction)
-        throw std::runtime_error("DEM draft for " + describe(t) + " is not steady over its measuring stretch (bed " +
+        throw UnsteadyDraft("DEM draft for " + describe(t) + " is not steady over its measuring stretch (bed " +
                                  std::to_string(i) + "): its last third differs from its first by " +
                                  std::to_string(100 * m.drift_fraction) + " %, more than the " + fidelity_.name +
                                  " preset's " + std::to_string(100 * fidelity_.steady_drift_fraction) + " %");

@@ -11,6 +11,7 @@
 #include <memory>
 #include <optional>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,12 @@ struct DemProgress {
   double wall_s = 0, bed_wall_s = 0, pass_wall_s = 0;  // the treatment's, when done
 };
 using DemProgressCallback = std::function<void(const DemProgress&)>;
+
+// A pass whose draft over its measuring stretch is not steady (its thirds differ by more than the
+// preset allows): no figure is made for it; a caller may report that stage as not ready.
+struct UnsteadyDraft : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 struct DemModelOptions {
   std::string fidelity = "fast";

@@ -8,8 +8,8 @@ target_compile_definitions(test_scenario PRIVATE DRAFTLAB_CMAKE="${CMAKE_COMMAND
 # run one at a time and never beside the real-time logging tests (tests/serial), which hold the
 # same lock.
 draftlab_test(scenario_sim
-  SOURCES repose_sim_test.cpp soil_bin_sim_test.cpp cli_dem_sim_test.cpp
-  DEPS draftlab::scenario draftlab_testing
+  SOURCES repose_sim_test.cpp soil_bin_sim_test.cpp cli_dem_sim_test.cpp loop_on_dem_sim_test.cpp
+  DEPS draftlab::scenario draftlab_testing Qt6::Core
   PROPERTIES RESOURCE_LOCK dem_bed_or_realtime ENVIRONMENT OMP_WAIT_POLICY=passive)
 # The command line: bad input exits 2 before any simulation starts.
 draftlab_test(cli_dem

@@ -84,7 +84,12 @@ struct SimulatedStage {
   std::vector<std::string> simulated, not_simulated, kept;
   int computed = 0, reused = 0;
   std::string not_ready;  // a re-simulated pass that is not steady: the stage has no figures
+  std::optional<double> layer_bond_ratio;  // the layered bed's bond ratio used
+  std::string layer_note;                  // how it was matched to the table's draft ratio
 };
+
+// The secant step's reach for a layer's bond ratio: twice the table's widest draft ratio (5).
+constexpr double kMaxLayerBondRatio = 10.0;
 
 // What makes one DEM model of the simulated stage: its bed (strength, layer) and its tine's adhesion.
 struct DemVariant {
@@ -130,7 +135,7 @@ std::optional<SimulatedStage> simulate_effects(const SelectedModel& m, const loo
     else if (e.name == "spatial_strength")
       strength = true, out.simulated.push_back(e.name + " (a bed per strength: surface energy x ratio)");
     else if (e.name == "soil_layer")
-      layer = true, out.simulated.push_back(e.name + " (a layered bed: surface energy x ratio below the depth)");
+      layer = true, out.simulated.push_back(e.name + " (a layered bed: surface energy x a bond ratio below the depth)");
     else if (e.name == "tool_adhesion")
       adhesion = true, out.simulated.push_back(e.name + " (soil-tine adhesion: a JKR surface energy on the tine)");
     else out.kept.push_back(e.name + " (additive, as fitted)");
@@ -141,66 +146,111 @@ std::optional<SimulatedStage> simulate_effects(const SelectedModel& m, const loo
   if (r.after.calibration.size() == 1 && r.after.calibration[0].name == "strength_scale")
     scale = r.after.calibration[0].value;
 
-  // One model per bed and tine (a variant each), the runs it predicts.
-  std::map<DemVariant, std::vector<std::size_t>> by_variant;
-  std::vector<Treatment> asked(data.runs.size());
-  for (std::size_t i = 0; i < data.runs.size(); ++i) {
-    asked[i] = data.runs[i].treatment;
-    if (depth && plans[i].working_depth_cm != asked[i].depth_cm) asked[i].attained_depth_cm = plans[i].working_depth_cm;
-    DemVariant v;
-    if (strength) v.strength_ratio = rounded(plans[i].strength_ratio);
-    if (layer && plans[i].layer_depth_cm && plans[i].layer_strength_ratio != 1.0)
-      v.layer_depth_cm = rounded(*plans[i].layer_depth_cm), v.layer_ratio = rounded(plans[i].layer_strength_ratio);
-    if (adhesion) v.adhesion_kPa = rounded(std::max(0.0, plans[i].adhesion_kPa));
-    by_variant[v].push_back(i);
-  }
-  std::vector<Treatment> all;
-  int variant_no = 0;
-  for (const auto& [variant, runs] : by_variant) {
-    for (auto i : runs) {
-      Treatment t = asked[i];
-      t.block = variant_no;  // distinct per bed for the count
-      all.push_back(t);
-    }
-    ++variant_no;
-  }
-  // A bed per strength and layer; the tine's adhesion shares its bed.
-  std::set<std::tuple<double, std::optional<double>, double>> beds;
-  for (const auto& [v, runs] : by_variant) beds.insert({v.strength_ratio, v.layer_depth_cm, v.layer_ratio});
-  const DemCost cost = dem_cost(m.dem_options.fidelity, all, static_cast<int>(beds.size()), m.dem_options.beds);
-  if (std::FILE* to = rank0_stderr()) std::fprintf(to, "draftlab loop: simulating the effects on the dem: %s\n", cost.text.c_str());
-  if (m.estimate_only) {
-    stop = true;
-    return std::nullopt;
-  }
-  out.predicted.assign(data.runs.size(), 0.0);
-  // Every variant's model first, so that the ranks share all their treatments at once.
-  std::vector<std::shared_ptr<const DraftModel>> models;
-  std::vector<DemWork> work;
-  for (const auto& [variant, runs] : by_variant) {
-    const std::shared_ptr<const DraftModel> model = dem_variant_model(m, variant);
-    models.push_back(model);
-    DemWork w{dynamic_cast<const scenario::DemDraftModel*>(model.get()), {}};
-    for (auto i : runs) w.treatments.push_back(asked[i]);
-    work.push_back(std::move(w));
-  }
+  // One pass of the simulated stage: a model per bed and tine (a variant each), the runs it
+  // predicts; the layer's bond ratio is `bond` (the table's draft ratio unless given).
   DemShare shared(m, "loop");
-  shared.run_all(work, m.soil);
-  std::size_t stage = 0;
-  try {
-  for (const auto& [variant, runs] : by_variant) {
-    const auto& model = models[stage];
-    const auto& ts = work[stage++].treatments;
-    const auto rows = models::predict_table(*model, ts, m.soil);
-    for (std::size_t k = 0; k < runs.size(); ++k)
-      out.predicted[runs[k]] =
-          scale * units::specific_draft_kN_per_cm(rows[k].prediction.draft_kN, rows[k].treatment.width_cm) +
-          plans[runs[k]].added_kN_per_cm;
-    if (const auto* d = dynamic_cast<const scenario::DemDraftModel*>(model.get())) {
-      out.computed += d->stats().computed;
-      out.reused += d->stats().reused;
+  auto simulate = [&](std::optional<double> bond, bool& estimate_only) {
+    std::map<DemVariant, std::vector<std::size_t>> by_variant;
+    std::vector<Treatment> asked(data.runs.size());
+    for (std::size_t i = 0; i < data.runs.size(); ++i) {
+      asked[i] = data.runs[i].treatment;
+      if (depth && plans[i].working_depth_cm != asked[i].depth_cm) asked[i].attained_depth_cm = plans[i].working_depth_cm;
+      DemVariant v;
+      if (strength) v.strength_ratio = rounded(plans[i].strength_ratio);
+      if (layer && plans[i].layer_depth_cm && plans[i].layer_strength_ratio != 1.0)
+        v.layer_depth_cm = rounded(*plans[i].layer_depth_cm), v.layer_ratio = rounded(bond.value_or(plans[i].layer_strength_ratio));
+      if (adhesion) v.adhesion_kPa = rounded(std::max(0.0, plans[i].adhesion_kPa));
+      by_variant[v].push_back(i);
     }
-  }
+    std::vector<Treatment> all;
+    int variant_no = 0;
+    for (const auto& [variant, runs] : by_variant) {
+      for (auto i : runs) {
+        Treatment t = asked[i];
+        t.block = variant_no;  // distinct per bed for the count
+        all.push_back(t);
+      }
+      ++variant_no;
+    }
+    // A bed per strength and layer; the tine's adhesion shares its bed.
+    std::set<std::tuple<double, std::optional<double>, double>> beds;
+    for (const auto& [v, runs] : by_variant) beds.insert({v.strength_ratio, v.layer_depth_cm, v.layer_ratio});
+    const DemCost cost = dem_cost(m.dem_options.fidelity, all, static_cast<int>(beds.size()), m.dem_options.beds);
+    if (std::FILE* to = rank0_stderr()) std::fprintf(to, "draftlab loop: simulating the effects on the dem: %s\n", cost.text.c_str());
+    std::vector<double> predicted(data.runs.size(), 0.0);
+    if (m.estimate_only) {
+      estimate_only = true;
+      return predicted;
+    }
+    // Every variant's model first, so that the ranks share all their treatments at once.
+    std::vector<std::shared_ptr<const DraftModel>> models;
+    std::vector<DemWork> work;
+    for (const auto& [variant, runs] : by_variant) {
+      const std::shared_ptr<const DraftModel> model = dem_variant_model(m, variant);
+      models.push_back(model);
+      DemWork w{dynamic_cast<const scenario::DemDraftModel*>(model.get()), {}};
+      for (auto i : runs) w.treatments.push_back(asked[i]);
+      work.push_back(std::move(w));
+    }
+    shared.run_all(work, m.soil);
+    std::size_t stage = 0;
+    for (const auto& [variant, runs] : by_variant) {
+      const auto& model = models[stage];
+      const auto& ts = work[stage++].treatments;
+      const auto rows = models::predict_table(*model, ts, m.soil);
+      for (std::size_t k = 0; k < runs.size(); ++k)
+        predicted[runs[k]] =
+            scale * units::specific_draft_kN_per_cm(rows[k].prediction.draft_kN, rows[k].treatment.width_cm) +
+            plans[runs[k]].added_kN_per_cm;
+      if (const auto* d = dynamic_cast<const scenario::DemDraftModel*>(model.get())) {
+        out.computed += d->stats().computed;
+        out.reused += d->stats().reused;
+      }
+    }
+    return predicted;
+  };
+  try {
+    out.predicted = simulate(std::nullopt, stop);
+    if (stop) return std::nullopt;
+    // The table's ratio scales the draft below the layer; the bond ratio that does so in the DEM
+    // is not the same number. One secant step on the mean residual of the runs below the layer,
+    // from the plain DEM (bond 1: the calibrated table) to the first simulation (bond = k).
+    std::vector<std::size_t> below;
+    double k = 1.0, z = 0.0;
+    for (std::size_t i = 0; i < data.runs.size(); ++i)
+      if (layer && plans[i].layer_depth_cm && plans[i].working_depth_cm > *plans[i].layer_depth_cm)
+        below.push_back(i), k = plans[i].layer_strength_ratio, z = *plans[i].layer_depth_cm;
+    if (!below.empty() && k > 1.0) {
+      auto mean_residual = [&](const std::function<double(std::size_t)>& predicted) {
+        double sum = 0;
+        for (auto i : below) sum += data.runs[i].measured_kN_per_cm - predicted(i);
+        return sum / static_cast<double>(below.size());
+      };
+      const double m_plain = mean_residual([&](std::size_t i) { return scale * r.before.predicted[i] + plans[i].added_kN_per_cm; });
+      const double m_k = mean_residual([&](std::size_t i) { return out.predicted[i]; });
+      if (m_plain != m_k) {
+        const double bond = std::clamp(1.0 + (k - 1.0) * m_plain / (m_plain - m_k), 1.0, kMaxLayerBondRatio);
+        if (std::abs(bond - k) > 1e-3 * k) {
+          char note[400];
+          out.layer_bond_ratio = k;
+          try {
+            const std::vector<double> second = simulate(bond, stop);
+            const double m_bond = mean_residual([&](std::size_t i) { return second[i]; });
+            std::snprintf(note, sizeof note,
+                          "soil_layer's bond below %.3g cm: x%.3g (the table's draft ratio) left %+.4f kN/cm below "
+                          "the layer, x%.3g (one secant step) %+.4f",
+                          z, k, m_k, bond, m_bond);
+            if (std::abs(m_bond) < std::abs(m_k)) out.predicted = second, out.layer_bond_ratio = bond;
+          } catch (const scenario::UnsteadyDraft& e) {
+            std::snprintf(note, sizeof note,
+                          "soil_layer's bond below %.3g cm: x%.3g (the table's draft ratio) left %+.4f kN/cm below "
+                          "the layer; x%.3g (one secant step) is not ready: %s",
+                          z, k, m_k, bond, e.what());
+          }
+          out.layer_note = note;
+        }
+      }
+    }
   } catch (const scenario::UnsteadyDraft& e) {
     out.not_ready = e.what();
     return out;
@@ -230,6 +280,8 @@ std::string with_simulated(const std::string& json, const SimulatedStage& s) {
   x["simulated"] = sim;
   x["not_simulated"] = not_sim;
   x["kept_as_fitted"] = kept;
+  if (s.layer_bond_ratio) x["layer_bond_ratio"] = *s.layer_bond_ratio;
+  if (!s.layer_note.empty()) x["layer_note"] = QString::fromStdString(s.layer_note);
   x["dem_runs_simulated"] = s.computed;
   x["dem_runs_from_cache"] = s.reused;
   if (s.not_ready.empty()) {
@@ -352,6 +404,7 @@ int cmd_loop(const QStringList& args) {
       for (const auto& s : simulated->simulated) std::printf("  simulated: %s\n", s.c_str());
       for (const auto& s : simulated->not_simulated) std::printf("  not simulated: %s\n", s.c_str());
       for (const auto& s : simulated->kept) std::printf("  kept: %s\n", s.c_str());
+      if (!simulated->layer_note.empty()) std::printf("  %s\n", simulated->layer_note.c_str());
     } else if (simulation && !result.effects.empty()) {
       std::printf("simulated   none: no effect found that the DEM can carry (attained_depth, spatial_strength)\n");
     }

@@ -1,13 +1,19 @@
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
+#include <map>
+#include <optional>
 #include <sstream>
 
 #include "command.hpp"
+#include "ranks.hpp"
 #include "draftlab/core/error.hpp"
 #include "draftlab/core/file.hpp"
+#include "draftlab/core/time.hpp"
 #include "draftlab/scenario/cache.hpp"
 #include "draftlab/scenario/calibration.hpp"
 #include "draftlab/scenario/soil_lab_report.hpp"
@@ -44,6 +50,228 @@ void write_json_file(const std::string& path, const std::string& json) {
 
 namespace {
 
+using Values = std::map<std::string, double>;
+
+std::string stress_label(scenario::StrengthTest test, double kPa) {
+  return std::string(test == scenario::StrengthTest::shear ? "normal " : "sigma3 ") + scenario::key_number(kPa) + " kPa";
+}
+
+// A shear or triaxial test's stresses as jobs in a cache folder (--cache): the sample made once
+// there (strength_sample_from_cache), each stress's figures an entry keyed by the sample's inputs
+// and the stress, so that mpirun's ranks share the stresses and a rerun resumes.
+class StrengthRuns : public CachedJobs {
+ public:
+  StrengthRuns(const scenario::LabSetup& setup, scenario::StrengthTest test, std::vector<double> stresses_kPa,
+               const std::filesystem::path& dir)
+      : CachedJobs(dir), setup_(setup), test_(test), stresses_(std::move(stresses_kPa)), dir_(dir) {}
+  int count() const override { return static_cast<int>(stresses_.size()); }
+  void prepare(int rank, int size) override {
+    CachedJobs::prepare(rank, size);
+    (void)sample();  // every rank needs it: the first to its lock makes it, the others read it
+  }
+  void run(int job) override {
+    if (test_ == scenario::StrengthTest::shear) (void)curve(job);
+    else (void)point(job);
+  }
+  std::string label(int job) const { return stress_label(test_, stress(job)); }
+  int simulated() const { return simulated_; }  // by this process
+  // Every stress from the folder, or simulated (and stored) when missing.
+  scenario::ShearResult shear() const {
+    std::vector<scenario::ShearCurve> curves;
+    for (int j = 0; j < count(); ++j) curves.push_back(curve(j));
+    return scenario::shear_result(setup_, sample(), std::move(curves));
+  }
+  scenario::TriaxialResult triaxial() const {
+    std::vector<scenario::TriaxialPoint> points;
+    for (int j = 0; j < count(); ++j) points.push_back(point(j));
+    return scenario::triaxial_result(setup_, sample(), std::move(points));
+  }
+
+ private:
+  double stress(int job) const { return stresses_.at(static_cast<std::size_t>(job)); }
+  std::string key(int job) const override {
+    auto parts = scenario::strength_sample_key_parts(setup_, test_);
+    parts["kind"] = "lab-stress/1";
+    parts["stress_kPa"] = scenario::key_number(stress(job));
+    parts["engine"] = DRAFTLAB_VERSION;
+    return scenario::cache_key(parts);
+  }
+  const scenario::LabSample& sample() const {
+    if (!sample_) sample_ = scenario::strength_sample_from_cache(setup_, test_, dir_);
+    return *sample_;
+  }
+  // A series's point i under NAME/i.
+  static void put(Values& v, const std::string& name, const std::vector<double>& xs) {
+    v[name + "/n"] = static_cast<double>(xs.size());
+    for (std::size_t i = 0; i < xs.size(); ++i) v[name + "/" + std::to_string(i)] = xs[i];
+  }
+  static std::vector<double> get(const Values& v, const std::string& name) {
+    std::vector<double> xs(static_cast<std::size_t>(v.at(name + "/n")));
+    for (std::size_t i = 0; i < xs.size(); ++i) xs[i] = v.at(name + "/" + std::to_string(i));
+    return xs;
+  }
+  scenario::ShearCurve curve(int job) const {
+    if (const auto v = find(key(job))) {
+      scenario::ShearCurve c;
+      c.normal_stress_kPa = v->at("normal_stress_kPa");
+      c.peak_shear_kPa = v->at("peak_shear_kPa");
+      c.residual_shear_kPa = v->at("residual_shear_kPa");
+      c.peak_displacement_mm = v->at("peak_displacement_mm");
+      c.displacement_mm = get(*v, "displacement_mm");
+      c.shear_kPa = get(*v, "shear_kPa");
+      c.normal_kPa = get(*v, "normal_kPa");
+      c.sphere_steps = static_cast<long>(v->at("sphere_steps"));
+      return c;
+    }
+    const scenario::ShearCurve c = scenario::shear_at(setup_, sample(), stress(job));
+    ++simulated_;
+    Values v{{"normal_stress_kPa", c.normal_stress_kPa},
+             {"peak_shear_kPa", c.peak_shear_kPa},
+             {"residual_shear_kPa", c.residual_shear_kPa},
+             {"peak_displacement_mm", c.peak_displacement_mm},
+             {"sphere_steps", static_cast<double>(c.sphere_steps)}};
+    put(v, "displacement_mm", c.displacement_mm);
+    put(v, "shear_kPa", c.shear_kPa);
+    put(v, "normal_kPa", c.normal_kPa);
+    store(key(job), v);
+    return c;
+  }
+  scenario::TriaxialPoint point(int job) const {
+    if (const auto v = find(key(job)))
+      return {v->at("confining_kPa"), v->at("peak_axial_kPa"), v->at("peak_deviator_kPa"),
+              v->at("axial_strain_at_peak"), static_cast<long>(v->at("sphere_steps"))};
+    const scenario::TriaxialPoint p = scenario::triaxial_at(setup_, sample(), stress(job));
+    ++simulated_;
+    store(key(job), {{"confining_kPa", p.confining_kPa},
+                     {"peak_axial_kPa", p.peak_axial_kPa},
+                     {"peak_deviator_kPa", p.peak_deviator_kPa},
+                     {"axial_strain_at_peak", p.axial_strain_at_peak},
+                     {"sphere_steps", static_cast<double>(p.sphere_steps)}});
+    return p;
+  }
+  scenario::LabSetup setup_;
+  scenario::StrengthTest test_;
+  std::vector<double> stresses_;
+  std::filesystem::path dir_;
+  mutable std::optional<scenario::LabSample> sample_;
+  mutable int simulated_ = 0;
+};
+
+// The repose test's heaps as jobs in a cache folder (--cache), each heap's figures an entry.
+class ReposeHeaps : public CachedJobs {
+ public:
+  ReposeHeaps(const scenario::Fidelity& f, const scenario::ContactParameters& c, const scenario::ReposeOptions& o,
+              const std::filesystem::path& dir)
+      : CachedJobs(dir), fidelity_(f), contact_(c), options_(o) {}
+  int count() const override { return fidelity_.repose_repeats; }
+  void run(int job) override { (void)heap(job); }
+  std::string label(int job) const {
+    return "heap " + std::to_string(job + 1) + " (seed " + std::to_string(options_.seed + static_cast<std::uint64_t>(job)) + ")";
+  }
+  int simulated() const { return simulated_; }  // by this process
+  scenario::ReposeResult result() const {
+    std::vector<scenario::ReposeHeapRun> heaps;
+    for (int k = 0; k < count(); ++k) heaps.push_back(heap(k));
+    return scenario::repose_result(fidelity_, heaps);
+  }
+
+ private:
+  std::string key(int job) const override {
+    // A heap is the same in a set of any size: the key describes the preset with one heap.
+    scenario::Fidelity one = fidelity_;
+    one.repose_repeats = 1;
+    return scenario::cache_key({{"kind", "repose-heap/1"},
+                                {"fidelity", scenario::describe(one)},
+                                {"seed", std::to_string(options_.seed + static_cast<std::uint64_t>(job))},
+                                {"contact", scenario::contact_text(contact_)},
+                                {"engine", DRAFTLAB_VERSION},
+                                {"model_source", scenario::model_source_id()}});
+  }
+  scenario::ReposeHeapRun heap(int k) const {
+    if (const auto v = find(key(k))) {
+      scenario::ReposeHeapRun r;
+      scenario::ReposeHeap& h = r.heap;
+      h.seed = options_.seed + static_cast<std::uint64_t>(k);
+      h.angle.mean_deg = v->at("heap_mean_deg");
+      h.angle.spread_deg = v->at("heap_spread_deg");
+      h.angle.height_m = v->at("heap_height_m");
+      h.angle.apex_xy = {v->at("apex_x_m"), v->at("apex_y_m")};
+      h.angle.fitted_azimuths = static_cast<int>(v->at("fitted_azimuths"));
+      h.angle.per_azimuth_deg.resize(static_cast<std::size_t>(v->at("azimuths")));
+      for (std::size_t i = 0; i < h.angle.per_azimuth_deg.size(); ++i)
+        h.angle.per_azimuth_deg[i] = v->at("azimuth_deg/" + std::to_string(i));
+      h.standing = v->at("standing") != 0;
+      h.moving = v->at("moving") != 0;
+      h.settle_after_lift_s = v->at("settle_after_lift_s");
+      h.sink_m_per_s = v->at("sink_m_per_s");
+      h.angle_deg = v->at("angle_deg");
+      h.particles = static_cast<long>(v->at("particles"));
+      h.carried = static_cast<long>(v->at("carried"));
+      r.sphere_steps = static_cast<long>(v->at("sphere_steps"));
+      r.simulated_s = v->at("simulated_s");
+      return r;
+    }
+    const scenario::ReposeHeapRun r = scenario::run_repose_heap(fidelity_, contact_, options_, k);
+    ++simulated_;
+    const scenario::ReposeHeap& h = r.heap;
+    Values v{{"heap_mean_deg", h.angle.mean_deg},
+             {"heap_spread_deg", h.angle.spread_deg},
+             {"heap_height_m", h.angle.height_m},
+             {"apex_x_m", h.angle.apex_xy.x()},
+             {"apex_y_m", h.angle.apex_xy.y()},
+             {"fitted_azimuths", h.angle.fitted_azimuths},
+             {"azimuths", static_cast<double>(h.angle.per_azimuth_deg.size())},
+             {"standing", h.standing ? 1.0 : 0.0},
+             {"moving", h.moving ? 1.0 : 0.0},
+             {"settle_after_lift_s", h.settle_after_lift_s},
+             {"sink_m_per_s", h.sink_m_per_s},
+             {"angle_deg", h.angle_deg},
+             {"particles", static_cast<double>(h.particles)},
+             {"carried", static_cast<double>(h.carried)},
+             {"sphere_steps", static_cast<double>(r.sphere_steps)},
+             {"simulated_s", r.simulated_s}};
+    for (std::size_t i = 0; i < h.angle.per_azimuth_deg.size(); ++i)
+      v["azimuth_deg/" + std::to_string(i)] = h.angle.per_azimuth_deg[i];
+    store(key(k), v);
+    return r;
+  }
+  scenario::Fidelity fidelity_;
+  scenario::ContactParameters contact_;
+  scenario::ReposeOptions options_;
+  mutable int simulated_ = 0;
+};
+
+// The ranks' share of a test's jobs (a team of one shares nothing). run() is false on a rank
+// other than 0, whose part is then done (its results are in the cache); report(), after rank 0's
+// pass, says what was simulated and what came from the cache, and where each rank's time went.
+template <class Runs>
+class LabShare {
+ public:
+  LabShare(Runs& runs, const char* noun) : runs_(runs), noun_(noun) {}
+  bool run() {
+    if (team().size() == 1) return true;
+    result_ = share_jobs(runs_, "soiltest", [&](int j) { return runs_.label(j); });
+    before_pass_ = runs_.simulated();
+    return team().root();
+  }
+  void report() const {
+    if (team().size() == 1) return;
+    // Rank 0's own pass simulated whatever a dead rank left; the rest came from the cache.
+    int simulated = runs_.simulated() - before_pass_;
+    double wall = 0;
+    for (const auto& r : result_.ranks) simulated += static_cast<int>(r.jobs_run.size()), wall = std::max(wall, r.wall_s);
+    std::fprintf(stderr, "[soiltest] %d %s on %d ranks: %d simulated, %d cached; done in %s\n", runs_.count(), noun_,
+                 team().size(), simulated, runs_.count() - simulated, duration_text(wall).c_str());
+    print_rank_reports(stderr, "soiltest", result_);
+  }
+
+ private:
+  Runs& runs_;
+  const char* noun_;
+  dist::ShareResult result_;
+  int before_pass_ = 0;
+};
+
 scenario::Calibration default_calibration() {
   // The thesis's Table 5.10 contact set on the preset's bed: what `predict --model dem` uses
   // without a calibration file.
@@ -72,7 +300,12 @@ int cmd_soiltest(const QStringList& args) {
   p.addOption({"shear-speed", "shear: the ring's speed (default 0.05 m/s)", "m_per_s"});
   p.addOption({"triaxial-speed", "triaxial: the platen's speed (default 0.05 m/s)", "m_per_s"});
   p.addOption({"seed", "the samples' factory seed (default: the calibration's)", "n"});
+  p.addOption({"repeats", "repose: heaps from consecutive seeds (default: the preset's; check 1, fast 4)", "n"});
   p.addOption({"threads", "OpenMP threads (0: the default)", "n", "0"});
+  p.addOption({"cache",
+               "shear, triaxial, repose: keep the sample and each stress's (heap's) figures in this folder, so that a "
+               "rerun resumes and the ranks of mpirun share the stresses (heaps); needed with several ranks",
+               "dir"});
   QString test;
   int status = 0;
   if (!parse_named_or_exit(p, args,
@@ -107,6 +340,11 @@ int cmd_soiltest(const QStringList& args) {
         p.isSet("fidelity") ? std::optional<std::string>(to_std(p.value("fidelity"))) : std::nullopt;
     scenario::LabSetup setup = scenario::lab_setup_from(cal, fidelity);
     setup.threads = static_cast<int>(number_value(p, "threads"));
+    if (p.isSet("repeats")) {
+      const double n = number_value(p, "repeats");
+      if (!(n >= 1 && n <= 1000 && n == std::floor(n))) throw InputError({.field = "--repeats"}, "must be a whole number in [1, 1000]");
+      setup.fidelity.repose_repeats = static_cast<int>(n);
+    }
     if (p.isSet("asae-cone")) setup.geometry.cone_diameter_d = 0;
     if (p.isSet("triaxial-speed")) {
       const double v = number_value(p, "triaxial-speed");
@@ -136,6 +374,20 @@ int cmd_soiltest(const QStringList& args) {
                              scenario::key_number(W * 1000) + " mm wide)");
     }
 
+    const bool shares = name == "shear" || name == "triaxial" || name == "repose";
+    if (team().size() > 1 && shares && !p.isSet("cache"))
+      throw InputError({.field = "--cache"}, "several ranks share the " + name + " test's " +
+                                                 (name == "repose" ? "heaps" : "stresses") +
+                                                 " through --cache DIR (a folder every rank sees)");
+    // One simulation (density, cone): rank 0's alone.
+    if (!shares && !team().root()) return 0;
+    std::optional<std::filesystem::path> cache_dir;
+    if (p.isSet("cache")) cache_dir = to_std(p.value("cache"));
+    const auto strength = [&](scenario::StrengthTest t, const std::vector<double>& stresses) {
+      scenario::check_strength_stresses(t, stresses);
+      return StrengthRuns(setup, t, stresses, *cache_dir);
+    };
+
     scenario::JsonObject j;
     j.text("test", name)
         .text("calibration", cal_file.empty() ? "none (thesis Table 5.10 contact set)" : cal_file)
@@ -161,7 +413,16 @@ int cmd_soiltest(const QStringList& args) {
                     r.sample.preconsolidation_kPa, r.sample.particles, r.container_side_m);
       summary = buf;
     } else if (name == "shear") {
-      const auto r = scenario::run_shear_test(setup, cal.normal_stresses_kPa);
+      scenario::ShearResult r;
+      if (cache_dir) {
+        auto runs = strength(scenario::StrengthTest::shear, cal.normal_stresses_kPa);
+        LabShare share(runs, "normal stresses");
+        if (!share.run()) return 0;
+        r = runs.shear();
+        share.report();
+      } else {
+        r = scenario::run_shear_test(setup, cal.normal_stresses_kPa);
+      }
       scenario::add_shear(j, r);
       for (const auto& c : r.curves) {
         std::snprintf(buf, sizeof buf, "normal %.2f kPa: peak %.3f kPa at %.1f mm, residual %.3f kPa\n",
@@ -176,7 +437,16 @@ int cmd_soiltest(const QStringList& args) {
                     r.sample.bulk_density_kg_per_m3);
       summary += buf;
     } else if (name == "triaxial") {
-      const auto r = scenario::run_triaxial_test(setup, cal.confining_kPa);
+      scenario::TriaxialResult r;
+      if (cache_dir) {
+        auto runs = strength(scenario::StrengthTest::triaxial, cal.confining_kPa);
+        LabShare share(runs, "confining pressures");
+        if (!share.run()) return 0;
+        r = runs.triaxial();
+        share.report();
+      } else {
+        r = scenario::run_triaxial_test(setup, cal.confining_kPa);
+      }
       scenario::add_triaxial(j, r);
       for (const auto& pt : r.points) {
         std::snprintf(buf, sizeof buf, "sigma3 %.2f kPa: peak sigma1 %.2f kPa (deviator %.2f) at axial strain %.3f\n",
@@ -206,7 +476,16 @@ int cmd_soiltest(const QStringList& args) {
       scenario::ReposeOptions o;
       o.seed = setup.seed;
       o.threads = setup.threads;
-      const auto r = scenario::run_repose(setup.fidelity, setup.contact, o);
+      scenario::ReposeResult r;
+      if (cache_dir) {
+        ReposeHeaps heaps(setup.fidelity, setup.contact, o, *cache_dir);
+        LabShare share(heaps, "heaps");
+        if (!share.run()) return 0;
+        r = heaps.result();
+        share.report();
+      } else {
+        r = scenario::run_repose(setup.fidelity, setup.contact, o);
+      }
       scenario::add_repose(j, r);
       std::snprintf(buf, sizeof buf, "angle of repose %.2f deg (se %.2f over %zu heaps)%s", r.mean_deg,
                     r.standard_error_deg, r.heaps.size(), r.standing ? ", a heap stood as a column" : "");

@@ -46,11 +46,7 @@ dem::Interaction smooth_wall(const ContactParameters& p, const Fidelity& f, doub
   return in;
 }
 
-struct HeapRun {
-  ReposeHeap heap;
-  long sphere_steps = 0;
-  double simulated_s = 0;
-};
+using HeapRun = ReposeHeapRun;
 
 HeapRun run_one_heap(const Fidelity& f, const ContactParameters& p, std::uint64_t seed, int threads,
                      const std::optional<std::filesystem::path>& vtk_dir,
@@ -161,19 +157,34 @@ HeapRun run_one_heap(const Fidelity& f, const ContactParameters& p, std::uint64_
 
 }  // namespace
 
-ReposeResult run_repose(const Fidelity& f, const ContactParameters& p, const ReposeOptions& o) {
+namespace {
+
+void check_repose(const Fidelity& f) {
   if (f.repose_repeats < 1) throw std::invalid_argument("repose_repeats must be at least 1");
   if (f.repose_rest_sink_m_per_s > 0 && f.repose_max_settle_time_s < f.repose_settle_time_s + 0.1)
     throw std::invalid_argument("repose_max_settle_time_s must leave at least one 0.1 s window past repose_settle_time_s");
-  const auto t0 = std::chrono::steady_clock::now();
-  ReposeResult r;
+}
+
+}  // namespace
+
+ReposeHeapRun run_repose_heap(const Fidelity& f, const ContactParameters& p, const ReposeOptions& o, int k) {
+  check_repose(f);
   const int n = f.repose_repeats;
-  for (int k = 0; k < n; ++k) {
-    std::optional<std::filesystem::path> dir = o.vtk_dir;
-    if (dir && n > 1) *dir /= "heap_" + std::to_string(k + 1);
-    std::function<void(double)> progress;
-    if (o.progress) progress = [&, k](double done) { o.progress((k + done) / n); };
-    const HeapRun h = run_one_heap(f, p, o.seed + static_cast<std::uint64_t>(k), o.threads, dir, progress);
+  if (k < 0 || k >= n) throw std::invalid_argument("no heap " + std::to_string(k) + " in a set of " + std::to_string(n));
+  std::optional<std::filesystem::path> dir = o.vtk_dir;
+  if (dir && n > 1) *dir /= "heap_" + std::to_string(k + 1);
+  std::function<void(double)> progress;
+  if (o.progress) progress = [&, k](double done) { o.progress((k + done) / n); };
+  return run_one_heap(f, p, o.seed + static_cast<std::uint64_t>(k), o.threads, dir, progress);
+}
+
+ReposeResult repose_result(const Fidelity& f, const std::vector<ReposeHeapRun>& heaps) {
+  check_repose(f);
+  const int n = f.repose_repeats;
+  if (static_cast<int>(heaps.size()) != n)
+    throw std::invalid_argument("a repose set of " + std::to_string(n) + " heaps, given " + std::to_string(heaps.size()));
+  ReposeResult r;
+  for (const ReposeHeapRun& h : heaps) {
     r.heaps.push_back(h.heap);
     r.sphere_steps += h.sphere_steps;
     r.simulated_s += h.simulated_s;
@@ -190,6 +201,15 @@ ReposeResult run_repose(const Fidelity& f, const ContactParameters& p, const Rep
     for (const ReposeHeap& h : r.heaps) ss += (h.angle_deg - r.mean_deg) * (h.angle_deg - r.mean_deg);
     r.standard_error_deg = std::sqrt(ss / (n - 1) / n);
   }
+  return r;
+}
+
+ReposeResult run_repose(const Fidelity& f, const ContactParameters& p, const ReposeOptions& o) {
+  check_repose(f);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<ReposeHeapRun> heaps;
+  for (int k = 0; k < f.repose_repeats; ++k) heaps.push_back(run_repose_heap(f, p, o, k));
+  ReposeResult r = repose_result(f, heaps);
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }

@@ -52,4 +52,15 @@ struct ReposeResult {
 
 ReposeResult run_repose(const Fidelity& f, const ContactParameters& p, const ReposeOptions& o = {});
 
+// run_repose in its pieces, so that the heaps (independent simulations) can run apart, on the
+// ranks of mpirun (app/ranks.hpp): heap k of the set (seed o.seed + k, 0 <= k < repose_repeats),
+// and the set's figures from all its heaps in order (wall_s left 0: the caller's to measure).
+struct ReposeHeapRun {
+  ReposeHeap heap;
+  long sphere_steps = 0;
+  double simulated_s = 0;
+};
+ReposeHeapRun run_repose_heap(const Fidelity& f, const ContactParameters& p, const ReposeOptions& o, int k);
+ReposeResult repose_result(const Fidelity& f, const std::vector<ReposeHeapRun>& heaps);
+
 }  // namespace draftlab::scenario

@@ -13,6 +13,8 @@
 //   repose    the angle of repose (repose.hpp).
 // Sizes are in diameters of the preset's particle, so a coarser particle gets a larger box.
 #include <cstdint>
+#include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -102,6 +104,7 @@ struct ShearCurve {
   double residual_shear_kPa = 0;     // mean over the last quarter of the travel
   double peak_displacement_mm = 0;
   std::vector<double> displacement_mm, shear_kPa, normal_kPa;
+  long sphere_steps = 0;             // this stress's consolidation and shear
 };
 struct ShearResult {
   std::vector<ShearCurve> curves;
@@ -118,6 +121,7 @@ struct TriaxialPoint {
   double peak_axial_kPa = 0;          // sigma1 at the peak deviator
   double peak_deviator_kPa = 0;
   double axial_strain_at_peak = 0;
+  long sphere_steps = 0;              // this cell's consolidation and compression
 };
 struct TriaxialResult {
   std::vector<TriaxialPoint> points;
@@ -141,6 +145,36 @@ struct ConeResult {
 };
 // InputError (field "--cone-diameter-mm") when the cone is as wide as the container or wider.
 ConeResult run_cone_test(const LabSetup& setup);
+// The shear and triaxial tests in their pieces, so that the stresses (independent simulations,
+// each on a copy of one prepared sample) can run apart, on the ranks of mpirun (app/ranks.hpp):
+// the sample prepared once and kept as a checkpoint, each stress run from it, and the fit of all
+// of them in order. run_shear_test and run_triaxial_test are these pieces in one process.
+enum class StrengthTest { shear, triaxial };
+const char* to_string(StrengthTest t);
+// InputError (--normal-stresses, --confining) unless three or more positive stresses.
+void check_strength_stresses(StrengthTest test, const std::vector<double>& stresses_kPa);
+
+struct LabSample {
+  std::filesystem::path checkpoint;  // the prepared system: every stress starts from it
+  SampleInfo info;
+  int platen = -1;
+  int walls = -1;         // shear: the ring; triaxial: the first side wall (x-, x+, y-, y+ follow)
+  long sphere_steps = 0;  // of the preparation
+};
+// Prepares the test's sample and writes it to `checkpoint`.
+LabSample prepare_strength_sample(const LabSetup& setup, StrengthTest test, const std::filesystem::path& checkpoint);
+// Every input that shapes the sample (the whole lab geometry, so also what only the stresses
+// use), as cache key parts: a stress's result is keyed by these and its stress.
+std::map<std::string, std::string> strength_sample_key_parts(const LabSetup& setup, StrengthTest test);
+// The sample kept in a cache folder (lab_HASH.dlckpt and its entry): made once, under a lock
+// there, so another process on the folder (an MPI rank) waits for it and reads it.
+LabSample strength_sample_from_cache(const LabSetup& setup, StrengthTest test, const std::filesystem::path& dir);
+ShearCurve shear_at(const LabSetup& setup, const LabSample& sample, double normal_stress_kPa);
+TriaxialPoint triaxial_at(const LabSetup& setup, const LabSample& sample, double confining_kPa);
+// The fits of the curves (points), in the order of the stresses given.
+ShearResult shear_result(const LabSetup& setup, const LabSample& sample, std::vector<ShearCurve> curves);
+TriaxialResult triaxial_result(const LabSetup& setup, const LabSample& sample, std::vector<TriaxialPoint> points);
+
 // The cone's base diameter and container width for a set-up (checked as run_cone_test does).
 double cone_diameter_m(const LabSetup& setup);
 double cone_container_width_m(const LabSetup& setup);

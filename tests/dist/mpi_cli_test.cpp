@@ -2,7 +2,8 @@
 // (one small bed, the suite's): the two ranks' CSV is byte for byte the one rank's, and a
 // study whose rank is killed mid-treatment is completed by a rerun that simulates only what the
 // killed run had not stored. The calibrations' shared runs likewise (repose --grid, soil's
-// screen). Built only with -DDRAFTLAB_MPI=ON.
+// screen) and soiltest's (the stresses of shear and triaxial, the heaps of repose). Built only
+// with -DDRAFTLAB_MPI=ON.
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -193,4 +194,105 @@ TEST_F(MpiPredict, CalibrateSoilScreenOnTwoRanksWritesTheOneRanksFile) {
             "--particle-density", "2200", "--screen", "2", "--max-runs", "2", "--out", files(tag)[0].string(),
             "--threads", "1"};
   }, files);
+}
+
+namespace {
+
+// soiltest's JSON less its cost figures, cpu_s and wall_s (this run's, rank 0's process: they
+// differ between any two runs); every other line is the test's own.
+std::string figures_of(const fs::path& json) {
+  std::istringstream in(slurp_file(json.string()));
+  std::string out, line;
+  while (std::getline(in, line))
+    if (line.find("\"cpu_s\":") == std::string::npos && line.find("\"wall_s\":") == std::string::npos)
+      out += line + "\n";
+  return out;
+}
+
+// The cache's entries of one kind (a stress's figures: lab-stress/1; a repose heap's: repose-heap/1).
+int entries_of(const fs::path& cache, const std::string& kind) {
+  int n = 0;
+  if (fs::exists(cache))
+    for (const auto& e : fs::directory_iterator(cache))
+      n += e.path().extension() == ".txt" && slurp_file(e.path().string()).find("kind=" + kind + "\n") !=
+                                                 std::string::npos;
+  return n;
+}
+
+// The small lab at `check` with one thread: whole tests in seconds of CPU on this machine
+// (triaxial 8 s, shear 14 s and 8.7 s with the ring at 0.2 m/s, a repose heap 2.5 s).
+std::vector<std::string> soiltest_args(const std::string& test, const fs::path& json,
+                                       const std::vector<std::string>& more = {}) {
+  std::vector<std::string> a = {"soiltest", test, "--fidelity", kFidelity, "--lab-size", "small",
+                                "--threads", "1", "--json", json.string()};
+  a.insert(a.end(), more.begin(), more.end());
+  return a;
+}
+
+}  // namespace
+
+// soiltest triaxial: the ranks share the three confining pressures (each cell a copy of the one
+// sample, made by one rank in the cache, the other waiting for it), and rank 0's JSON is the one
+// rank's. A run whose rank is killed once the first pressure is stored is completed by a rerun
+// that simulates only the pressures not stored.
+TEST_F(MpiPredict, SoiltestTriaxialOnTwoRanksWritesTheOneRanksJsonAndAKilledRunResumes) {
+  const auto one = run_process(DRAFTLAB_EXE, soiltest_args("triaxial", kScratch / "triaxial_one.json"));
+  ASSERT_EQ(one.exit_status, 0) << one.err;
+  const std::string reference = figures_of(kScratch / "triaxial_one.json");
+
+  const fs::path cache = kScratch / "triaxial_cache";
+  fs::remove_all(cache);
+  const auto json = kScratch / "triaxial_two.json";
+  fs::remove(json);
+  const auto args = soiltest_args("triaxial", json, {"--cache", cache.string()});
+  {
+    Child run(DRAFTLAB_MPIEXEC, mpirun(2, args));
+    const auto until = std::chrono::steady_clock::now() + std::chrono::minutes(5);
+    while (entries_of(cache, "lab-stress/1") == 0 && run.running() && std::chrono::steady_clock::now() < until)
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    ASSERT_TRUE(run.running()) << run.err();
+    const auto ranks = ranks_of(run.pid());
+    ASSERT_EQ(ranks.size(), 2u) << "mpirun's ranks";
+    ::kill(ranks.back(), SIGKILL);
+    EXPECT_NE(run.wait(std::chrono::minutes(2)), 0) << "mpirun ends the run when a rank dies";
+  }
+  EXPECT_FALSE(fs::exists(json));
+  const int stored = entries_of(cache, "lab-stress/1");
+  ASSERT_GE(stored, 1);
+  ASSERT_LT(stored, 3) << "the kill came after the test's end";
+
+  const auto rerun = run_process(DRAFTLAB_MPIEXEC, mpirun(2, args));
+  ASSERT_EQ(rerun.exit_status, 0) << rerun.err;
+  EXPECT_EQ(figures_of(json), reference);
+  std::ostringstream summary;
+  summary << "3 confining pressures on 2 ranks: " << 3 - stored << " simulated, " << stored << " cached";
+  EXPECT_NE(rerun.err.find(summary.str()), std::string::npos) << rerun.err;
+  EXPECT_NE(rerun.err.find("[soiltest] rank 1 ("), std::string::npos) << rerun.err;
+  EXPECT_EQ(entries_of(cache, "lab-stress/1"), 3);
+}
+
+// soiltest shear (each normal stress's whole curve travels through the cache; the ring at 0.2
+// m/s, four times the default, to keep the suite short) and repose (two heaps, one a rank): two
+// ranks write the one rank's JSON; without --cache they are refused before any run (exit 2,
+// the option named).
+TEST_F(MpiPredict, SoiltestShearAndReposeOnTwoRanksWriteTheOneRanksJson) {
+  for (const auto& [test, more] : {std::pair<std::string, std::vector<std::string>>{"shear", {"--shear-speed", "0.2"}},
+                                   std::pair<std::string, std::vector<std::string>>{"repose", {"--repeats", "2"}}}) {
+    const auto one = run_process(DRAFTLAB_EXE, soiltest_args(test, kScratch / (test + "_one.json"), more));
+    ASSERT_EQ(one.exit_status, 0) << one.err;
+    const fs::path cache = kScratch / (test + "_cache");
+    fs::remove_all(cache);
+    auto shared = more;
+    shared.insert(shared.end(), {"--cache", cache.string()});
+    const auto two = run_process(DRAFTLAB_MPIEXEC, mpirun(2, soiltest_args(test, kScratch / (test + "_two.json"), shared)));
+    ASSERT_EQ(two.exit_status, 0) << two.err;
+    EXPECT_EQ(figures_of(kScratch / (test + "_two.json")), figures_of(kScratch / (test + "_one.json"))) << test;
+    for (const char* rank : {"0", "1"})
+      EXPECT_NE(two.err.find(std::string("[soiltest] rank ") + rank + " ("), std::string::npos) << two.err;
+    EXPECT_EQ(entries_of(cache, test == "shear" ? "lab-stress/1" : "repose-heap/1"), test == "shear" ? 3 : 2);
+  }
+  const auto refused =
+      run_process(DRAFTLAB_MPIEXEC, mpirun(2, soiltest_args("repose", kScratch / "repose_none.json", {"--repeats", "2"})));
+  EXPECT_EQ(refused.exit_status, 2) << refused.err;
+  EXPECT_NE(refused.err.find("--cache"), std::string::npos) << refused.err;
 }

@@ -12,11 +12,8 @@ target_link_libraries(draftlab PRIVATE draftlab::compare draftlab::report)
 target_link_libraries(draftlab PRIVATE draftlab::loop draftlab::study)
 target_link_libraries(draftlab PRIVATE draftlab::dem_bed)
 target_link_libraries(draftlab PRIVATE draftlab::scenario)
+# With -DDRAFTLAB_MPI=ON, dist carries its MPI part (dist/CMakeLists.txt).
 target_link_libraries(draftlab PRIVATE draftlab::dist)
-if(DRAFTLAB_MPI)
-  target_link_libraries(draftlab PRIVATE draftlab::dist_mpi)
-  target_compile_definitions(draftlab PRIVATE DRAFTLAB_MPI=1)
-endif()
 
 # The build tree mirrors the install layout (bin/ -> ../share/draftlab/thesis), so the binary
 # finds its data the same way in both.

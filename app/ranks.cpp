@@ -139,27 +139,7 @@ void CachedJobs::store(const std::string& k, const Values& values) const {
   if (dir_) scenario::PredictionCache(*dir_).store(k, values);
 }
 
-dist::Team& team() {
-  static const std::unique_ptr<dist::Team> t = [] {
-#ifdef DRAFTLAB_MPI
-    if (auto world = dist::mpi_world()) return world;
-#endif
-    // mpirun's or srun's processes that MPI does not reach (an MPI-free build, srun without
-    // --mpi=pmix) would each run the whole study: the first says so.
-    const auto env = [](const char* name) { return std::string(std::getenv(name) ? std::getenv(name) : ""); };
-    for (const auto& [size, rank] : {std::pair{"OMPI_COMM_WORLD_SIZE", "OMPI_COMM_WORLD_RANK"},
-                                     std::pair{"SLURM_STEP_NUM_TASKS", "SLURM_PROCID"}})
-      if (std::atoi(env(size).c_str()) > 1 && env(rank) == "0") {
-        std::fprintf(stderr,
-                     "draftlab: %s processes were started, but no MPI reaches this one (a build with "
-                     "-DDRAFTLAB_MPI=ON; under Slurm srun --mpi=pmix): each runs the whole study alone\n",
-                     env(size).c_str());
-        break;
-      }
-    return dist::one_rank();
-  }();
-  return *t;
-}
+dist::Team& team() { return dist::world(); }
 
 std::FILE* rank0_stderr() { return team().root() ? stderr : nullptr; }
 

@@ -18,7 +18,8 @@
 
 namespace draftlab::app {
 
-// This process's team (MPI_Init on first use when started by mpirun/srun in the MPI build).
+// This process's team (dist::world(): MPI_Init on first use when started by mpirun/srun in the
+// MPI build).
 dist::Team& team();
 
 // Where this rank's notes go: stderr on rank 0, nowhere on the others (one copy of each note).

@@ -33,10 +33,16 @@ class Team {
   bool root() const { return rank() == 0; }
 };
 
+// This process's team, made on first use and kept to the program's end: MPI_COMM_WORLD when the
+// MPI build's process was started by mpirun, mpiexec or srun (mpi_world), else this process alone
+// (when a launcher started several processes that MPI does not reach, the first says on stderr
+// that each runs the whole study alone). The one owner: the command line and the bench programs.
+Team& world();
+
 // This process alone.
 std::unique_ptr<Team> one_rank();
 
-// MPI build only (draftlab::dist_mpi): MPI_COMM_WORLD when this process was started by mpirun,
+// MPI build only (the dist_mpi part of draftlab::dist): MPI_COMM_WORLD when this process was started by mpirun,
 // mpiexec or srun (MPI_Init here, MPI_Finalize when the team is destroyed), else nullptr, so that
 // a plain `draftlab ...` never starts MPI.
 std::unique_ptr<Team> mpi_world();

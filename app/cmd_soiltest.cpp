@@ -247,7 +247,9 @@ class ReposeHeaps : public CachedJobs {
 template <class Runs>
 class LabShare {
  public:
-  LabShare(Runs& runs, const char* noun) : runs_(runs), noun_(noun) {}
+  // prepare_phase: what Jobs::prepare does, when it simulates (the strength tests' sample).
+  LabShare(Runs& runs, const char* noun, const char* prepare_phase = nullptr)
+      : runs_(runs), noun_(noun), prepare_phase_(prepare_phase) {}
   bool run() {
     if (team().size() == 1) return true;
     result_ = share_jobs(runs_, "soiltest", [&](int j) { return runs_.label(j); });
@@ -262,12 +264,13 @@ class LabShare {
     for (const auto& r : result_.ranks) simulated += static_cast<int>(r.jobs_run.size()), wall = std::max(wall, r.wall_s);
     std::fprintf(stderr, "[soiltest] %d %s on %d ranks: %d simulated, %d cached; done in %s\n", runs_.count(), noun_,
                  team().size(), simulated, runs_.count() - simulated, duration_text(wall).c_str());
-    print_rank_reports(stderr, "soiltest", result_);
+    print_rank_reports(stderr, "soiltest", result_, prepare_phase_);
   }
 
  private:
   Runs& runs_;
   const char* noun_;
+  const char* prepare_phase_;
   dist::ShareResult result_;
   int before_pass_ = 0;
 };
@@ -416,7 +419,7 @@ int cmd_soiltest(const QStringList& args) {
       scenario::ShearResult r;
       if (cache_dir) {
         auto runs = strength(scenario::StrengthTest::shear, cal.normal_stresses_kPa);
-        LabShare share(runs, "normal stresses");
+        LabShare share(runs, "normal stresses", "sample phase");
         if (!share.run()) return 0;
         r = runs.shear();
         share.report();
@@ -440,7 +443,7 @@ int cmd_soiltest(const QStringList& args) {
       scenario::TriaxialResult r;
       if (cache_dir) {
         auto runs = strength(scenario::StrengthTest::triaxial, cal.confining_kPa);
-        LabShare share(runs, "confining pressures");
+        LabShare share(runs, "confining pressures", "sample phase");
         if (!share.run()) return 0;
         r = runs.triaxial();
         share.report();

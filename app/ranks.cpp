@@ -159,15 +159,15 @@ dist::ShareResult share_jobs(dist::Jobs& jobs, const std::string& what, const st
       30, every_rank_waits);
 }
 
-void print_rank_reports(std::FILE* to, const std::string& what, const dist::ShareResult& r) {
+void print_rank_reports(std::FILE* to, const std::string& what, const dist::ShareResult& r, const char* prepare_phase) {
   if (!to) return;
   for (const auto& one : r.ranks)
-    std::fprintf(to, "[%s] rank %d (%s): %zu simulated in %s%s%s%s; %s%swaiting at the end %s, %s in all%s%s\n",
+    std::fprintf(to, "[%s] rank %d (%s): %zu simulated in %s%s%s%s; %s%s%swaiting at the end %s, %s in all%s%s\n",
                  what.c_str(), one.rank, one.host.c_str(), one.jobs_run.size(), duration_text(one.run_s).c_str(),
                  one.note.empty() ? "" : " (", one.note.c_str(), one.note.empty() ? "" : ")",
-                 what == "dem" ? "beds phase " : "", what == "dem" ? (duration_text(one.prepare_s) + ", ").c_str() : "",
-                 duration_text(one.wait_s).c_str(), duration_text(one.wall_s).c_str(),
-                 one.failure.empty() ? "" : "; failed: ", one.failure.c_str());
+                 prepare_phase ? prepare_phase : "", prepare_phase ? " " : "",
+                 prepare_phase ? (duration_text(one.prepare_s) + ", ").c_str() : "", duration_text(one.wait_s).c_str(),
+                 duration_text(one.wall_s).c_str(), one.failure.empty() ? "" : "; failed: ", one.failure.c_str());
   for (const int silent : r.silent_ranks)
     std::fprintf(to, "[%s] rank %d sent no report (it died?): rank 0 simulated what it left\n", what.c_str(), silent);
 }
@@ -212,7 +212,7 @@ void DemShare::report(std::FILE* to, OneRank one_rank) const {
   std::fprintf(to, "%s[dem] %d treatments (%d %s each) on %d ranks: %d simulated, %d cached; done in %s\n",
                clear, treatments_, model_.dem->beds(), model_.dem->beds() == 1 ? "bed" : "beds",
                team().size(), simulated, result_.stored_at_start, duration_text(wall).c_str());
-  print_rank_reports(to, "dem", result_);
+  print_rank_reports(to, "dem", result_, "beds phase");
   std::fprintf(to, "draftlab %s: dem: %d simulated, %d from the cache\n", command_, simulated,
                treatments_ - simulated);
 }

@@ -55,8 +55,11 @@ class CachedJobs : public dist::Jobs {
 // label(job) naming a job); a team of one shares nothing (the caller's own pass does it all).
 dist::ShareResult share_jobs(dist::Jobs& jobs, const std::string& what, const std::function<std::string(int)>& label,
                              bool every_rank_waits = false);
-// A line per rank on where its time went, and one per rank that sent no report.
-void print_rank_reports(std::FILE* to, const std::string& what, const dist::ShareResult& r);
+// A line per rank on where its time went, and one per rank that sent no report; prepare_phase
+// names the time of Jobs::prepare when it is worth a figure ("beds phase": making beds or waiting
+// for the others').
+void print_rank_reports(std::FILE* to, const std::string& what, const dist::ShareResult& r,
+                        const char* prepare_phase = nullptr);
 
 class DemShare {
  public:

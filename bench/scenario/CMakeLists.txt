@@ -4,9 +4,10 @@ add_executable(scenario_cost scenario_cost.cpp)
 target_link_libraries(scenario_cost PRIVATE draftlab::scenario draftlab_warnings)
 
 # One point of the convergence study (draft against particle size, bin length and width);
-# bench/scenario/convergence.sh runs the grid.
+# bench/scenario/convergence.sh runs the grid. Under mpirun (the MPI build) its depths are shared
+# among the ranks (dist).
 add_executable(scenario_convergence scenario_convergence.cpp)
-target_link_libraries(scenario_convergence PRIVATE draftlab::scenario draftlab_warnings)
+target_link_libraries(scenario_convergence PRIVATE draftlab::scenario draftlab::dist draftlab_warnings)
 
 # The thesis fidelity's cost, measured on a small bed of the thesis's particles and extrapolated
 # to the 24-treatment study (labelled so).

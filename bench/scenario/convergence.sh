@@ -10,7 +10,9 @@
 # draft series of every pass). A point already in convergence.csv is skipped, so an interrupted
 # study resumes; delete the CSVs to start again. OUT=FILE, SERIES=FILE and GRID=TEXT (rows as
 # below) run another study into other files. One thread per run, niced (shared 2-core machine):
-# wall times include waiting for a core, the *_cpu_s columns do not.
+# wall times include waiting for a core, the *_cpu_s columns do not. LAUNCH="mpirun -np 2 ..." with
+# CACHE=DIR (a folder every rank sees) shares each point's depths among the ranks; a point's
+# rows are the same, its bed_*_s columns the passing rank's time to get the bed (made or read).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 build=${1:-build}
@@ -55,7 +57,7 @@ while read -r label radius length width rake depths extra; do
     continue
   fi
   echo "$label: radius $radius mm, bin $length x $width m, rake $rake deg, depths $depths cm ${extra:-}"
-  nice -n 10 "$exe" out="$out" series="$series" label="$label" radius_mm="$radius" length_m="$length" \
+  nice -n 10 ${LAUNCH:-} "$exe" ${CACHE:+cache="$CACHE"} out="$out" series="$series" label="$label" radius_mm="$radius" length_m="$length" \
     width_m="$width" speed_kph="${SPEED:-3}" rake_deg="$rake" depths_cm="$depths" threads="${THREADS:-1}" ${extra:-}
 done <<< "$grid"
 echo "wrote $out and $series"

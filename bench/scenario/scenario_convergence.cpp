@@ -22,12 +22,20 @@
 // The pass is the preset's (pass_plan: at `fast` the whole tool in the soil inside the bin at the
 // start, stopping 12 cm + half a depth short of the far wall), so a longer bin gives a longer pass;
 // the stretch_ columns are the preset's fixed measuring stretch, bed_seed picks another bed.
+//
+// cache=DIR keeps the bed (as predict's cache does: made once, under its lock) and each pass's
+// rows in DIR, so that a rerun of the point resumes and the ranks of `mpirun -np N` share its
+// depths (dist::share: depth i is rank i mod N's first); rank 0 appends every depth's rows in
+// order, as one rank would. Several ranks need it. With it, bed_wall_s and bed_cpu_s are the
+// passing rank's own time to get the bed (made, or waited for and read back).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <optional>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -35,12 +43,15 @@
 #include <unistd.h>
 #include <vector>
 
+#include "draftlab/core/file.hpp"
 #include "draftlab/core/treatment.hpp"
 #include "draftlab/core/units.hpp"
 #include "draftlab/scenario/cache.hpp"
 #include "draftlab/scenario/fidelity.hpp"
 #include "draftlab/scenario/soil.hpp"
 #include "draftlab/scenario/soil_bin.hpp"
+#include "draftlab/dist/share.hpp"
+#include "draftlab/dist/team.hpp"
 #include "key_value_args.hpp"
 
 using namespace draftlab;
@@ -52,6 +63,13 @@ using draftlab::bench::parse_args;
 namespace {
 
 double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream o;
+  o << in.rdbuf();
+  return o.str();
+}
 
 double since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -72,6 +90,42 @@ void write_header_if_new(const std::filesystem::path& p, const char* header) {
   std::ofstream(p) << header << "\n";
 }
 
+// One pass's output: its row of `out`, its lines of `series` and its log lines.
+struct PassText {
+  std::string row, series, note;
+};
+
+// A pass's entry in cache=DIR: the row, then the series and the notes, each after its marker line.
+std::string entry_text(const PassText& t) { return t.row + "--series\n" + t.series + "--note\n" + t.note; }
+PassText entry_from(const std::string& text) {
+  const auto a = text.find("--series\n"), b = text.find("--note\n");
+  if (a == std::string::npos || b == std::string::npos || b < a) throw std::runtime_error("malformed pass entry");
+  return {text.substr(0, a), text.substr(a + 9, b - a - 9), text.substr(b + 7)};
+}
+
+// The point's depths as jobs for the ranks: a job is stored when its entry is in the folder.
+class Passes : public dist::Jobs {
+ public:
+  Passes(int count, std::function<std::filesystem::path(int)> entry, std::function<void()> bed,
+         std::function<PassText(int)> pass)
+      : count_(count), entry_(std::move(entry)), bed_(std::move(bed)), pass_(std::move(pass)) {}
+  int count() const override { return count_; }
+  bool stored(int job) const override { return std::filesystem::exists(entry_(job)); }
+  std::filesystem::path lock_file(int job) const override {
+    auto p = entry_(job);
+    p += ".lock";
+    return p;
+  }
+  void run(int job) override { write_file_replacing(entry_(job), entry_text(pass_(job))); }
+  void prepare(int, int) override { bed_(); }  // every rank: the first to the bed's lock makes it
+
+ private:
+  int count_;
+  std::function<std::filesystem::path(int)> entry_;
+  std::function<void()> bed_;
+  std::function<PassText(int)> pass_;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -83,7 +137,7 @@ int main(int argc, char** argv) {
             "fill_velocity_m_per_s", "fill_solid_fraction", "overlap_limit", "surface_energy_J_per_m2",
             "restitution", "static_friction", "rolling_friction", "pass_surface_energy_J_per_m2",
             "pass_restitution", "pass_static_friction", "pass_rolling_friction", "pass_jkr_dashpot", "bed_seed", "half",
-            "frictionless_walls", "step_fraction", "stable_fraction"});
+            "frictionless_walls", "step_fraction", "stable_fraction", "cache"});
     if (!a.count("out")) throw std::invalid_argument("out=FILE is required");
     Fidelity f = fidelity_preset(a.count("preset") ? a.at("preset") : "fast");
     f.particle_radius_m = number(a, "radius_mm", f.particle_radius_m * 1000) / 1000;
@@ -139,37 +193,36 @@ int main(int argc, char** argv) {
       variant += "pass:" + contact_text(pass_contact) + ";" + (dashpot_from_overlap ? "jkr_dashpot=overlap;" : "");
     const std::string preset_hash = fnv1a_hex(variant);
     std::fprintf(stderr, "variant %s: %s\n", preset_hash.c_str(), variant.c_str());
-    const double cpu0 = cpu_seconds();
-    const auto w0 = std::chrono::steady_clock::now();
-    Bed bed = make_bed(f, contact, threads);
-    const double bed_wall = since(w0), bed_cpu = cpu_seconds() - cpu0;
-    const BedInfo info = bed.info;
-    std::fprintf(stderr,
-                 "bed: %ld particles, surface %.4f m, %.0f kg/m3, %.1f s wall, %.1f s CPU; %ld steps, shortest %.3g s "
-                 "(preset %.3g s), step / stable step up to %.2f\n",
-                 info.particles, info.surface_z_m, info.bulk_density_kg_per_m3, bed_wall, bed_cpu, info.steps.steps,
-                 info.steps.min_step_s, bed_time_step_s(f), info.steps.max_stability_ratio);
+    dist::Team& team = dist::world();
+    std::optional<std::filesystem::path> cache;
+    if (a.count("cache")) cache = a.at("cache");
+    if (team.size() > 1 && !cache) throw std::invalid_argument("several ranks share the depths through cache=DIR");
     const auto ckpt = std::filesystem::temp_directory_path() /
                       ("scenario_convergence_" + std::to_string(::getpid()) + ".dlckpt");
-    bed.system.write_checkpoint(ckpt);
-    const double dt = bed.system.time_step_s();
+    std::optional<Bed> bed;
+    double bed_wall = 0, bed_cpu = 0;
+    const auto get_bed = [&] {
+      if (bed) return;
+      const double cpu0 = cpu_seconds();
+      const auto w0 = std::chrono::steady_clock::now();
+      bed = cache ? bed_from_cache(*cache, f, contact, threads) : make_bed(f, contact, threads);
+      bed_wall = since(w0), bed_cpu = cpu_seconds() - cpu0;
+      const BedInfo& info = bed->info;
+      std::fprintf(stderr,
+                   "bed: %ld particles, surface %.4f m, %.0f kg/m3, %.1f s wall, %.1f s CPU; %ld steps, shortest %.3g s "
+                   "(preset %.3g s), step / stable step up to %.2f\n",
+                   info.particles, info.surface_z_m, info.bulk_density_kg_per_m3, bed_wall, bed_cpu, info.steps.steps,
+                   info.steps.min_step_s, bed_time_step_s(f), info.steps.max_stability_ratio);
+      bed->system.write_checkpoint(ckpt);
+    };
 
     const std::filesystem::path out = a.at("out");
-    write_header_if_new(out,
-                        "label,radius_mm,bin_length_m,bin_width_m,bed_height_m,speed_kph,rake_deg,depth_cm,"
-                        "particles,spheres,surface_z_m,bulk_density_kg_per_m3,dt_s,pass_m,pass_s,steady,draft_kN,"
-                        "ci_low_kN,ci_high_kN,window_begin_s,window_end_s,second_half_mean_kN,vertical_kN,"
-                        "removed_for_slot,bed_wall_s,bed_cpu_s,tine_wall_s,tine_cpu_s,threads,preset_hash,reason,"
-                        "stretch_kN,stretch_ci_low_kN,stretch_ci_high_kN,stretch_drift,shank_kN,bed_steps,bed_min_step_s,"
-                        "bed_max_stability_ratio,pass_steps,pass_min_step_s,pass_max_stability_ratio");
-    std::optional<std::ofstream> series;
-    if (a.count("series")) {
-      write_header_if_new(a.at("series"), "label,radius_mm,bin_length_m,bin_width_m,depth_cm,t_s,draft_kN");
-      series.emplace(a.at("series"), std::ios::app);
-    }
-    for (double d : depths) {
+    const auto pass = [&](double d) {
+      get_bed();
+      const BedInfo& info = bed->info;
+      const double dt = bed->system.time_step_s();
       t.depth_cm = d;
-      Bed run_bed{dem::System::read_checkpoint(ckpt), info, bed.soil, bed.steel};
+      Bed run_bed{dem::System::read_checkpoint(ckpt), info, bed->soil, bed->steel};
       run_bed.system.set_threads(threads);
       if (pass_differs) {
         // As make_soil_system pairs them: soil on soil and soil on steel alike.
@@ -193,7 +246,7 @@ int main(int argc, char** argv) {
       const double pass_m = treatment_pass_plan(f, t, std::nullopt).travel_m;
       for (char& c : reason)
         if (c == ',' || c == '\n') c = ';';
-      std::ofstream o(out, std::ios::app);
+      std::ostringstream o;
       o.precision(6);
       o << label << "," << f.particle_radius_m * 1000 << "," << f.bin_length_m << "," << f.bin_width_m << ","
         << f.bed_height_m << "," << t.speed_kph << "," << t.rake_deg << "," << d << "," << info.particles << ","
@@ -216,18 +269,86 @@ int main(int argc, char** argv) {
       o << shank / 1000 << "," << info.steps.steps << "," << info.steps.min_step_s << ","
         << info.steps.max_stability_ratio << "," << run.steps.steps << "," << run.steps.min_step_s << ","
         << run.steps.max_stability_ratio << "\n";
-      if (series)
-        for (std::size_t i = 0; i < run.forces.t_s.size(); ++i)
-          *series << label << "," << f.particle_radius_m * 1000 << "," << f.bin_length_m << "," << f.bin_width_m
-                  << "," << d << "," << run.forces.t_s[i] << "," << run.forces.draft_N[i] / 1000 << "\n";
-      std::fprintf(stderr, "depth %.0f cm: %ld steps, shortest %.3g s, step / stable step up to %.2f\n", d,
-                   run.steps.steps, run.steps.min_step_s, run.steps.max_stability_ratio);
-      std::fprintf(stderr, "depth %.0f cm: stretch %.3f kN [%.3f, %.3f] drift %.3f; detector %s %.3f kN, pass %.1f s wall %.1f s CPU %s\n", d,
-                   run.stretch.mean_N / 1000, run.stretch.ci_low_N / 1000, run.stretch.ci_high_N / 1000,
-                   run.stretch.drift_fraction,
-                   run.steady.window ? "steady" : "NO steady state,",
-                   run.steady.window ? run.steady.window->mean / 1000 : second_half_mean(run.forces) / 1000,
-                   run.wall_s, tine_cpu, reason.c_str());
+      PassText text;
+      text.row = o.str();
+      std::ostringstream sl;
+      for (std::size_t i = 0; i < run.forces.t_s.size(); ++i)
+        sl << label << "," << f.particle_radius_m * 1000 << "," << f.bin_length_m << "," << f.bin_width_m << "," << d
+           << "," << run.forces.t_s[i] << "," << run.forces.draft_N[i] / 1000 << "\n";
+      text.series = sl.str();
+      char line[512];
+      std::snprintf(line, sizeof line, "depth %.0f cm: %ld steps, shortest %.3g s, step / stable step up to %.2f\n", d,
+                    run.steps.steps, run.steps.min_step_s, run.steps.max_stability_ratio);
+      text.note = line;
+      std::snprintf(line, sizeof line,
+                    "depth %.0f cm: stretch %.3f kN [%.3f, %.3f] drift %.3f; detector %s %.3f kN, pass %.1f s wall %.1f s "
+                    "CPU %s\n",
+                    d, run.stretch.mean_N / 1000, run.stretch.ci_low_N / 1000, run.stretch.ci_high_N / 1000,
+                    run.stretch.drift_fraction, run.steady.window ? "steady" : "NO steady state,",
+                    run.steady.window ? run.steady.window->mean / 1000 : second_half_mean(run.forces) / 1000,
+                    run.wall_s, tine_cpu, reason.c_str());
+      text.note += line;
+      std::fputs(text.note.c_str(), stderr);
+      return text;
+    };
+    // A pass's entry in the cache, keyed by the whole variant, the treatment and the label.
+    const auto entry = [&](int j) {
+      const double d = depths.at(static_cast<std::size_t>(j));
+      return *cache / ("convergence_" +
+                       fnv1a_hex(cache_key({{"kind", "convergence-pass/1"},
+                                            {"variant", variant},
+                                            {"speed_kph", key_number(t.speed_kph)},
+                                            {"rake_deg", key_number(t.rake_deg)},
+                                            {"depth_cm", key_number(d)},
+                                            {"label", label},
+                                            {"model_source", model_source_id()}})) +
+                       ".txt");
+    };
+    const int n = static_cast<int>(depths.size());
+    Passes passes(n, entry, get_bed, [&](int j) { return pass(depths.at(static_cast<std::size_t>(j))); });
+    if (team.size() > 1) {
+      std::filesystem::create_directories(*cache);
+      const auto shared = dist::share(team, passes, [&](const dist::Event& e) {
+        if (e.kind == dist::Event::Kind::finished)
+          std::fprintf(stderr, "rank %d: depth %g cm passed in %.1f s\n", e.rank,
+                       depths.at(static_cast<std::size_t>(e.job)), e.seconds);
+        else if (e.kind == dist::Event::Kind::failed)
+          std::fprintf(stderr, "rank %d failed: %s\n", e.rank, e.text.c_str());
+      });
+      if (!team.root()) {
+        std::filesystem::remove(ckpt);
+        return 0;
+      }
+      for (const auto& r : shared.ranks)
+        std::fprintf(stderr, "rank %d (%s): %zu passes in %.1f s; bed %.1f s, waiting at the end %.1f s, %.1f s in all\n",
+                     r.rank, r.host.c_str(), r.jobs_run.size(), r.run_s, r.prepare_s, r.wait_s, r.wall_s);
+      for (const int silent : shared.silent_ranks)
+        std::fprintf(stderr, "rank %d sent no report (it died?): rank 0 passes what it left\n", silent);
+    }
+
+    write_header_if_new(out,
+                        "label,radius_mm,bin_length_m,bin_width_m,bed_height_m,speed_kph,rake_deg,depth_cm,"
+                        "particles,spheres,surface_z_m,bulk_density_kg_per_m3,dt_s,pass_m,pass_s,steady,draft_kN,"
+                        "ci_low_kN,ci_high_kN,window_begin_s,window_end_s,second_half_mean_kN,vertical_kN,"
+                        "removed_for_slot,bed_wall_s,bed_cpu_s,tine_wall_s,tine_cpu_s,threads,preset_hash,reason,"
+                        "stretch_kN,stretch_ci_low_kN,stretch_ci_high_kN,stretch_drift,shank_kN,bed_steps,bed_min_step_s,"
+                        "bed_max_stability_ratio,pass_steps,pass_min_step_s,pass_max_stability_ratio");
+    std::optional<std::ofstream> series;
+    if (a.count("series")) {
+      write_header_if_new(a.at("series"), "label,radius_mm,bin_length_m,bin_width_m,depth_cm,t_s,draft_kN");
+      series.emplace(a.at("series"), std::ios::app);
+    }
+    // In depth order: from the cache when a rank (or an earlier run) stored it, else passed here.
+    for (int j = 0; j < n; ++j) {
+      PassText text;
+      if (!cache) {
+        text = pass(depths.at(static_cast<std::size_t>(j)));
+      } else {
+        if (!passes.stored(j)) passes.run(j);
+        text = entry_from(slurp(entry(j)));
+      }
+      std::ofstream(out, std::ios::app) << text.row;
+      if (series) *series << text.series;
     }
     std::filesystem::remove(ckpt);
     return 0;

@@ -1,10 +1,14 @@
 // `calibrate soil` end to end on a tiny budget: the table it prints is what `soiltest` gives for
-// the calibration file it writes.
+// the calibration file it writes; soiltest with --cache gives the plain run's figures.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "child.hpp"
 #include "run_process.hpp"
@@ -50,4 +54,49 @@ TEST(CliSoilLabSim, CalibrationTableIsWhatSoiltestGivesForItsFile) {
   EXPECT_NEAR(measured, achieved, 1e-9 * achieved);  // the same sample, made again from the file
   EXPECT_NEAR(achieved, 1300, 0.02 * 1300);           // the platen bed made to the target (2 %)
   EXPECT_NE(slurp_file(cal).find("format = draftlab-dem-calibration/2"), std::string::npos);
+}
+
+namespace {
+
+// soiltest's JSON less this run's cost (cpu_s, wall_s), which differs between any two runs.
+std::string figures_of(const std::filesystem::path& json) {
+  std::istringstream in(slurp_file(json.string()));
+  std::string out, line;
+  while (std::getline(in, line))
+    if (line.find("\"cpu_s\":") == std::string::npos && line.find("\"wall_s\":") == std::string::npos)
+      out += line + "\n";
+  return out;
+}
+
+}  // namespace
+
+// soiltest triaxial with --cache (the pieces a rank would run: the sample read back from its
+// checkpoint, each pressure's figures from its entry) gives the plain run's JSON, and a rerun
+// reads every pressure back (no entry is written again). The small lab at `check`, the platen at
+// 0.2 m/s: about 5 s of CPU a run on this machine.
+TEST(CliSoilLabSim, TriaxialWithACacheIsThePlainRunAndARerunSimulatesNothing) {
+  const auto d = scratch_dir();
+  const auto cache = d / "triaxial_cache";
+  std::filesystem::remove_all(cache);
+  const auto args = [&](const std::string& json) -> std::vector<std::string> {
+    return {"soiltest", "triaxial", "--fidelity", "check", "--lab-size", "small", "--triaxial-speed", "0.2",
+            "--threads", "1", "--json", (d / json).string()};
+  };
+  const auto plain = run_process(DRAFTLAB_EXE, args("triaxial_plain.json"));
+  ASSERT_EQ(plain.exit_status, 0) << plain.err;
+  auto cached_args = args("triaxial_cached.json");
+  cached_args.insert(cached_args.end(), {"--cache", cache.string()});
+  const auto cached = run_process(DRAFTLAB_EXE, cached_args);
+  ASSERT_EQ(cached.exit_status, 0) << cached.err;
+  EXPECT_EQ(figures_of(d / "triaxial_cached.json"), figures_of(d / "triaxial_plain.json"));
+
+  std::map<std::filesystem::path, std::filesystem::file_time_type> stresses;
+  for (const auto& e : std::filesystem::directory_iterator(cache))
+    if (e.path().extension() == ".txt" && slurp_file(e.path().string()).find("kind=lab-stress/1\n") != std::string::npos)
+      stresses[e.path()] = e.last_write_time();
+  ASSERT_EQ(stresses.size(), 3u) << "one entry per confining pressure";
+  const auto rerun = run_process(DRAFTLAB_EXE, cached_args);
+  ASSERT_EQ(rerun.exit_status, 0) << rerun.err;
+  EXPECT_EQ(figures_of(d / "triaxial_cached.json"), figures_of(d / "triaxial_plain.json"));
+  for (const auto& [path, written] : stresses) EXPECT_EQ(std::filesystem::last_write_time(path), written) << path;
 }

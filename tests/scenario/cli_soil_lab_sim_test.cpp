@@ -2,12 +2,14 @@
 // the calibration file it writes; soiltest with --cache gives the plain run's figures.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <regex>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "child.hpp"
@@ -99,4 +101,37 @@ TEST(CliSoilLabSim, TriaxialWithACacheIsThePlainRunAndARerunSimulatesNothing) {
   ASSERT_EQ(rerun.exit_status, 0) << rerun.err;
   EXPECT_EQ(figures_of(d / "triaxial_cached.json"), figures_of(d / "triaxial_plain.json"));
   for (const auto& [path, written] : stresses) EXPECT_EQ(std::filesystem::last_write_time(path), written) << path;
+}
+
+// Cone index rises with compaction: the same elasto-plastic (EEPA) soil pressed to 10 and to 100 kPa
+// before the cone goes in. A denser soil resists the cone more at every moisture (Ayers and
+// Perumpral 1982, "Moisture and density effect on cone index", Trans. ASAE 25(5) 1169-1172). Elastic Hertz spheres spring back from the platen (1326-1345 kg/m3 at any stress
+// here), so the plastic law is what makes a compaction a cone can feel. Measured: 1445 and 1491
+// kg/m3, 401 +- 74 and 777 +- 94 kPa (small lab, fast particles, about 25 s of CPU).
+TEST(CliSoilLabSim, ConeIndexRisesWithCompaction) {
+  const auto d = scratch_dir();
+  {
+    std::ofstream c(d / "eepa_soil.txt", std::ios::trunc);
+    c << "format = draftlab-dem-calibration/2\nsurface_energy_J_per_m2 = 0\nrestitution = 0.2\nstatic_friction = 0.5\n"
+         "rolling_friction = 0.05\ntarget_angle_deg = 0\nmeasured_angle_deg = 0\nfidelity = fast\nmethod = manual\n"
+         "simulations = 0\nengine_version = test\nparticle_density_kg_per_m3 = 2204\nbed_preparation = none\n"
+         "lab_size = small\nstrength_test = triaxial\nnormal_stresses_kPa = 10,20,40\nconfining_kPa = 10,20,40\n"
+         "lab_seed = 1\nnormal_law = eepa\neepa_plasticity_ratio = 0.8\neepa_adhesive_stiffness = 20000\n"
+         "eepa_constant_pull_off_N = 0.01\n";
+  }
+  auto cone = [&](const std::string& preparation) {
+    const auto json = (d / ("cone_" + preparation.substr(7) + ".json")).string();
+    const auto r = run_process(DRAFTLAB_EXE, {"soiltest", "cone", "--calibration", (d / "eepa_soil.txt").string(),
+                                              "--preparation", preparation, "--threads", "1", "--json", json});
+    EXPECT_EQ(r.exit_status, 0) << r.err;
+    const std::string text = slurp_file(json);
+    return std::tuple{json_number(text, "bulk_density_kg_per_m3"), json_number(text, "cone_index_kPa"),
+                      json_number(text, "cone_index_se_kPa")};
+  };
+  const auto [loose_density, loose_kPa, loose_se] = cone("stress:10");
+  const auto [dense_density, dense_kPa, dense_se] = cone("stress:100");
+  EXPECT_GT(dense_density, loose_density);
+  EXPECT_GT(dense_kPa - loose_kPa, 2 * std::hypot(loose_se, dense_se))
+      << loose_kPa << " +- " << loose_se << " at " << loose_density << " kg/m3, " << dense_kPa << " +- " << dense_se
+      << " at " << dense_density;
 }

@@ -57,19 +57,41 @@ std::string numbers_text(const std::vector<double>& v) {
 // mpirun's ranks share the screen: its sets are independent (the optimiser's follow each other).
 class SoilLabRuns : public CachedJobs {
  public:
-  SoilLabRuns(const scenario::Calibration& cal, std::set<std::string> wanted, int threads,
+  SoilLabRuns(const scenario::Calibration& cal, std::set<std::string> wanted, int threads, int samples,
               std::optional<std::filesystem::path> dir, std::vector<scenario::ContactParameters> screen)
       : CachedJobs(std::move(dir)), cal_(cal), plan_(scenario::lab_plan_from(cal)), wanted_(std::move(wanted)),
-        threads_(threads), screen_(std::move(screen)) {}
+        threads_(threads), samples_(samples), screen_(std::move(screen)) {}
   struct Run {
     scenario::SoilFigures figures;  // none when its bed could not be made
     double wall_s = 0;  // of the simulation, also when read back from the cache
     std::string unmade;  // why its bed could not be made: a run that misses every target
   };
+  // A parameter set's figures: each the mean over the samples (seeds lab_seed, lab_seed + 1, ...),
+  // its standard error the samples' scatter over sqrt(n) when there are several.
   Run result(const scenario::ContactParameters& c) const {
-    if (auto v = find(key_of(c))) return from_values(*v);
+    std::vector<Run> each;
+    for (int k = 0; k < samples_; ++k) each.push_back(sample(c, k));
+    if (samples_ == 1) return each.front();
+    Run r;
+    for (const Run& one : each) {
+      r.wall_s += one.wall_s;
+      if (r.unmade.empty() && !one.unmade.empty()) r.unmade = one.unmade;
+    }
+    if (!r.unmade.empty()) return r;
+    const double n = samples_;
+    for (const auto& [name, first] : each.front().figures) {
+      double mean = 0, sq = 0;
+      for (const Run& one : each) mean += one.figures.at(name).value / n;
+      for (const Run& one : each) sq += std::pow(one.figures.at(name).value - mean, 2);
+      r.figures[name] = {mean, std::sqrt(sq / (n - 1) / n), true};
+    }
+    return r;
+  }
+  Run sample(const scenario::ContactParameters& c, int k) const {
+    if (auto v = find(key_of(c, k))) return from_values(*v);
     scenario::Calibration trial = cal_;
     trial.contact = c;
+    trial.lab_seed = cal_.lab_seed + k;
     scenario::LabSetup setup = scenario::lab_setup_from(trial);
     setup.threads = threads_;
     const auto t0 = std::chrono::steady_clock::now();
@@ -80,16 +102,17 @@ class SoilLabRuns : public CachedJobs {
       r.unmade = e.what();
     }
     r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    store(key_of(c), to_values(r));
+    store(key_of(c, k), to_values(r));
     return r;
   }
-  int count() const override { return static_cast<int>(screen_.size()); }
-  void run(int job) override { (void)result(set(job)); }
-  const scenario::ContactParameters& set(int job) const { return screen_.at(static_cast<std::size_t>(job)); }
+  // The screen's jobs: each set's samples apart, so that the ranks share them.
+  int count() const override { return static_cast<int>(screen_.size()) * samples_; }
+  void run(int job) override { (void)sample(set(job), job % samples_); }
+  const scenario::ContactParameters& set(int job) const { return screen_.at(static_cast<std::size_t>(job / samples_)); }
 
  private:
-  std::string key(int job) const override { return key_of(set(job)); }
-  std::string key_of(const scenario::ContactParameters& c) const {
+  std::string key(int job) const override { return key_of(set(job), job % samples_); }
+  std::string key_of(const scenario::ContactParameters& c, int k) const {
     std::string wanted;
     for (const auto& w : wanted_) {
       if (!wanted.empty()) wanted += ',';
@@ -100,7 +123,7 @@ class SoilLabRuns : public CachedJobs {
                                 {"particle_density_kg_per_m3", scenario::key_number(cal_.particle_density_kg_per_m3)},
                                 {"lab_size", cal_.lab_size},
                                 {"preparation", cal_.bed_preparation},
-                                {"seed", std::to_string(cal_.lab_seed)},
+                                {"seed", std::to_string(cal_.lab_seed + k)},
                                 {"strength_test", plan_.strength_test},
                                 {"normal_stresses_kPa", numbers_text(plan_.normal_stresses_kPa)},
                                 {"confining_kPa", numbers_text(plan_.confining_kPa)},
@@ -136,6 +159,7 @@ class SoilLabRuns : public CachedJobs {
   scenario::SoilLabPlan plan_;
   std::set<std::string> wanted_;
   int threads_;
+  int samples_;
   std::vector<scenario::ContactParameters> screen_;
 };
 
@@ -169,6 +193,8 @@ int cmd_calibrate_soil(const QStringList& args) {
   p.addOption({"screen", "space-filling points run before the optimiser (the start included)", "n", "8"});
   p.addOption({"max-runs", "most simulations (each: every test the targets need)", "n", "30"});
   p.addOption({"seed", "the samples' factory seed", "n", "1"});
+  p.addOption({"samples", "lab samples per parameter set (seeds SEED, SEED+1, ...), their figures averaged: a "
+                          "small lab's c and phi scatter from sample to sample", "n", "1"});
   p.addOption({"threads", "OpenMP threads (0: the default)", "n", "0"});
   p.addOption({"cache",
                "keep each run's figures in this folder, so that a rerun resumes and the ranks of mpirun share "
@@ -235,7 +261,10 @@ int cmd_calibrate_soil(const QStringList& args) {
                                              "every rank sees)");
     std::optional<std::filesystem::path> cache_dir;
     if (p.isSet("cache")) cache_dir = to_std(p.value("cache"));
-    SoilLabRuns lab_runs(cal, wanted, threads, cache_dir, scenario::soil_screen(search));
+    const double samples = number_value(p, "samples");
+    if (!(samples >= 1 && samples <= 100 && samples == std::floor(samples)))
+      throw InputError({.field = "--samples"}, "must be a whole number in [1, 100]");
+    SoilLabRuns lab_runs(cal, wanted, threads, static_cast<int>(samples), cache_dir, scenario::soil_screen(search));
     if (team().size() > 1) {
       // The screen on every rank; rank 0 then searches on, reading the screen from the cache.
       const auto shared = share_jobs(lab_runs, "soil", [&](int j) { return describe_run(lab_runs.set(j)); });
@@ -271,6 +300,10 @@ int cmd_calibrate_soil(const QStringList& args) {
     }
     const auto lines = scenario::table_lines(outcome.table);
     cal.comments.push_back("targets: " + targets_file);
+    if (samples > 1)
+      cal.comments.push_back("figures: the mean of " + std::to_string(static_cast<int>(samples)) + " lab samples (seeds " +
+                             std::to_string(cal.lab_seed) + " to " + std::to_string(cal.lab_seed + static_cast<long>(samples) - 1) +
+                             "); soiltest on this file runs seed " + std::to_string(cal.lab_seed) + " alone");
     for (const auto& l : lines) cal.comments.push_back(l);
     cal.comments.push_back(outcome.statement);
     const std::string out = to_std(p.value("out"));
@@ -295,6 +328,7 @@ int cmd_calibrate_soil(const QStringList& args) {
           .number("static_friction", cal.contact.static_friction)
           .number("rolling_friction", cal.contact.rolling_friction)
           .integer("best_run", outcome.best_run)
+          .integer("samples", static_cast<int>(samples))
           .raw("table", scenario::table_json(outcome.table))
           .text("statement", outcome.statement);
       std::string runs = "[";

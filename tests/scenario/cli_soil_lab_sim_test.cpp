@@ -135,3 +135,31 @@ TEST(CliSoilLabSim, ConeIndexRisesWithCompaction) {
       << loose_kPa << " +- " << loose_se << " at " << loose_density << " kg/m3, " << dense_kPa << " +- " << dense_se
       << " at " << dense_density;
 }
+
+// --samples 2: each set's figures are the mean of two lab samples (seeds 1 and 2), with the two
+// samples' scatter as their standard error; each sample is what soiltest gives with its seed.
+TEST(CliSoilLabSim, SamplesAreAveragedOverSeeds) {
+  const auto d = scratch_dir();
+  {
+    std::ofstream t(d / "targets2.csv", std::ios::trunc);
+    t << "target,value,uncertainty,source\nbulk_density_kg_per_m3,1300,30,test\n";
+  }
+  const auto cal = (d / "soil_cal2.txt").string(), table = (d / "table2.json").string();
+  const auto r = run_process(DRAFTLAB_EXE, {"calibrate", "soil", "--targets", (d / "targets2.csv").string(), "--out", cal,
+                                            "--json", table, "--lab-size", "small", "--particle-density", "2200",
+                                            "--screen", "1", "--max-runs", "1", "--samples", "2"});
+  ASSERT_EQ(r.exit_status, 0) << r.err << r.out;
+  const std::string t = slurp_file(table);
+  double each[2];
+  for (int seed : {1, 2}) {
+    const auto json = (d / ("density_seed" + std::to_string(seed) + ".json")).string();
+    const auto s = run_process(DRAFTLAB_EXE, {"soiltest", "density", "--calibration", cal, "--seed", std::to_string(seed),
+                                              "--json", json});
+    ASSERT_EQ(s.exit_status, 0) << s.err;
+    each[seed - 1] = json_number(slurp_file(json), "bulk_density_kg_per_m3");
+  }
+  const double mean = (each[0] + each[1]) / 2, se = std::abs(each[0] - each[1]) / 2;  // sd / sqrt(2), n = 2
+  EXPECT_NEAR(json_number(t, "achieved"), mean, 1e-9 * mean) << t;
+  EXPECT_NEAR(json_number(t, "achieved_se"), se, 1e-9 * mean + 1e-12) << t;
+  EXPECT_NE(slurp_file(cal).find("the mean of 2 lab samples (seeds 1 to 2)"), std::string::npos);
+}

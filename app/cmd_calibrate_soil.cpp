@@ -165,8 +165,12 @@ class SoilLabRuns : public CachedJobs {
 
 std::string describe_run(const scenario::ContactParameters& c) {
   char buf[128];
-  std::snprintf(buf, sizeof buf, "gamma %g e %g mu_s %g mu_r %g", c.surface_energy_J_per_m2, c.restitution,
-                c.static_friction, c.rolling_friction);
+  if (c.normal_law == "eepa")
+    std::snprintf(buf, sizeof buf, "k_adh %g e %g mu_s %g mu_r %g", c.eepa_adhesive_stiffness, c.restitution,
+                  c.static_friction, c.rolling_friction);
+  else
+    std::snprintf(buf, sizeof buf, "gamma %g e %g mu_s %g mu_r %g", c.surface_energy_J_per_m2, c.restitution,
+                  c.static_friction, c.rolling_friction);
   return buf;
 }
 
@@ -189,7 +193,13 @@ int cmd_calibrate_soil(const QStringList& args) {
                                    "else 1818)", "kg_per_m3"});
   p.addOption({"solid-fraction", "the solid fraction the bed is planned at when the particle density is derived "
                                  "from the bulk density target", "fraction", "0.6"});
-  p.addOption({"start", "start GAMMA,E,MU_S,MU_R (default thesis Table 5.10)", "list", "5,0.2,0.4,0.06"});
+  p.addOption({"start", "start ADHESION,E,MU_S,MU_R: ADHESION the surface energy in J/m2 (hertz; default thesis "
+                        "Table 5.10, 5,0.2,0.4,0.06) or the EEPA adhesive stiffness in N/m^1.5 (eepa; default "
+                        "20000,0.2,0.4,0.06)", "list"});
+  p.addOption({"normal-law", "the soil's normal law searched: hertz (Hertz-Mindlin + JKR) or eepa (elasto-plastic "
+                             "adhesive: its adhesive stiffness searched in place of the surface energy)", "name", "hertz"});
+  p.addOption({"plasticity-ratio", "eepa: lambda_p in [0, 1), kept through the search", "ratio", "0.5"});
+  p.addOption({"constant-pull-off-n", "eepa: the constant pull-off force f0 in N, kept through the search", "N", "0"});
   p.addOption({"screen", "space-filling points run before the optimiser (the start included)", "n", "8"});
   p.addOption({"max-runs", "most simulations (each: every test the targets need)", "n", "30"});
   p.addOption({"seed", "the samples' factory seed", "n", "1"});
@@ -203,8 +213,8 @@ int cmd_calibrate_soil(const QStringList& args) {
   int status = 0;
   if (!parse_or_exit(p, args,
                      "Calibrate the DEM soil on lab targets (bulk density, cone index, cohesion, friction angle, angle "
-                     "of repose, each with its uncertainty): a screen, then Nelder-Mead over surface energy, static "
-                     "and rolling friction, the figures from the virtual lab tests (soiltest). Writes a calibration "
+                     "of repose, each with its uncertainty): a screen, then Nelder-Mead over surface energy (or EEPA's "
+                     "adhesive stiffness), static and rolling friction, the figures from the virtual lab tests (soiltest). Writes a calibration "
                      "file and prints every target against what the calibrated soil gives. The draft is never a "
                      "target.",
                      status))
@@ -250,7 +260,22 @@ int cmd_calibrate_soil(const QStringList& args) {
     if (!(seed >= 0 && seed == std::floor(seed) && seed < 1e15)) throw InputError({.field = "--seed"}, "must be a whole number >= 0");
     cal.lab_seed = static_cast<long>(seed);
     scenario::SoilCalibrationSearch search;
-    search.start = parse_contact(to_std(p.value("start")));
+    const std::string law = to_std(p.value("normal-law"));
+    if (law != "hertz" && law != "eepa") throw InputError({.field = "--normal-law"}, "'" + law + "' is not hertz or eepa");
+    search.start = parse_contact(p.isSet("start") ? to_std(p.value("start")) : law == "eepa" ? "20000,0.2,0.4,0.06" : "5,0.2,0.4,0.06");
+    if (law == "eepa") {
+      search.start.normal_law = "eepa";
+      search.start.eepa_adhesive_stiffness = search.start.surface_energy_J_per_m2;
+      search.start.surface_energy_J_per_m2 = 0;
+      search.start.eepa_plasticity_ratio = number_value(p, "plasticity-ratio");
+      if (!(search.start.eepa_plasticity_ratio >= 0 && search.start.eepa_plasticity_ratio < 1))
+        throw InputError({.field = "--plasticity-ratio"}, "must lie in [0, 1)");
+      search.start.eepa_constant_pull_off_N = number_value(p, "constant-pull-off-n");
+      if (!(search.start.eepa_constant_pull_off_N >= 0)) throw InputError({.field = "--constant-pull-off-n"}, "must be >= 0");
+    } else if (p.isSet("plasticity-ratio") || p.isSet("constant-pull-off-n")) {
+      throw InputError({.field = p.isSet("plasticity-ratio") ? "--plasticity-ratio" : "--constant-pull-off-n"},
+                       "is an eepa setting: give --normal-law eepa");
+    }
     search.screen = static_cast<int>(number_value(p, "screen"));
     search.max_simulations = static_cast<int>(number_value(p, "max-runs"));
     if (search.max_simulations < 1) throw InputError({.field = "--max-runs"}, "must be at least 1");
@@ -323,11 +348,16 @@ int cmd_calibrate_soil(const QStringList& args) {
           .text("strength_test", cal.strength_test)
           .text("preparation", cal.bed_preparation)
           .number("particle_density_kg_per_m3", cal.particle_density_kg_per_m3)
+          .text("normal_law", cal.contact.normal_law)
           .number("surface_energy_J_per_m2", cal.contact.surface_energy_J_per_m2)
           .number("restitution", cal.contact.restitution)
           .number("static_friction", cal.contact.static_friction)
-          .number("rolling_friction", cal.contact.rolling_friction)
-          .integer("best_run", outcome.best_run)
+          .number("rolling_friction", cal.contact.rolling_friction);
+      if (cal.contact.normal_law == "eepa")
+        j.number("eepa_adhesive_stiffness", cal.contact.eepa_adhesive_stiffness)
+            .number("eepa_plasticity_ratio", cal.contact.eepa_plasticity_ratio)
+            .number("eepa_constant_pull_off_N", cal.contact.eepa_constant_pull_off_N);
+      j.integer("best_run", outcome.best_run)
           .integer("samples", static_cast<int>(samples))
           .raw("table", scenario::table_json(outcome.table))
           .text("statement", outcome.statement);
@@ -335,7 +365,8 @@ int cmd_calibrate_soil(const QStringList& args) {
       for (std::size_t i = 0; i < outcome.runs.size(); ++i) {
         const auto& r = outcome.runs[i];
         scenario::JsonObject o;
-        o.number("surface_energy_J_per_m2", r.contact.surface_energy_J_per_m2)
+        o.number(r.contact.normal_law == "eepa" ? "eepa_adhesive_stiffness" : "surface_energy_J_per_m2",
+                 r.contact.normal_law == "eepa" ? r.contact.eepa_adhesive_stiffness : r.contact.surface_energy_J_per_m2)
             .number("static_friction", r.contact.static_friction)
             .number("rolling_friction", r.contact.rolling_friction)
             .number("objective", r.objective)

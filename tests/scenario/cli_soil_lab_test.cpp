@@ -67,3 +67,17 @@ TEST(CliSoilLab, MissingTargetsAndBadLabSizeAreBadInput) {
   EXPECT_EQ(r.exit_status, 2) << r.err;
   EXPECT_NE(r.err.find("--lab-size"), std::string::npos) << r.err;
 }
+
+TEST(CliSoilLab, AnUnknownNormalLawOrAnEepaSettingWithoutItIsBadInput) {
+  const auto t = scratch("law_targets.csv", "target,value,uncertainty\ncohesion_kPa,3,1\n");
+  for (const std::vector<std::string>& extra :
+       {std::vector<std::string>{"--normal-law", "eep"}, {"--plasticity-ratio", "0.5"},
+        {"--normal-law", "eepa", "--plasticity-ratio", "1.2"}, {"--samples", "0"}}) {
+    std::vector<std::string> args{"calibrate", "soil", "--targets", t};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const auto r = run_process(DRAFTLAB_EXE, args);
+    EXPECT_EQ(r.exit_status, 2) << r.err;
+    const std::string field = extra[0] == "--normal-law" && extra.size() == 2 ? "--normal-law" : extra[extra.size() - 2];
+    EXPECT_NE(r.err.find("field '" + field + "'"), std::string::npos) << r.err;
+  }
+}

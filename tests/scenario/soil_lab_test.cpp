@@ -285,6 +285,41 @@ TEST(SoilLab, ASetWhoseBedCannotBeMadeIsARunThatMisses) {
   EXPECT_TRUE(out.table[0].met) << out.statement;  // phi 20 at mu_s 0.4, inside the makeable half
 }
 
+// With an EEPA start the search's first parameter is the adhesive stiffness (the pull-off that grows
+// with plastic overlap) over its box, the surface energy stays 0 (EEPA carries its own adhesion) and
+// the plasticity ratio and constant pull-off stay the start's. A lab where c = 1e-5 k_adh kPa finds
+// c = 3 kPa at k_adh 3e5.
+TEST(SoilLab, AnEepaSearchVariesTheAdhesiveStiffness) {
+  std::vector<ContactParameters> ran;
+  auto lab = [&](const ContactParameters& p) {
+    ran.push_back(p);
+    SoilFigures f;
+    f["cohesion_kPa"] = {1e-5 * p.eepa_adhesive_stiffness, 0.1, true};
+    return f;
+  };
+  SoilCalibrationSearch s;
+  s.start = {0, 0.2, 0.4, 0.06};
+  s.start.normal_law = "eepa";
+  s.start.eepa_adhesive_stiffness = 2e4;
+  s.start.eepa_plasticity_ratio = 0.7;
+  s.start.eepa_constant_pull_off_N = 0.01;
+  s.screen = 4;
+  s.max_simulations = 40;
+  const auto out = calibrate_soil(lab, {{"cohesion_kPa", 3, 0.1, "", 2}}, s);
+  const SoilParameterBox b;
+  for (const auto& p : ran) {
+    EXPECT_EQ(p.normal_law, "eepa");
+    EXPECT_EQ(p.surface_energy_J_per_m2, 0);
+    EXPECT_EQ(p.eepa_plasticity_ratio, 0.7);
+    EXPECT_EQ(p.eepa_constant_pull_off_N, 0.01);
+    EXPECT_GE(p.eepa_adhesive_stiffness, b.eepa_adhesive_stiffness_lo);
+    EXPECT_LE(p.eepa_adhesive_stiffness, b.eepa_adhesive_stiffness_hi);
+  }
+  EXPECT_DOUBLE_EQ(ran[1].eepa_adhesive_stiffness, b.eepa_adhesive_stiffness_hi / 2);  // Halton k = 1, base 2
+  EXPECT_TRUE(out.table[0].met) << out.statement;
+  EXPECT_NEAR(out.best.eepa_adhesive_stiffness, 3e5, 1e4);
+}
+
 // The screen soil_screen hands to mpirun's ranks is the one calibrate_soil runs first, in its
 // order: the start, then Halton points (bases 2, 3, 5: k = 1 is 1/2, 1/3, 1/5 of the box), as
 // many as --screen and the budget allow.

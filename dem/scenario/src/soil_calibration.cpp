@@ -46,21 +46,38 @@ std::vector<double> halton(int k) {
   return u;
 }
 
-ContactParameters from_box(const std::vector<double>& u, const SoilParameterBox& b, double restitution) {
-  return {b.gamma_lo + u[0] * (b.gamma_hi - b.gamma_lo), restitution, b.mu_s_lo + u[1] * (b.mu_s_hi - b.mu_s_lo),
-          b.mu_r_lo + u[2] * (b.mu_r_hi - b.mu_r_lo)};
+bool is_eepa(const ContactParameters& p) { return p.normal_law == "eepa"; }
+
+ContactParameters from_box(const std::vector<double>& u, const SoilParameterBox& b, const ContactParameters& start) {
+  ContactParameters p = start;
+  if (is_eepa(start))
+    p.eepa_adhesive_stiffness =
+        b.eepa_adhesive_stiffness_lo + u[0] * (b.eepa_adhesive_stiffness_hi - b.eepa_adhesive_stiffness_lo);
+  else
+    p.surface_energy_J_per_m2 = b.gamma_lo + u[0] * (b.gamma_hi - b.gamma_lo);
+  p.static_friction = b.mu_s_lo + u[1] * (b.mu_s_hi - b.mu_s_lo);
+  p.rolling_friction = b.mu_r_lo + u[2] * (b.mu_r_hi - b.mu_r_lo);
+  return p;
 }
 
 std::vector<double> to_box(const ContactParameters& p, const SoilParameterBox& b) {
   auto unit = [](double v, double lo, double hi) { return std::clamp((v - lo) / (hi - lo), 0.0, 1.0); };
-  return {unit(p.surface_energy_J_per_m2, b.gamma_lo, b.gamma_hi), unit(p.static_friction, b.mu_s_lo, b.mu_s_hi),
-          unit(p.rolling_friction, b.mu_r_lo, b.mu_r_hi)};
+  const double adhesion = is_eepa(p) ? unit(p.eepa_adhesive_stiffness, b.eepa_adhesive_stiffness_lo, b.eepa_adhesive_stiffness_hi)
+                                     : unit(p.surface_energy_J_per_m2, b.gamma_lo, b.gamma_hi);
+  return {adhesion, unit(p.static_friction, b.mu_s_lo, b.mu_s_hi), unit(p.rolling_friction, b.mu_r_lo, b.mu_r_hi)};
 }
 
 std::string describe_contact(const ContactParameters& p) {
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "surface energy %g J/m2, static friction %g, rolling friction %g",
-                p.surface_energy_J_per_m2, p.static_friction, p.rolling_friction);
+  char buf[200];
+  if (is_eepa(p))
+    std::snprintf(buf, sizeof buf,
+                  "EEPA adhesive stiffness %g N/m^1.5 (plasticity ratio %g, constant pull-off %g N), static friction "
+                  "%g, rolling friction %g",
+                  p.eepa_adhesive_stiffness, p.eepa_plasticity_ratio, p.eepa_constant_pull_off_N, p.static_friction,
+                  p.rolling_friction);
+  else
+    std::snprintf(buf, sizeof buf, "surface energy %g J/m2, static friction %g, rolling friction %g",
+                  p.surface_energy_J_per_m2, p.static_friction, p.rolling_friction);
   return buf;
 }
 
@@ -170,7 +187,7 @@ std::vector<std::vector<double>> screen_points(const SoilCalibrationSearch& sear
 }
 
 ContactParameters parameters_at(const std::vector<double>& u, const SoilCalibrationSearch& search) {
-  return u == to_box(search.start, search.box) ? search.start : from_box(u, search.box, search.start.restitution);
+  return u == to_box(search.start, search.box) ? search.start : from_box(u, search.box, search.start);
 }
 
 }  // namespace

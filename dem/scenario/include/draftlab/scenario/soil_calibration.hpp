@@ -50,8 +50,14 @@ struct SoilLabPlan {
 SoilFigures run_soil_lab(const LabSetup& setup, const SoilLabPlan& plan, const std::set<std::string>& wanted);
 
 // The contact parameters searched (restitution stays at the start's: the tests are quasi-static).
+// The first is the law's adhesion: the surface energy (hertz: JKR) or, when the start's normal law
+// is eepa, its adhesive stiffness, the pull-off that grows with the plastic overlap (its plasticity
+// ratio and constant pull-off stay at the start's).
 struct SoilParameterBox {
   double gamma_lo = 0, gamma_hi = 20;  // J/m2 at the thesis's 4 mm (Fidelity::scale_surface_energy)
+  // N/m^1.5 at the preset's particles: 5e5 pulls 0.5 N at 0.1 mm of plastic overlap, about 3 kPa
+  // over a 12.5 mm sphere's cross-section.
+  double eepa_adhesive_stiffness_lo = 0, eepa_adhesive_stiffness_hi = 5e5;
   double mu_s_lo = 0.05, mu_s_hi = 1.0;
   double mu_r_lo = 0, mu_r_hi = 0.2;
 };

@@ -287,14 +287,14 @@ TEST(SoilLab, ASetWhoseBedCannotBeMadeIsARunThatMisses) {
 
 // With an EEPA start the search's first parameter is the adhesive stiffness (the pull-off that grows
 // with plastic overlap) over its box, the surface energy stays 0 (EEPA carries its own adhesion) and
-// the plasticity ratio and constant pull-off stay the start's. A lab where c = 1e-5 k_adh kPa finds
-// c = 3 kPa at k_adh 3e5.
+// the plasticity ratio and constant pull-off stay the start's. A lab where c = 5e-5 k_adh kPa finds
+// c = 3 kPa at k_adh 6e4.
 TEST(SoilLab, AnEepaSearchVariesTheAdhesiveStiffness) {
   std::vector<ContactParameters> ran;
   auto lab = [&](const ContactParameters& p) {
     ran.push_back(p);
     SoilFigures f;
-    f["cohesion_kPa"] = {1e-5 * p.eepa_adhesive_stiffness, 0.1, true};
+    f["cohesion_kPa"] = {5e-5 * p.eepa_adhesive_stiffness, 0.1, true};
     return f;
   };
   SoilCalibrationSearch s;
@@ -317,7 +317,7 @@ TEST(SoilLab, AnEepaSearchVariesTheAdhesiveStiffness) {
   }
   EXPECT_DOUBLE_EQ(ran[1].eepa_adhesive_stiffness, b.eepa_adhesive_stiffness_hi / 2);  // Halton k = 1, base 2
   EXPECT_TRUE(out.table[0].met) << out.statement;
-  EXPECT_NEAR(out.best.eepa_adhesive_stiffness, 3e5, 1e4);
+  EXPECT_NEAR(out.best.eepa_adhesive_stiffness, 6e4, 2e3);  // c within 0.1 kPa of 3
 }
 
 // The screen soil_screen hands to mpirun's ranks is the one calibrate_soil runs first, in its

@@ -279,7 +279,9 @@ PreparedSample prepare_sample(const Fidelity& f, const ContactParameters& p, con
                                    key_number(std::round(100 * s.max_overlap_ratio())) + " % of a radius (limit " +
                                    key_number(100 * prep.max_overlap_ratio) + " %) short of " + to_string(prep) +
                                    " (solid fraction " + key_number(prep.target / f.particle_density_kg_per_m3) +
-                                   " after unloading): the particles spring back (elastic contacts)");
+                                   " after unloading): " +
+                                   (g.stress_kPa < 1 ? std::string("the contacts' adhesion draws the particles into each other")
+                                                     : std::string("the particles spring back (elastic contacts)")));
         g.move(-v * std::clamp(remaining, 0.05, 1.0));
         g.step();
         g.peak_kPa = std::max(g.peak_kPa, g.stress_kPa);

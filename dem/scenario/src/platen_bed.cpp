@@ -280,7 +280,8 @@ PreparedSample prepare_sample(const Fidelity& f, const ContactParameters& p, con
                                    key_number(100 * prep.max_overlap_ratio) + " %) short of " + to_string(prep) +
                                    " (solid fraction " + key_number(prep.target / f.particle_density_kg_per_m3) +
                                    " after unloading): " +
-                                   (g.stress_kPa < 1 ? std::string("the contacts' adhesion draws the particles into each other")
+                                   (g.stress_kPa < 1 ? std::string("the particles are that far into each other before the platen bears "
+                                                                   "(adhesive or plastic contacts)")
                                                      : std::string("the particles spring back (elastic contacts)")));
         g.move(-v * std::clamp(remaining, 0.05, 1.0));
         g.step();

@@ -10,6 +10,7 @@
 #include "command.hpp"
 #include "ranks.hpp"
 #include "draftlab/core/error.hpp"
+#include "draftlab/dem/system.hpp"
 #include "draftlab/dist/share.hpp"
 #include "draftlab/scenario/cache.hpp"
 #include "draftlab/scenario/platen_bed.hpp"
@@ -99,6 +100,8 @@ class SoilLabRuns : public CachedJobs {
     try {
       r.figures = scenario::run_soil_lab(setup, plan_, wanted_);
     } catch (const scenario::PreparationOutOfReach& e) {
+      r.unmade = e.what();
+    } catch (const dem::InstabilityError& e) {
       r.unmade = e.what();
     }
     r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -309,7 +312,7 @@ int cmd_calibrate_soil(const QStringList& args) {
       }
       if (!r.unmade.empty()) figs = " not made: " + r.unmade;
       std::fprintf(stderr, "run %d: %s ->%s (%.0f s)\n", run_no, describe_run(c).c_str(), figs.c_str(), r.wall_s);
-      if (!r.unmade.empty()) throw scenario::PreparationOutOfReach(r.unmade);
+      if (!r.unmade.empty()) throw scenario::LabRunNotMade(r.unmade);
       return r.figures;
     };
     const scenario::SoilCalibrationOutcome outcome = scenario::calibrate_soil(lab, targets, search);

@@ -295,6 +295,12 @@ int cmd_soiltest(const QStringList& args) {
   p.addOption({"lab-size", "standard or small (default: the calibration's)", "name"});
   p.addOption({"preparation", "override the bed's: none, density:KG_PER_M3 or stress:KPA", "text"});
   p.addOption({"particle-density", "override the particles' density (kg/m3)", "kg_per_m3"});
+  p.addOption({"particle-diameter-mm", "spheres of this diameter instead of the preset's, the calibration carried "
+                                       "to them keeping the bulk stresses (stiffness ~ d, adhesion ~ d^2): the "
+                                       "calibration checked at another particle size; not for repose", "mm"});
+  p.addOption({"particle-scaling", "with --particle-diameter-mm: stress (the default: stiffness ~ d, adhesion ~ "
+                                   "d^2, Thakur et al. 2016) or bond (the presets' rule: surface energy ~ d^2 from "
+                                   "4 mm, the granular Bond number kept)", "rule", "stress"});
   p.addOption({"normal-stresses", "shear: normal stresses in kPa (default: the calibration's, 10,20,40)", "list"});
   p.addOption({"confining", "triaxial: confining pressures in kPa (default: the calibration's, 10,20,40)", "list"});
   p.addOption({"cone-diameter-mm", "cone: base diameter (default: scaled with the particles, 2 diameters)", "mm"});
@@ -347,6 +353,21 @@ int cmd_soiltest(const QStringList& args) {
       const double n = number_value(p, "repeats");
       if (!(n >= 1 && n <= 1000 && n == std::floor(n))) throw InputError({.field = "--repeats"}, "must be a whole number in [1, 1000]");
       setup.fidelity.repose_repeats = static_cast<int>(n);
+    }
+    if (p.isSet("particle-diameter-mm")) {
+      const double d_mm = number_value(p, "particle-diameter-mm");
+      if (!(d_mm > 0.5 && d_mm < 100)) throw InputError({.field = "--particle-diameter-mm"}, "must lie in (0.5, 100) mm");
+      if (setup.fidelity.spheres_per_particle != 1)
+        throw InputError({.field = "--particle-diameter-mm"}, "needs single-sphere particles (the " + setup.fidelity.name +
+                                                             " preset's are clumps)");
+      if (name == "repose") throw InputError({.field = "--particle-diameter-mm"}, "the repose heap has its own particles");
+      const std::string rule = to_std(p.value("particle-scaling"));
+      if (rule != "stress" && rule != "bond") throw InputError({.field = "--particle-scaling"}, "'" + rule + "' is not stress or bond");
+      if (rule == "stress") setup.fidelity.scaled_from_radius_m = setup.fidelity.particle_radius_m;
+      setup.fidelity.particle_radius_m = d_mm / 2000;
+    }
+    else if (p.isSet("particle-scaling")) {
+      throw InputError({.field = "--particle-scaling"}, "needs --particle-diameter-mm");
     }
     if (p.isSet("asae-cone")) setup.geometry.cone_diameter_d = 0;
     if (p.isSet("triaxial-speed")) {

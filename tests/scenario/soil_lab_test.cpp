@@ -10,6 +10,7 @@
 #include <numbers>
 
 #include "draftlab/core/error.hpp"
+#include "draftlab/dem/system.hpp"
 #include "draftlab/scenario/soil_calibration.hpp"
 #include "draftlab/scenario/soil_lab.hpp"
 #include "draftlab/scenario/soil_lab_report.hpp"
@@ -260,10 +261,13 @@ TEST(SoilLab, CalibrationMeetsConsistentTargetsAndNamesAConflict) {
 }
 
 // A set whose bed cannot be made (the platen's PreparationOutOfReach) is a run that misses
-// every target, not the end of the calibration: the search goes on and the best made run wins.
-// The lab here is a line, phi = 50 mu_s, whose beds cannot be made above mu_s 0.5.
+// every target, not the end of the calibration, as is one whose simulation is unstable: the search
+// goes on and the best made run wins. The lab here is a line, phi = 50 mu_s, whose beds cannot be
+// made above mu_s 0.5 and whose simulations blow up above 0.6 (the screen's second Halton point,
+// mu_s 0.683, is one).
 TEST(SoilLab, ASetWhoseBedCannotBeMadeIsARunThatMisses) {
   auto lab = [&](const ContactParameters& p) {
+    if (p.static_friction > 0.6) throw draftlab::dem::InstabilityError("simulation unstable");
     if (p.static_friction > 0.5) throw PreparationOutOfReach("too stiff to compress");
     SoilFigures f;
     f["friction_angle_deg"] = {50 * p.static_friction, 0.5, true};
@@ -278,9 +282,10 @@ TEST(SoilLab, ASetWhoseBedCannotBeMadeIsARunThatMisses) {
     if (!r.unmade.empty()) {
       ++unmade;
       EXPECT_TRUE(std::isinf(r.objective));
-      EXPECT_EQ(r.unmade, "too stiff to compress");
+      EXPECT_TRUE(r.unmade == "too stiff to compress" || r.unmade == "simulation unstable") << r.unmade;
     }
   EXPECT_GT(unmade, 0);  // the screen's Halton points reach mu_s 0.5 and beyond
+  EXPECT_EQ(out.runs.at(2).unmade, "simulation unstable");
   EXPECT_TRUE(out.runs[static_cast<std::size_t>(out.best_run - 1)].unmade.empty());
   EXPECT_TRUE(out.table[0].met) << out.statement;  // phi 20 at mu_s 0.4, inside the makeable half
 }
@@ -318,6 +323,31 @@ TEST(SoilLab, AnEepaSearchVariesTheAdhesiveStiffness) {
   EXPECT_DOUBLE_EQ(ran[1].eepa_adhesive_stiffness, b.eepa_adhesive_stiffness_hi / 2);  // Halton k = 1, base 2
   EXPECT_TRUE(out.table[0].met) << out.statement;
   EXPECT_NEAR(out.best.eepa_adhesive_stiffness, 6e4, 2e3);  // c within 0.1 kPa of 3
+}
+
+// A calibration carried to other particles (Fidelity::scaled_from_radius_m, soiltest
+// --particle-diameter-mm): the interaction at the calibration's spheres, then Thakur et al.'s
+// stress-keeping rules (dem/scaling.hpp): JKR surface energy ~ d, EEPA adhesive stiffness ~ d^(2 -
+// 3/2), constant pull-off ~ d^2; friction unchanged. The cache key says so.
+TEST(SoilLab, ACalibrationCarriedToSmallerParticlesKeepsItsStresses) {
+  Fidelity f = fidelity_preset("fast");
+  const double r0 = f.particle_radius_m, r = 0.64 * r0;
+  const draftlab::dem::Interaction at_r0 = soil_interaction({5, 0.2, 0.4, 0.06}, f, r0);
+  const std::string key = describe(f);
+  f.scaled_from_radius_m = r0;
+  f.particle_radius_m = r;
+  const draftlab::dem::Interaction carried = soil_interaction({5, 0.2, 0.4, 0.06}, f, r);
+  EXPECT_NEAR(carried.surface_energy_J_per_m2, 0.64 * at_r0.surface_energy_J_per_m2, 1e-12);
+  EXPECT_EQ(carried.static_friction, at_r0.static_friction);
+  EXPECT_NE(describe(f).find("scaled_from_radius_m"), std::string::npos);
+  EXPECT_EQ(key.find("scaled_from_radius_m"), std::string::npos);  // unchanged keys when not carried
+  ContactParameters eepa{0, 0.2, 0.4, 0.06};
+  eepa.normal_law = "eepa";
+  eepa.eepa_adhesive_stiffness = 4e4;
+  eepa.eepa_constant_pull_off_N = 0.02;
+  const draftlab::dem::Interaction e = soil_interaction(eepa, f, r);
+  EXPECT_NEAR(e.eepa.adhesive_stiffness, 4e4 * std::sqrt(0.64), 1e-9);
+  EXPECT_NEAR(e.eepa.constant_pull_off_N, 0.02 * 0.64 * 0.64, 1e-15);
 }
 
 // The screen soil_screen hands to mpirun's ranks is the one calibrate_soil runs first, in its

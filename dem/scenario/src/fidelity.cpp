@@ -151,6 +151,7 @@ std::string describe_bed(const Fidelity& f) {
   n("spheres_per_particle", f.spheres_per_particle);
   if (f.particle_density_kg_per_m3 != 1818) n("particle_density_kg_per_m3", f.particle_density_kg_per_m3);  // keys as before
   n("scale_surface_energy", f.scale_surface_energy);
+  if (f.scaled_from_radius_m > 0) n("scaled_from_radius_m", f.scaled_from_radius_m);  // keys as before
   n("time_step_fraction", f.time_step_fraction);
   n("stable_step_fraction", f.stable_step_fraction);
   n("overlap_limit", f.overlap_limit);

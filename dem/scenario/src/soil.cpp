@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "draftlab/core/error.hpp"
+#include "draftlab/dem/scaling.hpp"
 
 namespace draftlab::scenario {
 namespace {
@@ -28,6 +29,13 @@ dem::Material soil_material(double density_kg_per_m3) { return {"soil", 1e7, 0.2
 dem::Material steel_material() { return {"steel", 7e10, 0.3, 7850}; }
 
 dem::Interaction soil_interaction(const ContactParameters& p, const Fidelity& f, double particle_radius_m) {
+  if (f.scaled_from_radius_m > 0) {
+    // The interaction at the calibration's particles, then carried to these (radius for radius).
+    Fidelity calibrated = f;
+    calibrated.scaled_from_radius_m = 0;
+    const double r0 = particle_radius_m * f.scaled_from_radius_m / f.particle_radius_m;
+    return dem::scale_interaction(soil_interaction(p, calibrated, r0), 2 * r0, 2 * particle_radius_m);
+  }
   dem::Interaction in;
   in.restitution = p.restitution;
   in.static_friction = p.static_friction;

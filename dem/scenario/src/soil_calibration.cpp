@@ -11,6 +11,7 @@
 #include "draftlab/core/csv.hpp"
 #include "draftlab/core/error.hpp"
 #include "draftlab/scenario/cache.hpp"
+#include "draftlab/dem/system.hpp"
 #include "draftlab/scenario/optimiser.hpp"
 #include "draftlab/scenario/platen_bed.hpp"
 #include "draftlab/scenario/repose.hpp"
@@ -216,6 +217,10 @@ SoilCalibrationOutcome calibrate_soil(const SoilLabRunner& lab, const std::vecto
       run.figures = lab(p);
     } catch (const PreparationOutOfReach& e) {
       run.unmade = e.what();  // a set whose bed cannot be made misses every target
+    } catch (const dem::InstabilityError& e) {
+      run.unmade = e.what();
+    } catch (const LabRunNotMade& e) {
+      run.unmade = e.what();
     }
     for (const TargetRow& r : target_table(targets, run.figures)) run.objective += r.z * r.z;
     out.runs.push_back(run);

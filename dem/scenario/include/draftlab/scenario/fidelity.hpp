@@ -23,6 +23,11 @@ struct Fidelity {
   // Surface energy is multiplied by (R / 4 mm)^2 so that the ratio of JKR pull-off (~R) to
   // weight (~R^3) stays the thesis's for coarser particles (the granular Bond number).
   bool scale_surface_energy = true;
+  // 0: the contact parameters apply at these particles as the rule above makes them. > 0: they were
+  // calibrated on spheres of this radius and are carried to particle_radius_m keeping the bulk
+  // stresses (dem::scale_interaction: stiffness ~ d, adhesive force ~ d^2; Thakur et al. 2016),
+  // as soiltest --particle-diameter-mm does to check a calibration at another particle size.
+  double scaled_from_radius_m = 0;
   double time_step_fraction = 0.2;  // of the Rayleigh step (Table 5.9): the longest step
   // Each loaded step is kept near this fraction of the contacts' stable step (keep_step_stable).
   double stable_step_fraction = 0.7;

@@ -7,6 +7,7 @@
 #include <functional>
 #include <map>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -80,7 +81,7 @@ struct SoilRun {
   ContactParameters contact;
   SoilFigures figures;
   double objective = 0;  // sum of z^2 over the targets; infinite when unmade
-  std::string unmade;    // why the lab could not prepare its bed (PreparationOutOfReach), else empty
+  std::string unmade;    // why the lab could not test it (LabRunNotMade and its causes), else empty
 };
 
 struct SoilCalibrationOutcome {
@@ -97,6 +98,11 @@ struct SoilCalibrationOutcome {
 std::vector<ContactParameters> soil_screen(const SoilCalibrationSearch& search);
 
 using SoilLabRunner = std::function<SoilFigures(const ContactParameters&)>;
+// A set the lab cannot test (its bed cannot be made, PreparationOutOfReach, or its simulation is
+// unstable, dem::InstabilityError): calibrate_soil records it as a run that misses every target.
+struct LabRunNotMade : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 SoilCalibrationOutcome calibrate_soil(const SoilLabRunner& lab, const std::vector<SoilTarget>& targets,
                                       const SoilCalibrationSearch& search);
 

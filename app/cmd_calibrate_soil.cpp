@@ -138,7 +138,8 @@ class SoilLabRuns : public CachedJobs {
   // A figure's value under its name, its standard error (when it has one) under NAME:se.
   static std::map<std::string, double> to_values(const Run& r) {
     std::map<std::string, double> v{{"wall_s", r.wall_s}};
-    if (!r.unmade.empty()) v["unmade"] = 1;
+    // 1: its bed could not be made; 2: its simulation was unstable (the message is not kept).
+    if (!r.unmade.empty()) v["unmade"] = r.unmade.rfind("simulation unstable", 0) == 0 ? 2 : 1;
     for (const auto& [name, f] : r.figures) {
       v["figure:" + name] = f.value;
       if (f.has_standard_error) v["figure:" + name + ":se"] = f.standard_error;
@@ -148,7 +149,9 @@ class SoilLabRuns : public CachedJobs {
   static Run from_values(const std::map<std::string, double>& v) {
     Run r;
     r.wall_s = v.at("wall_s");
-    if (v.count("unmade")) r.unmade = "its bed could not be made (cached; the first attempt's log says why)";
+    if (const auto u = v.find("unmade"); u != v.end())
+      r.unmade = u->second == 2 ? "simulation unstable (cached; the first attempt's log says where)"
+                                : "its bed could not be made (cached; the first attempt's log says why)";
     for (const auto& [k, x] : v) {
       if (k.rfind("figure:", 0) != 0 || k.ends_with(":se")) continue;
       const std::string name = k.substr(7);

@@ -27,3 +27,13 @@ target_link_libraries(repose_profile PRIVATE draftlab::scenario draftlab_warning
 # step: docs/studies/2026-12-12-thesis-repose-heap-and-time-step.md).
 add_executable(settle_jitter settle_jitter.cpp)
 target_link_libraries(settle_jitter PRIVATE draftlab::scenario draftlab_warnings)
+
+# The soil's single contacts (a head-on pair, a rolling and a sliding sphere) against the time step
+# at the steps the bin takes (docs/studies/2026-12-25-step-convergence.md).
+add_executable(step_probe step_probe.cpp)
+target_link_libraries(step_probe PRIVATE draftlab::scenario draftlab_warnings)
+
+# The direct shear box's peak and residual strength against the step rule's fraction
+# (docs/studies/2026-12-25-step-convergence.md).
+add_executable(lab_step lab_step.cpp)
+target_link_libraries(lab_step PRIVATE draftlab::scenario draftlab_warnings)

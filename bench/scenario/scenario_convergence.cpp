@@ -22,6 +22,11 @@
 // The pass is the preset's (pass_plan: at `fast` the whole tool in the soil inside the bin at the
 // start, stopping 12 cm + half a depth short of the far wall), so a longer bin gives a longer pass;
 // the stretch_ columns are the preset's fixed measuring stretch, bed_seed picks another bed.
+// pass_stable_fractions=A,B,... draws the tine once per fraction through a fresh copy of the one bed,
+// each pass under keep_step_stable at that fraction of the contacts' stable step (the bed keeps
+// stable_fraction), and pass_steps_s=S,T,... once per FIXED step (never changed in the pass): the
+// bed's and the pass's part of the time step told apart (issue 20). Each such row's label gets
+// "-pass" and the fraction or "-fixed" and the step appended.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -83,7 +88,7 @@ int main(int argc, char** argv) {
             "fill_velocity_m_per_s", "fill_solid_fraction", "overlap_limit", "surface_energy_J_per_m2",
             "restitution", "static_friction", "rolling_friction", "pass_surface_energy_J_per_m2",
             "pass_restitution", "pass_static_friction", "pass_rolling_friction", "pass_jkr_dashpot", "bed_seed", "half",
-            "frictionless_walls", "step_fraction", "stable_fraction"});
+            "frictionless_walls", "step_fraction", "stable_fraction", "pass_stable_fractions", "pass_steps_s"});
     if (!a.count("out")) throw std::invalid_argument("out=FILE is required");
     Fidelity f = fidelity_preset(a.count("preset") ? a.at("preset") : "fast");
     f.particle_radius_m = number(a, "radius_mm", f.particle_radius_m * 1000) / 1000;
@@ -167,7 +172,32 @@ int main(int argc, char** argv) {
       write_header_if_new(a.at("series"), "label,radius_mm,bin_length_m,bin_width_m,depth_cm,t_s,draft_kN");
       series.emplace(a.at("series"), std::ios::app);
     }
+    // The passes: the bed's own rule, or one per pass fraction and per fixed step.
+    struct PassRule {
+      Fidelity f;
+      std::string suffix;
+    };
+    std::vector<PassRule> rules;
+    for (double fr : list<double>(a.count("pass_stable_fractions") ? a.at("pass_stable_fractions") : "")) {
+      Fidelity g = f;
+      g.stable_step_fraction = fr;
+      char text[32];
+      std::snprintf(text, sizeof text, "-pass%g", fr);
+      rules.push_back({g, text});
+    }
+    for (double step : list<double>(a.count("pass_steps_s") ? a.at("pass_steps_s") : "")) {
+      // The preset's step set to `step` and never shortened (keep_step_stable holds it there).
+      Fidelity g = f;
+      g.time_step_fraction = f.time_step_fraction * step / bed_time_step_s(f);
+      g.stable_step_fraction = 1e9;
+      char text[32];
+      std::snprintf(text, sizeof text, "-fixed%.3g", step);
+      rules.push_back({g, text});
+    }
+    if (rules.empty()) rules.push_back({f, ""});
+    for (const PassRule& rule : rules)
     for (double d : depths) {
+      const Fidelity& pf = rule.f;
       t.depth_cm = d;
       Bed run_bed{dem::System::read_checkpoint(ckpt), info, bed.soil, bed.steel};
       run_bed.system.set_threads(threads);
@@ -184,7 +214,8 @@ int main(int argc, char** argv) {
       try {
         TineRunOptions o;
         o.threads = threads;
-        run = run_tine(run_bed, f, t, o);
+        if (pf.stable_step_fraction > 1e8) run_bed.system.set_time_step(bed_time_step_s(pf));
+        run = run_tine(run_bed, pf, t, o);
         if (!run.steady.window) reason = run.steady.reason;
       } catch (const std::exception& e) {
         reason = std::string("aborted: ") + e.what();
@@ -195,7 +226,7 @@ int main(int argc, char** argv) {
         if (c == ',' || c == '\n') c = ';';
       std::ofstream o(out, std::ios::app);
       o.precision(6);
-      o << label << "," << f.particle_radius_m * 1000 << "," << f.bin_length_m << "," << f.bin_width_m << ","
+      o << label + rule.suffix << "," << f.particle_radius_m * 1000 << "," << f.bin_length_m << "," << f.bin_width_m << ","
         << f.bed_height_m << "," << t.speed_kph << "," << t.rake_deg << "," << d << "," << info.particles << ","
         << info.spheres << "," << info.surface_z_m << "," << info.bulk_density_kg_per_m3 << "," << dt << "," << pass_m
         << "," << pass_m / units::kph_to_m_per_s(t.speed_kph) << ",";
@@ -218,7 +249,7 @@ int main(int argc, char** argv) {
         << run.steps.max_stability_ratio << "\n";
       if (series)
         for (std::size_t i = 0; i < run.forces.t_s.size(); ++i)
-          *series << label << "," << f.particle_radius_m * 1000 << "," << f.bin_length_m << "," << f.bin_width_m
+          *series << label + rule.suffix << "," << f.particle_radius_m * 1000 << "," << f.bin_length_m << "," << f.bin_width_m
                   << "," << d << "," << run.forces.t_s[i] << "," << run.forces.draft_N[i] / 1000 << "\n";
       std::fprintf(stderr, "depth %.0f cm: %ld steps, shortest %.3g s, step / stable step up to %.2f\n", d,
                    run.steps.steps, run.steps.min_step_s, run.steps.max_stability_ratio);

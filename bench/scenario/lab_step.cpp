@@ -25,8 +25,10 @@ int main(int argc, char** argv) {
     const auto seeds = list<long>(a.count("seeds") ? a.at("seeds") : "1,2");
     const auto normal = list<double>(a.count("normal_kPa") ? a.at("normal_kPa") : "2,5,10");
     std::setvbuf(stdout, nullptr, _IOLBF, 0);
-    std::printf("fraction,seed,normal_kPa,peak_shear_kPa,residual_shear_kPa,peak_displacement_mm,bulk_density_kg_per_m3,"
-                "cpu_s\n");
+    std::printf(
+        "fraction,seed,normal_kPa,peak_shear_kPa,residual_shear_kPa,peak_displacement_mm,bulk_density_kg_per_"
+        "m3,"
+        "cpu_s\n");
     for (double fr : fractions)
       for (long seed : seeds) {
         LabSetup setup;
@@ -39,12 +41,14 @@ int main(int argc, char** argv) {
         const ShearResult r = run_shear_test(setup, normal);
         const double cpu = static_cast<double>(std::clock()) / CLOCKS_PER_SEC - c0;
         for (const ShearCurve& c : r.curves)
-          std::printf("%g,%ld,%.4f,%.4f,%.4f,%.3f,%.1f,%.1f\n", fr, seed, c.normal_stress_kPa, c.peak_shear_kPa,
-                      c.residual_shear_kPa, c.peak_displacement_mm, r.sample.bulk_density_kg_per_m3, cpu);
-        std::printf("# fraction %g seed %ld: peak c %.3f +- %.3f kPa, phi %.2f +- %.2f deg; residual c %.3f kPa, "
-                    "phi %.2f deg\n",
-                    fr, seed, r.peak.cohesion_kPa, r.peak.cohesion_se_kPa, r.peak.friction_angle_deg,
-                    r.peak.friction_angle_se_deg, r.residual.cohesion_kPa, r.residual.friction_angle_deg);
+          std::printf("%g,%ld,%.4f,%.4f,%.4f,%.3f,%.1f,%.1f\n", fr, seed, c.normal_stress_kPa,
+                      c.peak_shear_kPa, c.residual_shear_kPa, c.peak_displacement_mm,
+                      r.sample.bulk_density_kg_per_m3, cpu);
+        std::printf(
+            "# fraction %g seed %ld: peak c %.3f +- %.3f kPa, phi %.2f +- %.2f deg; residual c %.3f kPa, "
+            "phi %.2f deg\n",
+            fr, seed, r.peak.cohesion_kPa, r.peak.cohesion_se_kPa, r.peak.friction_angle_deg,
+            r.peak.friction_angle_se_deg, r.residual.cohesion_kPa, r.residual.friction_angle_deg);
       }
     return 0;
   } catch (const std::exception& e) {

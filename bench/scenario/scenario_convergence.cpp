@@ -196,70 +196,74 @@ int main(int argc, char** argv) {
     }
     if (rules.empty()) rules.push_back({f, ""});
     for (const PassRule& rule : rules)
-    for (double d : depths) {
-      const Fidelity& pf = rule.f;
-      t.depth_cm = d;
-      Bed run_bed{dem::System::read_checkpoint(ckpt), info, bed.soil, bed.steel};
-      run_bed.system.set_threads(threads);
-      if (pass_differs) {
-        // As make_soil_system pairs them: soil on soil and soil on steel alike.
-        dem::Interaction in = soil_interaction(pass_contact, f, f.particle_radius_m);
-        in.jkr_dashpot_from_overlap = dashpot_from_overlap;
-        run_bed.system.set_interaction(run_bed.soil, run_bed.soil, in);
-        run_bed.system.set_interaction(run_bed.soil, run_bed.steel, in);
+      for (double d : depths) {
+        const Fidelity& pf = rule.f;
+        t.depth_cm = d;
+        Bed run_bed{dem::System::read_checkpoint(ckpt), info, bed.soil, bed.steel};
+        run_bed.system.set_threads(threads);
+        if (pass_differs) {
+          // As make_soil_system pairs them: soil on soil and soil on steel alike.
+          dem::Interaction in = soil_interaction(pass_contact, f, f.particle_radius_m);
+          in.jkr_dashpot_from_overlap = dashpot_from_overlap;
+          run_bed.system.set_interaction(run_bed.soil, run_bed.soil, in);
+          run_bed.system.set_interaction(run_bed.soil, run_bed.steel, in);
+        }
+        const double c0 = cpu_seconds();
+        std::string reason;
+        TineRun run;
+        try {
+          TineRunOptions o;
+          o.threads = threads;
+          if (pf.stable_step_fraction > 1e8) run_bed.system.set_time_step(bed_time_step_s(pf));
+          run = run_tine(run_bed, pf, t, o);
+          if (!run.steady.window) reason = run.steady.reason;
+        } catch (const std::exception& e) {
+          reason = std::string("aborted: ") + e.what();
+        }
+        const double tine_cpu = cpu_seconds() - c0;
+        const double pass_m = treatment_pass_plan(f, t, std::nullopt).travel_m;
+        for (char& c : reason)
+          if (c == ',' || c == '\n') c = ';';
+        std::ofstream o(out, std::ios::app);
+        o.precision(6);
+        o << label + rule.suffix << "," << f.particle_radius_m * 1000 << "," << f.bin_length_m << ","
+          << f.bin_width_m << "," << f.bed_height_m << "," << t.speed_kph << "," << t.rake_deg << "," << d
+          << "," << info.particles << "," << info.spheres << "," << info.surface_z_m << ","
+          << info.bulk_density_kg_per_m3 << "," << dt << "," << pass_m << ","
+          << pass_m / units::kph_to_m_per_s(t.speed_kph) << ",";
+        if (run.steady.window) {
+          const SteadyWindow& w = *run.steady.window;
+          o << "yes," << w.mean / 1000 << "," << w.ci_low / 1000 << "," << w.ci_high / 1000 << ","
+            << w.t_begin_s << "," << w.t_end_s << ",";
+        } else {
+          o << "no,,,,,,";
+        }
+        o << second_half_mean(run.forces) / 1000 << "," << run.mean_vertical_N / 1000 << ","
+          << run.removed_for_slot << "," << bed_wall << "," << bed_cpu << "," << run.wall_s << "," << tine_cpu
+          << "," << threads << "," << preset_hash << "," << reason << "," << run.stretch.mean_N / 1000 << ","
+          << run.stretch.ci_low_N / 1000 << "," << run.stretch.ci_high_N / 1000 << ","
+          << run.stretch.drift_fraction << ",";
+        double shank = 0;
+        for (std::size_t k = 0; k < run.forces.part_names.size(); ++k)
+          if (run.forces.part_names[k] == "shank") shank = run.stretch.part_mean_N[k];
+        o << shank / 1000 << "," << info.steps.steps << "," << info.steps.min_step_s << ","
+          << info.steps.max_stability_ratio << "," << run.steps.steps << "," << run.steps.min_step_s << ","
+          << run.steps.max_stability_ratio << "\n";
+        if (series)
+          for (std::size_t i = 0; i < run.forces.t_s.size(); ++i)
+            *series << label + rule.suffix << "," << f.particle_radius_m * 1000 << "," << f.bin_length_m
+                    << "," << f.bin_width_m << "," << d << "," << run.forces.t_s[i] << ","
+                    << run.forces.draft_N[i] / 1000 << "\n";
+        std::fprintf(stderr, "depth %.0f cm: %ld steps, shortest %.3g s, step / stable step up to %.2f\n", d,
+                     run.steps.steps, run.steps.min_step_s, run.steps.max_stability_ratio);
+        std::fprintf(stderr,
+                     "depth %.0f cm: stretch %.3f kN [%.3f, %.3f] drift %.3f; detector %s %.3f kN, pass %.1f "
+                     "s wall %.1f s CPU %s\n",
+                     d, run.stretch.mean_N / 1000, run.stretch.ci_low_N / 1000, run.stretch.ci_high_N / 1000,
+                     run.stretch.drift_fraction, run.steady.window ? "steady" : "NO steady state,",
+                     run.steady.window ? run.steady.window->mean / 1000 : second_half_mean(run.forces) / 1000,
+                     run.wall_s, tine_cpu, reason.c_str());
       }
-      const double c0 = cpu_seconds();
-      std::string reason;
-      TineRun run;
-      try {
-        TineRunOptions o;
-        o.threads = threads;
-        if (pf.stable_step_fraction > 1e8) run_bed.system.set_time_step(bed_time_step_s(pf));
-        run = run_tine(run_bed, pf, t, o);
-        if (!run.steady.window) reason = run.steady.reason;
-      } catch (const std::exception& e) {
-        reason = std::string("aborted: ") + e.what();
-      }
-      const double tine_cpu = cpu_seconds() - c0;
-      const double pass_m = treatment_pass_plan(f, t, std::nullopt).travel_m;
-      for (char& c : reason)
-        if (c == ',' || c == '\n') c = ';';
-      std::ofstream o(out, std::ios::app);
-      o.precision(6);
-      o << label + rule.suffix << "," << f.particle_radius_m * 1000 << "," << f.bin_length_m << "," << f.bin_width_m << ","
-        << f.bed_height_m << "," << t.speed_kph << "," << t.rake_deg << "," << d << "," << info.particles << ","
-        << info.spheres << "," << info.surface_z_m << "," << info.bulk_density_kg_per_m3 << "," << dt << "," << pass_m
-        << "," << pass_m / units::kph_to_m_per_s(t.speed_kph) << ",";
-      if (run.steady.window) {
-        const SteadyWindow& w = *run.steady.window;
-        o << "yes," << w.mean / 1000 << "," << w.ci_low / 1000 << "," << w.ci_high / 1000 << "," << w.t_begin_s << ","
-          << w.t_end_s << ",";
-      } else {
-        o << "no,,,,,,";
-      }
-      o << second_half_mean(run.forces) / 1000 << "," << run.mean_vertical_N / 1000 << "," << run.removed_for_slot
-        << "," << bed_wall << "," << bed_cpu << "," << run.wall_s << "," << tine_cpu << "," << threads << ","
-        << preset_hash << "," << reason << "," << run.stretch.mean_N / 1000 << "," << run.stretch.ci_low_N / 1000
-        << "," << run.stretch.ci_high_N / 1000 << "," << run.stretch.drift_fraction << ",";
-      double shank = 0;
-      for (std::size_t k = 0; k < run.forces.part_names.size(); ++k)
-        if (run.forces.part_names[k] == "shank") shank = run.stretch.part_mean_N[k];
-      o << shank / 1000 << "," << info.steps.steps << "," << info.steps.min_step_s << ","
-        << info.steps.max_stability_ratio << "," << run.steps.steps << "," << run.steps.min_step_s << ","
-        << run.steps.max_stability_ratio << "\n";
-      if (series)
-        for (std::size_t i = 0; i < run.forces.t_s.size(); ++i)
-          *series << label + rule.suffix << "," << f.particle_radius_m * 1000 << "," << f.bin_length_m << "," << f.bin_width_m
-                  << "," << d << "," << run.forces.t_s[i] << "," << run.forces.draft_N[i] / 1000 << "\n";
-      std::fprintf(stderr, "depth %.0f cm: %ld steps, shortest %.3g s, step / stable step up to %.2f\n", d,
-                   run.steps.steps, run.steps.min_step_s, run.steps.max_stability_ratio);
-      std::fprintf(stderr, "depth %.0f cm: stretch %.3f kN [%.3f, %.3f] drift %.3f; detector %s %.3f kN, pass %.1f s wall %.1f s CPU %s\n", d,
-                   run.stretch.mean_N / 1000, run.stretch.ci_low_N / 1000, run.stretch.ci_high_N / 1000,
-                   run.stretch.drift_fraction,
-                   run.steady.window ? "steady" : "NO steady state,",
-                   run.steady.window ? run.steady.window->mean / 1000 : second_half_mean(run.forces) / 1000,
-                   run.wall_s, tine_cpu, reason.c_str());
-    }
     std::filesystem::remove(ckpt);
     return 0;
   } catch (const std::exception& e) {

@@ -3,7 +3,8 @@
 // The soil's single contacts (the `check` preset's: Table 5.10, JKR at the preset's scaled surface
 // energy, soil on steel as soil on soil) against the time step, at the steps the tillage bin takes
 // under keep_step_stable (about 4e-5 s at 0.7 of the contacts' stable step, halved three times):
-//   pair: two spheres meeting head-on at 5 m/s (at 2 m/s JKR holds them) without gravity: the ratio of the speeds after and
+//   pair: two spheres meeting head-on at 5 m/s (at 2 m/s JKR holds them) without gravity: the ratio of the
+//   speeds after and
 //         before (Hertz-Mindlin damping gives e = 0.2 for a Hertz contact at any speed; JKR's
 //         adhesion takes some of it, so JKR's figure is compared across steps, not with 0.2);
 //   roll:  a sphere rolling at 0.2 m/s on a steel floor under gravity, stopped by the constant
@@ -48,8 +49,10 @@ double pair_restitution(const Fidelity& f, double R, double dt) {
   // Apart, or stuck (JKR holds a slow pair): 20 ms is ten Hertz contact times at this speed.
   for (double t = 0; t < 0.02; t += dt) {
     u.s.step();
-    if (u.s.contact_count() > 0) touched = true;
-    else if (touched) break;
+    if (u.s.contact_count() > 0)
+      touched = true;
+    else if (touched)
+      break;
   }
   return (u.s.velocity(b).x() - u.s.velocity(a).x()) / 5.0;
 }
@@ -71,8 +74,8 @@ Rolled roll_or_slide(const Fidelity& f, double R, double dt, bool roll) {
   Setup w = make(f, R, true);
   w.s.add_plane({{0, 0, 0}, {0, 0, 1}}, w.ids.steel, {}, "floor");
   const double v0 = 0.2;
-  const dem::BodyId c =
-      w.s.add_sphere({0, 0, z}, R, w.ids.soil, {v0, 0, 0}, roll ? dem::Vec3(0, v0 / R, 0) : dem::Vec3::Zero());
+  const dem::BodyId c = w.s.add_sphere({0, 0, z}, R, w.ids.soil, {v0, 0, 0},
+                                       roll ? dem::Vec3(0, v0 / R, 0) : dem::Vec3::Zero());
   w.s.set_time_step(dt);
   Rolled out{0, 0};
   // Rolling stops within 0.5 s (v0 / a); a sphere that does not is reported where it is at 1 s.

@@ -37,3 +37,8 @@ target_link_libraries(step_probe PRIVATE draftlab::scenario draftlab_warnings)
 # (docs/studies/2026-12-25-step-convergence.md).
 add_executable(lab_step lab_step.cpp)
 target_link_libraries(lab_step PRIVATE draftlab::scenario draftlab_warnings)
+
+# A made bed's contacts per particle, stored Hertz energy and overlaps against the step rule's
+# fraction (docs/studies/2026-12-25-step-convergence.md).
+add_executable(bed_contacts bed_contacts.cpp)
+target_link_libraries(bed_contacts PRIVATE draftlab::scenario draftlab_warnings)

@@ -28,6 +28,12 @@
 // depths (dist::share: depth i is rank i mod N's first); rank 0 appends every depth's rows in
 // order, as one rank would. Several ranks need it. With it, bed_wall_s and bed_cpu_s are the
 // passing rank's own time to get the bed (made, or waited for and read back).
+//
+// pass_stable_fractions=A,B,... draws the tine once per fraction through a fresh copy of the one bed,
+// each pass under keep_step_stable at that fraction of the contacts' stable step (the bed keeps
+// stable_fraction), and pass_steps_s=S,T,... once per FIXED step (never changed in the pass): the
+// bed's and the pass's part of the time step told apart (issue 20). Each such row's label gets
+// "-pass" and the fraction or "-fixed" and the step appended.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -137,7 +143,8 @@ int main(int argc, char** argv) {
             "fill_velocity_m_per_s", "fill_solid_fraction", "overlap_limit", "surface_energy_J_per_m2",
             "restitution", "static_friction", "rolling_friction", "pass_surface_energy_J_per_m2",
             "pass_restitution", "pass_static_friction", "pass_rolling_friction", "pass_jkr_dashpot", "bed_seed", "half",
-            "frictionless_walls", "step_fraction", "stable_fraction", "cache"});
+            "frictionless_walls", "step_fraction", "stable_fraction", "cache", "pass_stable_fractions",
+            "pass_steps_s"});
     if (!a.count("out")) throw std::invalid_argument("out=FILE is required");
     Fidelity f = fidelity_preset(a.count("preset") ? a.at("preset") : "fast");
     f.particle_radius_m = number(a, "radius_mm", f.particle_radius_m * 1000) / 1000;
@@ -217,7 +224,31 @@ int main(int argc, char** argv) {
     };
 
     const std::filesystem::path out = a.at("out");
-    const auto pass = [&](double d) {
+    // The passes: the bed's own rule, or one per pass fraction and per fixed step.
+    struct PassRule {
+      Fidelity f;
+      std::string suffix;
+    };
+    std::vector<PassRule> rules;
+    for (double fr : list<double>(a.count("pass_stable_fractions") ? a.at("pass_stable_fractions") : "")) {
+      Fidelity g = f;
+      g.stable_step_fraction = fr;
+      char text[32];
+      std::snprintf(text, sizeof text, "-pass%g", fr);
+      rules.push_back({g, text});
+    }
+    for (double step : list<double>(a.count("pass_steps_s") ? a.at("pass_steps_s") : "")) {
+      // The preset's step set to `step` and never shortened (keep_step_stable holds it there).
+      Fidelity g = f;
+      g.time_step_fraction = f.time_step_fraction * step / bed_time_step_s(f);
+      g.stable_step_fraction = 1e9;
+      char text[32];
+      std::snprintf(text, sizeof text, "-fixed%.3g", step);
+      rules.push_back({g, text});
+    }
+    if (rules.empty()) rules.push_back({f, ""});
+    const auto pass = [&](double d, const PassRule& rule) {
+      const Fidelity& pf = rule.f;
       get_bed();
       const BedInfo& info = bed->info;
       const double dt = bed->system.time_step_s();
@@ -237,7 +268,8 @@ int main(int argc, char** argv) {
       try {
         TineRunOptions o;
         o.threads = threads;
-        run = run_tine(run_bed, f, t, o);
+        if (pf.stable_step_fraction > 1e8) run_bed.system.set_time_step(bed_time_step_s(pf));
+        run = run_tine(run_bed, pf, t, o);
         if (!run.steady.window) reason = run.steady.reason;
       } catch (const std::exception& e) {
         reason = std::string("aborted: ") + e.what();
@@ -248,7 +280,7 @@ int main(int argc, char** argv) {
         if (c == ',' || c == '\n') c = ';';
       std::ostringstream o;
       o.precision(6);
-      o << label << "," << f.particle_radius_m * 1000 << "," << f.bin_length_m << "," << f.bin_width_m << ","
+      o << label + rule.suffix << "," << f.particle_radius_m * 1000 << "," << f.bin_length_m << "," << f.bin_width_m << ","
         << f.bed_height_m << "," << t.speed_kph << "," << t.rake_deg << "," << d << "," << info.particles << ","
         << info.spheres << "," << info.surface_z_m << "," << info.bulk_density_kg_per_m3 << "," << dt << "," << pass_m
         << "," << pass_m / units::kph_to_m_per_s(t.speed_kph) << ",";
@@ -273,7 +305,7 @@ int main(int argc, char** argv) {
       text.row = o.str();
       std::ostringstream sl;
       for (std::size_t i = 0; i < run.forces.t_s.size(); ++i)
-        sl << label << "," << f.particle_radius_m * 1000 << "," << f.bin_length_m << "," << f.bin_width_m << "," << d
+        sl << label + rule.suffix << "," << f.particle_radius_m * 1000 << "," << f.bin_length_m << "," << f.bin_width_m << "," << d
            << "," << run.forces.t_s[i] << "," << run.forces.draft_N[i] / 1000 << "\n";
       text.series = sl.str();
       char line[512];
@@ -292,26 +324,30 @@ int main(int argc, char** argv) {
       return text;
     };
     // A pass's entry in the cache, keyed by the whole variant, the treatment and the label.
+    // Job j: depth j / rules, pass rule j % rules.
+    const int n_rules = static_cast<int>(rules.size());
+    const auto depth_of = [&](int j) { return depths.at(static_cast<std::size_t>(j / n_rules)); };
+    const auto rule_of = [&](int j) -> const PassRule& { return rules.at(static_cast<std::size_t>(j % n_rules)); };
     const auto entry = [&](int j) {
-      const double d = depths.at(static_cast<std::size_t>(j));
+      const double d = depth_of(j);
       return *cache / ("convergence_" +
                        fnv1a_hex(cache_key({{"kind", "convergence-pass/1"},
                                             {"variant", variant},
                                             {"speed_kph", key_number(t.speed_kph)},
                                             {"rake_deg", key_number(t.rake_deg)},
                                             {"depth_cm", key_number(d)},
-                                            {"label", label},
+                                            {"label", label + rule_of(j).suffix},
                                             {"model_source", model_source_id()}})) +
                        ".txt");
     };
-    const int n = static_cast<int>(depths.size());
-    Passes passes(n, entry, get_bed, [&](int j) { return pass(depths.at(static_cast<std::size_t>(j))); });
+    const int n = static_cast<int>(depths.size()) * n_rules;
+    Passes passes(n, entry, get_bed, [&](int j) { return pass(depth_of(j), rule_of(j)); });
     if (team.size() > 1) {
       std::filesystem::create_directories(*cache);
       const auto shared = dist::share(team, passes, [&](const dist::Event& e) {
         if (e.kind == dist::Event::Kind::finished)
-          std::fprintf(stderr, "rank %d: depth %g cm passed in %.1f s\n", e.rank,
-                       depths.at(static_cast<std::size_t>(e.job)), e.seconds);
+          std::fprintf(stderr, "rank %d: depth %g cm%s passed in %.1f s\n", e.rank, depth_of(e.job),
+                       rule_of(e.job).suffix.c_str(), e.seconds);
         else if (e.kind == dist::Event::Kind::failed)
           std::fprintf(stderr, "rank %d failed: %s\n", e.rank, e.text.c_str());
       });
@@ -338,11 +374,12 @@ int main(int argc, char** argv) {
       write_header_if_new(a.at("series"), "label,radius_mm,bin_length_m,bin_width_m,depth_cm,t_s,draft_kN");
       series.emplace(a.at("series"), std::ios::app);
     }
-    // In depth order: from the cache when a rank (or an earlier run) stored it, else passed here.
+    // In depth order (each depth's rules in turn): from the cache when a rank (or an earlier run)
+    // stored it, else passed here.
     for (int j = 0; j < n; ++j) {
       PassText text;
       if (!cache) {
-        text = pass(depths.at(static_cast<std::size_t>(j)));
+        text = pass(depth_of(j), rule_of(j));
       } else {
         if (!passes.stored(j)) passes.run(j);
         text = entry_from(slurp(entry(j)));

@@ -57,7 +57,7 @@ SoilFigures run_soil_lab(const LabSetup& setup, const SoilLabPlan& plan, const s
 struct SoilParameterBox {
   double gamma_lo = 0, gamma_hi = 20;  // J/m2 at the thesis's 4 mm (Fidelity::scale_surface_energy)
   // N/m^1.5 at `fast`'s particles: from 1.25e5 up (plasticity ratio 0.7) every rained bed had its
-  // spheres 30 % of a radius into each other before the platen bore (calibrate soil, 2026-12-25).
+  // spheres 30 % of a radius into each other before the platen bore (2026-12-25 calibration study).
   double eepa_adhesive_stiffness_lo = 0, eepa_adhesive_stiffness_hi = 1e5;
   double mu_s_lo = 0.05, mu_s_hi = 1.0;
   double mu_r_lo = 0, mu_r_hi = 0.2;

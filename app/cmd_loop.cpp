@@ -52,11 +52,13 @@ void print_summary(const loop::LoopResult& r) {
   if (r.calibrated) {
     line("calibrated", r.calibrated->metrics);
     for (const auto& p : r.calibrated->calibration)
-      std::printf("  %s = %.4g +- %.2g %s\n", p.name.c_str(), p.value, p.standard_error, p.unit.c_str());
+      std::printf("  %s = %.4g +- %.2g %s%s\n", p.name.c_str(), p.value, p.standard_error, p.unit.c_str(),
+                  p.at_bound ? " (at a bound of its range)" : "");
   }
   for (const auto& e : r.effects) {
     std::printf("+ %s (p = %.3g, cv_rmse %.4f -> %.4f):", e.name.c_str(), e.p, e.cv_rmse_before, e.cv_rmse_after);
-    for (const auto& p : e.parameters) std::printf(" %s = %.4g +- %.2g", p.name.c_str(), p.value, p.standard_error);
+    for (const auto& p : e.parameters)
+      std::printf(" %s = %.4g +- %.2g%s", p.name.c_str(), p.value, p.standard_error, p.at_bound ? " (at a bound)" : "");
     std::printf("\n");
   }
   line("after", r.after.metrics);

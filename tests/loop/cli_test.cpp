@@ -196,3 +196,16 @@ TEST(LoopCli, AMeasuredFileIsReadAlikeByStatsCompareAndLoop) {
     EXPECT_EQ(x.exit_status, 0) << args[0] << ": " << x.err;
   }
 }
+
+// A calibration the data push to the end of its range says so: the DEM's stable-step Appendix B
+// table at `fast` (bench/scenario/results, docs/studies/2026-12-22-appendix-b-fast-stable-step.md)
+// is 5.4 times weaker than the field, beyond the strength scale's range of 0.2-5 (loop/baseline.cpp).
+TEST(LoopCli, AParameterAtABoundOfItsRangeIsSaidToBe) {
+  const std::string table = std::string(DRAFTLAB_SOURCE_DIR) + "/bench/scenario/results/appendix_b_dem_blind_stable_step.csv";
+  const auto r = run_process(DRAFTLAB_EXE, {"loop", "--measured", kThesis, "--predicted", table, "--attained", kAttained,
+                                            "--json", temp_path("at-bound.json")});
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_NE(r.out.find("strength_scale = 5 +- "), std::string::npos) << r.out;
+  const auto line = r.out.substr(r.out.find("strength_scale = 5"));
+  EXPECT_NE(line.substr(0, line.find('\n')).find("(at a bound of its range)"), std::string::npos) << r.out;
+}

@@ -65,7 +65,8 @@ class SoilLabRuns : public CachedJobs {
   struct Run {
     scenario::SoilFigures figures;  // none when its bed could not be made
     double wall_s = 0;  // of the simulation, also when read back from the cache
-    std::string unmade;  // why its bed could not be made: a run that misses every target
+    std::string unmade;  // why the lab could not test it: a run that misses every target
+    bool unstable = false;  // unmade because its simulation was unstable (else its bed was not made)
   };
   // A parameter set's figures: each the mean over the samples (seeds lab_seed, lab_seed + 1, ...),
   // its standard error the samples' scatter over sqrt(n) when there are several.
@@ -103,6 +104,7 @@ class SoilLabRuns : public CachedJobs {
       r.unmade = e.what();
     } catch (const dem::InstabilityError& e) {
       r.unmade = e.what();
+      r.unstable = true;
     }
     r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     store(key_of(c, k), to_values(r));
@@ -139,7 +141,7 @@ class SoilLabRuns : public CachedJobs {
   static std::map<std::string, double> to_values(const Run& r) {
     std::map<std::string, double> v{{"wall_s", r.wall_s}};
     // 1: its bed could not be made; 2: its simulation was unstable (the message is not kept).
-    if (!r.unmade.empty()) v["unmade"] = r.unmade.rfind("simulation unstable", 0) == 0 ? 2 : 1;
+    if (!r.unmade.empty()) v["unmade"] = r.unstable ? 2 : 1;
     for (const auto& [name, f] : r.figures) {
       v["figure:" + name] = f.value;
       if (f.has_standard_error) v["figure:" + name + ":se"] = f.standard_error;
@@ -149,9 +151,11 @@ class SoilLabRuns : public CachedJobs {
   static Run from_values(const std::map<std::string, double>& v) {
     Run r;
     r.wall_s = v.at("wall_s");
-    if (const auto u = v.find("unmade"); u != v.end())
-      r.unmade = u->second == 2 ? "simulation unstable (cached; the first attempt's log says where)"
-                                : "its bed could not be made (cached; the first attempt's log says why)";
+    if (const auto u = v.find("unmade"); u != v.end()) {
+      r.unstable = u->second == 2;
+      r.unmade = r.unstable ? "simulation unstable (cached; the first attempt's log says where)"
+                            : "its bed could not be made (cached; the first attempt's log says why)";
+    }
     for (const auto& [k, x] : v) {
       if (k.rfind("figure:", 0) != 0 || k.ends_with(":se")) continue;
       const std::string name = k.substr(7);

@@ -215,16 +215,8 @@ FitResult fit(const FitProblem& problem) {
   }
   Eigen::MatrixXd J;
   if (m > 0 && n > m && jacobian(ev, out.theta, out.residuals, J)) {
-    Eigen::VectorXd wv(static_cast<long>(n));
-    for (std::size_t i = 0; i < n; ++i) wv(static_cast<long>(i)) = out.weights[i];
-    const Eigen::MatrixXd A = J.transpose() * wv.asDiagonal() * J;
-    const double s2 = weighted_ss(out.residuals, out.weights) / static_cast<double>(n - m);
-    Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(A);
     out.jacobian.assign(J.data(), J.data() + J.size());
-    if (cod.rank() == static_cast<long>(m)) {
-      const Eigen::MatrixXd cov = s2 * cod.pseudoInverse();
-      for (std::size_t j = 0; j < m; ++j) out.standard_error[j] = std::sqrt(std::max(0.0, cov(static_cast<long>(j), static_cast<long>(j))));
-    }
+    out.standard_error = standard_errors_holding(out, std::vector<bool>(m, false));
   }
   return out;
 }

@@ -10,6 +10,7 @@
 #include "command.hpp"
 #include "ranks.hpp"
 #include "draftlab/core/error.hpp"
+#include "draftlab/core/file.hpp"
 #include "draftlab/dem/system.hpp"
 #include "draftlab/dist/share.hpp"
 #include "draftlab/scenario/cache.hpp"
@@ -19,8 +20,6 @@
 namespace draftlab::app {
 
 std::vector<double> stress_list(const QCommandLineParser& p, const QString& option);
-void write_json_file(const std::string& path, const std::string& json);
-
 namespace {
 
 scenario::ContactParameters parse_contact(const std::string& text) {
@@ -31,17 +30,13 @@ scenario::ContactParameters parse_contact(const std::string& text) {
   return {v[0], v[1], v[2], v[3]};
 }
 
-std::string figures_json(const scenario::SoilFigures& f) {
-  scenario::JsonObject o;
+void add_figures(JsonWriter& j, const scenario::SoilFigures& f) {
+  j.begin_object();
   for (const auto& [name, fig] : f) {
-    o.number(name, fig.value);
-    if (fig.has_standard_error) o.number(name + "_se", fig.standard_error);
+    j.field(name, fig.value);
+    if (fig.has_standard_error) j.field(name + "_se", fig.standard_error);
   }
-  std::string s = o.str();
-  s.pop_back();
-  std::string indented;
-  for (char ch : s) indented += ch == '\n' ? std::string("\n    ") : std::string(1, ch);
-  return indented;
+  j.end_object();
 }
 
 std::string numbers_text(const std::vector<double>& v) {
@@ -350,47 +345,42 @@ int cmd_calibrate_soil(const QStringList& args) {
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     std::printf("cost: %.1f s CPU, %.1f s wall\n", cpu_s, wall_s);
     if (p.isSet("json")) {
-      scenario::JsonObject j;
-      j.text("targets_file", targets_file)
-          .text("calibration_file", out)
-          .text("fidelity", cal.fidelity)
-          .text("lab_size", cal.lab_size)
-          .text("strength_test", cal.strength_test)
-          .text("preparation", cal.bed_preparation)
-          .number("particle_density_kg_per_m3", cal.particle_density_kg_per_m3)
-          .text("normal_law", cal.contact.normal_law)
-          .number("surface_energy_J_per_m2", cal.contact.surface_energy_J_per_m2)
-          .number("restitution", cal.contact.restitution)
-          .number("static_friction", cal.contact.static_friction)
-          .number("rolling_friction", cal.contact.rolling_friction);
+      JsonWriter j;
+      j.begin_object()
+          .field("targets_file", targets_file)
+          .field("calibration_file", out)
+          .field("fidelity", cal.fidelity)
+          .field("lab_size", cal.lab_size)
+          .field("strength_test", cal.strength_test)
+          .field("preparation", cal.bed_preparation)
+          .field("particle_density_kg_per_m3", cal.particle_density_kg_per_m3)
+          .field("normal_law", cal.contact.normal_law)
+          .field("surface_energy_J_per_m2", cal.contact.surface_energy_J_per_m2)
+          .field("restitution", cal.contact.restitution)
+          .field("static_friction", cal.contact.static_friction)
+          .field("rolling_friction", cal.contact.rolling_friction);
       if (cal.contact.normal_law == "eepa")
-        j.number("eepa_adhesive_stiffness", cal.contact.eepa_adhesive_stiffness)
-            .number("eepa_plasticity_ratio", cal.contact.eepa_plasticity_ratio)
-            .number("eepa_constant_pull_off_N", cal.contact.eepa_constant_pull_off_N);
-      j.integer("best_run", outcome.best_run)
-          .integer("samples", static_cast<int>(samples))
-          .raw("table", scenario::table_json(outcome.table))
-          .text("statement", outcome.statement);
-      std::string runs = "[";
-      for (std::size_t i = 0; i < outcome.runs.size(); ++i) {
-        const auto& r = outcome.runs[i];
-        scenario::JsonObject o;
-        o.number(r.contact.normal_law == "eepa" ? "eepa_adhesive_stiffness" : "surface_energy_J_per_m2",
-                 r.contact.normal_law == "eepa" ? r.contact.eepa_adhesive_stiffness : r.contact.surface_energy_J_per_m2)
-            .number("static_friction", r.contact.static_friction)
-            .number("rolling_friction", r.contact.rolling_friction)
-            .number("objective", r.objective)
-            .text("unmade", r.unmade)
-            .raw("figures", figures_json(r.figures));
-        std::string one = o.str();
-        one.pop_back();
-        std::string indented;
-        for (char ch : one) indented += ch == '\n' ? std::string("\n    ") : std::string(1, ch);
-        if (i) runs += ", ";
-        runs += indented;
+        j.field("eepa_adhesive_stiffness", cal.contact.eepa_adhesive_stiffness)
+            .field("eepa_plasticity_ratio", cal.contact.eepa_plasticity_ratio)
+            .field("eepa_constant_pull_off_N", cal.contact.eepa_constant_pull_off_N);
+      j.field("best_run", outcome.best_run).field("samples", static_cast<int>(samples)).key("table");
+      scenario::add_table(j, outcome.table);
+      j.field("statement", outcome.statement).key("runs").begin_array();
+      for (const auto& r : outcome.runs) {
+        const bool eepa = r.contact.normal_law == "eepa";
+        j.begin_object()
+            .field(eepa ? "eepa_adhesive_stiffness" : "surface_energy_J_per_m2",
+                   eepa ? r.contact.eepa_adhesive_stiffness : r.contact.surface_energy_J_per_m2)
+            .field("static_friction", r.contact.static_friction)
+            .field("rolling_friction", r.contact.rolling_friction)
+            .field("objective", r.objective)
+            .field("unmade", r.unmade)
+            .key("figures");
+        add_figures(j, r.figures);
+        j.end_object();
       }
-      j.raw("runs", runs + "]").number("cpu_s", cpu_s).number("wall_s", wall_s);
-      write_json_file(to_std(p.value("json")), j.str());
+      j.end_array().field("cpu_s", cpu_s).field("wall_s", wall_s).end_object();
+      write_file_replacing(to_std(p.value("json")), j.str() + "\n");
     }
     return 0;
   });

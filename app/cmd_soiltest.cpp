@@ -22,8 +22,6 @@ namespace draftlab::app {
 
 // Shared with `calibrate soil` (cmd_calibrate_soil.cpp).
 std::vector<double> stress_list(const QCommandLineParser& p, const QString& option);
-void write_json_file(const std::string& path, const std::string& json);
-
 std::vector<double> stress_list(const QCommandLineParser& p, const QString& option) {
   std::vector<double> out;
   std::stringstream ss(to_std(p.value(option)));
@@ -42,10 +40,6 @@ std::vector<double> stress_list(const QCommandLineParser& p, const QString& opti
   }
   if (out.size() < 3) throw InputError({.field = "--" + to_std(option)}, "needs three or more stresses (kPa)");
   return out;
-}
-
-void write_json_file(const std::string& path, const std::string& json) {
-  write_file_replacing(path, json);
 }
 
 namespace {
@@ -412,19 +406,20 @@ int cmd_soiltest(const QStringList& args) {
       return StrengthRuns(setup, t, stresses, *cache_dir);
     };
 
-    scenario::JsonObject j;
-    j.text("test", name)
-        .text("calibration", cal_file.empty() ? "none (thesis Table 5.10 contact set)" : cal_file)
-        .text("fidelity", setup.fidelity.name)
-        .text("lab_size", setup.geometry.name)
-        .text("preparation", scenario::to_string(setup.preparation))
-        .number("particle_density_kg_per_m3", setup.fidelity.particle_density_kg_per_m3)
-        .number("particle_diameter_m", 2 * setup.fidelity.particle_radius_m)
-        .number("surface_energy_J_per_m2", setup.contact.surface_energy_J_per_m2)
-        .number("restitution", setup.contact.restitution)
-        .number("static_friction", setup.contact.static_friction)
-        .number("rolling_friction", setup.contact.rolling_friction)
-        .integer("seed", static_cast<long>(setup.seed));
+    JsonWriter j;
+    j.begin_object()
+        .field("test", name)
+        .field("calibration", cal_file.empty() ? "none (thesis Table 5.10 contact set)" : cal_file)
+        .field("fidelity", setup.fidelity.name)
+        .field("lab_size", setup.geometry.name)
+        .field("preparation", scenario::to_string(setup.preparation))
+        .field("particle_density_kg_per_m3", setup.fidelity.particle_density_kg_per_m3)
+        .field("particle_diameter_m", 2 * setup.fidelity.particle_radius_m)
+        .field("surface_energy_J_per_m2", setup.contact.surface_energy_J_per_m2)
+        .field("restitution", setup.contact.restitution)
+        .field("static_friction", setup.contact.static_friction)
+        .field("rolling_friction", setup.contact.rolling_friction)
+        .field("seed", static_cast<long>(setup.seed));
     std::string summary;
     char buf[512];
     if (name == "density") {
@@ -517,10 +512,10 @@ int cmd_soiltest(const QStringList& args) {
     }
     const double cpu_s = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    j.number("cpu_s", cpu_s).number("wall_s", wall_s);
+    j.field("cpu_s", cpu_s).field("wall_s", wall_s).end_object();
     std::printf("soiltest %s (%s, %s lab): %s\ncost: %.1f s CPU, %.1f s wall\n", name.c_str(), setup.fidelity.name.c_str(),
                 setup.geometry.name.c_str(), summary.c_str(), cpu_s, wall_s);
-    if (p.isSet("json")) write_json_file(to_std(p.value("json")), j.str());
+    if (p.isSet("json")) write_file_replacing(to_std(p.value("json")), j.str() + "\n");
     return 0;
   });
 }

@@ -104,6 +104,20 @@ JsonWriter& JsonWriter::string(const std::string& s) {
   return *this;
 }
 
+JsonWriter& JsonWriter::boolean(bool v) {
+  before_value();
+  out_ += v ? "true" : "false";
+  return *this;
+}
+
+JsonWriter& JsonWriter::numbers(const std::vector<double>& v) {
+  before_value();
+  out_ += '[';
+  for (std::size_t i = 0; i < v.size(); ++i) out_ += (i ? ", " : "") + json_number(v[i]);
+  out_ += ']';
+  return *this;
+}
+
 JsonWriter& JsonWriter::raw(const std::string& json) {
   before_value();
   out_ += json;

@@ -30,5 +30,15 @@ TEST(Json, AnObjectWrittenInsideAnotherIsIndentedAtItsDepth) {
   EXPECT_EQ(inner.str(), "{\n      \"width_cm\": 5,\n      \"kind\": \"run\"\n    }");
 }
 
+TEST(Json, BooleansAndANumberSeriesOnOneLine) {
+  JsonWriter w;
+  w.begin_object().field("met", true).field("stand", false).field("depth_mm", std::vector<double>{1.5, 2, 1e300 * 1e10});
+  w.field("empty", std::vector<double>{}).field("law", "eepa").end_object();
+  // JSON's literals (RFC 8259 sec. 3); a non-finite member is null as in json_number.
+  EXPECT_EQ(w.str(),
+            "{\n  \"met\": true,\n  \"stand\": false,\n  \"depth_mm\": [1.5, 2, null],\n  \"empty\": [],\n"
+            "  \"law\": \"eepa\"\n}");
+}
+
 }  // namespace
 }  // namespace draftlab

@@ -2,25 +2,10 @@
 
 #include <cmath>
 #include <cstdio>
-#include <sstream>
 
 #include "draftlab/scenario/cache.hpp"
 
 namespace draftlab::scenario {
-namespace {
-
-std::string num(double v) { return std::isfinite(v) ? key_number(v) : "null"; }
-
-std::string array(const std::vector<double>& v) {
-  std::string s = "[";
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    if (i) s += ", ";
-    s += num(v[i]);
-  }
-  return s + "]";
-}
-
-}  // namespace
 
 LabSetup lab_setup_from(const Calibration& c, const std::optional<std::string>& fidelity) {
   LabSetup s;
@@ -37,85 +22,56 @@ SoilLabPlan lab_plan_from(const Calibration& c) {
   return {c.strength_test, c.normal_stresses_kPa, c.confining_kPa};
 }
 
-std::string json_string(const std::string& s) {
-  std::string o = "\"";
-  for (char ch : s) {
-    if (ch == '"' || ch == '\\') o += '\\', o += ch;
-    else if (ch == '\n') o += "\\n";
-    else if (static_cast<unsigned char>(ch) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", ch);
-      o += buf;
-    } else o += ch;
-  }
-  return o + "\"";
+void add_sample(JsonWriter& j, const SampleInfo& s) {
+  j.field("bulk_density_kg_per_m3", s.bulk_density_kg_per_m3)
+      .field("mould_bulk_density_kg_per_m3", s.mould_bulk_density_kg_per_m3)
+      .field("solid_fraction", s.solid_fraction)
+      .field("preconsolidation_kPa", s.preconsolidation_kPa)
+      .field("sample_height_m", s.height_m)
+      .field("particles", s.particles)
+      .field("platen_cycles", s.cycles)
+      .field("preparation_target_met", s.target_met);
 }
 
-JsonObject& JsonObject::number(const std::string& key, double v) { return raw(key, num(v)); }
-JsonObject& JsonObject::integer(const std::string& key, long v) { return raw(key, std::to_string(v)); }
-JsonObject& JsonObject::text(const std::string& key, const std::string& v) { return raw(key, json_string(v)); }
-JsonObject& JsonObject::boolean(const std::string& key, bool v) { return raw(key, v ? "true" : "false"); }
-JsonObject& JsonObject::numbers(const std::string& key, const std::vector<double>& v) { return raw(key, array(v)); }
-JsonObject& JsonObject::raw(const std::string& key, const std::string& json) {
-  items_.emplace_back(key, json);
-  return *this;
-}
-
-std::string JsonObject::str() const {
-  std::string s = "{\n";
-  for (std::size_t i = 0; i < items_.size(); ++i)
-    s += "  " + json_string(items_[i].first) + ": " + items_[i].second + (i + 1 < items_.size() ? ",\n" : "\n");
-  return s + "}\n";
-}
-
-void add_sample(JsonObject& j, const SampleInfo& s) {
-  j.number("bulk_density_kg_per_m3", s.bulk_density_kg_per_m3)
-      .number("mould_bulk_density_kg_per_m3", s.mould_bulk_density_kg_per_m3)
-      .number("solid_fraction", s.solid_fraction)
-      .number("preconsolidation_kPa", s.preconsolidation_kPa)
-      .number("sample_height_m", s.height_m)
-      .integer("particles", s.particles)
-      .integer("platen_cycles", s.cycles)
-      .boolean("preparation_target_met", s.target_met);
-}
-
-void add_density(JsonObject& j, const DensityResult& r) {
+void add_density(JsonWriter& j, const DensityResult& r) {
   add_sample(j, r.sample);
-  j.number("container_side_m", r.container_side_m).integer("sphere_steps", r.sphere_steps);
+  j.field("container_side_m", r.container_side_m).field("sphere_steps", r.sphere_steps);
 }
 
-void add_shear(JsonObject& j, const ShearResult& r) {
+void add_shear(JsonWriter& j, const ShearResult& r) {
   std::vector<double> sn, tp, tr, up;
-  std::string curves = "[";
-  for (std::size_t i = 0; i < r.curves.size(); ++i) {
-    const ShearCurve& c = r.curves[i];
+  for (const ShearCurve& c : r.curves) {
     sn.push_back(c.normal_stress_kPa);
     tp.push_back(c.peak_shear_kPa);
     tr.push_back(c.residual_shear_kPa);
     up.push_back(c.peak_displacement_mm);
-    if (i) curves += ", ";
-    curves += "{\"displacement_mm\": " + array(c.displacement_mm) +
-              ", \"shear_kPa\": " + array(c.shear_kPa) + ", \"normal_kPa\": " + array(c.normal_kPa) + "}";
   }
-  j.numbers("normal_stress_kPa", sn)
-      .numbers("peak_shear_kPa", tp)
-      .numbers("residual_shear_kPa", tr)
-      .numbers("peak_displacement_mm", up)
-      .number("cohesion_kPa", r.peak.cohesion_kPa)
-      .number("cohesion_se_kPa", r.peak.cohesion_se_kPa)
-      .number("friction_angle_deg", r.peak.friction_angle_deg)
-      .number("friction_angle_se_deg", r.peak.friction_angle_se_deg)
-      .number("residual_cohesion_kPa", r.residual.cohesion_kPa)
-      .number("residual_cohesion_se_kPa", r.residual.cohesion_se_kPa)
-      .number("residual_friction_angle_deg", r.residual.friction_angle_deg)
-      .number("residual_friction_angle_se_deg", r.residual.friction_angle_se_deg)
-      .number("box_length_m", r.box_length_m)
-      .number("box_height_m", r.box_height_m);
+  j.field("normal_stress_kPa", sn)
+      .field("peak_shear_kPa", tp)
+      .field("residual_shear_kPa", tr)
+      .field("peak_displacement_mm", up)
+      .field("cohesion_kPa", r.peak.cohesion_kPa)
+      .field("cohesion_se_kPa", r.peak.cohesion_se_kPa)
+      .field("friction_angle_deg", r.peak.friction_angle_deg)
+      .field("friction_angle_se_deg", r.peak.friction_angle_se_deg)
+      .field("residual_cohesion_kPa", r.residual.cohesion_kPa)
+      .field("residual_cohesion_se_kPa", r.residual.cohesion_se_kPa)
+      .field("residual_friction_angle_deg", r.residual.friction_angle_deg)
+      .field("residual_friction_angle_se_deg", r.residual.friction_angle_se_deg)
+      .field("box_length_m", r.box_length_m)
+      .field("box_height_m", r.box_height_m);
   add_sample(j, r.sample);
-  j.integer("sphere_steps", r.sphere_steps).raw("curves", curves + "]");
+  j.field("sphere_steps", r.sphere_steps).key("curves").begin_array();
+  for (const ShearCurve& c : r.curves)
+    j.begin_object()
+        .field("displacement_mm", c.displacement_mm)
+        .field("shear_kPa", c.shear_kPa)
+        .field("normal_kPa", c.normal_kPa)
+        .end_object();
+  j.end_array();
 }
 
-void add_triaxial(JsonObject& j, const TriaxialResult& r) {
+void add_triaxial(JsonWriter& j, const TriaxialResult& r) {
   std::vector<double> s3, s1, q, e;
   for (const TriaxialPoint& p : r.points) {
     s3.push_back(p.confining_kPa);
@@ -123,47 +79,47 @@ void add_triaxial(JsonObject& j, const TriaxialResult& r) {
     q.push_back(p.peak_deviator_kPa);
     e.push_back(p.axial_strain_at_peak);
   }
-  j.text("equivalent",
+  j.field("equivalent",
          "cubical (true) triaxial: six rigid frictionless walls, the four side walls servo-controlled to the "
          "confining pressure, the top platen driven down at a constant speed; c and phi from the peak deviator's "
          "Mohr circles (t = a + s sin phi)")
-      .numbers("confining_kPa", s3)
-      .numbers("peak_axial_kPa", s1)
-      .numbers("peak_deviator_kPa", q)
-      .numbers("axial_strain_at_peak", e)
-      .number("cohesion_kPa", r.fit.cohesion_kPa)
-      .number("cohesion_se_kPa", r.fit.cohesion_se_kPa)
-      .number("friction_angle_deg", r.fit.friction_angle_deg)
-      .number("friction_angle_se_deg", r.fit.friction_angle_se_deg)
-      .number("side_m", r.side_m);
+      .field("confining_kPa", s3)
+      .field("peak_axial_kPa", s1)
+      .field("peak_deviator_kPa", q)
+      .field("axial_strain_at_peak", e)
+      .field("cohesion_kPa", r.fit.cohesion_kPa)
+      .field("cohesion_se_kPa", r.fit.cohesion_se_kPa)
+      .field("friction_angle_deg", r.fit.friction_angle_deg)
+      .field("friction_angle_se_deg", r.fit.friction_angle_se_deg)
+      .field("side_m", r.side_m);
   add_sample(j, r.sample);
-  j.integer("sphere_steps", r.sphere_steps);
+  j.field("sphere_steps", r.sphere_steps);
 }
 
-void add_cone(JsonObject& j, const ConeResult& r) {
-  j.number("cone_angle_deg", 30)
-      .number("cone_diameter_mm", r.cone_diameter_m * 1000)
-      .text("cone", r.scaled_with_particles ? "ASAE S313 shape (30 deg), base scaled with the particles"
+void add_cone(JsonWriter& j, const ConeResult& r) {
+  j.field("cone_angle_deg", 30)
+      .field("cone_diameter_mm", r.cone_diameter_m * 1000)
+      .field("cone", r.scaled_with_particles ? "ASAE S313 shape (30 deg), base scaled with the particles"
                                             : "ASAE S313 shape (30 deg) at the size given")
-      .number("container_width_m", r.container_width_m)
-      .number("container_cone_diameters", r.container_width_m / r.cone_diameter_m)
-      .number("bed_depth_m", r.bed_depth_m)
-      .numbers("depth_mm", r.depth_mm)
-      .numbers("cone_index_profile_kPa", r.cone_index_kPa)
-      .number("cone_index_kPa", r.cone_index_mean_kPa)
-      .number("cone_index_se_kPa", r.cone_index_se_kPa);
+      .field("container_width_m", r.container_width_m)
+      .field("container_cone_diameters", r.container_width_m / r.cone_diameter_m)
+      .field("bed_depth_m", r.bed_depth_m)
+      .field("depth_mm", r.depth_mm)
+      .field("cone_index_profile_kPa", r.cone_index_kPa)
+      .field("cone_index_kPa", r.cone_index_mean_kPa)
+      .field("cone_index_se_kPa", r.cone_index_se_kPa);
   add_sample(j, r.sample);
-  j.integer("sphere_steps", r.sphere_steps);
+  j.field("sphere_steps", r.sphere_steps);
 }
 
-void add_repose(JsonObject& j, const ReposeResult& r) {
+void add_repose(JsonWriter& j, const ReposeResult& r) {
   std::vector<double> heaps;
   for (const ReposeHeap& h : r.heaps) heaps.push_back(h.angle_deg);
-  j.number("repose_angle_deg", r.mean_deg)
-      .number("repose_angle_se_deg", r.standard_error_deg)
-      .boolean("standing", r.standing)
-      .numbers("heap_angles_deg", heaps)
-      .integer("sphere_steps", r.sphere_steps);
+  j.field("repose_angle_deg", r.mean_deg)
+      .field("repose_angle_se_deg", r.standard_error_deg)
+      .field("standing", r.standing)
+      .field("heap_angles_deg", heaps)
+      .field("sphere_steps", r.sphere_steps);
 }
 
 std::vector<std::string> table_lines(const std::vector<TargetRow>& rows) {
@@ -183,28 +139,20 @@ std::vector<std::string> table_lines(const std::vector<TargetRow>& rows) {
   return out;
 }
 
-std::string table_json(const std::vector<TargetRow>& rows) {
-  std::string s = "[";
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    const TargetRow& r = rows[i];
-    JsonObject o;
-    o.text("name", r.target.name)
-        .number("target", r.target.value)
-        .number("uncertainty", r.target.uncertainty)
-        .number("achieved", r.achieved.value)
-        .number("achieved_se", r.achieved.has_standard_error ? r.achieved.standard_error : NAN)
-        .number("z", r.z)
-        .boolean("met", r.met)
-        .text("source", r.target.source);
-    std::string one = o.str();
-    one.pop_back();  // the newline
-    // Nested: indent by two more.
-    std::string indented;
-    for (char ch : one) indented += ch == '\n' ? std::string("\n    ") : std::string(1, ch);
-    if (i) s += ", ";
-    s += indented;
-  }
-  return s + "]";
+void add_table(JsonWriter& j, const std::vector<TargetRow>& rows) {
+  j.begin_array();
+  for (const TargetRow& r : rows)
+    j.begin_object()
+        .field("name", r.target.name)
+        .field("target", r.target.value)
+        .field("uncertainty", r.target.uncertainty)
+        .field("achieved", r.achieved.value)
+        .field("achieved_se", r.achieved.has_standard_error ? r.achieved.standard_error : NAN)
+        .field("z", r.z)
+        .field("met", r.met)
+        .field("source", r.target.source)
+        .end_object();
+  j.end_array();
 }
 
 }  // namespace draftlab::scenario

@@ -22,6 +22,9 @@ class JsonWriter {
   JsonWriter& number(std::optional<double> v);
   JsonWriter& integer(long v);
   JsonWriter& string(const std::string& s);
+  JsonWriter& boolean(bool v);
+  // An array of numbers on one line, so that a long series (a test's curve) stays readable.
+  JsonWriter& numbers(const std::vector<double>& v);
   JsonWriter& null();
   JsonWriter& raw(const std::string& json);  // a value already written as JSON
   // key + value in one call, the common case.
@@ -42,8 +45,12 @@ class JsonWriter {
 template <class T>
 JsonWriter& JsonWriter::field(const std::string& name, const T& v) {
   key(name);
-  if constexpr (std::is_same_v<T, std::string>)
+  if constexpr (std::is_same_v<T, bool>)
+    return boolean(v);
+  else if constexpr (std::is_convertible_v<const T&, std::string>)
     return string(v);
+  else if constexpr (std::is_same_v<T, std::vector<double>>)
+    return numbers(v);
   else if constexpr (std::is_integral_v<T>)
     return integer(static_cast<long>(v));
   else

@@ -208,7 +208,7 @@ int cmd_log(const QStringList& args) {
   p.addOption({"note", "a note stored with the run", "TEXT"});
   p.addOption({"plan", "walk this run sheet ('draftlab plan'), commands on stdin: next, stop, skip, redo, "
                        "note TEXT, quit; a sheet partly in the store resumes at its first run not logged", "FILE"});
-  p.addOption({"format", "line format: string1 (default), bare, sma, condec", "F", msi::kDefaultFormat});
+  p.addOption({"format", QString::fromStdString("line format: " + msi::format_names_text()), "F", msi::kDefaultFormat});
   p.addOption({"baud", "baud rate (default 9600)", "BAUD", "9600"});
   p.addOption({"frame", "data bits, parity, stop bits (default 8N1)", "8N1", "8N1"});
   p.addOption({"flow", "host flow control: none (default), xonxoff, rtscts; the host never transmits", "F", "none"});

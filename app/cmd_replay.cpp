@@ -1,4 +1,3 @@
-
 #include <QDateTime>
 #include <cstdio>
 
@@ -6,6 +5,7 @@
 #include "command.hpp"
 #include "progress.hpp"
 #include "draftlab/core/error.hpp"
+#include "draftlab/msi/format.hpp"
 #include "draftlab/replay/replay.hpp"
 
 namespace draftlab::app {
@@ -16,8 +16,8 @@ int cmd_replay(const QStringList& args) {
   p.addOption({"manifest", "replay manifest (CSV: file,kind,block,speed_kph,rake_deg,depth_cm,width_cm,started_at_utc)",
                "FILE"});
   p.addOption({"rate", "max (default) or realtime: feed the bytes at their recorded arrival times", "RATE", "max"});
-  p.addOption({"format", "line format of rows without a format column: string1 (default), bare, sma, condec", "F",
-               "string1"});
+  p.addOption({"format", QString::fromStdString("line format of rows without a format column: " + msi::format_names_text()),
+               "F", msi::kDefaultFormat});
   p.addOption({"nominal-hz", "line rate of captures without a NAME.times.csv sidecar (default 10)", "HZ", "10"});
   add_health_options(p);
   p.addOption({"allow-outside", "let the manifest name captures outside its own folder (symbolic links resolved)"});

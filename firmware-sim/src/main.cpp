@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
   p.addOption({"linger", "with --pty: keep the pty open this long after the last run (default 0)", "S", "0"});
   p.addOption({"loop", "with --pty: stream the runs again and again until killed"});
   p.addOption({"profile", "the simulation profile (JSON)", "FILE"});
-  p.addOption({"format", "line format, overriding the profile's: string1, bare, sma, condec", "F"});
+  p.addOption({"format", QString::fromStdString("line format, overriding the profile's: " + draftlab::msi::format_names_text()), "F"});
   p.addOption({"faults", "faults added to every run: silence,frozen,garbage,stray-ff,split", "LIST"});
   p.addOption({"seed", "random seed, overriding the profile's", "N"});
   if (!p.parse(app.arguments())) {

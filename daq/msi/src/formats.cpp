@@ -312,14 +312,45 @@ class Condec final : public LineFormat {
 
 }  // namespace
 
-std::unique_ptr<LineFormat> make_format(std::string_view name, FormatOptions options) {
-  if (name == "string1") return std::make_unique<String1>();
-  if (name == "bare") return std::make_unique<Bare>(options.bare_unit);
-  if (name == "sma") return std::make_unique<Sma>();
-  if (name == "condec") return std::make_unique<Condec>();
-  throw std::invalid_argument("unknown line format '" + std::string(name) + "' (string1, bare, sma, condec)");
+namespace {
+
+// Every line format by name, the default first: the one list that make_format, the names and
+// the help texts read, so a new format is one class and one row here.
+struct NamedFormat {
+  const char* name;
+  std::unique_ptr<LineFormat> (*make)(const FormatOptions&);
+};
+const NamedFormat kFormats[] = {
+    {"string1", [](const FormatOptions&) -> std::unique_ptr<LineFormat> { return std::make_unique<String1>(); }},
+    {"bare", [](const FormatOptions& o) -> std::unique_ptr<LineFormat> { return std::make_unique<Bare>(o.bare_unit); }},
+    {"sma", [](const FormatOptions&) -> std::unique_ptr<LineFormat> { return std::make_unique<Sma>(); }},
+    {"condec", [](const FormatOptions&) -> std::unique_ptr<LineFormat> { return std::make_unique<Condec>(); }},
+};
+
+std::string joined(bool mark_default) {
+  std::string s;
+  for (const NamedFormat& f : kFormats) {
+    if (!s.empty()) s += ", ";
+    s += f.name;
+    if (mark_default && std::string_view(f.name) == kDefaultFormat) s += " (default)";
+  }
+  return s;
 }
 
-std::vector<std::string> format_names() { return {"string1", "bare", "sma", "condec"}; }
+}  // namespace
+
+std::unique_ptr<LineFormat> make_format(std::string_view name, FormatOptions options) {
+  for (const NamedFormat& f : kFormats)
+    if (name == f.name) return f.make(options);
+  throw std::invalid_argument("unknown line format '" + std::string(name) + "' (" + joined(false) + ")");
+}
+
+std::vector<std::string> format_names() {
+  std::vector<std::string> names;
+  for (const NamedFormat& f : kFormats) names.emplace_back(f.name);
+  return names;
+}
+
+std::string format_names_text() { return joined(true); }
 
 }  // namespace draftlab::msi

@@ -50,10 +50,11 @@ struct FormatOptions {
   Unit bare_unit = Unit::kN;
 };
 
-// Names: "string1" (MSI standard print string 1, the default), "bare", "sma", "condec"
-// (Rice Lake RLWS / Condec continuous). Throws std::invalid_argument for an unknown name.
+// A format by one of format_names() (string1: MSI standard print string 1, the default; bare;
+// sma; condec: Rice Lake RLWS / Condec continuous). Throws std::invalid_argument for an unknown name.
 std::unique_ptr<LineFormat> make_format(std::string_view name, FormatOptions options = {});
 std::vector<std::string> format_names();
+std::string format_names_text();  // "string1 (default), bare, sma, condec", for help texts
 inline constexpr const char* kDefaultFormat = "string1";
 
 std::optional<Unit> unit_from_code(std::string_view code);  // "lb", "kg", "t", "kN", "N"

@@ -7,6 +7,7 @@
 
 #include <filesystem>
 
+#include "scratch.hpp"
 #include "draftlab/core/error.hpp"
 #include "draftlab/runs/summary.hpp"
 
@@ -15,13 +16,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string fresh_path(const std::string& name) {
-  auto dir = fs::path(DRAFTLAB_BINARY_DIR) / "tests" / "runs" / "tmp";
-  fs::create_directories(dir);
-  auto p = dir / (name + ".db");
-  for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(p.string() + suffix);
-  return p.string();
-}
+std::string fresh_path(const std::string& name) { return draftlab::testing::fresh_database("runs_excluded", name).string(); }
 
 store::Id add_run(store::Store& s, store::Id session, const std::string& kind, double at_s,
                   const std::vector<double>& kN) {

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 
+#include "scratch.hpp"
 #include "draftlab/core/csv.hpp"
 #include "draftlab/runs/summary.hpp"
 
@@ -14,11 +15,7 @@ namespace fs = std::filesystem;
 namespace {
 
 store::Store fresh(const std::string& name) {
-  auto dir = fs::path(DRAFTLAB_BINARY_DIR) / "tests" / "runs" / "tmp";
-  fs::create_directories(dir);
-  auto p = dir / (name + ".db");
-  for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(p.string() + suffix);
-  return store::Store::open(p.string());
+  return store::Store::open(draftlab::testing::fresh_database("runs_summary", name).string());
 }
 
 store::Id add_run(store::Store& s, store::Id session, const std::string& kind, double at_s,

@@ -1,6 +1,7 @@
 // The field session without a port, a terminal or Qt: bytes and operator commands in, the
 // store and the operator's screen out. Lines are MSI string-1 ("%7.2f kN GROSS\r\n",
 // msi-protocol.md 2.1); the first line after the stream starts is dropped as a possible fragment.
+#include "scratch.hpp"
 #include "draftlab/serial/field_session.hpp"
 
 #include <gtest/gtest.h>
@@ -17,13 +18,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path fresh_db(const std::string& tag) {
-  const fs::path p = fs::temp_directory_path() / ("draftlab-field-" + tag + "-" + std::to_string(getpid()) + ".db");
-  fs::remove(p);
-  fs::remove(p.string() + "-wal");
-  fs::remove(p.string() + "-shm");
-  return p;
-}
+fs::path fresh_db(const std::string& tag) { return draftlab::testing::fresh_database("field_session", tag); }
 
 SessionRun rolling_run() {
   plan::PlannedRun p;
@@ -78,6 +73,17 @@ FieldSessionConfig sheet_config(std::vector<SessionRun> runs) {
   c.format_name = "string1";
   c.run_source = "/dev/test";
   return c;
+}
+
+// The first two runs of `sheet` logged, then the laptop's battery: the session closes on SIGHUP.
+void log_two_runs_then_hang_up(const fs::path& db, const std::vector<SessionRun>& sheet, Clock& clock) {
+  auto store = store::Store::open(db.string());
+  Screen screen;
+  FieldSession s(store, sheet_config(sheet), msi::make_format("string1"), screen.output(), clock.tick());
+  s.start(clock.tick());
+  s.command("next", clock.tick());
+  s.command("next", clock.tick());
+  s.close("SIGHUP", clock.tick());
 }
 
 }  // namespace
@@ -205,15 +211,7 @@ TEST(FieldSession, AHalfDoneSheetResumesAtTheFirstRunNotLogged) {
   const auto db = fresh_db("resume");
   const std::vector<SessionRun> sheet = {rolling_run(), draft_run(1, 3, 45, 25, "2"), draft_run(1, 5, 45, 25, "3")};
   Clock clock;
-  {
-    auto store = store::Store::open(db.string());
-    Screen screen;
-    FieldSession s(store, sheet_config(sheet), msi::make_format("string1"), screen.output(), clock.tick());
-    s.start(clock.tick());
-    s.command("next", clock.tick());
-    s.command("next", clock.tick());
-    s.close("SIGHUP", clock.tick());
-  }
+  log_two_runs_then_hang_up(db, sheet, clock);
   auto store = store::Store::open(db.string());
   Screen screen;
   FieldSession s(store, sheet_config(sheet), msi::make_format("string1"), screen.output(), clock.tick());
@@ -320,15 +318,7 @@ TEST(FieldSession, AfterAResumeRedoAndNoteReferToTheLastStoredRun) {
   const auto db = fresh_db("resumeredo");
   const std::vector<SessionRun> sheet = {rolling_run(), draft_run(1, 3, 45, 25, "2"), draft_run(1, 5, 45, 25, "3")};
   Clock clock;
-  {
-    auto store = store::Store::open(db.string());
-    Screen screen;
-    FieldSession s(store, sheet_config(sheet), msi::make_format("string1"), screen.output(), clock.tick());
-    s.start(clock.tick());
-    s.command("next", clock.tick());
-    s.command("next", clock.tick());
-    s.close("SIGHUP", clock.tick());
-  }
+  log_two_runs_then_hang_up(db, sheet, clock);
   auto store = store::Store::open(db.string());
   Screen screen;
   FieldSession s(store, sheet_config(sheet), msi::make_format("string1"), screen.output(), clock.tick());

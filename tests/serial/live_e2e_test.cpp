@@ -68,7 +68,7 @@ std::string integrity(const fs::path& db) {
 }  // namespace
 
 TEST(LiveLogging, EveryStoredReadingIsALineTheSimulatorSentInOrderWithoutGaps) {
-  const fs::path dir = scratch_dir("clean");
+  const fs::path dir = fresh_scratch_dir("live_clean");
   auto sim = start_sim(dir, profile(4.0));
   // A prediction of 0.8 kN/cm for this treatment.
   const std::string predicted = write_file(dir / "predicted.csv",
@@ -102,7 +102,7 @@ TEST(LiveLogging, EveryStoredReadingIsALineTheSimulatorSentInOrderWithoutGaps) {
 }
 
 TEST(LiveLogging, SilenceFrozenValueAndGarbageAreEachDetectedAndStored) {
-  const fs::path dir = scratch_dir("faults");
+  const fs::path dir = fresh_scratch_dir("live_faults");
   // Silence 1.5-2.1 s, the last value repeated 2.6-3.6 s, garbage lines at 6 per second; the
   // stream outlasts the 4 s of logging even when the logger is slow to start.
   auto sim = start_sim(
@@ -151,7 +151,7 @@ TEST(LiveLogging, SilenceFrozenValueAndGarbageAreEachDetectedAndStored) {
 }
 
 TEST(LiveLogging, DeviceVanishingAndComingBackResumesTheSameRunWithTheGapAsEvents) {
-  const fs::path dir = scratch_dir("vanish");
+  const fs::path dir = fresh_scratch_dir("live_vanish");
   auto sim = start_sim(dir, profile(4.0), {"--vanish-at", "1.0", "--vanish-for", "0.8"});
   const auto r = run_process(DRAFTLAB_EXE, log_args(dir, 3.0));
   ASSERT_EQ(r.exit_status, 0) << r.err;
@@ -186,7 +186,7 @@ class LiveLoggingSignal : public ::testing::TestWithParam<int> {};
 TEST_P(LiveLoggingSignal, EndsTheRunCleanlyAndCheckpoints) {
   const int signo = GetParam();
   const std::string name = signo == SIGINT ? "SIGINT" : signo == SIGTERM ? "SIGTERM" : "SIGHUP";
-  const fs::path dir = scratch_dir("signal-" + name);
+  const fs::path dir = fresh_scratch_dir("live_signal-" + name);
   auto sim = start_sim(dir, profile(4.0));
   std::vector<std::string> args = log_args(dir, 30.0);
   Child logger(DRAFTLAB_EXE, args);
@@ -214,7 +214,7 @@ INSTANTIATE_TEST_SUITE_P(Signals, LiveLoggingSignal, ::testing::Values(SIGINT, S
 // Before: with its folder deleted the logger went on into the deleted file, printed a normal
 // summary, exited 0, and every reading was gone.
 TEST(LiveLogging, AStoreFolderDeletedWhileLoggingIsRescuedAndNeverReportedAsSuccess) {
-  const fs::path dir = scratch_dir("lost");
+  const fs::path dir = fresh_scratch_dir("live_lost");
   auto sim = start_sim(dir, profile(6.0));
   const fs::path folder = dir / "campaign";
   fs::create_directories(folder);
@@ -254,7 +254,7 @@ TEST(LiveLogging, AStoreFolderDeletedWhileLoggingIsRescuedAndNeverReportedAsSucc
 // One writer at a time: a second logger (or a replay) is refused at once naming the first;
 // readers work beside it, and the first logger's run is untouched.
 TEST(LiveLogging, ASecondWriterIsRefusedNamingTheLoggerWhileReadersRead) {
-  const fs::path dir = scratch_dir("second");
+  const fs::path dir = fresh_scratch_dir("live_second");
   auto sim = start_sim(dir, profile(6.0));
   Child first(DRAFTLAB_EXE, log_args(dir, 2.5));
   ASSERT_TRUE(wait_until([&] { return fs::exists(dir / "field.db"); }, 10s));
@@ -282,7 +282,7 @@ TEST(LiveLogging, ASecondWriterIsRefusedNamingTheLoggerWhileReadersRead) {
 }
 
 TEST(LiveLogging, SigkillAtRandomMomentsNeverCorruptsAndLosesAtMostOneCommitInterval) {
-  const fs::path dir = scratch_dir("sigkill");
+  const fs::path dir = fresh_scratch_dir("live_sigkill");
   // Looping, so the stream outlasts the 20 kills.
   auto sim = start_sim(dir, profile(20.0), {"--loop"});
   const fs::path db = dir / "field.db";
@@ -346,7 +346,7 @@ TEST(LiveLogging, SigkillAtRandomMomentsNeverCorruptsAndLosesAtMostOneCommitInte
 // The freeze (1 s of one value against --frozen-s 0.5) is flagged, and its repeats are stored
 // by both, where replay's old rule dropped them.
 TEST(LiveLogging, AReplayOfTheLiveCaptureStoresWhatTheLiveRunStored) {
-  const fs::path dir = scratch_dir("replaylive");
+  const fs::path dir = fresh_scratch_dir("live_replaylive");
   auto sim = start_sim(dir, profile(4.0, R"({"frozen": [{"at_s": 1.0, "duration_s": 1.0}]})"));
   const auto r = run_process(DRAFTLAB_EXE, log_args(dir, 2.5, {"--frozen-s", "0.5"}));
   ASSERT_EQ(r.exit_status, 0) << r.err;
@@ -392,7 +392,7 @@ TEST(LiveLogging, AReplayOfTheLiveCaptureStoresWhatTheLiveRunStored) {
 // the earlier run, a note is acknowledged on the run on screen, an empty Enter starts nothing;
 // a second `log --plan` on the same store resumes at the first run not logged.
 TEST(LiveLogging, ARunSheetRedoesTakesNotesAndResumesThroughTheBinary) {
-  const fs::path dir = scratch_dir("sheet");
+  const fs::path dir = fresh_scratch_dir("live_sheet");
   auto sim = start_sim(dir, profile(30.0), {"--loop"});
   const std::string sheet = write_file(dir / "sheet.csv",
                                        "run_order,kind,block,speed_kph,rake_deg,depth_cm,width_cm\n"
@@ -450,7 +450,7 @@ TEST(LiveLogging, ARunSheetRedoesTakesNotesAndResumesThroughTheBinary) {
 // The status through the binary: every line drawn on stderr, terminal escapes taken out, fits
 // 80 columns and carries the treatment, the elapsed time and the --duration countdown.
 TEST(LiveLogging, TheStatusFitsEightyColumnsWithTreatmentElapsedAndCountdown) {
-  const fs::path dir = scratch_dir("status");
+  const fs::path dir = fresh_scratch_dir("live_status");
   auto sim = start_sim(dir, profile(4.0));
   auto args = log_args(dir, 1.5, {"--rolling-kN", "0.2", "--model", "mckyes"});
   for (auto& a : args)

@@ -14,13 +14,6 @@ namespace draftlab::testing {
 
 namespace fs = std::filesystem;
 
-fs::path scratch_dir(const std::string& tag) {
-  const fs::path d = fs::temp_directory_path() / ("draftlab-live-" + tag + "-" + std::to_string(getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
 std::string write_file(const fs::path& path, const std::string& text) {
   std::ofstream(path) << text;
   return path.string();

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "child.hpp"
+#include "scratch.hpp"
 
 namespace draftlab::testing {
 
@@ -26,7 +27,6 @@ struct StoredReading {
   double kN = 0.0;
 };
 
-std::filesystem::path scratch_dir(const std::string& tag);
 std::string write_file(const std::filesystem::path& path, const std::string& text);
 
 // msi-sim --pty with a link that follows the pty, and a truth file; waits for the link.

@@ -11,6 +11,7 @@
 
 #include "pty_fixture.hpp"
 #include "run_process.hpp"
+#include "scratch.hpp"
 
 using draftlab::testing::run_process;
 namespace fs = std::filesystem;
@@ -26,11 +27,7 @@ std::vector<std::string> log_args(const std::string& db, const std::string& port
   return args;
 }
 
-fs::path fresh_db(const std::string& tag) {
-  const fs::path p = fs::temp_directory_path() / ("draftlab-logbad-" + tag + "-" + std::to_string(getpid()) + ".db");
-  fs::remove(p);
-  return p;
-}
+fs::path fresh_db(const std::string& tag) { return draftlab::testing::fresh_database("log_bad_input", tag); }
 }  // namespace
 
 TEST(LogCli, PortThatDoesNotExistIsExit2NamingThePortAndCreatesNoStore) {

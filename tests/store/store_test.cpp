@@ -9,6 +9,7 @@
 #include <fstream>
 #include <functional>
 
+#include "scratch.hpp"
 #include "draftlab/core/error.hpp"
 #include "draftlab/store/store.hpp"
 #include "full_disk_vfs.hpp"
@@ -18,13 +19,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string fresh_path(const std::string& name) {
-  auto dir = fs::path(DRAFTLAB_BINARY_DIR) / "tests" / "store" / "tmp";
-  fs::create_directories(dir);
-  auto p = dir / (name + ".db");
-  for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(p.string() + suffix);
-  return p.string();
-}
+std::string fresh_path(const std::string& name) { return draftlab::testing::fresh_database("store", name).string(); }
 
 // Runs SQL on a second connection, as another process would; returns the SQLite status.
 int other_connection(const std::string& path, const std::string& sql, std::string* first_value = nullptr) {

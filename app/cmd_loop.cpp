@@ -262,6 +262,13 @@ std::optional<SimulatedStage> simulate_effects(const SelectedModel& m, const loo
   return out;
 }
 
+// The loop's effects by name, for the help and the refusal of an unknown one.
+std::string effect_list() {
+  std::string s;
+  for (const auto& name : loop::effect_names()) s += (s.empty() ? "" : ", ") + name;
+  return s;
+}
+
 // The JSON with the simulated stage added.
 std::string with_simulated(const std::string& json, const SimulatedStage& s) {
   QJsonObject o = QJsonDocument::fromJson(QByteArray::fromStdString(json)).object();
@@ -315,10 +322,11 @@ int cmd_loop(const QStringList& args) {
   p.addOption({"no-simulate-effects", "dem: report the effects fitted on its table only"});
   int status = 0;
   if (!parse_or_exit(p, args,
-                     "Closed loop: residuals of a model against measured draft, the model's soil strength "
-                     "recalibrated, then effects the model lacks (attained_depth, soil_layer, spatial_strength, "
-                     "tool_adhesion, speed_inertia, instrument_drift) added while they lower the cross-validated "
-                     "error; errors before and after.",
+                     QString::fromStdString("Closed loop: residuals of a model against measured draft, the model's "
+                                            "soil strength recalibrated, then effects the model lacks (" +
+                                            effect_list() +
+                                            ") added while they lower the cross-validated error; errors before "
+                                            "and after."),
                      status))
     return status;
   return guarded("loop", [&] {
@@ -378,7 +386,7 @@ int cmd_loop(const QStringList& args) {
       const auto known = loop::effect_names();
       for (const auto& e : options.effects)
         if (std::find(known.begin(), known.end(), e) == known.end())
-          throw InputError({"", std::nullopt, "--effects"}, "unknown effect '" + e + "'");
+          throw InputError({"", std::nullopt, "--effects"}, "unknown effect '" + e + "' (" + effect_list() + ")");
     }
     const auto result = loop::run_loop(data, *baseline, options);
     std::string json = loop::to_json(result, data);

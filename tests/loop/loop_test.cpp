@@ -195,6 +195,16 @@ TEST(Loop, AWeakerLayerBelowIsResidualStructureTheVocabularyDoesNotExplain) {
   EXPECT_LT(deep / n_deep, -kSigma / 2) << deep / n_deep;
 }
 
+// effect_names() is what `loop --effects` accepts and its help lists: the library's own names, in
+// its order (a name listed and not built, or built and not listed, fails here).
+TEST(Loop, TheEffectNamesAreTheLibrarysInItsOrder) {
+  const auto data = stats::parse_measured(testing::measured_csv(five_depths(), [](const DesignRun&) { return 0.5; }, {}), "b.csv");
+  const auto baseline = model_baseline(std::make_shared<testing::WedgeTestModel>(), declared_soil(), data);
+  std::vector<std::string> built;
+  for (const auto& e : effect_library(data, *baseline)) built.push_back(e->name());
+  EXPECT_EQ(built, effect_names());
+}
+
 TEST(Loop, EachEffectDeclaresTheRangesASoilOrInstrumentCanHave) {
   auto design = five_depths();
   for (auto& r : design) r.attained_depth_cm = r.treatment.depth_cm - 2;

@@ -51,8 +51,8 @@ class Effect {
 // The library, each effect bound to the dataset it will be fitted to (time origins, position
 // references and bounds come from the data), in the order of effect_names().
 std::vector<std::unique_ptr<Effect>> effect_library(const stats::MeasuredDataset& data, const Baseline& baseline);
-// attained_depth, soil_layer, spatial_strength, tool_adhesion, speed_inertia, instrument_drift
-// (the whole campaign's), session_drift (zeroed at each session or day).
+// The library's effects by name, in its order (each effect's class in effects.cpp says what it
+// models; reference/analysis.md lists them).
 std::vector<std::string> effect_names();
 
 // An effect with its values: the building block of an extended model.

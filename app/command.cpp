@@ -11,6 +11,7 @@
 
 #include "draftlab/core/csv.hpp"
 #include "draftlab/core/error.hpp"
+#include "draftlab/core/file.hpp"
 
 namespace draftlab::app {
 
@@ -115,19 +116,6 @@ long integer_value(const QCommandLineParser& parser, const QString& option, long
 
 namespace draftlab::app {
 
-std::ofstream open_output(const std::string& path, const std::string& option) {
-  namespace fs = std::filesystem;
-  const InputLocation where{path, std::nullopt, "--" + option};
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) throw InputError(where, "is a folder: give a file name");
-  const fs::path parent = fs::path(path).parent_path();
-  if (!parent.empty() && !fs::is_directory(parent, ec))
-    throw InputError(where, "folder " + parent.string() + " does not exist");
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw InputError(where, "cannot create the file (permission? read-only medium?)");
-  return out;
-}
-
 std::string json_object(const JsonFields& fields, int indent) {
   JsonWriter w(indent / 2 - 1);
   w.begin_object();
@@ -141,10 +129,7 @@ void write_meta(const std::string& csv_path, const std::string& command, const J
                     {"command", json_string(command)},
                     {"csv", json_string(std::filesystem::path(csv_path).filename().string())}};
   all.insert(all.end(), fields.begin(), fields.end());
-  const std::string path = csv_path + ".meta.json";
-  std::ofstream out(path, std::ios::binary);
-  out << json_object(all) << "\n";
-  if (!out.flush()) throw std::runtime_error("cannot write " + path);
+  write_file_replacing(csv_path + ".meta.json", json_object(all) + "\n");
 }
 
 }  // namespace draftlab::app

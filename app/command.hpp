@@ -57,9 +57,6 @@ std::optional<std::string> data_dir();
 // NAME in data_dir(); InputError naming where it looked when the data are not found.
 std::string data_file(const std::string& name, const std::string& option);
 
-// Output files. A folder, a missing parent folder or a place that cannot be written is the
-// user's to fix: InputError naming the file and the option (exit 2).
-std::ofstream open_output(const std::string& path, const std::string& option);
 
 // The provenance of a CSV draftlab writes goes beside it, in FILE.meta.json, so the CSV itself
 // starts with its header and opens in R, pandas, Excel and SPSS with their defaults.

@@ -4,6 +4,7 @@
 #include <type_traits>
 
 #include "draftlab/core/error.hpp"
+#include "draftlab/core/file.hpp"
 #include "system_impl.hpp"
 
 namespace draftlab::dem {
@@ -11,33 +12,30 @@ namespace {
 
 constexpr char kMagic[8] = {'D', 'L', 'D', 'E', 'M', 'C', 'K', '4'};
 
+// The checkpoint's bytes, gathered in memory and written by core's write_file_replacing, so that a
+// crash or a full disk never leaves half a checkpoint where a resume would read it.
 class Writer {
  public:
-  explicit Writer(const std::filesystem::path& f) : out_(f, std::ios::binary), file_(f.string()) {
-    if (!out_) throw std::runtime_error("cannot write checkpoint " + file_);
-  }
+  explicit Writer(const std::filesystem::path& f) : file_(f) {}
   template <class T>
   void pod(const T& v) {
     // Eigen's fixed-size vectors and quaternions are plain arrays of doubles in memory.
-    out_.write(reinterpret_cast<const char*>(&v), sizeof(T));
+    bytes_.append(reinterpret_cast<const char*>(&v), sizeof(T));
   }
   template <class T>
   void vec(const std::vector<T>& v) {
     pod<std::uint64_t>(v.size());
-    if (!v.empty()) out_.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(T)));
+    if (!v.empty()) bytes_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
   }
   void str(const std::string& s) {
     pod<std::uint64_t>(s.size());
-    out_.write(s.data(), static_cast<std::streamsize>(s.size()));
+    bytes_.append(s);
   }
-  void finish() {
-    out_.flush();
-    if (!out_) throw std::runtime_error("cannot write checkpoint " + file_);
-  }
+  void finish() { write_file_replacing(file_, bytes_); }
 
  private:
-  std::ofstream out_;
-  std::string file_;
+  std::filesystem::path file_;
+  std::string bytes_;
 };
 
 class Reader {
@@ -124,16 +122,11 @@ void fields(IO& io, System::Impl& s) {
 }  // namespace
 
 void System::write_checkpoint(const std::filesystem::path& file) const {
-  // Written beside the target and renamed, so that a crash never leaves a half checkpoint.
   impl_->refresh_surface_loads();
-  const std::filesystem::path tmp = file.string() + ".tmp";
-  {
-    Writer w(tmp);
-    for (char c : kMagic) w.pod(c);
-    fields(w, *impl_);
-    w.finish();
-  }
-  std::filesystem::rename(tmp, file);
+  Writer w(file);
+  for (char c : kMagic) w.pod(c);
+  fields(w, *impl_);
+  w.finish();
 }
 
 System System::read_checkpoint(const std::filesystem::path& file) {

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "draftlab/core/error.hpp"
+#include "draftlab/core/file.hpp"
 #include "draftlab/dem/geometry/mesh.hpp"
 
 namespace draftlab::dem {
@@ -118,7 +119,7 @@ TriangleMesh read_stl(const std::filesystem::path& path) {
 }
 
 void write_stl_ascii(const std::filesystem::path& path, const TriangleMesh& mesh, const std::string& name) {
-  std::ofstream out(path);
+  std::ostringstream out;
   out.precision(17);
   out << "solid " << name << "\n";
   for (const auto& t : mesh.triangles) {
@@ -129,7 +130,7 @@ void write_stl_ascii(const std::filesystem::path& path, const TriangleMesh& mesh
     out << "  endloop\n endfacet\n";
   }
   out << "endsolid " << name << "\n";
-  if (!out) throw std::runtime_error("cannot write STL file " + path.string());
+  write_file_replacing(path, out.str());
 }
 
 }  // namespace draftlab::dem

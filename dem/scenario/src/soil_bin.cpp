@@ -496,10 +496,7 @@ Bed bed_from_cache(const std::filesystem::path& dir, const Fidelity& f, const Co
   Bed bed = f.layer_depth_m > 0
                 ? with_layer(bed_from_cache(dir, without_layer(f), p, threads, progress, save_every_s), f, progress)
                 : make_bed(f, p, threads, progress, BedSaves{stem, save_every_s});
-  auto tmp = ckpt;
-  tmp += ".tmp";
-  bed.system.write_checkpoint(tmp);
-  std::filesystem::rename(tmp, ckpt);
+  bed.system.write_checkpoint(ckpt);  // written whole or not at all
   std::map<std::string, double> info = {{"soil", bed.soil},
                          {"steel", bed.steel},
                          {"surface_z_m", bed.info.surface_z_m},

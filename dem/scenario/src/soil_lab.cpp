@@ -350,11 +350,7 @@ LabSample strength_sample_from_cache(const LabSetup& setup, StrengthTest test, c
     s.sphere_steps = static_cast<long>(v->at("sphere_steps"));
     return s;
   }
-  auto tmp = ckpt;
-  tmp += ".tmp";
-  LabSample s = prepare_strength_sample(setup, test, tmp);
-  std::filesystem::rename(tmp, ckpt);
-  s.checkpoint = ckpt;
+  LabSample s = prepare_strength_sample(setup, test, ckpt);  // written whole or not at all
   info_cache.store(key, {{"bulk_density_kg_per_m3", s.info.bulk_density_kg_per_m3},
                          {"mould_bulk_density_kg_per_m3", s.info.mould_bulk_density_kg_per_m3},
                          {"solid_fraction", s.info.solid_fraction},

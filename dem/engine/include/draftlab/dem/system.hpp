@@ -174,7 +174,7 @@ class System {
 
   // --- persistence (io/) -------------------------------------------------------------------
   // The complete state, including neighbour lists and contact history, so that a restart
-  // continues bit for bit.
+  // continues bit for bit. Written whole or not at all (core's write_file_replacing).
   void write_checkpoint(const std::filesystem::path& file) const;
   static System read_checkpoint(const std::filesystem::path& file);
 

@@ -5,8 +5,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${asabe_csv})
 file(READ ${asabe_csv} DRAFTLAB_ASABE_CSV)
 configure_file(src/asabe_table_data.inc.in ${CMAKE_CURRENT_BINARY_DIR}/generated/asabe_table_data.inc @ONLY)
 
-draftlab_library(models
-  SOURCES src/soil_mechanics.cpp src/mckyes_ali.cpp src/godwin_odogherty.cpp src/asabe_d497.cpp
-          src/registry.cpp src/predict_table.cpp src/soil_file.cpp
-  DEPS draftlab::core)
+# Every source in src/ (a new model is its own .cpp there and a row in registry.cpp).
+file(GLOB draftlab_models_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+draftlab_library(models SOURCES ${draftlab_models_sources} DEPS draftlab::core)
 target_include_directories(draftlab_models PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <set>
 #include <sstream>
 
 #include "command.hpp"
@@ -24,23 +25,34 @@ void print_score(std::FILE* to, const std::string& model, const csv::Table& tabl
   std::vector<double> measured;
   std::vector<double> predicted;
   std::vector<std::string> treatment;  // the runs of one treatment (the blocks) are replicates
+  std::size_t not_ready = 0;
   for (std::size_t r = 0; r < rows.size(); ++r) {
     if (table.cell(r, col).empty()) continue;
+    if (rows[r].not_ready) {
+      ++not_ready;  // no figure to score
+      continue;
+    }
     measured.push_back(table.number(r, col));
     predicted.push_back(
         units::specific_draft_kN_per_cm(rows[r].prediction.draft_kN, rows[r].treatment.width_cm));
     treatment.push_back(stats::replicate_key(rows[r].treatment));
   }
-  if (measured.empty()) throw InputError({table.file, std::nullopt, column}, "no values to score against");
+  if (measured.empty()) {
+    if (not_ready) {
+      std::fprintf(to, "model=%s n=0: no run has a prediction to score (%zu not ready)\n", model.c_str(), not_ready);
+      return;
+    }
+    throw InputError({table.file, std::nullopt, column}, "no values to score against");
+  }
   const auto s = models::summarise_errors(measured, predicted);
   // The scatter of the runs about their treatment means, which no prediction made once per
   // treatment gets under, and the prediction's own miss (stats/replicate_noise.hpp).
   const std::string replicates =
       stats::replicate_report_text(stats::replicate_report(measured, predicted, treatment));
   std::fprintf(
-      to, "model=%s n=%zu rmse_kN_per_cm=%.4f mae_kN_per_cm=%.4f bias_kN_per_cm=%.4f r_squared=%.4f r=%.4f%s%s\n",
+      to, "model=%s n=%zu rmse_kN_per_cm=%.4f mae_kN_per_cm=%.4f bias_kN_per_cm=%.4f r_squared=%.4f r=%.4f%s%s%s\n",
       model.c_str(), s.n, s.rmse, s.mae, s.bias, s.r_squared, s.correlation, replicates.empty() ? "" : " ",
-      replicates.c_str());
+      replicates.c_str(), not_ready ? (" not_ready_runs=" + std::to_string(not_ready)).c_str() : "");
 }
 
 }  // namespace
@@ -110,7 +122,8 @@ int cmd_predict(const QStringList& args) {
     // With several ranks, each simulates its share into the cache; rank 0 writes the output.
     DemShare shared(selected, "predict");
     if (!shared.run(treatments, soil)) return 0;
-    const auto rows = models::predict_table(*model, treatments, soil);
+    // A treatment the DEM could not bring to a steady draft is a row that says so; the study goes on.
+    const auto rows = models::predict_table(*model, treatments, soil, true);
     shared.report();
 
     // Everything is computed before the output is touched, so bad input leaves it as it was.
@@ -124,6 +137,16 @@ int cmd_predict(const QStringList& args) {
     if (p.isSet("score-against"))
       print_score(out_path == "-" ? stderr : stdout, model->name(), table, to_std(p.value("score-against")),
                   rows);
+    // Written whole, and still a failure: some treatments have no prediction (exit 1, each named).
+    std::set<std::string> not_ready;
+    for (const auto& r : rows)
+      if (r.not_ready) not_ready.insert(*r.not_ready);
+    if (!not_ready.empty()) {
+      std::fprintf(stderr, "draftlab predict: %zu treatment%s not ready (no prediction in its rows, the reason in not_ready):\n",
+                   not_ready.size(), not_ready.size() == 1 ? "" : "s");
+      for (const auto& why : not_ready) std::fprintf(stderr, "  %s\n", why.c_str());
+      return 1;
+    }
     return 0;
   });
 }

@@ -38,6 +38,7 @@ scenario::DemModelOptions dem_options_from(const QCommandLineParser& p) {
   if (p.optionNames().contains("tine-stl") && p.isSet("tine-stl")) o.tine_stl = to_std(p.value("tine-stl"));
   o.threads = static_cast<int>(number_value(p, "threads"));
   if (p.isSet("beds")) o.beds = static_cast<int>(integer_value(p, "beds", 1, 100));
+  if (p.isSet("steady-drift")) o.steady_drift_fraction = number_value(p, "steady-drift", 1e-6, 1);
   if (p.isSet("layer-depth-cm") != p.isSet("layer-strength-ratio"))
     throw InputError({"", std::nullopt, p.isSet("layer-depth-cm") ? "--layer-strength-ratio" : "--layer-depth-cm"},
                      "a layer needs both --layer-depth-cm and --layer-strength-ratio");
@@ -83,6 +84,10 @@ void add_model_options(QCommandLineParser& p, const std::string& default_model, 
   p.addOption({"cache", "dem: folder of cached beds and results (a rerun resumes from it)", "dir", "dem-cache"});
   p.addOption({"threads", "dem: OpenMP threads (0: the default)", "n", "0"});
   p.addOption({"beds", "dem: beds per treatment, the draft their mean (default: the preset's; fast 2)", "n"});
+  p.addOption({"steady-drift",
+               "dem: the largest drift of the measuring stretch (last third against first, as a fraction) that "
+               "counts as a steady draft (default: the preset's; fast 0.25, check 0.5)",
+               "fraction"});
   p.addOption({"estimate-cost", "dem: say what the simulations would cost, then stop without running them"});
   p.addOption({"layer-depth-cm", "dem: a layered bed: below this depth the soil bonds --layer-strength-ratio times as strongly",
                "cm"});

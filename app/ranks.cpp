@@ -42,7 +42,13 @@ class DemJobs : public dist::Jobs {
     p += ".lock";
     return p;
   }
-  void run(int job) override { (void)model_of(job).predict(at(job), soil_); }
+  void run(int job) override {
+    try {
+      (void)model_of(job).predict(at(job), soil_);
+    } catch (const PredictionNotReady&) {
+      // Cached as not ready: rank 0's table reports it, and this rank goes on with the others.
+    }
+  }
   // Every model's beds, numbered across the models: rank r makes r, r + N, ...
   void prepare(int rank, int size) override {
     // The lock files go beside the entries: every rank makes the folders before its first lock.

@@ -136,6 +136,33 @@ TEST_F(MpiPredict, TwoRanksWriteTheOneRanksCsvAndAKilledStudyResumes) {
   EXPECT_EQ(results_in(cache), 2);
 }
 
+// A treatment that does not steady (rank 1's first job, 6 km/h, under an allowance of 0.05:
+// measured drifts at `check`, rake 45: 3 km/h 20 cm 1.5 %, 15 cm 3.4 %, rake 75 15 cm 4.2 %,
+// 6 km/h 10 cm -15 %, 2026-12-25): rank 1 caches it as not ready and goes on with its next job,
+// so each rank simulates two, and the CSV (the not-ready row included) is the one rank's.
+TEST_F(MpiPredict, ARankWhoseTreatmentIsNotSteadyGoesOnAndTheCsvIsTheOneRanks) {
+  std::ofstream(kScratch / "unsteady.csv", std::ios::trunc)
+      << "block,speed_kph,rake_deg,depth_cm\n1,3,45,20\n1,6,45,10\n1,3,45,15\n1,3,75,15\n";
+  const auto args = [&](const fs::path& cache, const std::string& out) {
+    return std::vector<std::string>{"predict", "--model", "dem", "--fidelity", kFidelity, "--steady-drift", "0.05",
+                                    "--treatments", (kScratch / "unsteady.csv").string(), "--cache", cache.string(),
+                                    "--out", (kScratch / out).string(), "--threads", "1"};
+  };
+  const auto one = run_process(DRAFTLAB_EXE, args(kSuiteCache, "unsteady_one.csv"));
+  ASSERT_EQ(one.exit_status, 1) << one.err;
+  const fs::path cache = kScratch / "cache_unsteady";
+  copy_bed(kSuiteCache, cache);
+  const auto two = run_process(DRAFTLAB_MPIEXEC, mpirun(2, args(cache, "unsteady_two.csv")));
+  EXPECT_EQ(two.exit_status, 1) << two.err;
+  EXPECT_EQ(slurp_file((kScratch / "unsteady_two.csv").string()), slurp_file((kScratch / "unsteady_one.csv").string()));
+  for (const char* rank : {"[dem] rank 0 (", "[dem] rank 1 ("}) {
+    const auto at = two.err.find(rank);
+    ASSERT_NE(at, std::string::npos) << two.err;
+    EXPECT_NE(two.err.substr(at, two.err.find('\n', at) - at).find("): 2 simulated"), std::string::npos) << two.err;
+  }
+  EXPECT_NE(two.err.find("1 treatment not ready"), std::string::npos) << two.err;
+}
+
 namespace {
 
 // A calibration whose independent runs the ranks share through --cache: one rank without a

@@ -30,6 +30,15 @@ class CountingModel : public DraftModel {
   }
 };
 
+// Has no figure for treatments deeper than 30 cm (as a DEM pass that never steadies).
+class NotReadyBelow30Model : public CountingModel {
+ public:
+  DraftPrediction predict(const Treatment& t, const Soil& soil) const override {
+    if (t.working_depth_cm() > 30) throw PredictionNotReady("not steady at " + std::to_string(t.working_depth_cm()));
+    return CountingModel::predict(t, soil);
+  }
+};
+
 Treatment tine(int block, double depth_cm, double speed_kph = 3.6) {
   Treatment t;
   t.block = block;
@@ -143,4 +152,33 @@ TEST(ErrorSummary, ThesisEdemColumnMatchesTheReferenceScript) {
   EXPECT_NEAR(s.bias, -0.006250, 1e-6);
   EXPECT_NEAR(s.r_squared, 0.985962, 1e-6);
   EXPECT_NEAR(s.correlation, 0.993116, 1e-6);
+}
+
+TEST(PredictTable, ATreatmentNotReadyIsThrownOnOrKeptAsARowThatSaysWhy) {
+  NotReadyBelow30Model model;
+  const std::vector<Treatment> in = {tine(1, 15), tine(1, 40), tine(2, 40), tine(2, 15)};
+  EXPECT_THROW(predict_table(model, in, Soil{}), PredictionNotReady);
+  const auto rows = predict_table(model, in, Soil{}, true);
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_FALSE(rows[0].not_ready);
+  ASSERT_TRUE(rows[1].not_ready);
+  EXPECT_NE(rows[1].not_ready->find("not steady"), std::string::npos);
+  EXPECT_TRUE(rows[2].not_ready);
+  std::ostringstream out;
+  write_predictions_csv(out, model.name(), rows, PowerAssumptions{});
+  const auto t = csv::parse(out.str(), "out.csv");  // every row as wide as the header
+  const auto why = t.column("not_ready");
+  ASSERT_TRUE(why);
+  EXPECT_EQ(t.cell(0, *why), "");
+  EXPECT_DOUBLE_EQ(t.number(0, *t.column("predicted_kN_per_cm")), 1.5 / 5.0);
+  // The not-ready row keeps its treatment and model, and holds no figure at all.
+  EXPECT_EQ(t.cell(1, *t.column("depth_cm")), "40");
+  EXPECT_EQ(t.cell(1, *t.column("model")), "counting");
+  for (const char* figure : {"predicted_kN_per_cm", "predicted_kN", "z_depth", "drawbar_power_kW", "pto_energy_kWh_per_ha"})
+    EXPECT_EQ(t.cell(1, *t.column(figure)), "") << figure;
+  EXPECT_NE(t.cell(1, *why).find("not steady"), std::string::npos);
+  // All ready: no not_ready column, as before.
+  std::ostringstream ready;
+  write_predictions_csv(ready, model.name(), predict_table(model, {tine(1, 15)}, Soil{}, true), PowerAssumptions{});
+  EXPECT_FALSE(csv::parse(ready.str(), "ready.csv").column("not_ready"));
 }

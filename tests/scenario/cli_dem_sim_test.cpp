@@ -77,6 +77,34 @@ TEST(CliDemSim, PredictWritesTheLibrarysDraftAndARerunIsServedFromTheCache) {
   EXPECT_EQ(slurp_file(out), written);
 }
 
+// A treatment whose pass does not steady is a row that says so, and the study goes on. The
+// allowance 0.05 lies between the two passes' drifts (rake 45 at `check`: 20 cm, 3 km/h drifted
+// 1.5 %; 10 cm, 6 km/h -15 %, measured 2026-12-25), so one is ready and one is not.
+TEST(CliDemSim, ATreatmentThatIsNotSteadyIsARowThatSaysSoAndTheStudyGoesOn) {
+  const auto sheet = scratch("unsteady.csv", "block,speed_kph,rake_deg,depth_cm\n1,6,45,10\n1,3,45,20\n");
+  const auto out = (kScratch / "unsteady_dem.csv").string();
+  const std::vector<std::string> args = {"predict", "--model", "dem", "--fidelity", "check", "--steady-drift", "0.05",
+                                         "--treatments", sheet, "--out", out, "--cache", kCache.string()};
+  const auto first = run_process(DRAFTLAB_EXE, args);
+  EXPECT_EQ(first.exit_status, 1) << first.err;  // written, and still a failure
+  EXPECT_NE(first.err.find("1 treatment not ready"), std::string::npos) << first.err;
+  EXPECT_NE(first.err.find("speed=6 km/h"), std::string::npos) << first.err;
+  const auto table = draftlab::csv::read_file(out);
+  ASSERT_EQ(table.rows.size(), 2u);
+  const auto why = table.require_column("not_ready");
+  EXPECT_EQ(table.cell(0, table.require_column("predicted_kN")), "");
+  EXPECT_NE(table.cell(0, why).find("not steady"), std::string::npos);
+  EXPECT_GT(column_value(out, "predicted_kN", 1), 0.0);  // the other treatment went on
+  EXPECT_EQ(table.cell(1, why), "");
+  // The outcome is cached like a figure: a rerun simulates nothing and writes the same file.
+  const std::string written = slurp_file(out);
+  fs::remove(out);
+  const auto again = run_process(DRAFTLAB_EXE, args);
+  EXPECT_EQ(again.exit_status, 1) << again.err;
+  EXPECT_NE(again.err.find("0 simulated"), std::string::npos) << again.err;
+  EXPECT_EQ(slurp_file(out), written);
+}
+
 TEST(CliDemSim, CalibrateGridWritesTheFilePredictReads) {
   // Two rows of Appendix C (thesis runs 9 and 1), beside the thesis's angles.
   const auto grid = scratch("appendix_c.csv",

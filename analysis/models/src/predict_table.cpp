@@ -13,8 +13,8 @@
 namespace draftlab::models {
 
 std::vector<PredictedRow> predict_table(const DraftModel& model, const std::vector<Treatment>& treatments,
-                                        const Soil& soil) {
-  std::map<std::string, DraftPrediction> cache;
+                                        const Soil& soil, bool keep_not_ready) {
+  std::map<std::string, PredictedRow> cache;
   std::vector<PredictedRow> out;
   out.reserve(treatments.size());
   for (const auto& t : treatments) {
@@ -22,8 +22,17 @@ std::vector<PredictedRow> predict_table(const DraftModel& model, const std::vect
     std::snprintf(depth, sizeof depth, "|%.9g", t.working_depth_cm());
     const std::string key = treatment_key(t, true) + depth;
     auto it = cache.find(key);
-    if (it == cache.end()) it = cache.emplace(key, model.predict(t, soil)).first;
-    out.push_back({t, it->second});
+    if (it == cache.end()) {
+      PredictedRow one{t, {}, std::nullopt};
+      try {
+        one.prediction = model.predict(t, soil);
+      } catch (const PredictionNotReady& e) {
+        if (!keep_not_ready) throw;
+        one.not_ready = e.what();
+      }
+      it = cache.emplace(key, std::move(one)).first;
+    }
+    out.push_back({t, it->second.prediction, it->second.not_ready});
   }
   return out;
 }
@@ -61,7 +70,9 @@ void write_predictions_csv(std::ostream& out, const std::string& model_name,
                            const std::vector<PredictedRow>& rows, const PowerAssumptions& power) {
   std::set<std::string> detail_names;
   bool has_ci = false;
+  bool any_not_ready = false;
   for (const auto& r : rows) {
+    any_not_ready = any_not_ready || r.not_ready;
     for (const auto& [k, v] : r.prediction.details) detail_names.insert(k);
     has_ci = has_ci || r.prediction.draft_ci_low_kN || r.prediction.draft_ci_high_kN;
   }
@@ -70,10 +81,20 @@ void write_predictions_csv(std::ostream& out, const std::string& model_name,
   for (const auto& k : detail_names) out << ',' << csv::escape(k);
   out << ",drawbar_power_kW,pto_power_kW,work_rate_ha_per_h,drawbar_energy_kWh_per_ha,pto_energy_kWh_per_ha";
   if (power.tractor_pto_kW) out << ",tractor_share";
+  if (any_not_ready) out << ",not_ready";
   out << '\n';
   for (const auto& r : rows) {
     const auto& t = r.treatment;
     const auto& p = r.prediction;
+    if (r.not_ready) {
+      // Every figure empty: the predicted columns, the interval, the details and the power figures.
+      const std::size_t later_figures = (has_ci ? 2 : 0) + detail_names.size() + 5 + (power.tractor_pto_kW ? 1 : 0);
+      out << (t.block > 0 ? std::to_string(t.block) : "") << ',' << number(t.speed_kph) << ','
+          << number(t.rake_deg) << ',' << number(t.depth_cm) << ",,," << csv::escape(model_name) << ','
+          << number(t.width_cm) << ',' << number(t.working_depth_cm()) << std::string(later_figures, ',') << ','
+          << csv::escape(*r.not_ready) << '\n';
+      continue;
+    }
     out << (t.block > 0 ? std::to_string(t.block) : "") << ',' << number(t.speed_kph) << ','
         << number(t.rake_deg) << ',' << number(t.depth_cm) << ','
         << number(units::specific_draft_kN_per_cm(p.draft_kN, t.width_cm)) << ',' << number(p.draft_kN) << ','
@@ -88,6 +109,7 @@ void write_predictions_csv(std::ostream& out, const std::string& model_name,
         << number(f.work_rate_ha_per_h) << ',' << number(f.drawbar_energy_kWh_per_ha) << ','
         << number(f.pto_energy_kWh_per_ha);
     if (power.tractor_pto_kW) out << ',' << number(f.tractor_share);
+    if (any_not_ready) out << ',';
     out << '\n';
   }
 }

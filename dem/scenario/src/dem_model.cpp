@@ -52,6 +52,12 @@ DemDraftModel::DemDraftModel(DemModelOptions options)
       throw InputError({.field = "--beds"}, "beds must be 1 to 100, got " + std::to_string(*options_.beds));
     fidelity_.beds = *options_.beds;
   }
+  if (options_.steady_drift_fraction) {
+    const double d = *options_.steady_drift_fraction;
+    if (!(d > 0 && d <= 1))
+      throw InputError({.field = "--steady-drift"}, "the steady drift allowance must be in (0, 1], got " + key_number(d));
+    fidelity_.steady_drift_fraction = d;
+  }
   if (options_.calibration) {
     const Calibration c = read_calibration(*options_.calibration);
     contact_ = c.contact;
@@ -175,9 +181,19 @@ DraftPrediction DemDraftModel::predict(const Treatment& t, const Soil&) const {
     v.reset();
   }
   const int beds = std::max(1, fidelity_.beds);
+  const auto unsteady = [&](std::size_t bed, double drift) {
+    return UnsteadyDraft("DEM draft for " + describe(t) + " is not steady over its measuring stretch (bed " +
+                         std::to_string(bed) + "): its last third differs from its first by " +
+                         std::to_string(100 * drift) + " %, more than the " + fidelity_.name + " preset's " +
+                         std::to_string(100 * fidelity_.steady_drift_fraction) + " %");
+  };
   if (v) {
     ++state_->stats.reused;
     if (first_time) ++state_->cached_first;
+    if (v->count("not_steady_bed")) {
+      if (first_time) ++state_->finished;
+      throw unsteady(static_cast<std::size_t>(v->at("not_steady_bed")), v->at("stretch_drift_fraction"));
+    }
   } else {
     const auto t_treatment = std::chrono::steady_clock::now();
     int bed_index = 0;
@@ -261,11 +277,14 @@ DraftPrediction DemDraftModel::predict(const Treatment& t, const Soil&) const {
       if (m.samples < 20)
         throw std::runtime_error("DEM draft for " + describe(t) + ": its measuring stretch holds " +
                                  std::to_string(m.samples) + " force samples (at least 20 needed)");
-      if (std::abs(m.drift_fraction) > fidelity_.steady_drift_fraction)
-        throw UnsteadyDraft("DEM draft for " + describe(t) + " is not steady over its measuring stretch (bed " +
-                                 std::to_string(i) + "): its last third differs from its first by " +
-                                 std::to_string(100 * m.drift_fraction) + " %, more than the " + fidelity_.name +
-                                 " preset's " + std::to_string(100 * fidelity_.steady_drift_fraction) + " %");
+      if (std::abs(m.drift_fraction) > fidelity_.steady_drift_fraction) {
+        cache.store(key, {{"not_steady_bed", static_cast<double>(i)},
+                          {"stretch_drift_fraction", m.drift_fraction},
+                          {"wall_s", wall}});
+        ++state_->stats.computed;
+        if (first_time) ++state_->finished;
+        throw unsteady(i, m.drift_fraction);
+      }
       mean += m.mean_N / n;
       half_width_sq += std::pow((m.ci_high_N - m.ci_low_N) / 2, 2);
       lo = std::min(lo, m.mean_N);

@@ -4,6 +4,7 @@
 // knows nothing of how a model computes them.
 #include <map>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "draftlab/core/treatment.hpp"
@@ -43,12 +44,19 @@ struct DraftPrediction {
   std::map<std::string, double> details;
 };
 
+// A model that ran but has no figure for this treatment (a DEM pass whose draft never
+// steadied): that treatment's prediction is not ready, says why, and others can go on.
+struct PredictionNotReady : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 class DraftModel {
  public:
   virtual ~DraftModel() = default;
   virtual std::string name() const = 0;
-  // Throws InputError for a treatment outside what the model can represent; never returns
-  // a number it did not compute.
+  // Throws InputError for a treatment outside what the model can represent and
+  // PredictionNotReady for one it computed without reaching a figure; never returns a number
+  // it did not compute.
   virtual DraftPrediction predict(const Treatment& treatment, const Soil& soil) const = 0;
 };
 

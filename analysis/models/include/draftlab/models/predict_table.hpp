@@ -14,13 +14,15 @@ namespace draftlab::models {
 
 struct PredictedRow {
   Treatment treatment;
-  DraftPrediction prediction;
+  DraftPrediction prediction;       // empty when not ready
+  std::optional<std::string> not_ready;  // why the model has no figure for it (PredictionNotReady)
 };
 
 // One row per input treatment, in order; each distinct treatment (levels and working depth)
-// is computed once.
+// is computed once. A treatment the model could not bring to a figure (PredictionNotReady) is
+// thrown on, unless `keep_not_ready`: then its row says why and the others go on.
 std::vector<PredictedRow> predict_table(const DraftModel& model, const std::vector<Treatment>& treatments,
-                                        const Soil& soil);
+                                        const Soil& soil, bool keep_not_ready = false);
 
 // The power chain of ASAE D497 (section "Tractor performance"): the implement needs drawbar
 // power D v; the tractor delivers it at a power-delivery efficiency (drawbar / PTO power) that
@@ -46,7 +48,9 @@ PowerFigures power_figures(double draft_kN, const Treatment& treatment, const Po
 // CSV: block,speed_kph,rake_deg,depth_cm,predicted_kN_per_cm,predicted_kN,model,width_cm,
 // working_depth_cm, [predicted_low_kN,predicted_high_kN,] the models' details (sorted by name),
 // then drawbar_power_kW,pto_power_kW,work_rate_ha_per_h,drawbar_energy_kWh_per_ha,
-// pto_energy_kWh_per_ha[,tractor_share]. block is empty for treatments without one.
+// pto_energy_kWh_per_ha[,tractor_share][,not_ready]. block is empty for treatments without one; a
+// row that is not ready has its treatment columns, the model and the reason in not_ready, and every
+// figure empty.
 void write_predictions_csv(std::ostream& out, const std::string& model_name,
                            const std::vector<PredictedRow>& rows, const PowerAssumptions& power);
 

@@ -42,9 +42,11 @@ struct DemProgress {
 using DemProgressCallback = std::function<void(const DemProgress&)>;
 
 // A pass whose draft over its measuring stretch is not steady (its thirds differ by more than the
-// preset allows): no figure is made for it; a caller may report that stage as not ready.
-struct UnsteadyDraft : std::runtime_error {
-  using std::runtime_error::runtime_error;
+// preset allows): no figure is made for it; a caller may report that treatment as not ready. The
+// outcome is cached like a figure (the same inputs give the same pass), so a rerun or another rank
+// is told at once.
+struct UnsteadyDraft : PredictionNotReady {
+  using PredictionNotReady::PredictionNotReady;
 };
 
 struct DemModelOptions {
@@ -55,6 +57,9 @@ struct DemModelOptions {
   std::optional<std::filesystem::path> tine_stl;     // any tine instead of the parametric one
   std::set<double> rakes_deg = {30, 45, 60, 75};     // the thesis's tines (thesis 4.2.1)
   std::optional<int> beds;                           // beds per treatment (default: the preset's)
+  // The largest drift of the measuring stretch (last third against first, relative) that counts
+  // as steady; default the preset's (Fidelity::steady_drift_fraction). Part of every result key.
+  std::optional<double> steady_drift_fraction;
   // Effects the loop puts into the DEM (loop --simulate-effects): a layered bed whose soil below
   // depth_cm bonds strength_ratio times as strongly (surface energy), and soil-tine adhesion
   // (tool_surface_energy_for_adhesion_J_per_m2). Both are part of every cache key.

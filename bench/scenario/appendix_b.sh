@@ -13,8 +13,9 @@
 # bias = predicted - measured), appendix_b_dem_predictions.csv (the predict output),
 # appendix_b_calibration.txt and appendix_b_calibrate.log. The calibration and the DEM cache live in
 # WORK (default /tmp/draftlab-appendix-b), so an interrupted run resumes; delete it to start again.
-# When the calibration finds no parameter set or a treatment gives no steady state, the row for
-# the DEM says so (no number is made up) and the script exits 1.
+# When the calibration finds no parameter set, the row for the DEM says so (no number is made up)
+# and the script exits 1; treatments that give no steady draft are left out of the score, the row
+# says how many runs, and the script exits 1 too.
 source "$(dirname "$0")/common.sh"  # exe, launch, fidelity, results (at the repository root)
 threads=${THREADS:-1}
 work=${WORK:-/tmp/draftlab-appendix-b}
@@ -59,17 +60,26 @@ reached=$(awk -F' *= *' '$1 == "measured_angle_deg" { printf "%.2f deg", $2 }' "
 label="dem ($fidelity; repose target 34 deg, reached $reached)"
 
 score=$work/score-$fidelity.txt
-if ! nice -n 10 "${launch[@]}" "$exe" predict --model dem --fidelity "$fidelity" --calibration "$calibration" \
+status=0
+nice -n 10 "${launch[@]}" "$exe" predict --model dem --fidelity "$fidelity" --calibration "$calibration" \
     --cache "$work/cache" --threads "$threads" --treatments "$data" \
-    --out "$results/appendix_b_dem_predictions.csv" --score-against measured_kN_per_cm > "$score" 2> "$work/predict.log"; then
-  reason=$(grep -m1 -i 'error\|steady' "$work/predict.log" | tr ',' ';' || echo "predict failed")
+    --out "$results/appendix_b_dem_predictions.csv" --score-against measured_kN_per_cm > "$score" 2> "$work/predict.log" ||
+  status=$?
+# Treatments that did not steady have no prediction: the rest is scored and the row says how many runs.
+note=""
+if [ "$status" != 0 ]; then
   cp "$work/predict.log" "$results/appendix_b_predict.log"
-  write_summary "$label,,,,,,,not available: $reason"
-  exit 1
+  if ! grep -q '^model=.* n=[1-9]' "$score"; then
+    reason=$(grep -m1 -i 'error\|steady' "$work/predict.log" | tr ',' ';' || echo "predict failed")
+    write_summary "$label,,,,,,,not available: $reason"
+    exit 1
+  fi
+  note="$(grep -o 'not_ready_runs=[0-9]*' "$score") (not steady; appendix_b_predict.log)"
 fi
 cat "$score" >&2
 # model=dem n=96 rmse_kN_per_cm=... mae_kN_per_cm=... bias_kN_per_cm=... r_squared=... r=...
 dem=$(grep -m1 '^model=' "$score" | awk '{ for (i = 1; i <= NF; ++i) { split($i, kv, "="); v[kv[1]] = kv[2] }
-  printf "%s,%s,%s,%s,%s,%s,%s,", label, v["n"], v["rmse_kN_per_cm"], v["mae_kN_per_cm"],
-    v["bias_kN_per_cm"], v["r_squared"], v["r"] }' label="$label")
+  printf "%s,%s,%s,%s,%s,%s,%s,%s", label, v["n"], v["rmse_kN_per_cm"], v["mae_kN_per_cm"],
+    v["bias_kN_per_cm"], v["r_squared"], v["r"], note }' label="$label" note="$note")
 write_summary "$dem"
+exit "$status"

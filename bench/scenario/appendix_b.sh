@@ -9,9 +9,10 @@
 #   CALIBRATION=bench/scenario/results/appendix_b_calibration.txt bench/scenario/appendix_b.sh  # reuse one
 #   LAUNCH="mpirun -np 4" bench/scenario/appendix_b.sh    # predict's treatments shared among 4 ranks (MPI build)
 #
-# Writes bench/scenario/results/appendix_b.csv (model,n,rmse,mae,bias,r_squared,r; kN/cm, per run,
-# bias = predicted - measured), appendix_b_dem_predictions.csv (the predict output),
-# appendix_b_calibration.txt and appendix_b_calibrate.log. The calibration and the DEM cache live in
+# Writes, in bench/scenario/results, files named appendix_b_FIDELITY_DATE_COMMIT_rRANKS_tTHREADS (a rerun
+# writes new files, never over the indexed ones): .csv (model,n,rmse,mae,bias,r_squared,r,note;
+# kN/cm, per run, bias = predicted - measured), _dem_predictions.csv (the predict output),
+# _calibration.txt and, when it calibrated, _calibrate.log. The calibration and the DEM cache live in
 # WORK (default /tmp/draftlab-appendix-b), so an interrupted run resumes; delete it to start again.
 # When the calibration finds no parameter set, the row for the DEM says so (no number is made up)
 # and the script exits 1; treatments that give no steady draft are left out of the score, the row
@@ -21,7 +22,9 @@ threads=${THREADS:-1}
 work=${WORK:-/tmp/draftlab-appendix-b}
 data=data/thesis/thesis_appendix_b_specific_draft.csv
 mkdir -p "$work"
-summary=$results/appendix_b.csv
+ranks=$(grep -o -- '-np [0-9]*' <<< "${LAUNCH:-}" | awk '{ print $2 }' || true)
+name=$results/appendix_b_${fidelity}_$(date -u +%F)_$(git rev-parse --short HEAD)_r${ranks:-1}_t$threads
+summary=$name.csv
 calibration=${CALIBRATION:-$work/calibration-$fidelity.txt}
 
 # The thesis's EDEM column, scored with the definitions of `predict --score-against`
@@ -48,13 +51,13 @@ if [ ! -f "$calibration" ]; then
   echo "calibrating ($fidelity) on the angle of repose, target 34 deg" >&2
   # shellcheck disable=SC2086  # CALIBRATE_ARGS is a list of options
   if ! nice -n 10 "$exe" calibrate repose --target 34 --fidelity "$fidelity" --threads "$threads" \
-      ${CALIBRATE_ARGS:-} --out "$calibration" 2>&1 | tee "$results/appendix_b_calibrate.log"; then
-    reason=$(grep -m1 'calibrate:' "$results/appendix_b_calibrate.log" | tr ',' ';' || echo "calibrate failed")
+      ${CALIBRATE_ARGS:-} --out "$calibration" 2>&1 | tee "$name"_calibrate.log; then
+    reason=$(grep -m1 'calibrate:' "$name"_calibrate.log | tr ',' ';' || echo "calibrate failed")
     write_summary "dem ($fidelity; repose target 34 deg),,,,,,,not available: $reason"
     exit 1
   fi
 fi
-[ "$calibration" -ef "$results/appendix_b_calibration.txt" ] || cp "$calibration" "$results/appendix_b_calibration.txt"
+cp "$calibration" "$name"_calibration.txt
 # The angle the calibration reached (with --write-best it may miss the 34 deg target; the row says so).
 reached=$(awk -F' *= *' '$1 == "measured_angle_deg" { printf "%.2f deg", $2 }' "$calibration")
 label="dem ($fidelity; repose target 34 deg, reached $reached)"
@@ -63,18 +66,18 @@ score=$work/score-$fidelity.txt
 status=0
 nice -n 10 "${launch[@]}" "$exe" predict --model dem --fidelity "$fidelity" --calibration "$calibration" \
     --cache "$work/cache" --threads "$threads" --treatments "$data" \
-    --out "$results/appendix_b_dem_predictions.csv" --score-against measured_kN_per_cm > "$score" 2> "$work/predict.log" ||
+    --out "$name"_dem_predictions.csv --score-against measured_kN_per_cm > "$score" 2> "$work/predict.log" ||
   status=$?
 # Treatments that did not steady have no prediction: the rest is scored and the row says how many runs.
 note=""
 if [ "$status" != 0 ]; then
-  cp "$work/predict.log" "$results/appendix_b_predict.log"
+  cp "$work/predict.log" "$name"_predict.log
   if ! grep -q '^model=.* n=[1-9]' "$score"; then
     reason=$(grep -m1 -i 'error\|steady' "$work/predict.log" | tr ',' ';' || echo "predict failed")
     write_summary "$label,,,,,,,not available: $reason"
     exit 1
   fi
-  note="$(grep -o 'not_ready_runs=[0-9]*' "$score") (not steady; appendix_b_predict.log)"
+  note="$(grep -o 'not_ready_runs=[0-9]*' "$score") (not steady; ${name##*/}_predict.log)"
 fi
 cat "$score" >&2
 # model=dem n=96 rmse_kN_per_cm=... mae_kN_per_cm=... bias_kN_per_cm=... r_squared=... r=...

@@ -2,7 +2,7 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
-#include <set>
+#include <map>
 #include <sstream>
 
 #include "command.hpp"
@@ -137,14 +137,15 @@ int cmd_predict(const QStringList& args) {
     if (p.isSet("score-against"))
       print_score(out_path == "-" ? stderr : stdout, model->name(), table, to_std(p.value("score-against")),
                   rows);
-    // Written whole, and still a failure: some treatments have no prediction (exit 1, each named).
-    std::set<std::string> not_ready;
+    // Written whole, and still a failure: some treatments have no prediction (exit 1, each named
+    // once, whatever its blocks).
+    std::map<std::string, std::string> not_ready;
     for (const auto& r : rows)
-      if (r.not_ready) not_ready.insert(*r.not_ready);
+      if (r.not_ready) not_ready.emplace(stats::replicate_key(r.treatment), *r.not_ready);
     if (!not_ready.empty()) {
       std::fprintf(stderr, "draftlab predict: %zu treatment%s not ready (no prediction in its rows, the reason in not_ready):\n",
                    not_ready.size(), not_ready.size() == 1 ? "" : "s");
-      for (const auto& why : not_ready) std::fprintf(stderr, "  %s\n", why.c_str());
+      for (const auto& [treatment, why] : not_ready) std::fprintf(stderr, "  %s\n", why.c_str());
       return 1;
     }
     return 0;

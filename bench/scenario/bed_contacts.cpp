@@ -5,24 +5,22 @@
 // and floor, the Hertz energy stored in the overlaps (the residual stress), the kinetic energy and the
 // largest overlap, after the relax (docs/studies/2026-12-25-step-convergence.md).
 #include <cstdio>
-#include <stdexcept>
 
 #include "draftlab/scenario/soil_bin.hpp"
 #include "key_value_args.hpp"
 
 using namespace draftlab;
 using namespace draftlab::scenario;
-using draftlab::bench::list;
+using draftlab::bench::list_or;
 
 int main(int argc, char** argv) {
-  try {
-    const auto a = draftlab::bench::parse_args(argc, argv);
-    draftlab::bench::require_known(a, {"fractions", "seeds"});
-    std::setvbuf(stdout, nullptr, _IOLBF, 0);
+  return draftlab::bench::run_probe("bed_contacts", argc, argv, {"fractions", "seeds"}, [](const auto& a) {
+    const auto fractions = list_or<double>(a, "fractions", "0.7,0.35");
+    const auto seeds = list_or<long>(a, "seeds", "0,1");
     std::printf("fraction,seed,particles,bulk_density_kg_per_m3,contacts_per_particle,surface_contacts,"
                 "hertz_energy_J,kinetic_energy_J,max_overlap_ratio\n");
-    for (double fr : list<double>(a.count("fractions") ? a.at("fractions") : "0.7,0.35"))
-      for (long seed : list<long>(a.count("seeds") ? a.at("seeds") : "0,1")) {
+    for (double fr : fractions)
+      for (long seed : seeds) {
         Fidelity f = fidelity_preset("check");
         f.stable_step_fraction = fr;
         f.bed_seed = static_cast<int>(seed);
@@ -33,9 +31,5 @@ int main(int argc, char** argv) {
                     2.0 * static_cast<double>(s.contact_count()) / static_cast<double>(bed.info.particles),
                     s.surface_contact_count(), s.elastic_energy_J(), s.kinetic_energy_J(), s.max_overlap_ratio());
       }
-    return 0;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "bed_contacts: %s\n", e.what());
-    return 2;
-  }
+  });
 }

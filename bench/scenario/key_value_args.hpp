@@ -3,6 +3,8 @@
 // read as its leading digits), and comma-separated lists.
 #include <algorithm>
 #include <cstddef>
+#include <cstdio>
+#include <functional>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -61,6 +63,29 @@ inline double number(const std::map<std::string, std::string>& a, const std::str
   const std::vector<double> v = list<double>(it->second);
   if (v.size() != 1) throw std::invalid_argument(k + "=" + it->second + " is not a number");
   return v[0];
+}
+
+// KEY=LIST as numbers of type T, or `fallback` (a list's text) when the key is not given.
+template <typename T>
+std::vector<T> list_or(const std::map<std::string, std::string>& a, const std::string& k, const std::string& fallback) {
+  const auto it = a.find(k);
+  return list<T>(it == a.end() ? fallback : it->second);
+}
+
+// A probe's main: its KEY=VALUE words read and checked against `known`, stdout line-buffered (a
+// killed probe keeps its finished rows), then `body`; any error is "NAME: why" on stderr, exit 2.
+inline int run_probe(const char* name, int argc, char** argv, const std::vector<std::string>& known,
+                     const std::function<void(const std::map<std::string, std::string>&)>& body) {
+  try {
+    const auto a = parse_args(argc, argv);
+    require_known(a, known);
+    std::setvbuf(stdout, nullptr, _IOLBF, 0);
+    body(a);
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", name, e.what());
+    return 2;
+  }
 }
 
 }  // namespace draftlab::bench

@@ -228,6 +228,7 @@ int main(int argc, char** argv) {
     struct PassRule {
       Fidelity f;
       std::string suffix;
+      bool fixed_step = false;  // the pass starts at f's bed step and keeps it
     };
     std::vector<PassRule> rules;
     for (double fr : list<double>(a.count("pass_stable_fractions") ? a.at("pass_stable_fractions") : "")) {
@@ -244,7 +245,7 @@ int main(int argc, char** argv) {
       g.stable_step_fraction = 1e9;
       char text[32];
       std::snprintf(text, sizeof text, "-fixed%.3g", step);
-      rules.push_back({g, text});
+      rules.push_back({g, text, true});
     }
     if (rules.empty()) rules.push_back({f, ""});
     const auto pass = [&](double d, const PassRule& rule) {
@@ -268,7 +269,7 @@ int main(int argc, char** argv) {
       try {
         TineRunOptions o;
         o.threads = threads;
-        if (pf.stable_step_fraction > 1e8) run_bed.system.set_time_step(bed_time_step_s(pf));
+        if (rule.fixed_step) run_bed.system.set_time_step(bed_time_step_s(pf));
         run = run_tine(run_bed, pf, t, o);
         if (!run.steady.window) reason = run.steady.reason;
       } catch (const std::exception& e) {

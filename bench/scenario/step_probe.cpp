@@ -92,12 +92,9 @@ Rolled roll_or_slide(const Fidelity& f, double R, double dt, bool roll) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    const auto a = draftlab::bench::parse_args(argc, argv);
-    draftlab::bench::require_known(a, {"radius_mm"});
+  return draftlab::bench::run_probe("step_probe", argc, argv, {"radius_mm"}, [](const auto& a) {
     const Fidelity f = fidelity_preset("check");
     const double R = draftlab::bench::number(a, "radius_mm", f.particle_radius_m * 1000) / 1000;
-    std::setvbuf(stdout, nullptr, _IOLBF, 0);
     const double g = 9.81, mu_r = ContactParameters{}.rolling_friction, v0 = 0.2;
     std::printf("radius %.4g m; rolling distance if Fn = m g: %.6g m; launched sliding: %.6g m\n", R,
                 0.7 * v0 * v0 / (mu_r * g), 0.7 * (5.0 / 7.0 * v0) * (5.0 / 7.0 * v0) / (mu_r * g));
@@ -106,11 +103,6 @@ int main(int argc, char** argv) {
       const double e = pair_restitution(f, R, dt);
       const Rolled r = roll_or_slide(f, R, dt, true), s = roll_or_slide(f, R, dt, false);
       std::printf("%.3g,%.6f,%.6f,%.6f,%.6f\n", dt, e, r.distance_m, s.final_speed_m_per_s, s.distance_m);
-      std::fflush(stdout);
     }
-    return 0;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "step_probe: %s\n", e.what());
-    return 2;
-  }
+  });
 }

@@ -85,31 +85,25 @@ void write_predictions_csv(std::ostream& out, const std::string& model_name,
   out << '\n';
   for (const auto& r : rows) {
     const auto& t = r.treatment;
-    const auto& p = r.prediction;
-    if (r.not_ready) {
-      // Every figure empty: the predicted columns, the interval, the details and the power figures.
-      const std::size_t later_figures = (has_ci ? 2 : 0) + detail_names.size() + 5 + (power.tractor_pto_kW ? 1 : 0);
-      out << (t.block > 0 ? std::to_string(t.block) : "") << ',' << number(t.speed_kph) << ','
-          << number(t.rake_deg) << ',' << number(t.depth_cm) << ",,," << csv::escape(model_name) << ','
-          << number(t.width_cm) << ',' << number(t.working_depth_cm()) << std::string(later_figures, ',') << ','
-          << csv::escape(*r.not_ready) << '\n';
-      continue;
-    }
+    const auto& p = r.prediction;  // empty when not ready: no interval, no details
+    // A row that is not ready keeps its treatment and model; every figure is empty.
+    const bool ready = !r.not_ready;
+    const PowerFigures f = power_figures(p.draft_kN, t, power);  // of a zero draft when not ready: not written
+    const auto figure = [&](auto value) { return ready ? number(value) : std::string(); };
     out << (t.block > 0 ? std::to_string(t.block) : "") << ',' << number(t.speed_kph) << ','
         << number(t.rake_deg) << ',' << number(t.depth_cm) << ','
-        << number(units::specific_draft_kN_per_cm(p.draft_kN, t.width_cm)) << ',' << number(p.draft_kN) << ','
+        << figure(units::specific_draft_kN_per_cm(p.draft_kN, t.width_cm)) << ',' << figure(p.draft_kN) << ','
         << csv::escape(model_name) << ',' << number(t.width_cm) << ',' << number(t.working_depth_cm());
     if (has_ci) out << ',' << number(p.draft_ci_low_kN) << ',' << number(p.draft_ci_high_kN);
     for (const auto& k : detail_names) {
       auto it = p.details.find(k);
       out << ',' << (it == p.details.end() ? "" : number(it->second));
     }
-    const auto f = power_figures(p.draft_kN, t, power);
-    out << ',' << number(f.drawbar_power_kW) << ',' << number(f.pto_power_kW) << ','
-        << number(f.work_rate_ha_per_h) << ',' << number(f.drawbar_energy_kWh_per_ha) << ','
-        << number(f.pto_energy_kWh_per_ha);
-    if (power.tractor_pto_kW) out << ',' << number(f.tractor_share);
-    if (any_not_ready) out << ',';
+    out << ',' << figure(f.drawbar_power_kW) << ',' << figure(f.pto_power_kW) << ','
+        << figure(f.work_rate_ha_per_h) << ',' << figure(f.drawbar_energy_kWh_per_ha) << ','
+        << figure(f.pto_energy_kWh_per_ha);
+    if (power.tractor_pto_kW) out << ',' << figure(f.tractor_share);
+    if (any_not_ready) out << ',' << (ready ? "" : csv::escape(*r.not_ready));
     out << '\n';
   }
 }
